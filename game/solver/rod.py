@@ -1,0 +1,370 @@
+"""The super-circle rod: potential energy, its gradient and its Hessian.
+
+A rod is a curve of N circular arcs (:class:`~game.solver.curve.ArcCurve`),
+clamped at its origin, with constant bending stiffness ``EI`` (force unit^2),
+lineic mass ``rhoS`` (mass / unit), natural curvatures ``kappa0`` (1/unit), a
+constant gravity vector ``g`` (unit / s^2, any direction) and an optional
+constant load ``F`` (force) at the free end. Its potential energy at the
+curvatures ``kappa`` (the lengths, origin and clamp angle are the curve's) is
+
+``E(kappa) = EI/2 sum_i l_i (kappa_i - kappa0_i)^2 - rhoS g . int_0^L r ds - F . r(L)``
+
+with ``int_0^L r ds = L r0 + int_0^L (L - s) t ds`` (integration by parts).
+
+Derivatives. ``d theta(s) / d kappa_i = a_i(s) = clip(s - s_i, 0, l_i)``,
+``dt / d kappa_i = a_i n`` and ``dn / d kappa_i = -a_i t``. Gravity and the tip
+load enter only through the resultant ``f(s) = rhoS (L - s) g + F`` of the loads
+beyond ``s`` (``-F . r(L) = -F . r0 - int_0^L F . t ds``), so
+
+- ``dE / d kappa_i = EI l_i (kappa_i - kappa0_i) - int_0^L a_i(s) f(s) . n(s) ds``,
+- ``d2E / d kappa_i d kappa_j = EI l_i delta_ij + int_0^L a_i a_j f(s) . t(s) ds``.
+
+The Hessian does not depend on ``kappa0``: ``H = EI D + rhoS S + T`` with
+``D = diag(l)``, ``S`` the gravity part per unit ``rhoS`` and ``T`` the tip-load
+part (zero without a load).
+
+The integrals are Gauss-Legendre sums over the nodes of
+:mod:`game.solver.kinematics` (exact to round-off for the node count
+:func:`~game.solver.kinematics.nodes_needed` chooses, loops included), reduced
+per element to three moments ``int (.) u^k t du``, ``k = 0, 1, 2``, because a
+lever is ``l_i`` beyond its element, ``u`` inside it and 0 before it: the
+gradient costs O(N Q) and the Hessian O(N Q + N^2). The energy itself is in
+closed form. All core functions broadcast over leading batch axes.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property, lru_cache
+from typing import Any, Mapping
+
+import numpy as np
+
+from .curve import CURVE_KEYS, ArcCurve
+from .errors import SolverInputError
+from .kinematics import gauss_unit, nodes_needed
+from .special import psi
+
+ROD_KEYS = (
+    *CURVE_KEYS,
+    "ei",
+    "rho_s",
+    "gravity",
+    "natural_curvatures",
+    "tip_force",
+    "ei_min_exact",
+    "ei_min_paper",
+)
+"""Keys of :meth:`Rod.to_dict`; :meth:`Rod.from_dict` needs all but ``tip_force``."""
+
+
+# ----------------------------------------------------------------- the core
+def load_moments(
+    theta0: np.ndarray,
+    curvatures: np.ndarray,
+    lengths: np.ndarray,
+    gravity: complex | np.ndarray,
+    tip_force: complex | np.ndarray,
+    nodes: int | None = None,
+) -> np.ndarray:
+    """Per-element moments ``m_k,e = int_e u^k conj(f(s)) t(s) du`` of the load.
+
+    ``f(s) = (L - s) gravity + tip_force`` is the resultant of the loads beyond
+    ``s``; ``u`` is the local arclength in element ``e``.
+
+    Parameters
+    ----------
+    theta0 : (...) clamp angle (rad)
+    curvatures, lengths : (..., N)
+    gravity : complex (...), the weight per unit length ``rhoS (gx + i gy)``
+    tip_force : complex (...), ``Fx + i Fy``
+    nodes : int, optional
+        Gauss nodes per element; default :func:`nodes_needed`.
+
+    Returns
+    -------
+    complex ndarray, shape (3, ..., N)
+    """
+    lengths = np.asarray(lengths, dtype=float)
+    curvatures = np.asarray(curvatures, dtype=float)
+    q = nodes_needed(curvatures, lengths) if nodes is None else int(nodes)
+    x, w = gauss_unit(q)
+    ends = np.cumsum(lengths, axis=-1)
+    total = ends[..., -1:]
+    start_angle = np.asarray(theta0, dtype=float)[..., None] + np.cumsum(curvatures * lengths, axis=-1) - curvatures * lengths
+    u = lengths[..., None] * x  # (..., N, Q)
+    arm = (total - ends)[..., None] + (lengths[..., None] - u)  # L - s at every node
+    load = np.conj(np.asarray(gravity, dtype=complex))[..., None, None] * arm + np.conj(
+        np.asarray(tip_force, dtype=complex)
+    )[..., None, None]
+    weighted = (lengths[..., None] * w) * load * np.exp(1j * (start_angle[..., None] + curvatures[..., None] * u))
+    m0 = weighted.sum(axis=-1)
+    m1 = (weighted * u).sum(axis=-1)
+    m2 = (weighted * (u * u)).sum(axis=-1)
+    return np.stack((m0, m1, m2))
+
+
+def _beyond(m0: np.ndarray) -> np.ndarray:
+    """``sum_{e > i} m0_e`` for every i, shape of ``m0``."""
+    total = m0.sum(axis=-1, keepdims=True)
+    return total - np.cumsum(m0, axis=-1)
+
+
+def load_gradient(moments: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """``-int a_i f . n ds`` (energy unit x unit), shape (..., N), from :func:`load_moments`.
+
+    ``f . n = -Im(conj(f) t)``; ``a_i = l_i`` beyond element i and ``u`` inside.
+    """
+    m0, m1, _ = moments
+    return np.imag(np.asarray(lengths) * _beyond(m0) + m1)
+
+
+@lru_cache(maxsize=64)
+def _pair_index(n: int) -> tuple[np.ndarray, np.ndarray]:
+    ar = np.arange(n)
+    return np.minimum.outer(ar, ar), np.maximum.outer(ar, ar)
+
+
+def load_hessian(moments: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """``int a_i a_j f . t ds``, shape (..., N, N), from :func:`load_moments`.
+
+    For ``i < j`` only nodes in element ``j`` and beyond see both levers:
+    ``l_i (l_j sum_{e>j} m0_e + m1_j)``; on the diagonal ``l_i^2 sum_{e>i} m0_e + m2_i``.
+    """
+    m0, m1, m2 = moments
+    lengths = np.asarray(lengths, dtype=float)
+    beyond = np.real(_beyond(m0))
+    reach = lengths * beyond + np.real(m1)
+    lo, hi = _pair_index(lengths.shape[-1])
+    hessian = lengths[..., lo] * reach[..., hi]
+    diagonal = lengths * lengths * beyond + np.real(m2)
+    n = lengths.shape[-1]
+    hessian[..., np.arange(n), np.arange(n)] = diagonal
+    return hessian
+
+
+def swept_integral(theta0: np.ndarray, curvatures: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """``int_0^L (L - s) t(s) ds`` in closed form, complex, shape (...).
+
+    On element e, ``int_0^l (A - u) exp(i(theta_e + kappa u)) du =
+    exp(i theta_e) (A l psi0(i kappa l) - l^2 psi1(i kappa l))`` with ``A = L - s_e``.
+    """
+    lengths = np.asarray(lengths, dtype=float)
+    curvatures = np.asarray(curvatures, dtype=float)
+    turn = curvatures * lengths
+    start_angle = np.asarray(theta0, dtype=float)[..., None] + np.cumsum(turn, axis=-1) - turn
+    ends = np.cumsum(lengths, axis=-1)
+    arm = ends[..., -1:] - ends + lengths
+    z = 1j * turn
+    per_element = np.exp(1j * start_angle) * (arm * lengths * psi(z, 0) - lengths * lengths * psi(z, 1))
+    return per_element.sum(axis=-1)
+
+
+def tip_offset(theta0: np.ndarray, curvatures: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """``r(L) - r0``, complex, shape (...): the sum of the element chords."""
+    lengths = np.asarray(lengths, dtype=float)
+    curvatures = np.asarray(curvatures, dtype=float)
+    turn = curvatures * lengths
+    start_angle = np.asarray(theta0, dtype=float)[..., None] + np.cumsum(turn, axis=-1) - turn
+    return (lengths * psi(1j * turn, 0) * np.exp(1j * start_angle)).sum(axis=-1)
+
+
+# ------------------------------------------------------------------ the rod
+def _vector(values: Any, name: str, size: int | None = None) -> np.ndarray:
+    try:
+        array = np.array(values, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise SolverInputError(f"{name} must be numbers") from None
+    if size is not None and array.size != size:
+        raise SolverInputError(f"{name} must hold {size} numbers, not {array.size}")
+    if not np.all(np.isfinite(array)):
+        raise SolverInputError(f"{name} must be finite numbers")
+    array.setflags(write=False)
+    return array
+
+
+def _positive(value: Any, name: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise SolverInputError(f"{name} must be a number") from None
+    if not number > 0.0 or not np.isfinite(number):
+        raise SolverInputError(f"{name} must be a finite number > 0, not {value!r}")
+    return number
+
+
+def _threshold(value: Any, name: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise SolverInputError(f"{name} must be a number") from None
+    if not number >= 0.0 or not np.isfinite(number):
+        raise SolverInputError(f"{name} must be a finite number >= 0, not {value!r}")
+    return number
+
+
+@dataclass(frozen=True, eq=False)
+class Rod:
+    """A clamped super-circle with its physical parameters.
+
+    Usually made by :func:`game.solver.statics.rest_rod`, which chooses
+    ``natural_curvatures`` so that the rod rests in ``curve`` and ``ei`` so that
+    the rest is stable.
+
+    Attributes
+    ----------
+    curve : ArcCurve
+        Rest shape; its lengths, origin and clamp angle are the rod's.
+    ei : float
+        Bending stiffness EI (force x unit^2), > 0.
+    rho_s : float
+        Lineic mass rhoS (mass / unit), > 0.
+    gravity : ndarray, shape (2,)
+        Gravity vector (unit / s^2), any direction.
+    natural_curvatures : ndarray, shape (N,)
+        kappa0 (1/unit).
+    tip_force : ndarray, shape (2,)
+        Constant load at the free end (force); zeros when none.
+    ei_min_exact : float
+        Exact stability threshold: the rest in ``curve`` is stable iff
+        ``ei > ei_min_exact`` (0 when every stiffness is stable).
+    ei_min_paper : float
+        The paper's sufficient bound (its eq. 12), ``>= ei_min_exact``.
+    """
+
+    curve: ArcCurve
+    ei: float
+    rho_s: float
+    gravity: np.ndarray
+    natural_curvatures: np.ndarray
+    tip_force: np.ndarray = field(default_factory=lambda: np.zeros(2))
+    ei_min_exact: float = 0.0
+    ei_min_paper: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.curve, ArcCurve):
+            raise SolverInputError("a rod's curve must be an ArcCurve")
+        set_ = object.__setattr__
+        set_(self, "ei", _positive(self.ei, "ei"))
+        set_(self, "rho_s", _positive(self.rho_s, "rho_s"))
+        set_(self, "gravity", _vector(self.gravity, "gravity", 2))
+        set_(self, "natural_curvatures", _vector(self.natural_curvatures, "natural_curvatures", self.curve.n_arcs))
+        set_(self, "tip_force", _vector(self.tip_force, "tip_force", 2))
+        set_(self, "ei_min_exact", _threshold(self.ei_min_exact, "ei_min_exact"))
+        set_(self, "ei_min_paper", _threshold(self.ei_min_paper, "ei_min_paper"))
+
+    # ------------------------------------------------------------ physics
+    @property
+    def n_arcs(self) -> int:
+        """Number of elements N."""
+        return self.curve.n_arcs
+
+    @property
+    def stable(self) -> bool:
+        """Whether the rest in ``curve`` is a strict local minimum of the energy."""
+        return self.ei > self.ei_min_exact
+
+    def _kappa(self, kappa: Any) -> np.ndarray:
+        kappa = np.asarray(kappa, dtype=float)
+        if kappa.shape[-1:] != (self.n_arcs,):
+            raise SolverInputError(f"kappa must end in {self.n_arcs} curvatures, not shape {kappa.shape}")
+        return kappa
+
+    def _complex(self, vector: np.ndarray) -> complex:
+        return complex(vector[0], vector[1])
+
+    def _moments(self, kappa: np.ndarray, gravity: complex, tip: complex) -> np.ndarray:
+        return load_moments(self.curve.theta0, kappa, self.curve.lengths, gravity, tip)
+
+    def energy(self, kappa: Any) -> np.ndarray:
+        """Potential energy (force x unit) at curvatures ``kappa`` (..., N); shape (...)."""
+        kappa = self._kappa(kappa)
+        curve = self.curve
+        lengths = curve.lengths
+        elastic = 0.5 * self.ei * np.sum(lengths * (kappa - self.natural_curvatures) ** 2, axis=-1)
+        r0 = self._complex(curve.origin)
+        weight = self.rho_s * self._complex(self.gravity)
+        tip = self._complex(self.tip_force)
+        swept = swept_integral(curve.theta0, kappa, lengths)
+        tip_position = r0 + tip_offset(curve.theta0, kappa, lengths)
+        gravity = -np.real(np.conj(weight) * (curve.total_length * r0 + swept))
+        load = -np.real(np.conj(tip) * tip_position)
+        return elastic + gravity + load
+
+    def gradient(self, kappa: Any) -> np.ndarray:
+        """dE/dkappa (force x unit^2) at ``kappa`` (..., N); shape (..., N)."""
+        kappa = self._kappa(kappa)
+        lengths = self.curve.lengths
+        moments = self._moments(kappa, self.rho_s * self._complex(self.gravity), self._complex(self.tip_force))
+        return self.ei * lengths * (kappa - self.natural_curvatures) + load_gradient(moments, lengths)
+
+    def hessian(self, kappa: Any) -> np.ndarray:
+        """d2E/dkappa2 at ``kappa`` (..., N); shape (..., N, N), symmetric."""
+        kappa = self._kappa(kappa)
+        lengths = self.curve.lengths
+        moments = self._moments(kappa, self.rho_s * self._complex(self.gravity), self._complex(self.tip_force))
+        hessian = load_hessian(moments, lengths)
+        n = self.n_arcs
+        hessian[..., np.arange(n), np.arange(n)] += self.ei * lengths
+        return hessian
+
+    def hessian_parts(self, kappa: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The split ``hessian(kappa) = ei * D + rho_s * S + T``.
+
+        Returns
+        -------
+        D : (N, N) ``diag(lengths)``
+        S : (..., N, N) gravity part per unit ``rho_s``
+        T : (..., N, N) tip-load part (zeros without a load)
+        """
+        kappa = self._kappa(kappa)
+        lengths = self.curve.lengths
+        gravity = load_hessian(self._moments(kappa, self._complex(self.gravity), 0j), lengths)
+        tip = load_hessian(self._moments(kappa, 0j, self._complex(self.tip_force)), lengths)
+        return np.diag(lengths), gravity, tip
+
+    @cached_property
+    def hessian_min_eigenvalue(self) -> float:
+        """Smallest eigenvalue of the Hessian at the rest curvatures (> 0 iff stable)."""
+        return float(np.linalg.eigvalsh(self.hessian(self.curve.curvatures))[0])
+
+    # --------------------------------------------------------------- JSON
+    def to_dict(self) -> dict:
+        """JSON-ready dict with the keys of :data:`ROD_KEYS`."""
+        return {
+            **self.curve.to_dict(),
+            "ei": self.ei,
+            "rho_s": self.rho_s,
+            "gravity": [float(v) for v in self.gravity],
+            "natural_curvatures": [float(v) for v in self.natural_curvatures],
+            "tip_force": [float(v) for v in self.tip_force],
+            "ei_min_exact": self.ei_min_exact,
+            "ei_min_paper": self.ei_min_paper,
+        }
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> "Rod":
+        """Inverse of :meth:`to_dict` (and of the ``rod`` command's output).
+
+        ``tip_force`` may be absent (no load); other extra keys are ignored.
+
+        Raises
+        ------
+        SolverInputError
+            When a key is missing or a value is not a finite number in range.
+        """
+        if not isinstance(data, Mapping):
+            raise SolverInputError("a rod must be a JSON object")
+        missing = [key for key in ROD_KEYS if key not in data and key != "tip_force"]
+        if missing:
+            raise SolverInputError(f"rod is missing key(s): {', '.join(missing)}")
+        return cls(
+            curve=ArcCurve.from_dict(data),
+            ei=data["ei"],
+            rho_s=data["rho_s"],
+            gravity=data["gravity"],
+            natural_curvatures=data["natural_curvatures"],
+            tip_force=data.get("tip_force", (0.0, 0.0)),
+            ei_min_exact=data["ei_min_exact"],
+            ei_min_paper=data["ei_min_paper"],
+        )
