@@ -1,0 +1,31 @@
+"""Small levels built in code for the world's tests."""
+
+from game.sim.level import level_from_dict
+
+
+def level_dict(**changes) -> dict:
+    """A valid level: a start block on the right, a goal block on the left, one anchor above."""
+    data = {
+        "format": "springline-level",
+        "version": "1.0",
+        "name": "Test level",
+        "gravity": [0.0, -900.0],
+        "bounds": [0.0, 0.0, 1280.0, 720.0],
+        "arcs": {"min": 1, "max": 20, "default": 6},
+        "rope": {"rho_s": 0.01, "margin": 1.5, "bound": "exact", "damping": 0.02, "max_length": None},
+        "blocks": [
+            {"shape": "box", "center": [1000.0, 150.0], "size": [300.0, 40.0], "angle": 0.0, "friction": 0.9},
+            {"shape": "polygon", "points": [[100.0, 130.0], [350.0, 130.0], [350.0, 170.0], [100.0, 170.0]]},
+        ],
+        "anchors": [{"position": [800.0, 500.0], "angle": None, "motion": None}],
+        "character": {"start": [1000.0, 191.0], "size": [28.0, 40.0], "mass": 1.0, "hand": [0.0, 10.0],
+                      "walk_speed": 120.0, "grip": 1.5},
+        "goal": {"min": [120.0, 170.0], "max": [330.0, 260.0]},
+        "par_time": 10.0,
+    }
+    data.update(changes)
+    return data
+
+
+def make_level(**changes):
+    return level_from_dict(level_dict(**changes))
