@@ -1,0 +1,151 @@
+"""Inverse statics: the stable rod that rests under its loads in a given curve.
+
+Paper section 6 (restated in the solver notes, sections 2 and 3), with a
+constant tip load added. At the drawn curvatures ``kappa`` the gradient of the
+energy is ``EI l_i (kappa_i - kappa0_i) + G_i`` with ``G`` the load gradient of
+:mod:`game.solver.rod`; it vanishes for the unique natural curvatures
+
+``kappa0_i = kappa_i + G_i / (EI l_i)``        (paper eq. 9, O(N) once G is known).
+
+The Hessian there, ``EI D + W``, does not depend on ``kappa0``: the stiffness is
+chosen from the thresholds of :mod:`game.solver.stability` first, then ``kappa0``
+follows.
+
+Default stiffness: ``margin * threshold`` with the exact threshold (or the
+paper's bound with ``bound="paper"``), as in the paper's game. When the
+threshold is 0 (the load part of the Hessian is positive semidefinite: a
+hanging rope, a straight horizontal one) every stiffness is stable and the
+default is ``margin * floor`` with ``floor`` from
+:func:`~game.solver.stability.default_stiffness_floor`: the stiffness at which
+the same rope drawn straight up against gravity would just stand.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .curve import as_curve
+from .errors import SolverInputError
+from .rod import Rod, load_gradient, load_hessian, load_moments
+from .stability import MassLimits, default_stiffness_floor, mass_limits, stiffness_thresholds
+
+BOUNDS = ("exact", "paper")
+
+
+def _pair(values: Any, name: str) -> np.ndarray:
+    try:
+        array = np.array(values, dtype=float).reshape(-1)
+    except (TypeError, ValueError):
+        raise SolverInputError(f"{name} must be two numbers") from None
+    if array.shape != (2,) or not np.all(np.isfinite(array)):
+        raise SolverInputError(f"{name} must be two finite numbers [x, y]")
+    return array
+
+
+def _positive(value: Any, name: str) -> float:
+    try:
+        number = float(value)
+    except (TypeError, ValueError):
+        raise SolverInputError(f"{name} must be a number, not {value!r}") from None
+    if not (number > 0.0 and math.isfinite(number)):
+        raise SolverInputError(f"{name} must be a finite number > 0, not {value!r}")
+    return number
+
+
+def rest_rod(
+    curve: Any,
+    rho_s: float,
+    gravity: Any,
+    *,
+    ei: float | None = None,
+    margin: float = 1.5,
+    bound: str = "exact",
+    tip_force: Any = None,
+) -> Rod:
+    """The rod that rests in ``curve`` under gravity (and a tip load), stably by default.
+
+    Parameters
+    ----------
+    curve : ArcCurve or any object with ``origin``, ``theta0``, ``curvatures``, ``lengths``
+        The rest shape, clamped at its origin.
+    rho_s : float
+        Lineic mass (mass / unit), > 0.
+    gravity : (2,) float
+        Gravity vector (unit / s^2), any direction, zero allowed with a tip load.
+    ei : float, optional
+        Stiffness (force x unit^2) > 0. Given, it is kept, and the rod reports
+        whether its rest is stable (``Rod.stable``); ``margin`` and ``bound`` are
+        then unused.
+    margin : float
+        Default ``ei = margin * max(threshold, floor)`` (see module docstring), > 0.
+    bound : {"exact", "paper"}
+        Which threshold the default stiffness uses.
+    tip_force : (2,) float, optional
+        Constant load at the free end (force), carried in the rest shape.
+
+    Returns
+    -------
+    Rod
+        With ``natural_curvatures`` from paper eq. 9 and both thresholds.
+
+    Raises
+    ------
+    SolverInputError
+        For bad input, or when no load acts and no ``ei`` is given (every
+        stiffness then rests in the curve, so none can be chosen from the loads).
+    """
+    curve = as_curve(curve)
+    rho_s = _positive(rho_s, "rho_s")
+    gravity = _pair(gravity, "gravity")
+    tip = np.zeros(2) if tip_force is None else _pair(tip_force, "tip_force")
+    if bound not in BOUNDS:
+        raise SolverInputError(f"bound must be 'exact' or 'paper', not {bound!r}")
+    lengths, kappa = curve.lengths, curve.curvatures
+    moments = load_moments(
+        curve.theta0, kappa, lengths, rho_s * complex(gravity[0], gravity[1]), complex(tip[0], tip[1])
+    )
+    exact, paper = stiffness_thresholds(load_hessian(moments, lengths), lengths)
+    if ei is None:
+        margin = _positive(margin, "margin")
+        floor = default_stiffness_floor(
+            curve.total_length, rho_s * math.hypot(gravity[0], gravity[1]), math.hypot(tip[0], tip[1])
+        )
+        threshold = exact if bound == "exact" else paper
+        ei = margin * (threshold if threshold > 0.0 else floor)
+        if not ei > 0.0:
+            raise SolverInputError("no gravity and no tip load: every stiffness rests in the curve, give ei")
+    else:
+        ei = _positive(ei, "ei")
+    natural = kappa + load_gradient(moments, lengths) / (ei * lengths)
+    return Rod(curve, ei, rho_s, gravity, natural, tip, exact, paper)
+
+
+def rho_s_limits(curve: Any, ei: float, gravity: Any, *, tip_force: Any = None) -> MassLimits:
+    """The dual form: the stable lineic masses at a fixed stiffness.
+
+    Parameters
+    ----------
+    curve : ArcCurve or curve-like, the rest shape
+    ei : float, stiffness (force x unit^2), > 0
+    gravity : (2,) float, gravity vector (unit / s^2)
+    tip_force : (2,) float, optional constant tip load (force)
+
+    Returns
+    -------
+    MassLimits
+        The rest is stable exactly for ``low < rho_s < high`` (``low = 0``
+        without a tip load; ``high`` may be ``inf``); ``paper`` is the paper's
+        sufficient bound. Build the rod with
+        ``rest_rod(curve, rho_s, gravity, ei=ei, tip_force=tip_force)``.
+    """
+    curve = as_curve(curve)
+    ei = _positive(ei, "ei")
+    gravity = _pair(gravity, "gravity")
+    tip = np.zeros(2) if tip_force is None else _pair(tip_force, "tip_force")
+    lengths, kappa = curve.lengths, curve.curvatures
+    weight = load_hessian(load_moments(curve.theta0, kappa, lengths, complex(gravity[0], gravity[1]), 0j), lengths)
+    load = load_hessian(load_moments(curve.theta0, kappa, lengths, 0j, complex(tip[0], tip[1])), lengths)
+    return mass_limits(ei, weight, load, lengths)
