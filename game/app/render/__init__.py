@@ -1,0 +1,1 @@
+"""Drawing: ropes, strokes, level pieces, text. Reads state, never changes it."""

@@ -1,0 +1,59 @@
+"""Tapered strips: the paper draws each rope as a strip whose width falls linearly to the tip.
+
+The strip is cut into short overlapping chunks, each filled as one polygon:
+pygame fills polygons even-odd, so one polygon for a looping rope would
+leave a hole where the rope crosses itself.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pygame
+
+CHUNK = 6
+
+
+def strip_outline(points: np.ndarray, width_start: float, width_end: float) -> tuple[np.ndarray, np.ndarray]:
+    """Left and right edges of a strip along ``points``.
+
+    Parameters
+    ----------
+    points : ndarray, shape (k, 2)
+        Centre line in screen pixels, k >= 2.
+    width_start, width_end : float
+        Full width at the first and the last point (screen px).
+
+    Returns
+    -------
+    left, right : ndarray, shape (k, 2)
+    """
+    p = np.asarray(points, dtype=float)
+    tangent = np.gradient(p, axis=0)
+    norm = np.hypot(tangent[:, 0], tangent[:, 1])
+    norm[norm == 0.0] = 1.0
+    normal = np.stack((-tangent[:, 1], tangent[:, 0]), axis=1) / norm[:, None]
+    half = np.linspace(width_start, width_end, len(p))[:, None] / 2.0
+    return p + half * normal, p - half * normal
+
+
+def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start: float, width_end: float) -> None:
+    """Fill a tapered strip along ``points`` (screen px), with a round cap at the start."""
+    p = np.asarray(points, dtype=float)
+    if len(p) < 2 or not np.all(np.isfinite(p)):
+        return
+    left, right = strip_outline(p, width_start, width_end)
+    for start in range(0, len(p) - 1, CHUNK):
+        stop = min(start + CHUNK, len(p) - 1) + 1
+        polygon = np.concatenate((left[start:stop], right[start:stop][::-1]))
+        pygame.draw.polygon(surface, colour, polygon.tolist())
+    radius = max(1, int(width_start / 2))
+    pygame.draw.circle(surface, colour, (int(p[0, 0]), int(p[0, 1])), radius)
+
+
+def draw_dashed(surface: pygame.Surface, colour, points: np.ndarray, width: int = 2, dash: int = 3) -> None:
+    """A dashed polyline: every other run of ``dash`` segments (for ghosts)."""
+    p = np.asarray(points, dtype=float)
+    for start in range(0, len(p) - 1, 2 * dash):
+        run = p[start : start + dash + 1]
+        if len(run) >= 2:
+            pygame.draw.lines(surface, colour, False, run.tolist(), width)

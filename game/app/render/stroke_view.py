@@ -1,0 +1,86 @@
+"""The stroke being drawn and its fit preview: arcs in alternating colours, gates as dots."""
+
+from __future__ import annotations
+
+import numpy as np
+import pygame
+
+from ..camera import Camera
+from ..stroke import Preview, StrokeDraft
+from . import ui
+
+LIVE = (255, 255, 255)
+LIVE_EDGE = (38, 30, 44)
+ARC_COLOURS = ((255, 150, 64), (70, 170, 200))
+SAMPLES_PER_ARC = 24
+
+
+def draw_stroke(surface, assets, camera: Camera, draft: StrokeDraft) -> None:
+    """The live stroke while drawing, the fitted arcs and gates in preview."""
+    if draft.state == "empty" or len(draft.points) < 2:
+        return
+    points = camera.to_screen(np.asarray(draft.points, dtype=float))
+    if draft.state == "drawing":
+        pygame.draw.lines(surface, LIVE_EDGE, False, points.tolist(), 7)
+        pygame.draw.lines(surface, LIVE, False, points.tolist(), 3)
+        return
+    pygame.draw.lines(surface, (255, 255, 255), False, points.tolist(), 1)
+    preview = draft.preview
+    if preview is None or preview.curve is None:
+        return
+    draw_arcs(surface, camera, preview)
+
+
+def draw_arcs(surface, camera: Camera, preview: Preview) -> None:
+    """Each arc of the fitted curve in its own colour, with the N+1 gates."""
+    curve = preview.curve
+    gates = curve.gate_arclengths
+    width = max(3, int(6 * camera.scale))
+    for i in range(curve.n_arcs):
+        s = np.linspace(gates[i], gates[i + 1], SAMPLES_PER_ARC)
+        arc = camera.to_screen(curve.points_at(s))
+        pygame.draw.lines(surface, ui.INK, False, arc.tolist(), width + 4)
+        pygame.draw.lines(surface, ARC_COLOURS[i % 2], False, arc.tolist(), width)
+    radius = max(3, int(5 * camera.scale))
+    for gate in camera.to_screen(curve.gate_points):
+        pygame.draw.circle(surface, ui.INK, gate.astype(int), radius + 2)
+        pygame.draw.circle(surface, (255, 255, 255), gate.astype(int), radius)
+
+
+def preview_lines(draft: StrokeDraft) -> list[tuple[str, tuple]]:
+    """The text under the preview: N, suggestion, error, what to press, or why it fails."""
+    preview = draft.preview
+    if preview is None:
+        return []
+    lines = [(f"{preview.n_arcs} arcs   (suggested at least {preview.suggested};"
+              f" this level allows {draft.min_arcs} to {draft.max_arcs})", ui.INK)]
+    if preview.curve is None:
+        lines.append((f"cannot make a rope: {preview.problem}", ui.BAD))
+        lines.append(("draw again (press and drag from a ring)", ui.MUTED))
+        return lines
+    lines.append((f"fit error {preview.error:.1f} px     length {preview.curve.total_length:.0f} px", ui.INK))
+    rod = preview.rod
+    if rod is not None and getattr(rod, "ei_min_exact", 0.0) > 0.0:
+        lines.append((f"stiffness {rod.ei / rod.ei_min_exact:.2f} x stability threshold (stable)", ui.GOOD))
+    if preview.attached is False:
+        lines.append(("the tip misses the climber's hand: it will hang free", ui.BAD))
+    lines.append(("wheel or + / -  change arcs     Enter or right click  make the rope     Backspace  discard",
+                  ui.MUTED))
+    return lines
+
+
+def draw_preview_panel(surface, assets, draft: StrokeDraft) -> None:
+    """The preview's text in a panel at the bottom of the screen."""
+    lines = preview_lines(draft)
+    if not lines:
+        return
+    font = assets.font(24)
+    width = max(font.size(text)[0] for text, _ in lines) + 36
+    height = 28 * len(lines) + 20
+    rect = pygame.Rect(0, 0, width, height)
+    rect.midbottom = (surface.get_width() // 2, surface.get_height() - 12)
+    ui.panel(surface, rect, radius=12)
+    y = rect.top + 12
+    for text, colour in lines:
+        ui.text(surface, assets, text, (rect.left + 18, y), 24, colour)
+        y += 28

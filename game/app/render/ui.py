@@ -1,0 +1,77 @@
+"""Text, panels and buttons in the game's look (dark ink on warm paper)."""
+
+from __future__ import annotations
+
+import pygame
+
+INK = (38, 30, 44)
+PAPER = (255, 248, 236)
+ACCENT = (255, 150, 64)
+MUTED = (120, 112, 130)
+GOOD = (70, 160, 90)
+BAD = (210, 70, 80)
+SHADOW = (0, 0, 0, 70)
+
+
+def text(surface, assets, message: str, pos, size: int = 24, colour=INK, *, anchor: str = "topleft",
+         bold: bool = False, shadow: bool = False) -> pygame.Rect:
+    """Draw one line of text with its ``anchor`` (a pygame.Rect attribute) at ``pos``."""
+    font = assets.font(size, bold)
+    image = font.render(message, True, colour)
+    rect = image.get_rect(**{anchor: (int(pos[0]), int(pos[1]))})
+    if shadow:
+        back = font.render(message, True, (0, 0, 0))
+        back.set_alpha(90)
+        surface.blit(back, rect.move(2, 2))
+    surface.blit(image, rect)
+    return rect
+
+
+def panel(surface, rect, colour=PAPER, alpha: int = 235, border=INK, radius: int = 14) -> pygame.Rect:
+    """A rounded translucent panel with a soft shadow."""
+    rect = pygame.Rect(rect)
+    layer = pygame.Surface((rect.width + 8, rect.height + 8), pygame.SRCALPHA)
+    pygame.draw.rect(layer, SHADOW, pygame.Rect(6, 6, rect.width, rect.height), border_radius=radius)
+    pygame.draw.rect(layer, (*colour, alpha), pygame.Rect(0, 0, rect.width, rect.height), border_radius=radius)
+    if border is not None:
+        pygame.draw.rect(layer, border, pygame.Rect(0, 0, rect.width, rect.height), 3, border_radius=radius)
+    surface.blit(layer, rect.topleft)
+    return rect
+
+
+def shade(surface, alpha: int = 120) -> None:
+    """Darken the whole surface (behind an overlay)."""
+    veil = pygame.Surface(surface.get_size(), pygame.SRCALPHA)
+    veil.fill((20, 16, 30, alpha))
+    surface.blit(veil, (0, 0))
+
+
+def button(surface, assets, rect, label: str, *, hot: bool = False, enabled: bool = True) -> pygame.Rect:
+    """A menu button; ``hot`` when selected or under the mouse."""
+    rect = pygame.Rect(rect)
+    fill = ACCENT if hot and enabled else (PAPER if enabled else (220, 214, 208))
+    pygame.draw.rect(surface, (0, 0, 0, 60), rect.move(0, 4), border_radius=12)
+    pygame.draw.rect(surface, fill, rect, border_radius=12)
+    pygame.draw.rect(surface, INK, rect, 3, border_radius=12)
+    text(surface, assets, label, rect.center, 30, INK if enabled else MUTED, anchor="center", bold=hot)
+    return rect
+
+
+def key_cap(surface, assets, label: str, pos, size: int = 20) -> pygame.Rect:
+    """A keyboard key drawn as a small cap, its left-centre at ``pos``; returns its rect."""
+    font = assets.font(size, True)
+    image = font.render(label, True, INK)
+    rect = pygame.Rect(0, 0, max(image.get_width() + 14, 28), image.get_height() + 8)
+    rect.midleft = (int(pos[0]), int(pos[1]))
+    pygame.draw.rect(surface, (200, 192, 186), rect.move(0, 3), border_radius=6)
+    pygame.draw.rect(surface, (250, 246, 240), rect, border_radius=6)
+    pygame.draw.rect(surface, INK, rect, 2, border_radius=6)
+    surface.blit(image, image.get_rect(center=rect.center))
+    return rect
+
+
+def format_ticks(ticks: int, tick_seconds: float) -> str:
+    """World ticks as ``m:ss.cc``."""
+    seconds = ticks * tick_seconds
+    minutes, rest = divmod(seconds, 60.0)
+    return f"{int(minutes)}:{rest:05.2f}"

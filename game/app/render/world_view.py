@@ -1,0 +1,125 @@
+"""What a frame shows of the world, captured after each tick, and its drawing.
+
+:func:`capture` reads the world (never changes it) into a :class:`View`:
+plain arrays of the character, anchors and rope centre lines. The play
+scene keeps the views of the last two ticks; drawing interpolates them
+with ``alpha``, so motion is smooth at any frame rate while the world only
+ever steps at its fixed tick.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from game.solver.curve import ArcCurve
+
+from ..camera import Camera
+from . import ui
+from .level_view import draw_anchor, draw_character
+from .strip import draw_dashed, draw_strip
+
+ROPE_SAMPLES = 64
+ROPE_COLOUR = (52, 36, 40)
+ROPE_WIDTH = (9.0, 3.0)
+GHOST_COLOUR = (255, 255, 255)
+
+
+@dataclass(frozen=True)
+class RopeView:
+    """One rope: centre line now, its rest shape, whether the hand holds it, its stiffness ratio."""
+
+    anchor: int
+    rod: object
+    points: np.ndarray
+    rest: np.ndarray
+    held: bool
+    stiffness: float
+
+
+@dataclass(frozen=True)
+class View:
+    """The drawable state after one tick (world px, y up)."""
+
+    character: np.ndarray
+    facing: int
+    anchors: np.ndarray
+    ropes: tuple[RopeView, ...]
+    phase: str
+    attempt_tick: int
+
+
+def rope_shape(rope) -> ArcCurve:
+    """The rope's current centre line as a curve: clamp pose now, curvatures now."""
+    clamp = rope.clamp
+    body = clamp.body
+    origin = body.local_to_world(clamp.local_point)
+    lengths = rope.rod.curve.lengths
+    return ArcCurve((origin.x, origin.y), float(body.angle) + clamp.local_angle, rope.curvatures, lengths)
+
+
+def capture(world, previous: View | None = None) -> View:
+    """Read ``world`` into a :class:`View` (``previous`` keeps the facing when standing still)."""
+    body = world.character
+    vx = body.velocity.x
+    facing = 1 if vx > 5.0 else -1 if vx < -5.0 else (previous.facing if previous is not None else 1)
+    anchors = np.array([world.anchor_point(i) for i in range(len(world.level.anchors))], dtype=float).reshape(-1, 2)
+    before = {r.anchor: r for r in previous.ropes} if previous is not None else {}
+    ropes = []
+    for index, rope in world.ropes.items():
+        rod = rope.rod
+        old = before.get(index)
+        rest = old.rest if old is not None and old.rod is rod else rod.curve.sample(ROPE_SAMPLES)
+        ratio = rod.ei / rod.ei_min_exact if rod.ei_min_exact > 0 else float("inf")
+        ropes.append(RopeView(index, rod, rope_shape(rope).sample(ROPE_SAMPLES), rest, index in world.links, ratio))
+    return View(np.array((body.position.x, body.position.y)), facing, anchors, tuple(ropes), world.phase,
+                world.attempt_tick)
+
+
+def blend(a: View, b: View, alpha: float) -> View:
+    """``a`` moved ``alpha`` of the way to ``b``; ropes that differ in number or anchor are taken from ``b``."""
+    if a.attempt_tick > b.attempt_tick or a.character.shape != b.character.shape:
+        return b
+
+    def mix(p, q):
+        return p + (q - p) * alpha if p.shape == q.shape else q
+
+    ropes_a = {r.anchor: r for r in a.ropes}
+    ropes = tuple(
+        RopeView(r.anchor, r.rod, mix(ropes_a[r.anchor].points, r.points), r.rest, r.held, r.stiffness)
+        if r.anchor in ropes_a and ropes_a[r.anchor].rod is r.rod else r
+        for r in b.ropes
+    )
+    return View(mix(a.character, b.character), b.facing, mix(a.anchors, b.anchors), ropes, b.phase,
+                b.attempt_tick)
+
+
+def draw_view(surface, assets, camera: Camera, level, view: View, *, ghosts: bool = True) -> None:
+    """Ropes (with their rest ghosts), anchors and the character."""
+    scale = camera.scale
+    if ghosts:
+        for rope in view.ropes:
+            draw_dashed(surface, GHOST_COLOUR, camera.to_screen(rope.rest), max(1, int(2 * scale)))
+    for rope in view.ropes:
+        draw_strip(surface, ROPE_COLOUR, camera.to_screen(rope.points), ROPE_WIDTH[0] * scale,
+                   ROPE_WIDTH[1] * scale)
+    for anchor, position in zip(level.anchors, view.anchors):
+        draw_anchor(surface, assets, camera, position)
+        if anchor.angle is not None:
+            draw_clamp_arrow(surface, camera, position, anchor.angle)
+    draw_character(surface, assets, camera, view.character, level.character.size, view.facing)
+
+
+def draw_clamp_arrow(surface, camera: Camera, position, angle: float) -> None:
+    """A short arrow showing the direction a rope must leave a fixed clamp."""
+    import pygame
+
+    direction = np.array([np.cos(angle), np.sin(angle)])
+    normal = np.array([-direction[1], direction[0]])
+    p = np.asarray(position, dtype=float)
+    tip = p + direction * 34.0
+    base = p + direction * 22.0
+    head = camera.to_screen(np.array([tip, base + normal * 6.0, base - normal * 6.0]))
+    pygame.draw.line(surface, ui.ACCENT, camera.point(p + direction * 16.0), camera.point(base), max(2, int(3 * camera.scale)))
+    pygame.draw.polygon(surface, ui.ACCENT, head.tolist())

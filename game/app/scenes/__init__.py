@@ -1,0 +1,1 @@
+"""Scenes of the game and the stack that runs them (:mod:`.base`)."""

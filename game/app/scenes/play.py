@@ -1,0 +1,216 @@
+"""Playing a level: the world, the stroke being drawn, the HUD.
+
+Input becomes per-tick world input (:class:`~game.app.controls.TickInputBuilder`);
+each tick steps the world once and captures a :class:`~game.app.render.world_view.View`;
+drawing blends the last two views. Confirming a stroke: Enter or a right
+click once the fit preview is showing (the player first sets N with the
+wheel or +/-); Backspace or a new left press discards it.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pygame
+
+from game.sim.level import TICK
+from game.sim.rope_maker import make_rope
+from game.sim.world import World
+
+from ..camera import Camera
+from ..controls import TickInputBuilder
+from ..render import ui
+from ..render.level_view import LevelLayer
+from ..render.stroke_view import draw_preview_panel, draw_stroke
+from ..render.world_view import blend, capture, draw_view
+from ..stroke import StrokeDraft
+from .base import Scene
+
+MESSAGE_TICKS = 200
+
+HINTS = {
+    "draw": "Draw a rope: press on the ring and drag to the climber's hand",
+    "standing": "Left / Right load the rope   Space: let it pull you",
+    "pulled": "Space: let go!",
+    "flying": "Fly to the flag...",
+}
+
+SOUNDS = {"rope_made": "rope", "rope_refused": "fail", "released": "release", "let_go": "letgo", "won": "win",
+          "lost": "lose"}
+
+
+class PlayScene(Scene):
+    """One level being played.
+
+    Parameters
+    ----------
+    app : App
+    index : int
+        Index of the level in ``app.levels``.
+    """
+
+    def __init__(self, app, index: int) -> None:
+        super().__init__(app)
+        self.index = index
+        self.entry = app.levels[index]
+        self.level = self.entry.level
+        self.world = World(self.level, seed=0)
+        self.camera = Camera(self.level.bounds, app.size)
+        self.layer = LevelLayer(app.assets, app.backdrop, self.level)
+        self.draft = StrokeDraft(self.level.min_arcs, self.level.max_arcs, self.level.default_arcs, self._fit)
+        self.input = TickInputBuilder()
+        self.current = capture(self.world)
+        self.previous = self.current
+        self.ghosts = True
+        self.message: tuple[str, tuple, int] | None = None
+
+    # ------------------------------------------------------------- fitting
+    def _fit(self, points: np.ndarray, n_arcs: int) -> tuple:
+        """The preview is the rope the world would make now (same snapping, clamp and statics)."""
+        from game.sim.input import Stroke
+
+        world = self.world
+        anchors = [(world.anchor_point(i), a.angle) for i, a in enumerate(self.level.anchors)]
+        made = make_rope(Stroke(tuple(map(tuple, points)), n_arcs), self.level, anchors, world.hand)
+        return made.rod.curve, made.rod, made.attached
+
+    # -------------------------------------------------------------- events
+    def world_point(self, pos) -> np.ndarray:
+        return self.camera.to_world(np.asarray(pos, dtype=float))
+
+    def process_event(self, event) -> None:
+        kind = event.type
+        if kind == pygame.KEYDOWN:
+            self.key_down(event.key)
+        elif kind == pygame.KEYUP:
+            self.input.key_up(event.key)
+        elif kind == pygame.MOUSEBUTTONDOWN:
+            if event.button == 1:
+                if self.world.rules.may_draw:
+                    self.draft.begin(self.world_point(event.pos))
+                else:
+                    self.say("ropes can only be drawn before the jump (R retries)", ui.BAD)
+            elif event.button == 3:
+                self.confirm()
+        elif kind == pygame.MOUSEMOTION:
+            self.draft.extend(self.world_point(event.pos))
+        elif kind == pygame.MOUSEBUTTONUP and event.button == 1:
+            preview = self.draft.finish()
+            if preview is not None and preview.problem:
+                self.app.assets.play("fail")
+        elif kind == pygame.MOUSEWHEEL and self.draft.state == "preview":
+            self.draft.change_arcs(1 if event.y > 0 else -1 if event.y < 0 else 0)
+        elif kind == pygame.WINDOWFOCUSLOST:
+            self.input.release_all()
+
+    def key_down(self, key: int) -> None:
+        if key == pygame.K_ESCAPE:
+            from .pause import PauseScene
+
+            self.app.push(PauseScene(self.app, self))
+        elif key in (pygame.K_h, pygame.K_F1):
+            from .help import HelpScene
+
+            self.app.push(HelpScene(self.app))
+        elif key == pygame.K_r:
+            self.retry()
+        elif key == pygame.K_g:
+            self.ghosts = not self.ghosts
+        elif key in (pygame.K_PLUS, pygame.K_EQUALS, pygame.K_KP_PLUS) and self.draft.state == "preview":
+            self.draft.change_arcs(1)
+        elif key in (pygame.K_MINUS, pygame.K_KP_MINUS) and self.draft.state == "preview":
+            self.draft.change_arcs(-1)
+        elif key in (pygame.K_RETURN, pygame.K_KP_ENTER):
+            self.confirm()
+        elif key in (pygame.K_BACKSPACE, pygame.K_DELETE):
+            self.draft.discard()
+        else:
+            self.input.key_down(key)
+
+    def confirm(self) -> None:
+        """Hand the previewed stroke to the world (it becomes a rope at the next tick)."""
+        stroke = self.draft.confirm()
+        if stroke is not None:
+            self.input.add_stroke(stroke)
+
+    def retry(self) -> None:
+        """Start the level again at the next tick."""
+        self.draft.discard()
+        self.input.press("retry")
+
+    def say(self, text: str, colour=ui.INK) -> None:
+        self.message = (text, colour, self.world.tick + MESSAGE_TICKS)
+
+    # -------------------------------------------------------------- ticking
+    def update(self, dt: float) -> None:
+        events = self.world.step(self.input.take())
+        self.previous = self.current
+        self.current = capture(self.world, self.current)
+        for event in events:
+            self.on_event(event)
+
+    def on_event(self, event) -> None:
+        if event.kind in SOUNDS:
+            self.app.assets.play(SOUNDS[event.kind])
+        if event.kind == "rope_refused":
+            self.say(f"no rope: {event.detail}", ui.BAD)
+        elif event.kind == "rope_made":
+            self.say(f"rope made: {event.detail}", ui.GOOD)
+        elif event.kind == "retry":
+            self.message = None
+            self.previous = self.current
+        elif event.kind == "won":
+            from .result import ResultScene
+
+            ticks = self.world.attempt_tick
+            best = self.app.record_win(self.entry.id, ticks)
+            self.app.push(ResultScene(self.app, self, won=True, ticks=ticks, best=best))
+        elif event.kind == "lost":
+            from .result import ResultScene
+
+            self.app.push(ResultScene(self.app, self, won=False, detail=event.detail))
+
+    def pause(self) -> None:
+        self.input.release_all()
+
+    def resize(self, size) -> None:
+        self.camera = self.camera.resized(size)
+
+    # -------------------------------------------------------------- drawing
+    def hint(self) -> str:
+        if self.draft.state != "empty":
+            return ""
+        if self.world.phase == "standing" and not any(r.held for r in self.current.ropes):
+            return HINTS["draw"]
+        return HINTS.get(self.world.phase, "")
+
+    def draw(self, surface, alpha: float) -> None:
+        self.layer.draw(surface, self.camera)
+        view = blend(self.previous, self.current, alpha)
+        draw_view(surface, self.app.assets, self.camera, self.level, view, ghosts=self.ghosts)
+        draw_stroke(surface, self.app.assets, self.camera, self.draft)
+        self.draw_hud(surface, view)
+        draw_preview_panel(surface, self.app.assets, self.draft)
+
+    def draw_hud(self, surface, view) -> None:
+        assets = self.app.assets
+        width, height = surface.get_size()
+        rect = pygame.Rect(12, 12, 360, 64)
+        ui.panel(surface, rect, radius=12)
+        ui.text(surface, assets, f"{self.index + 1}. {self.level.name}", (rect.left + 14, rect.top + 10), 28,
+                bold=True)
+        time_text = ui.format_ticks(view.attempt_tick, TICK)
+        best = self.app.progress.best_ticks.get(self.entry.id)
+        if best is not None:
+            time_text += f"    best {ui.format_ticks(best, TICK)}"
+        ui.text(surface, assets, time_text, (rect.left + 14, rect.top + 38), 24, ui.MUTED)
+        for k, rope in enumerate(view.ropes):
+            label = f"rope {rope.anchor + 1}: EI = {rope.stiffness:.2f} x threshold" + ("  held" if rope.held else "")
+            ui.text(surface, assets, label, (width - 16, 16 + 24 * k), 22, ui.INK, anchor="topright")
+        hint = self.hint()
+        if hint:
+            ui.text(surface, assets, hint, (width // 2, 90), 30, ui.INK, anchor="midtop", shadow=False)
+        if self.message is not None and self.message[2] > self.world.tick:
+            ui.text(surface, assets, self.message[0], (width // 2, 124), 28, self.message[1], anchor="midtop")
+        if self.draft.state == "empty":
+            ui.text(surface, assets, "H help   Esc pause   R retry   G ghosts", (width - 16, height - 12), 20,
+                    ui.INK, anchor="bottomright")

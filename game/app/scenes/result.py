@@ -1,0 +1,84 @@
+"""The won and lost overlays: the time (and whether it is a best), or why the level was lost."""
+
+from __future__ import annotations
+
+import pygame
+
+from game.sim.level import TICK
+
+from ..render import ui
+from .base import Scene
+from .menu import Menu, MenuItem
+
+
+class ResultScene(Scene):
+    """Won: next level, retry, levels. Lost: retry, levels."""
+
+    opaque = False
+
+    def __init__(self, app, play, *, won: bool, ticks: int = 0, best: bool = False, detail: str = "") -> None:
+        super().__init__(app)
+        self.play = play
+        self.won = won
+        self.ticks = ticks
+        self.best = best
+        self.detail = detail
+        items = []
+        if won and self.next_index() is not None:
+            items.append(MenuItem("Next level", self.next_level, pygame.K_n))
+        items += [MenuItem("Retry", self.retry, pygame.K_r), MenuItem("Levels", self.levels, pygame.K_l)]
+        self.menu = Menu(items)
+
+    def next_index(self) -> int | None:
+        for index in range(self.play.index + 1, len(self.app.levels)):
+            if self.app.levels[index].level is not None:
+                return index
+        return None
+
+    def resize(self, size) -> None:
+        self.menu.center = (size[0] // 2, size[1] // 2 + 80)
+
+    def next_level(self) -> None:
+        from .play import PlayScene
+
+        self.app.scenes.pop()
+        self.app.replace(PlayScene(self.app, self.next_index()))
+
+    def retry(self) -> None:
+        self.app.scenes.pop()
+        self.play.retry()
+
+    def levels(self) -> None:
+        from .level_select import LevelSelectScene
+        from .title import TitleScene
+
+        self.app.reset(TitleScene(self.app))
+        self.app.push(LevelSelectScene(self.app))
+
+    def process_event(self, event) -> None:
+        if event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE:
+            self.levels()
+            return
+        self.menu.process_event(event)
+
+    def draw(self, surface, alpha: float) -> None:
+        ui.shade(surface, 100)
+        assets = self.app.assets
+        width, height = surface.get_size()
+        rect = pygame.Rect(0, 0, 520, 200)
+        rect.midbottom = (width // 2, self.menu.rects()[0].top - 20)
+        ui.panel(surface, rect)
+        if self.won:
+            ui.text(surface, assets, "You made it!", (rect.centerx, rect.top + 24), 64, ui.GOOD, anchor="midtop",
+                    bold=True)
+            line = f"time {ui.format_ticks(self.ticks, TICK)}" + ("   new best!" if self.best else "")
+            ui.text(surface, assets, line, (rect.centerx, rect.top + 96), 34, anchor="midtop")
+            hero = assets.image("character", (64, 72))
+            surface.blit(hero, hero.get_rect(midbottom=(rect.centerx, rect.bottom - 10)))
+        else:
+            ui.text(surface, assets, "Missed!", (rect.centerx, rect.top + 24), 64, ui.BAD, anchor="midtop", bold=True)
+            ui.text(surface, assets, self.detail or "the climber fell", (rect.centerx, rect.top + 96), 30,
+                    anchor="midtop")
+            ui.text(surface, assets, "loops store length and spring: try a curlier rope", (rect.centerx, rect.top + 140),
+                    24, ui.MUTED, anchor="midtop")
+        self.menu.draw(surface, assets)
