@@ -37,7 +37,8 @@ class Preview:
         The fit with ``n_arcs`` arcs; None when the stroke cannot be fitted.
     n_arcs : int
     error : float
-        Largest distance from a stroke point to the fitted curve (world px).
+        Largest distance from a stroke point to the fitted curve (world px),
+        the stroke moved onto the curve's start (the anchor).
     suggested : int
         The smallest N the solver suggests for this stroke.
     problem : str or None
@@ -70,14 +71,23 @@ def plain_fitter(points: np.ndarray, n_arcs: int) -> tuple:
 
 
 def fit_error(curve: ArcCurve, points: np.ndarray) -> float:
-    """Largest distance (world px) from any of ``points`` (k, 2) to the curve, sampled densely."""
-    samples = curve.sample(ERROR_SAMPLES)
+    """Largest distance (world px) from any of ``points`` (k, 2) to the curve.
+
+    The curve is sampled densely into a polyline and the distance of each
+    point to its nearest segment is exact; the sampling error is below
+    ``L^2 max|kappa| / (8 ERROR_SAMPLES^2)``, far under a pixel for game ropes.
+    """
+    polyline = curve.sample(ERROR_SAMPLES)
+    a, b = polyline[:-1], polyline[1:]
+    ab = b - a
+    ab2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
     p = np.asarray(points, dtype=float)
-    nearest = np.full(len(p), np.inf)
-    for start in range(0, len(samples), 100):
-        block = samples[start : start + 100]
-        d = np.hypot(p[:, None, 0] - block[None, :, 0], p[:, None, 1] - block[None, :, 1])
-        nearest = np.minimum(nearest, d.min(axis=1))
+    nearest = np.empty(len(p))
+    for start in range(0, len(p), 64):
+        chunk = p[start : start + 64, None, :]
+        t = np.clip(np.einsum("kij,ij->ki", chunk - a, ab) / ab2, 0.0, 1.0)
+        d = chunk - (a + t[..., None] * ab)
+        nearest[start : start + 64] = np.sqrt(np.einsum("kij,kij->ki", d, d).min(axis=1))
     return float(nearest.max())
 
 
@@ -171,7 +181,8 @@ class StrokeDraft:
             curve, rod, attached = self.fitter(points, n_arcs)
         except ValueError as error:
             return Preview(None, n_arcs, math.inf, self.suggested, str(error))
-        error = fit_error(curve, points)
+        # the world moves the fit onto the anchor; measure the fit itself, not that shift
+        error = fit_error(curve, points + (curve.origin - points[0]))
         if not math.isfinite(error):
             return Preview(None, n_arcs, math.inf, self.suggested, "the fit came out invalid; draw again")
         return Preview(curve, n_arcs, error, self.suggested, None, rod, attached)

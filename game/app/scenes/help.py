@@ -40,7 +40,7 @@ class HelpScene(Scene):
         width, height = surface.get_size()
         rect = pygame.Rect(0, 0, min(860, width - 40), min(590, height - 40))
         rect.center = (width // 2, height // 2)
-        ui.panel(surface, rect)
+        ui.panel(surface, rect, alpha=252)
         assets = self.app.assets
         ui.text(surface, assets, "How to play", (rect.centerx, rect.top + 22), 48, anchor="midtop", bold=True)
         ui.text(surface, assets, GOAL, (rect.centerx, rect.top + 70), 24, ui.MUTED, anchor="midtop")
