@@ -24,7 +24,11 @@ def draw_stroke(surface, assets, camera: Camera, draft: StrokeDraft) -> None:
         pygame.draw.lines(surface, LIVE_EDGE, False, points.tolist(), 7)
         pygame.draw.lines(surface, LIVE, False, points.tolist(), 3)
         return
-    pygame.draw.lines(surface, (255, 255, 255), False, points.tolist(), 1)
+    corner = points.min(axis=0) - 8
+    size = np.ceil(points.max(axis=0) - corner + 8).astype(int)
+    trace = pygame.Surface((int(size[0]), int(size[1])), pygame.SRCALPHA)
+    pygame.draw.lines(trace, (255, 255, 255, 150), False, (points - corner).tolist(), 9)
+    surface.blit(trace, corner.astype(int))
     preview = draft.preview
     if preview is None or preview.curve is None:
         return
@@ -52,8 +56,8 @@ def preview_lines(draft: StrokeDraft) -> list[tuple[str, tuple]]:
     preview = draft.preview
     if preview is None:
         return []
-    lines = [(f"{preview.n_arcs} arcs   (suggested at least {preview.suggested};"
-              f" this level allows {draft.min_arcs} to {draft.max_arcs})", ui.INK)]
+    lines = [(f"{preview.n_arcs} arcs   (suggested: at least {preview.suggested}; here {draft.min_arcs} to"
+              f" {draft.max_arcs})", ui.INK)]
     if preview.curve is None:
         lines.append((f"cannot make a rope: {preview.problem}", ui.BAD))
         lines.append(("draw again (press and drag from a ring)", ui.MUTED))
@@ -64,13 +68,13 @@ def preview_lines(draft: StrokeDraft) -> list[tuple[str, tuple]]:
         lines.append((f"stiffness {rod.ei / rod.ei_min_exact:.2f} x stability threshold (stable)", ui.GOOD))
     if preview.attached is False:
         lines.append(("the tip misses the climber's hand: it will hang free", ui.BAD))
-    lines.append(("wheel or + / -  change arcs     Enter or right click  make the rope     Backspace  discard",
-                  ui.MUTED))
+    lines.append(("wheel or + / -: arcs     Enter or right click: make the rope", ui.MUTED))
+    lines.append(("Backspace: discard     drag again: redraw", ui.MUTED))
     return lines
 
 
-def draw_preview_panel(surface, assets, draft: StrokeDraft) -> None:
-    """The preview's text in a panel at the bottom of the screen."""
+def draw_preview_panel(surface, assets, draft: StrokeDraft, avoid=()) -> None:
+    """The preview's text in a panel, in the screen corner that covers least of ``avoid`` (rects)."""
     lines = preview_lines(draft)
     if not lines:
         return
@@ -78,7 +82,15 @@ def draw_preview_panel(surface, assets, draft: StrokeDraft) -> None:
     width = max(font.size(text)[0] for text, _ in lines) + 36
     height = 28 * len(lines) + 20
     rect = pygame.Rect(0, 0, width, height)
-    rect.midbottom = (surface.get_width() // 2, surface.get_height() - 12)
+    w, h = surface.get_size()
+    corners = [("topright", (w - 12, 12)), ("bottomright", (w - 12, h - 12)), ("bottomleft", (12, h - 12)),
+               ("topleft", (12, 120))]
+
+    def covered(corner) -> int:
+        setattr(rect, *corner)
+        return sum(rect.clip(other).width * rect.clip(other).height for other in avoid)
+
+    setattr(rect, *min(corners, key=covered))
     ui.panel(surface, rect, radius=12)
     y = rect.top + 12
     for text, colour in lines:

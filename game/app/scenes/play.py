@@ -9,11 +9,13 @@ wheel or +/-); Backspace or a new left press discards it.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pygame
 
 from game.sim.level import TICK
-from game.sim.rope_maker import make_rope
+from game.sim.rope_maker import SNAP_RADIUS, make_rope
 from game.sim.world import World
 
 from ..camera import Camera
@@ -137,12 +139,23 @@ class PlayScene(Scene):
         self.draft.discard()
         self.input.press("retry")
 
+    def restart(self, seed: int = 0) -> None:
+        """A fresh world (tick 0), as a replay of this level expects."""
+        self.world = World(self.level, seed=seed)
+        self.current = capture(self.world)
+        self.previous = self.current
+        self.message = None
+
     def say(self, text: str, colour=ui.INK) -> None:
         self.message = (text, colour, self.world.tick + MESSAGE_TICKS)
 
     # -------------------------------------------------------------- ticking
     def update(self, dt: float) -> None:
-        events = self.world.step(self.input.take())
+        self.step_with(self.input.take())
+
+    def step_with(self, tick_input) -> None:
+        """Step the world once under ``tick_input`` and react to its events."""
+        events = self.world.step(tick_input)
         self.previous = self.current
         self.current = capture(self.world, self.current)
         for event in events:
@@ -187,9 +200,30 @@ class PlayScene(Scene):
         self.layer.draw(surface, self.camera)
         view = blend(self.previous, self.current, alpha)
         draw_view(surface, self.app.assets, self.camera, self.level, view, ghosts=self.ghosts)
+        if self.hint() == HINTS["draw"]:
+            self.draw_snap_rings(surface, view, alpha)
         draw_stroke(surface, self.app.assets, self.camera, self.draft)
         self.draw_hud(surface, view)
-        draw_preview_panel(surface, self.app.assets, self.draft)
+        if self.draft.state == "preview":
+            draw_preview_panel(surface, self.app.assets, self.draft, self.busy_rects(view))
+
+    def busy_rects(self, view) -> list[pygame.Rect]:
+        """Screen rectangles of the stroke, the anchors and the character (for placing panels)."""
+        points = [self.camera.to_screen(np.asarray(self.draft.points, dtype=float))] if self.draft.points else []
+        points.append(self.camera.to_screen(np.vstack((view.anchors.reshape(-1, 2), view.character[None]))))
+        rects = []
+        for group in points:
+            low, high = group.min(axis=0) - 40, group.max(axis=0) + 40
+            rects.append(pygame.Rect(int(low[0]), int(low[1]), int(high[0] - low[0]), int(high[1] - low[1])))
+        return rects
+
+    def draw_snap_rings(self, surface, view, alpha: float) -> None:
+        """Pulsing rings where a stroke must start (the world's snap radius)."""
+        pulse = 0.5 + 0.5 * math.sin((self.world.tick + alpha) * 0.12)
+        radius = int(self.camera.length(SNAP_RADIUS) * (0.85 + 0.15 * pulse))
+        for position in view.anchors:
+            pygame.draw.circle(surface, ui.ACCENT, self.camera.point(position), radius, 3)
+        pygame.draw.circle(surface, ui.ACCENT, self.camera.point(self.world.hand), int(self.camera.length(8)), 3)
 
     def draw_hud(self, surface, view) -> None:
         assets = self.app.assets
@@ -205,7 +239,7 @@ class PlayScene(Scene):
         ui.text(surface, assets, time_text, (rect.left + 14, rect.top + 38), 24, ui.MUTED)
         for k, rope in enumerate(view.ropes):
             label = f"rope {rope.anchor + 1}: EI = {rope.stiffness:.2f} x threshold" + ("  held" if rope.held else "")
-            ui.text(surface, assets, label, (width - 16, 16 + 24 * k), 22, ui.INK, anchor="topright")
+            ui.text(surface, assets, label, (rect.left + 4, rect.bottom + 10 + 24 * k), 22, ui.INK)
         hint = self.hint()
         if hint:
             ui.text(surface, assets, hint, (width // 2, 90), 30, ui.INK, anchor="midtop", shadow=False)
