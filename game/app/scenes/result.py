@@ -73,8 +73,10 @@ class ResultScene(Scene):
                     bold=True)
             line = f"time {ui.format_ticks(self.ticks, TICK)}" + ("   new best!" if self.best else "")
             ui.text(surface, assets, line, (rect.centerx, rect.top + 96), 34, anchor="midtop")
-            hero = assets.image("character", (64, 72))
-            surface.blit(hero, hero.get_rect(midbottom=(rect.centerx, rect.bottom - 10)))
+            par = self.play.level.par_time
+            if par is not None:
+                verdict = "under par!" if self.ticks * TICK <= par else f"par is {par:.1f} s"
+                ui.text(surface, assets, verdict, (rect.centerx, rect.top + 140), 26, ui.MUTED, anchor="midtop")
         else:
             ui.text(surface, assets, "Missed!", (rect.centerx, rect.top + 24), 64, ui.BAD, anchor="midtop", bold=True)
             ui.text(surface, assets, self.detail or "the climber fell", (rect.centerx, rect.top + 96), 30,

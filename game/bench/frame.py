@@ -1,0 +1,174 @@
+"""``python -m game.bench frame``: frame time of the game (update + draw), dummy video driver, 1280x720.
+
+Cases, each a play scene driven through :meth:`App.frame`'s parts exactly
+as a 60 fps frame runs them (one world tick, then drawing):
+
+- ``typical``: level 1 replayed from its solution in ``tests/replays/``
+  (drawing the rope, walking, the pull, the flight); without a replay, a
+  looped rope drawn from the anchor to the hand, walked, released;
+- ``20 ropes``: level 1 with 20 extra anchors along the top, each with a
+  hanging looped rope, all swinging (anchors shaken kinematically).
+
+Columns: median and 99th-percentile frame time (update + draw), and the
+medians of update (world tick + view capture) and draw alone. Goal for the
+typical case: median <= 4 ms, p99 <= 8 ms.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
+os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+import numpy as np  # noqa: E402
+import pygame  # noqa: E402
+
+from game.bench import report  # noqa: E402
+
+SIZE = (1280, 720)
+CASES = ("typical", "20 ropes")
+
+
+def _app(screen, data_dir: Path, levels):
+    from game.app.application import App
+    from game.app.assets import Assets
+
+    return App(Assets(audio=False).load_all(), levels, SIZE, screen=screen, progress_path=data_dir / "p.json")
+
+
+def _with_anchors(level, count: int):
+    """``level`` with ``count`` moving anchors added in a row near its top."""
+    from game.sim.level import Anchor, AnchorMotion
+
+    x0, y0, x1, y1 = level.bounds
+    extra = tuple(
+        Anchor(position=(x0 + (x1 - x0) * (i + 0.5) / count, y1 - 40.0), angle=-math.pi / 2,
+               motion=AnchorMotion(amplitude=(14.0, 6.0), period=0.9 + 0.04 * i, phase=0.4 * i))
+        for i in range(count)
+    )
+    return level.with_changes(anchors=level.anchors + extra, max_arcs=max(level.max_arcs, 8))
+
+
+def _solution_inputs(entry):
+    """The tick inputs of the level's solution replay, or None when there is none."""
+    from game.sim.replay import load_replay
+
+    folder = Path(__file__).resolve().parents[2] / "tests" / "replays"
+    for path in sorted(folder.glob("*.json")):
+        replay = load_replay(path)
+        if replay.level_file == entry.path.name:
+            at = replay.tick_inputs()
+            return [at(t) for t in range(replay.ticks)]
+    return None
+
+
+def _scripted_inputs(scene, ticks: int):
+    from game.sim.input import TickInput
+    from game.sim.strokes import looped_stroke
+
+    anchor = scene.world.anchor_point(0)
+    stroke = looped_stroke(anchor, scene.world.hand, 1, 50.0, n_arcs=scene.level.default_arcs)
+    inputs = [TickInput(strokes=(stroke,))]
+    inputs += [TickInput(held=frozenset({"right"}))] * 40 + [TickInput()] * 20
+    inputs += [TickInput(pressed=frozenset({"action"}))] + [TickInput()] * 40
+    inputs += [TickInput(pressed=frozenset({"action"}))]
+    return (inputs + [TickInput()] * ticks)[:ticks]
+
+
+def _scene(app, case: str):
+    from dataclasses import replace
+
+    from game.app.scenes.play import PlayScene
+    from game.sim.input import Stroke, TickInput
+
+    if case == "typical":
+        scene = app.reset(PlayScene(app, 0))
+        return scene, _solution_inputs(app.levels[0])
+    entry = app.levels[0]
+    app.levels[0] = replace(entry, level=_with_anchors(entry.level, 20))
+    scene = app.reset(PlayScene(app, 0))
+    app.levels[0] = entry
+    strokes = []
+    for index in range(len(entry.level.anchors), len(scene.level.anchors)):
+        x, y = scene.world.anchor_point(index)
+        s = np.linspace(0.0, 1.0, 60)
+        points = tuple((x + 14.0 * math.sin(3.0 * math.pi * t), y - 150.0 * t) for t in s)
+        strokes.append(Stroke(points, 8))
+    return scene, [TickInput(strokes=tuple(strokes))]
+
+
+def measure(case: str, frames: int, screen, levels) -> dict:
+    """Frame times of ``case`` over ``frames`` frames (after a short warm-up)."""
+    with tempfile.TemporaryDirectory() as data:
+        app = _app(screen, Path(data), levels)
+        scene, inputs = _scene(app, case)
+        if inputs is None:
+            inputs = _scripted_inputs(scene, frames + 10)
+        inputs = list(inputs) + [inputs[-1].__class__()] * max(0, frames + 10 - len(inputs))
+        update, draw = [], []
+        for index, tick_input in enumerate(inputs[: frames + 10]):
+            start = time.perf_counter()
+            scene.step_with(tick_input)
+            middle = time.perf_counter()
+            app.draw(screen, 0.5)
+            end = time.perf_counter()
+            if index >= 10:
+                update.append(middle - start)
+                draw.append(end - middle)
+        total = 1e3 * (np.array(update) + np.array(draw))
+        return {
+            "case": case,
+            "ropes": len(scene.world.ropes),
+            "frames": frames,
+            "median ms": float(np.median(total)),
+            "p99 ms": float(np.percentile(total, 99)),
+            "update median ms": 1e3 * float(np.median(update)),
+            "draw median ms": 1e3 * float(np.median(draw)),
+            "_total": total,
+        }
+
+
+def main(argv: list[str]) -> int:
+    from game.app.application import load_entries
+
+    parser = argparse.ArgumentParser(prog="python -m game.bench frame", description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=report.DEFAULT_OUT, help="folder for the plot")
+    parser.add_argument("--quick", action="store_true", help="a few frames only (smoke test)")
+    parser.add_argument("--frames", type=int, default=600, help="frames measured per case")
+    parser.add_argument("--levels", type=Path, default=None, help="levels folder (default: levels/)")
+    args = parser.parse_args(argv)
+    levels = [e for e in load_entries(args.levels) if e.level is not None]
+    if not levels:
+        print("error: no playable level in levels/", file=sys.stderr)
+        return 2
+    pygame.display.init()
+    pygame.font.init()
+    screen = pygame.display.set_mode(SIZE)
+    frames = 30 if args.quick else args.frames
+    rows = [measure(case, frames, screen, levels) for case in report.progress(CASES, "frame")]
+    headers = [h for h in rows[0] if not h.startswith("_")]
+    report.print_table(headers, [[row[h] for h in headers] for row in rows])
+    plt = report.pyplot()
+    if plt is not None:
+        figure, axis = plt.subplots(figsize=(6, 3))
+        for row in rows:
+            axis.plot(np.sort(row["_total"]), np.linspace(0, 1, len(row["_total"])), label=row["case"])
+        axis.axvline(4.0, color="k", linestyle=":", label="goal: median 4 ms")
+        axis.axvline(8.0, color="k", linestyle="--", label="goal: p99 8 ms")
+        axis.set_xlabel("frame time, update + draw (ms)")
+        axis.set_ylabel("fraction of frames")
+        axis.legend()
+        figure.tight_layout()
+        path = report.plot_path(args.out, "frame.png")
+        figure.savefig(path, dpi=120)
+        print(f"plot: {path}")
+    pygame.quit()
+    return 0
