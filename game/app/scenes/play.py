@@ -242,9 +242,16 @@ class PlayScene(Scene):
             ui.text(surface, assets, label, (rect.left + 4, rect.bottom + 10 + 24 * k), 22, ui.INK)
         hint = self.hint()
         if hint:
-            ui.text(surface, assets, hint, (width // 2, 90), 30, ui.INK, anchor="midtop", shadow=False)
+            font = assets.font(28)
+            pill = pygame.Rect(0, 0, font.size(hint)[0] + 40, 44)
+            pill.midbottom = (width // 2, height - 14)
+            ui.panel(surface, pill, radius=22)
+            ui.text(surface, assets, hint, pill.center, 28, anchor="center")
         if self.message is not None and self.message[2] > self.world.tick:
-            ui.text(surface, assets, self.message[0], (width // 2, 124), 28, self.message[1], anchor="midtop")
+            ui.text(surface, assets, self.message[0], (width // 2, 24), 30, self.message[1], anchor="midtop",
+                    bold=True)
         if self.draft.state == "empty":
-            ui.text(surface, assets, "H help   Esc pause   R retry   G ghosts", (width - 16, height - 12), 20,
-                    ui.INK, anchor="bottomright")
+            keys = pygame.Rect(0, 0, 330, 34)
+            keys.topright = (width - 12, 12)
+            ui.panel(surface, keys, radius=12)
+            ui.text(surface, assets, "H help   Esc pause   R retry   G ghosts", keys.center, 22, anchor="center")

@@ -65,7 +65,8 @@ class ResultScene(Scene):
         ui.shade(surface, 100)
         assets = self.app.assets
         width, height = surface.get_size()
-        rect = pygame.Rect(0, 0, 520, 200)
+        short = self.won and self.play.level.par_time is None
+        rect = pygame.Rect(0, 0, 520, 150 if short else 190)
         rect.midbottom = (width // 2, self.menu.rects()[0].top - 20)
         ui.panel(surface, rect)
         if self.won:
