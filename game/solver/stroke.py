@@ -42,11 +42,11 @@ from .errors import SolverInputError
 #: Smallest smoothing bandwidth (Gaussian sigma, px): covers integer rounding
 #: (0.29 px rms) and about 1 px of hand jitter.
 NOISE_FLOOR_PX = 4.0
-#: Bandwidth in units of the estimated noise (rms deviation of the raw points
-#: from a first smoothing pass); curvature noise falls like h**-2.5.
+#: Bandwidth in units of the estimated noise of the raw points (see
+#: :func:`_noise_sigma`); curvature noise falls like h**-2.5.
 NOISE_SIGMAS = 10.0
-#: Bandwidth of the noise-estimating first pass, in median raw spacings.
-NOISE_PASS_SPACINGS = 3.0
+#: Largest noise-driven bandwidth, in noise floors: jitter never blurs the shape away.
+NOISE_CAP = 3.0
 #: Bandwidth as a fraction of the local raw sample spacing (sparse strokes).
 SPACING_FRACTION = 0.6
 #: Half-width of the local window in bandwidths.
@@ -165,17 +165,24 @@ def _local_bandwidth(raw: np.ndarray, s_raw: np.ndarray, s: np.ndarray, floor: f
     return np.maximum(floor, SPACING_FRACTION * wide[segment])
 
 
-def _noise_sigma(raw: np.ndarray, s_raw: np.ndarray, s: np.ndarray, position: np.ndarray) -> float:
-    """Robust per-coordinate noise of the raw points about a smooth curve (unit).
+def _noise_sigma(raw: np.ndarray) -> float:
+    """Robust per-coordinate noise of the raw points (unit), from third differences.
 
-    The median of the squared residuals, divided by ``2 ln 2`` (the median of a
-    chi-square with two degrees of freedom), so a few outliers do not count.
+    The normal component of ``p_{i+2} - 3 p_{i+1} + 3 p_i - p_{i-1}`` cancels a
+    smooth curve's curvature to first order and spacing changes (tangential),
+    and has variance ``20 sigma^2`` for white noise; its median absolute value
+    over ``0.6745 sqrt(20)`` is therefore sigma, with outliers ignored.
     """
-    if len(raw) < 5:
+    if len(raw) < 6:
         return 0.0
-    smooth = np.stack([np.interp(s_raw, s, position[:, k]) for k in range(2)], axis=-1)
-    residual2 = np.sum((raw - smooth) ** 2, axis=1)
-    return math.sqrt(float(np.median(residual2[1:-1])) / (2.0 * math.log(2.0)))
+    third = raw[3:] - 3.0 * raw[2:-1] + 3.0 * raw[1:-2] - raw[:-3]
+    chord = raw[3:] - raw[:-3]
+    norm = np.hypot(chord[:, 0], chord[:, 1])
+    ok = norm > 0.0
+    normal = (chord[ok, 0] * third[ok, 1] - chord[ok, 1] * third[ok, 0]) / norm[ok]
+    if normal.size == 0:
+        return 0.0
+    return float(np.median(np.abs(normal))) / (0.6745 * math.sqrt(20.0))
 
 
 def _local_cubic(s: np.ndarray, xy: np.ndarray, h: np.ndarray, ds: float):
@@ -244,11 +251,8 @@ def prepare_stroke(points, *, noise_px: float = NOISE_FLOOR_PX, samples: int | N
     ds = float(s[1] - s[0])
     xy = np.stack([np.interp(s, s_raw, raw[:, k]) for k in range(2)], axis=-1)
     floor = max(noise_px, 2.0 * ds)
-    # first pass, wide enough that the residuals are noise and not under-fit
-    wide = max(floor, NOISE_PASS_SPACINGS * float(np.median(np.diff(s_raw))))
-    position, _, _ = _local_cubic(s, xy, np.full(fine_count, wide), ds)
-    sigma = _noise_sigma(raw, s_raw, s, position)
-    h = np.maximum(_local_bandwidth(raw, s_raw, s, floor), NOISE_SIGMAS * sigma)
+    noise_h = min(NOISE_SIGMAS * _noise_sigma(raw), NOISE_CAP * floor)
+    h = np.maximum(_local_bandwidth(raw, s_raw, s, floor), noise_h)
     position, d1, d2 = _local_cubic(s, xy, h, ds)
     speed = np.hypot(d1[:, 0], d1[:, 1])
     speed = np.maximum(speed, 1e-9 * max(1.0, float(speed.max())))

@@ -1,0 +1,656 @@
+"""Super-circle dynamics: mass matrix, generalized forces, tip coupling, clamp reaction.
+
+The generalized coordinates are the curvatures ``q = kappa`` of the N elements
+(solver notes section 4). The clamp moves: its position ``r0``, angle
+``theta0`` and their first and second time derivatives are inputs
+(:class:`Clamp`). Virtual work gives ``M(q) q'' = f`` with
+
+- ``M = rhoS int J^T J ds``,
+- ``f = rhoS int J^T (g - b) ds - EI l (q - kappa0) - gamma EI l q'
+  - nu int J^T r' ds + J(L)^T F``,
+- ``b = r0'' + theta0'' i (r - r0) - sigma``, ``sigma(s) = int_0^s theta'^2 t du``,
+- ``r' = r0' + theta0' i (r - r0) + J q'``.
+
+Positions are complex numbers. Beyond its own element a Jacobian column is
+affine in the position, ``J_i(s) = i l_i (r(s) - r0) - d_i``, and inside its
+element it is ``o(s) = i exp(i theta_i) int_0^u v exp(i kappa_i v) dv``. So
+every integral above reduces to a handful of per-element node sums
+(``int rho``, ``int |rho|^2``, ``int o``, ``int |o|^2``, ``int rho x o`` with
+``rho = r - r0``) and suffix sums over the elements beyond: the mass matrix is
+``M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j))`` for ``i < j`` (``P``, ``Z`` per
+element, ``-Z_j = int J_j ds``), built in O(N Q + N^2) without the
+(N Q, N) Jacobian. The partial arc integrals at the nodes come from one real
+matmul of the powers of each element's turn with constant tables
+(:func:`arc_integrals`). Everything is batched over B ropes of the same N.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from functools import lru_cache
+from typing import Any, Callable, Sequence, Union
+
+import numpy as np
+
+from .errors import SolverInputError
+from .kinematics import gauss_unit, nodes_needed
+from .rod import load_hessian
+from .special import psi
+
+SERIES_TURN_LIMIT = math.pi
+"""Largest element turn ``|kappa l|`` (rad) evaluated by the series of :func:`arc_integrals`."""
+
+_TRUNCATION = 1e-18
+
+
+# ------------------------------------------------------------ arc integrals
+def _series_terms(turn: float) -> int:
+    """Even number of Taylor terms with ``turn^n / n!`` below the truncation."""
+    n, term = 0, 1.0
+    while term > _TRUNCATION or n < 4:
+        n += 1
+        term *= turn / n
+    return n + 1 + (n + 1) % 2
+
+
+@lru_cache(maxsize=None)
+def _series_table(nodes: int, terms: int) -> np.ndarray:
+    """Coefficients (terms, 8 (Q + 1)) of the powers ``[Y^0, Y^2, ..., Y^1, Y^3, ...]``.
+
+    ``exp(i Y x) = sum_n (i Y)^n x^n / n!`` and
+    ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi = sum_n (i Y)^n x^(n+k+1) / (n! (n+k+1))``;
+    the columns are (quantity, point, real/imag) flattened so that the matmul's
+    output is a complex array viewed in place.
+    """
+    x, _ = gauss_unit(nodes)
+    ends = np.append(x, 1.0)
+    table = np.zeros((terms, 4, ends.size, 2))
+    for n in range(terms):
+        unit = 1j**n / math.factorial(n)
+        values = [ends**n] + [ends ** (n + k + 1) / (n + k + 1) for k in range(3)]
+        for c, value in enumerate(values):
+            table[n, c, :, 0] = unit.real * value
+            table[n, c, :, 1] = unit.imag * value
+    order = np.concatenate((np.arange(0, terms, 2), np.arange(1, terms, 2)))
+    table = np.ascontiguousarray(table[order].reshape(terms, -1))
+    table.setflags(write=False)
+    return table
+
+
+def arc_integrals(turn: np.ndarray, nodes: int) -> np.ndarray:
+    """Tangent factor and partial arc integrals at the nodes and the end of every element.
+
+    Parameters
+    ----------
+    turn : (B, N) element turns ``Y = kappa l`` (rad)
+    nodes : int, Gauss nodes per element Q
+
+    Returns
+    -------
+    complex ndarray, shape (B, N, 4, Q + 1)
+        ``[exp(i Y x), I_0(x), I_1(x), I_2(x)]`` with
+        ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi``, at ``x`` = the Q Gauss nodes
+        of ``[0, 1]``, then ``x = 1``.
+
+    Notes
+    -----
+    The Taylor series in ``Y`` has terms bounded by ``|Y|^n / n!``: for
+    ``|Y| <= pi`` it loses at most one digit. Larger turns (more than half a
+    loop in one element) use the closed forms of :func:`~game.solver.special.psi`.
+    """
+    turn = np.asarray(turn, dtype=float)
+    largest = float(np.max(np.abs(turn)))
+    if largest > SERIES_TURN_LIMIT:
+        x, _ = gauss_unit(nodes)
+        ends = np.append(x, 1.0)
+        z = 1j * turn[..., None] * ends
+        values = (np.exp(z), ends * psi(z, 0), ends**2 * psi(z, 1), ends**3 * psi(z, 2))
+        return np.stack(values, axis=-2)
+    terms = _series_terms(largest)
+    rows = turn.reshape(-1, 1)
+    even = (rows * rows) ** np.arange(terms // 2)
+    powers = np.concatenate((even, even * rows), axis=1)
+    values = (powers @ _series_table(nodes, terms)).view(complex)
+    return values.reshape(*turn.shape, 4, nodes + 1)
+
+
+# ------------------------------------------------------------- value types
+def _batch(values: Any, shape: tuple[int, ...], name: str) -> np.ndarray:
+    try:
+        array = np.array(values, dtype=float)
+    except (TypeError, ValueError):
+        raise SolverInputError(f"{name} must be numbers") from None
+    try:
+        array = np.broadcast_to(array, shape).copy()
+    except ValueError:
+        raise SolverInputError(f"{name} must have shape {shape}, not {array.shape}") from None
+    if not np.all(np.isfinite(array)):
+        raise SolverInputError(f"{name} must be finite numbers")
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class RopeModel:
+    """Physical parameters of B ropes of N elements each (the part that never moves).
+
+    Attributes
+    ----------
+    lengths : (B, N) element lengths (unit), > 0
+    ei : (B,) bending stiffness EI (force x unit^2), > 0
+    rho_s : (B,) lineic mass (mass / unit), > 0
+    gravity : (B, 2) gravity (unit / s^2)
+    natural_curvatures : (B, N) kappa0 (1/unit)
+    tip_load : (B, 2) constant conservative load at the tip (force), part of the energy
+    damping : (B,) internal friction gamma (s): damping matrix ``gamma EI diag(l)``
+    drag : (B,) air drag nu (mass / (unit s)): force ``-nu r'`` per unit length
+    """
+
+    lengths: np.ndarray
+    ei: np.ndarray
+    rho_s: np.ndarray
+    gravity: np.ndarray
+    natural_curvatures: np.ndarray
+    tip_load: np.ndarray
+    damping: np.ndarray
+    drag: np.ndarray
+
+    def __post_init__(self) -> None:
+        lengths = np.atleast_2d(np.array(self.lengths, dtype=float))
+        n_ropes, n_arcs = lengths.shape
+        set_ = object.__setattr__
+        set_(self, "lengths", _batch(lengths, (n_ropes, n_arcs), "lengths"))
+        for name in ("ei", "rho_s", "damping", "drag"):
+            set_(self, name, _batch(getattr(self, name), (n_ropes,), name))
+        for name in ("gravity", "tip_load"):
+            set_(self, name, _batch(getattr(self, name), (n_ropes, 2), name))
+        set_(self, "natural_curvatures", _batch(self.natural_curvatures, (n_ropes, n_arcs), "natural_curvatures"))
+        if np.any(self.lengths <= 0.0) or np.any(self.ei <= 0.0) or np.any(self.rho_s <= 0.0):
+            raise SolverInputError("lengths, ei and rho_s must be > 0")
+        if np.any(self.damping < 0.0) or np.any(self.drag < 0.0):
+            raise SolverInputError("damping and drag must be >= 0")
+
+    @classmethod
+    def from_rods(cls, rods: Sequence[Any], *, damping: Any = 0.0, drag: Any = 0.0) -> "RopeModel":
+        """The model of rods (``game.solver.rod.Rod`` or alike) of the same N.
+
+        Parameters
+        ----------
+        rods : sequence of B rods with ``curve``, ``ei``, ``rho_s``, ``gravity``,
+            ``natural_curvatures``, ``tip_force``
+        damping, drag : float or (B,), see the class attributes
+        """
+        rods = list(rods)
+        if not rods:
+            raise SolverInputError("no rods given")
+        if len({rod.curve.n_arcs for rod in rods}) != 1:
+            raise SolverInputError("a RopeModel holds ropes of one N; use RopeBatch for mixed N")
+        return cls(
+            lengths=np.stack([rod.curve.lengths for rod in rods]),
+            ei=[rod.ei for rod in rods],
+            rho_s=[rod.rho_s for rod in rods],
+            gravity=np.stack([rod.gravity for rod in rods]),
+            natural_curvatures=np.stack([rod.natural_curvatures for rod in rods]),
+            tip_load=np.stack([rod.tip_force for rod in rods]),
+            damping=damping,
+            drag=drag,
+        )
+
+    @property
+    def n_ropes(self) -> int:
+        """B."""
+        return int(self.lengths.shape[0])
+
+    @property
+    def n_arcs(self) -> int:
+        """N."""
+        return int(self.lengths.shape[1])
+
+    def take(self, index: np.ndarray) -> "RopeModel":
+        """The sub-model of the ropes at ``index`` (integer array)."""
+        return RopeModel(*(getattr(self, name)[index] for name in _MODEL_FIELDS))
+
+
+_MODEL_FIELDS = ("lengths", "ei", "rho_s", "gravity", "natural_curvatures", "tip_load", "damping", "drag")
+
+
+@dataclass(frozen=True, eq=False)
+class RopeState:
+    """Curvatures and their rates of B ropes.
+
+    Attributes
+    ----------
+    curvatures : (B, N) kappa (1/unit)
+    rates : (B, N) d kappa / dt (1/(unit s))
+    """
+
+    curvatures: np.ndarray
+    rates: np.ndarray
+
+    @classmethod
+    def at_rest(cls, rods: Sequence[Any]) -> "RopeState":
+        """Rods in their drawn shape (``rod.curve.curvatures``), at rest."""
+        curvatures = np.stack([np.asarray(rod.curve.curvatures, dtype=float) for rod in rods])
+        return cls(curvatures, np.zeros_like(curvatures))
+
+    def take(self, index: np.ndarray) -> "RopeState":
+        """The states of the ropes at ``index``."""
+        return RopeState(self.curvatures[index], self.rates[index])
+
+
+@dataclass(frozen=True, eq=False)
+class Clamp:
+    """Where B ropes are clamped and how the clamps move, at one instant.
+
+    Attributes
+    ----------
+    position : (B, 2) r0 (unit)
+    angle : (B,) theta0 (rad)
+    velocity : (B, 2) r0' (unit / s)
+    angular_velocity : (B,) theta0' (rad / s)
+    acceleration : (B, 2) r0'' (unit / s^2)
+    angular_acceleration : (B,) theta0'' (rad / s^2)
+    """
+
+    position: np.ndarray
+    angle: np.ndarray
+    velocity: np.ndarray
+    angular_velocity: np.ndarray
+    acceleration: np.ndarray
+    angular_acceleration: np.ndarray
+
+    def __post_init__(self) -> None:
+        position = np.array(self.position, dtype=float).reshape(-1, 2)
+        count = position.shape[0]
+        set_ = object.__setattr__
+        for name in ("position", "velocity", "acceleration"):
+            set_(self, name, _batch(getattr(self, name), (count, 2), f"clamp {name}"))
+        for name in ("angle", "angular_velocity", "angular_acceleration"):
+            set_(self, name, _batch(getattr(self, name), (count,), f"clamp {name}"))
+
+    @classmethod
+    def fixed(cls, position: Any, angle: Any) -> "Clamp":
+        """Clamps at rest at ``position`` (B, 2) and ``angle`` (B,)."""
+        position = np.array(position, dtype=float).reshape(-1, 2)
+        count = position.shape[0]
+        return cls(position, angle, np.zeros((count, 2)), np.zeros(count), np.zeros((count, 2)), np.zeros(count))
+
+    @classmethod
+    def of_rods(cls, rods: Sequence[Any]) -> "Clamp":
+        """The fixed clamps of rods, at their curves' origins and angles."""
+        return cls.fixed(np.stack([rod.curve.origin for rod in rods]), [rod.curve.theta0 for rod in rods])
+
+    def advanced(self, dt: float) -> "Clamp":
+        """The clamps ``dt`` seconds later, at constant acceleration."""
+        return Clamp(
+            self.position + dt * self.velocity + 0.5 * dt * dt * self.acceleration,
+            self.angle + dt * self.angular_velocity + 0.5 * dt * dt * self.angular_acceleration,
+            self.velocity + dt * self.acceleration,
+            self.angular_velocity + dt * self.angular_acceleration,
+            self.acceleration,
+            self.angular_acceleration,
+        )
+
+    @property
+    def still(self) -> np.ndarray:
+        """(B,) bool: velocity and acceleration of the clamp are exactly zero."""
+        moving = (
+            np.any(self.velocity != 0.0, axis=1)
+            | np.any(self.acceleration != 0.0, axis=1)
+            | (self.angular_velocity != 0.0)
+            | (self.angular_acceleration != 0.0)
+        )
+        return ~moving
+
+    def take(self, index: np.ndarray) -> "Clamp":
+        """The clamps at ``index``."""
+        return Clamp(*(getattr(self, name)[index] for name in _CLAMP_FIELDS))
+
+
+_CLAMP_FIELDS = ("position", "angle", "velocity", "angular_velocity", "acceleration", "angular_acceleration")
+
+ClampPath = Union[Clamp, Callable[[float], Clamp]]
+"""A clamp for a step: a :class:`Clamp` (extrapolated at constant acceleration
+over the step) or a function of the time since the start of the step."""
+
+
+def clamp_at(clamp: ClampPath, dt: float) -> Clamp:
+    """The clamp ``dt`` seconds into a step."""
+    return clamp.advanced(dt) if isinstance(clamp, Clamp) else clamp(dt)
+
+
+def _complex(pairs: np.ndarray) -> np.ndarray:
+    return pairs[..., 0] + 1j * pairs[..., 1]
+
+
+def _pairs(values: np.ndarray) -> np.ndarray:
+    return np.stack((values.real, values.imag), axis=-1)
+
+
+def _beyond(per_element: np.ndarray) -> np.ndarray:
+    """``sum_{e > i}`` along the last axis."""
+    return per_element.sum(axis=-1, keepdims=True) - np.cumsum(per_element, axis=-1)
+
+
+@lru_cache(maxsize=None)
+def _upper(n: int) -> np.ndarray:
+    mask = np.triu(np.ones((n, n), dtype=bool), k=1)
+    mask.setflags(write=False)
+    return mask
+
+
+# --------------------------------------------------------------- assembly
+@dataclass(frozen=True, eq=False)
+class Assembly:
+    """Everything one step needs at one configuration of B ropes.
+
+    Attributes
+    ----------
+    mass : (B, N, N) M, symmetric positive definite
+    force : (B, N) f, all generalized forces at this state
+    damping : (B, N, N) ``C = -df/dq'`` of the friction and drag (``gamma K + nu / rhoS M``)
+    stiffness : (B, N, N) or None, ``H``: ``EI diag(l)`` plus the Hessian of the
+        gravity (effective: ``g - r0''``) and tip-load potential; the velocity
+        and clamp-rotation terms are left out (explicit)
+    tip_jacobian : (B, 2, N) ``dr(L)/dq``
+    tip_offset : (B, 2) ``r(L) - r0``
+    """
+
+    mass: np.ndarray
+    force: np.ndarray
+    damping: np.ndarray
+    stiffness: np.ndarray | None
+    tip_jacobian: np.ndarray
+    tip_offset: np.ndarray
+    # per-rope totals kept for energy, momentum and the clamp reaction
+    sum_rho: np.ndarray  # (B,) complex int rho ds
+    sum_rho2: np.ndarray  # (B,) int |rho|^2 ds
+    mean_jacobian: np.ndarray  # (B, N) complex, -int J ds  (Z)
+    swing: np.ndarray  # (B, N) int rho x J ds  (P)
+    sum_sigma: np.ndarray  # (B,) complex int sigma ds
+    moment_sigma: np.ndarray  # (B,) int rho x sigma ds
+
+
+def assemble(
+    model: RopeModel,
+    state: RopeState,
+    clamp: Clamp,
+    tip_force: np.ndarray | None = None,
+    *,
+    stiffness: bool = True,
+    nodes: int | None = None,
+) -> Assembly:
+    """Mass matrix, forces and (optionally) the stiffness of B ropes at one state.
+
+    Parameters
+    ----------
+    model : RopeModel of B ropes
+    state : RopeState (B, N)
+    clamp : Clamp (B,) at this instant
+    tip_force : (B, 2), optional
+        External force at the tip (force), added to ``model.tip_load`` but not
+        to the potential energy (its work is the caller's).
+    stiffness : bool
+        Also build ``H`` (needed by implicit steps, not by explicit evaluations).
+    nodes : int, optional
+        Gauss nodes per element; default :func:`~game.solver.kinematics.nodes_needed`.
+    """
+    q, v = state.curvatures, state.rates
+    lengths = model.lengths
+    rho_s = model.rho_s
+    n_nodes = nodes_needed(q, lengths) if nodes is None else int(nodes)
+    x, wq = gauss_unit(n_nodes)
+
+    turn = q * lengths
+    start = clamp.angle[:, None] + np.cumsum(turn, axis=1) - turn
+    eps = np.exp(1j * start)
+    arcs = arc_integrals(turn, n_nodes)  # (B, N, 4, Q+1)
+    scaled = arcs[:, :, 1:, :] * (eps * lengths)[:, :, None, None]
+    scaled[:, :, 1:, :] *= lengths[:, :, None, None]
+    scaled[:, :, 2, :] *= lengths[:, :, None]
+    chord = scaled[:, :, 0, -1]
+    gate_next = np.cumsum(chord, axis=1)  # r_{e+1} - r0
+    tip = gate_next[:, -1]
+    rho = (gate_next - chord)[:, :, None] + scaled[:, :, 0, :-1]  # (B, N, Q)
+    own = 1j * scaled[:, :, 1, :-1]
+    d = 1j * lengths * gate_next - 1j * scaled[:, :, 1, -1]
+    tip_jac = 1j * lengths * tip[:, None] - d
+
+    # per-element node sums, then the suffix sums over the elements beyond
+    wl = lengths[:, :, None] * wq
+    sum_rho_e = np.sum(rho * wl, axis=2)
+    sum_rho2_e = np.sum((rho.real**2 + rho.imag**2) * wl, axis=2)
+    sum_own_e = np.sum(own * wl, axis=2)
+    sum_own2_e = np.sum((own.real**2 + own.imag**2) * wl, axis=2)
+    cross_e = np.sum((rho.real * own.imag - rho.imag * own.real) * wl, axis=2)
+    alpha = _beyond(sum_rho2_e)
+    beta = 1j * _beyond(sum_rho_e)
+    gamma = _beyond(lengths)
+    red = beta.real * d.real + beta.imag * d.imag
+    swing = lengths * alpha - red + cross_e
+    mean_jac = gamma * d - lengths * beta - sum_own_e
+    diagonal = lengths * lengths * alpha - 2.0 * lengths * red + gamma * (d.real**2 + d.imag**2) + sum_own2_e
+    left = np.stack((lengths, d.real, d.imag), axis=2)
+    right = np.stack((swing, mean_jac.real, mean_jac.imag), axis=1)
+    upper = np.where(_upper(model.n_arcs), left @ right, 0.0)
+    mass = upper + np.swapaxes(upper, 1, 2)
+    index = np.arange(model.n_arcs)
+    mass[:, index, index] = diagonal
+    mass *= rho_s[:, None, None]
+
+    r0_vel = _complex(clamp.velocity)
+    r0_acc = _complex(clamp.acceleration)
+    w0, a0 = clamp.angular_velocity, clamp.angular_acceleration
+    g_eff = _complex(model.gravity) - r0_acc
+    load = _complex(model.tip_load) if tip_force is None else _complex(model.tip_load + tip_force)
+
+    # centripetal: theta' = c0 + c1 u inside element e
+    c1 = v
+    c0 = w0[:, None] + np.cumsum(lengths * v, axis=1) - lengths * v
+    if np.any(c0) or np.any(c1):
+        swept = (
+            (c0 * c0)[:, :, None] * scaled[:, :, 0, :]
+            + (2.0 * c0 * c1)[:, :, None] * scaled[:, :, 1, :]
+            + (c1 * c1)[:, :, None] * scaled[:, :, 2, :]
+        )
+        sigma = (np.cumsum(swept[:, :, -1], axis=1) - swept[:, :, -1])[:, :, None] + swept[:, :, :-1]
+        sigma_e = np.sum(sigma * wl, axis=2)
+        rho_x_sigma_e = np.sum((rho.real * sigma.imag - rho.imag * sigma.real) * wl, axis=2)
+        own_sigma_e = np.sum((own.real * sigma.real + own.imag * sigma.imag) * wl, axis=2)
+        beyond_sigma = _beyond(sigma_e)
+        centripetal = (
+            lengths * _beyond(rho_x_sigma_e) - (d.real * beyond_sigma.real + d.imag * beyond_sigma.imag) + own_sigma_e
+        )
+        sum_sigma = sigma_e.sum(axis=1)
+        moment_sigma = rho_x_sigma_e.sum(axis=1)
+    else:
+        centripetal = np.zeros_like(q)
+        sum_sigma = np.zeros(q.shape[0], dtype=complex)
+        moment_sigma = np.zeros(q.shape[0])
+
+    ei_l = model.ei[:, None] * lengths
+    nu = model.drag
+    force = (
+        rho_s[:, None] * (centripetal - (mean_jac.real * g_eff.real[:, None] + mean_jac.imag * g_eff.imag[:, None]))
+        - rho_s[:, None] * a0[:, None] * swing
+        - ei_l * (q - model.natural_curvatures)
+        - model.damping[:, None] * ei_l * v
+        + (tip_jac.real * load.real[:, None] + tip_jac.imag * load.imag[:, None])
+    )
+    damping = np.zeros_like(mass)
+    damping[:, index, index] = model.damping[:, None] * ei_l
+    if np.any(nu):
+        drag_matrix = (nu / rho_s)[:, None, None] * mass
+        damping = damping + drag_matrix
+        clamp_drag = -(mean_jac.real * r0_vel.real[:, None] + mean_jac.imag * r0_vel.imag[:, None]) + w0[:, None] * swing
+        force = force - nu[:, None] * clamp_drag - np.einsum("bij,bj->bi", drag_matrix, v)
+
+    hessian = None
+    if stiffness:
+        arm = (gamma[:, :, None] + lengths[:, :, None] * (1.0 - x))  # L - s at the nodes
+        resultant = (rho_s * np.conj(g_eff))[:, None, None] * arm + np.conj(load)[:, None, None]
+        tangent = arcs[:, :, 0, :-1] * eps[:, :, None]
+        weighted = resultant * tangent * wl
+        u = lengths[:, :, None] * x
+        moments = np.stack((weighted.sum(axis=2), (weighted * u).sum(axis=2), (weighted * (u * u)).sum(axis=2)))
+        hessian = load_hessian(moments, lengths)
+        hessian[:, index, index] += ei_l
+
+    return Assembly(
+        mass=mass,
+        force=force,
+        damping=damping,
+        stiffness=hessian,
+        tip_jacobian=np.stack((tip_jac.real, tip_jac.imag), axis=1),
+        tip_offset=_pairs(tip),
+        sum_rho=sum_rho_e.sum(axis=1),
+        sum_rho2=sum_rho2_e.sum(axis=1),
+        mean_jacobian=mean_jac,
+        swing=swing,
+        sum_sigma=sum_sigma,
+        moment_sigma=moment_sigma,
+    )
+
+
+def accelerations(
+    model: RopeModel, state: RopeState, clamp: Clamp, tip_force: np.ndarray | None = None
+) -> np.ndarray:
+    """``q'' = M^-1 f`` (B, N): the right-hand side of the equations of motion."""
+    parts = assemble(model, state, clamp, tip_force, stiffness=False)
+    return np.linalg.solve(parts.mass, parts.force[..., None])[..., 0]
+
+
+# --------------------------------------------------------------- energies
+def energy(model: RopeModel, state: RopeState, clamp: Clamp, parts: Assembly | None = None) -> np.ndarray:
+    """Total mechanical energy (B,): kinetic plus elastic, gravity and tip-load potential.
+
+    The kinetic part includes the clamp's motion; the potential uses the
+    constant ``model.tip_load`` (an external tip force is not part of it).
+    """
+    if parts is None:
+        parts = assemble(model, state, clamp, stiffness=False)
+    return kinetic_energy(model, state, clamp, parts) + potential_energy(model, state, clamp, parts)
+
+
+def potential_energy(model: RopeModel, state: RopeState, clamp: Clamp, parts: Assembly | None = None) -> np.ndarray:
+    """Elastic, gravity and tip-load potential energy (B,) (force x unit)."""
+    if parts is None:
+        parts = assemble(model, state, clamp, stiffness=False)
+    r0 = _complex(clamp.position)
+    total_length = model.lengths.sum(axis=1)
+    elastic = 0.5 * model.ei * np.sum(model.lengths * (state.curvatures - model.natural_curvatures) ** 2, axis=1)
+    gravity = -model.rho_s * np.real(np.conj(_complex(model.gravity)) * (total_length * r0 + parts.sum_rho))
+    tip = -np.real(np.conj(_complex(model.tip_load)) * (r0 + _complex(parts.tip_offset)))
+    return elastic + gravity + tip
+
+
+def kinetic_energy(model: RopeModel, state: RopeState, clamp: Clamp, parts: Assembly | None = None) -> np.ndarray:
+    """``rhoS / 2 int |r'|^2 ds`` (B,), the clamp's motion included."""
+    if parts is None:
+        parts = assemble(model, state, clamp, stiffness=False)
+    v = state.rates
+    r0_vel = _complex(clamp.velocity)
+    w0 = clamp.angular_velocity
+    relative = 0.5 * np.einsum("bi,bij,bj->b", v, parts.mass, v)
+    z = parts.mean_jacobian
+    cross = np.sum((-(z.real * r0_vel.real[:, None] + z.imag * r0_vel.imag[:, None]) + w0[:, None] * parts.swing) * v, axis=1)
+    frame = 0.5 * (
+        model.lengths.sum(axis=1) * np.abs(r0_vel) ** 2
+        + w0 * w0 * parts.sum_rho2
+        + 2.0 * w0 * np.real(np.conj(r0_vel) * 1j * parts.sum_rho)
+    )
+    return relative + model.rho_s * (cross + frame)
+
+
+# ----------------------------------------------------------- tip coupling
+@dataclass(frozen=True, eq=False)
+class TipCoupling:
+    """What a point constraint at the rope tip needs, for B ropes.
+
+    Attributes
+    ----------
+    position : (B, 2) world position of the tip (unit)
+    velocity : (B, 2) its velocity (unit / s), clamp motion included
+    inverse_mass : (B, 2, 2) ``W = J(L) M^-1 J(L)^T`` (1 / mass): an impulse
+        ``P`` at the tip changes the tip velocity by ``W P``
+    mobility : (B, N, 2) ``M^-1 J(L)^T``: the same impulse changes the rates by ``mobility P``
+    """
+
+    position: np.ndarray
+    velocity: np.ndarray
+    inverse_mass: np.ndarray
+    mobility: np.ndarray
+
+
+def tip_coupling(model: RopeModel, state: RopeState, clamp: Clamp) -> TipCoupling:
+    """Tip position, velocity, inverse effective mass and mobility of B ropes."""
+    parts = assemble(model, state, clamp, stiffness=False)
+    jac = parts.tip_jacobian
+    mobility = np.linalg.solve(parts.mass, np.swapaxes(jac, 1, 2))
+    offset = _complex(parts.tip_offset)
+    rel = np.einsum("bkn,bn->bk", jac, state.rates)
+    velocity = _pairs(_complex(clamp.velocity) + clamp.angular_velocity * 1j * offset) + rel
+    return TipCoupling(
+        position=clamp.position + parts.tip_offset,
+        velocity=velocity,
+        inverse_mass=jac @ mobility,
+        mobility=mobility,
+    )
+
+
+def apply_tip_impulse(state: RopeState, coupling: TipCoupling, impulse: np.ndarray) -> RopeState:
+    """The state after an impulse (B, 2) (force x s) at the tips: ``q' += M^-1 J(L)^T P``."""
+    impulse = np.asarray(impulse, dtype=float).reshape(-1, 2)
+    return RopeState(state.curvatures, state.rates + np.einsum("bnk,bk->bn", coupling.mobility, impulse))
+
+
+# --------------------------------------------------------- clamp reaction
+def clamp_reaction(
+    model: RopeModel,
+    state: RopeState,
+    clamp: Clamp,
+    accelerations: np.ndarray,
+    tip_force: np.ndarray | None = None,
+    parts: Assembly | None = None,
+) -> tuple[np.ndarray, np.ndarray]:
+    """Force (B, 2) and torque (B,) that the clamps exert on the ropes.
+
+    From the balance of linear momentum and of angular momentum about the
+    clamp point: ``F = rhoS int r'' ds - rhoS L g - F_tip + nu int r' ds`` and
+    ``T = int rho x (rhoS r'' - rhoS g + nu r') ds - rho(L) x F_tip``. A body
+    carrying the clamp receives ``-F`` at the clamp point and ``-T``.
+
+    Parameters
+    ----------
+    accelerations : (B, N) ``q''`` at this instant (an integrator's step gives
+        ``(q'_{n+1} - q'_n) / h``)
+    """
+    if parts is None:
+        parts = assemble(model, state, clamp, tip_force, stiffness=False)
+    rho_s, nu = model.rho_s, model.drag
+    total_length = model.lengths.sum(axis=1)
+    r0_vel, r0_acc = _complex(clamp.velocity), _complex(clamp.acceleration)
+    w0, a0 = clamp.angular_velocity, clamp.angular_acceleration
+    g = _complex(model.gravity)
+    load = _complex(model.tip_load) if tip_force is None else _complex(model.tip_load + tip_force)
+    z, p = parts.mean_jacobian, parts.swing
+    v = state.rates
+    accel_integral = (
+        total_length * r0_acc + a0 * 1j * parts.sum_rho - np.sum(z * accelerations, axis=1) - parts.sum_sigma
+    )
+    velocity_integral = total_length * r0_vel + w0 * 1j * parts.sum_rho - np.sum(z * v, axis=1)
+    force = rho_s * (accel_integral - total_length * g) - load + nu * velocity_integral
+    tip = _complex(parts.tip_offset)
+    torque = (
+        rho_s
+        * (
+            np.imag(np.conj(parts.sum_rho) * (r0_acc - g))
+            + a0 * parts.sum_rho2
+            + np.sum(p * accelerations, axis=1)
+            - parts.moment_sigma
+        )
+        - np.imag(np.conj(tip) * load)
+        + nu * (np.imag(np.conj(parts.sum_rho) * r0_vel) + w0 * parts.sum_rho2 + np.sum(p * v, axis=1))
+    )
+    return _pairs(force), torque

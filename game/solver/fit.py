@@ -1,0 +1,193 @@
+"""A sketched stroke to a G1 curve of exactly N circular arcs: the public entry points.
+
+Pipeline (each stage its own module):
+
+1. :func:`~game.solver.stroke.prepare_stroke`: smooth curve, unwrapped
+   tangent angle and curvature, evenly sampled in arclength;
+2. :func:`~game.solver.segment.segment`: exactly N pieces by dynamic
+   programming on the curvature profile, with a short-piece penalty;
+3. :func:`~game.solver.reconstruct.floating_tangents`: arcs through the gate
+   tangents, lengths by bounded least squares (all >= ``l_min > 0``);
+4. :func:`~game.solver.refine.refine`: every parameter fitted to the whole
+   stroke by Levenberg-Marquardt on point-to-curve distances.
+
+The curve starts at the stroke's first point. A :class:`PreparedStroke` can
+be passed instead of raw points, so that a game previewing several N for one
+stroke smooths it only once.
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from dataclasses import dataclass
+
+import numpy as np
+
+from .curve import ArcCurve
+from .errors import SolverInputError
+from .reconstruct import floating_tangents
+from .refine import refine, target_rms
+from .segment import ours_costs, segment
+from .stroke import PreparedStroke, prepare_stroke, resample_polyline
+
+#: Hard upper bound on N: the dynamic program is O(m^2 N) with m >= 3 N.
+MAX_ARCS = 100
+#: Samples of the curvature profile for the dynamic program (at least 3 N + 1).
+DP_SAMPLES = 150
+#: Targets along the stroke for the refinement.
+TARGETS = 200
+#: Shortest arc, as a fraction of the mean arc length L / N.
+MIN_LENGTH_FRACTION = 1e-3
+#: A sign lobe of the curvature counts for :func:`suggest_min_arcs` when it turns more than this (rad).
+LOBE_TURNING = 0.2
+
+
+@dataclass(frozen=True, eq=False)
+class FitResult:
+    """A fitted curve with what the fit knows about it.
+
+    Attributes
+    ----------
+    curve : ArcCurve
+        The G1 curve of exactly ``n_arcs`` arcs, starting at the stroke's start.
+    initial : ArcCurve
+        The floating-tangents reconstruction before refinement.
+    gates : ndarray of int, shape (N+1,)
+        Gate sample indices chosen by the segmentation (of ``DP_SAMPLES`` or more).
+    rms : float
+        Root mean square distance from the stroke's targets to the curve (unit).
+    iterations : int
+        Refinement iterations (0 when refinement is off).
+    """
+
+    curve: ArcCurve
+    initial: ArcCurve
+    gates: np.ndarray
+    rms: float
+    iterations: int
+
+
+def as_prepared(points) -> PreparedStroke:
+    """``points`` smoothed by :func:`prepare_stroke`, unless it already is a PreparedStroke."""
+    return points if isinstance(points, PreparedStroke) else prepare_stroke(points)
+
+
+def max_arcs(points) -> int:
+    """Most arcs a stroke can carry: one per segment between distinct points, at most ``MAX_ARCS``."""
+    return min(len(as_prepared(points).raw) - 1, MAX_ARCS)
+
+
+def check_arcs(n_arcs, capacity: int, n_points: int) -> int:
+    if isinstance(n_arcs, bool) or not isinstance(n_arcs, numbers.Integral):
+        raise SolverInputError(f"the number of arcs must be a whole number, not {n_arcs!r}")
+    n = int(n_arcs)
+    if n < 1:
+        raise SolverInputError(f"the number of arcs must be at least 1, not {n}")
+    if n > capacity:
+        raise SolverInputError(
+            f"{n} arcs is more than this stroke can carry: at most {capacity} "
+            f"for {n_points} distinct points"
+        )
+    return n
+
+
+def _best_start(origin, gate_points, gate_angles, gate_arclengths, min_length, targets) -> ArcCurve:
+    """The better of two starts for the refinement, by distance to the targets.
+
+    One is the floating-tangents reconstruction (gates matched in the least
+    squares sense); the other keeps the stroke's own piece lengths and
+    turnings (``kappa_k = Delta_k / l_k``), which never distorts the lengths
+    when a piece is badly matched by one arc, as happens at small N.
+    """
+    floating = floating_tangents(origin, gate_points, gate_angles, gate_arclengths, min_length=min_length)
+    lengths = np.maximum(np.diff(gate_arclengths), min_length)
+    intrinsic = ArcCurve(origin, float(gate_angles[0]), np.diff(gate_angles) / lengths, lengths)
+    return min((floating, intrinsic), key=lambda curve: target_rms(curve, targets))
+
+
+def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
+    """Fit exactly ``n_arcs`` circular arcs, G1, to a stroke; with diagnostics.
+
+    Parameters
+    ----------
+    points : array-like, shape (n, 2), or PreparedStroke
+        Pointer samples in drawing order (unit, e.g. px).
+    n_arcs : int
+        Number of arcs N, ``1 <= N <= max_arcs(points)``.
+    refined : bool
+        Run the refinement against the whole stroke (default). Without it the
+        result is the floating-tangents reconstruction from the segmentation.
+
+    Returns
+    -------
+    FitResult
+
+    Raises
+    ------
+    SolverInputError
+        Bad points (see :func:`~game.solver.stroke.validate_points`) or N out of range.
+    """
+    prepared = as_prepared(points)
+    raw = prepared.raw
+    n = check_arcs(n_arcs, min(len(raw) - 1, MAX_ARCS), len(raw))
+    s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
+    gates = segment(ours_costs(curvatures, s, n), n)
+    min_length = MIN_LENGTH_FRACTION * prepared.length / n
+    targets = resample_polyline(raw, TARGETS)
+    initial = _best_start(raw[0], smooth[gates], angles[gates], s[gates], min_length, targets)
+    if not refined:
+        return FitResult(initial, initial, gates, math.nan, 0)
+    result = refine(initial, targets)
+    return FitResult(result.curve, initial, gates, result.rms, result.iterations)
+
+
+def fit_arcs(points, n_arcs: int) -> ArcCurve:
+    """A stroke to a G1 curve of exactly ``n_arcs`` circular arcs starting at its first point.
+
+    Parameters
+    ----------
+    points : array-like, shape (n, 2), or PreparedStroke
+        Pointer samples in drawing order (unit, e.g. px).
+    n_arcs : int
+        Number of arcs N, ``1 <= N <= max_arcs(points)``.
+
+    Returns
+    -------
+    ArcCurve with ``origin`` equal to the first point.
+
+    Raises
+    ------
+    SolverInputError
+        No points, not number pairs, NaN or infinity, fewer than two distinct
+        points, N < 1, or N larger than the stroke can carry.
+    """
+    return fit_stroke(points, n_arcs).curve
+
+
+def suggest_min_arcs(points) -> int:
+    """A sensible smallest N for a stroke: one arc per curvature lobe and per quarter turn.
+
+    A lobe is a run of one curvature sign turning more than ``LOBE_TURNING``;
+    lobes are separated by inflections, and one arc cannot cross an inflection.
+    The total turning of the lobes, in quarter turns, adds arcs where the
+    curvature changes inside a lobe (a spiral). Capped by :func:`max_arcs`.
+
+    Parameters
+    ----------
+    points : array-like, shape (n, 2), or PreparedStroke
+
+    Returns
+    -------
+    int, ``1 <= N <= max_arcs(points)``.
+    """
+    prepared = as_prepared(points)
+    s, _, _, curvatures = prepared.resampled(DP_SAMPLES)
+    ds = s[1] - s[0]
+    breaks = np.flatnonzero(np.diff(np.sign(curvatures)) != 0) + 1
+    turning = np.array([chunk.sum() * ds for chunk in np.split(curvatures, breaks)])
+    lobes = turning[np.abs(turning) > LOBE_TURNING]
+    # noise can split one lobe around a flat stretch: count sign changes only
+    n_lobes = 1 + int(np.count_nonzero(np.diff(np.sign(lobes)) != 0)) if len(lobes) else 1
+    count = max(n_lobes, math.ceil(float(np.abs(lobes).sum()) / (math.pi / 2) - 1e-9))
+    return int(min(count, max_arcs(prepared)))

@@ -1,0 +1,272 @@
+"""Refinement of every arc against the whole stroke (Levenberg-Marquardt on distances).
+
+The paper's reconstruction only looks at the N+1 gates; between them the
+curve is never asked to follow the stroke. Here all parameters are fitted to
+targets ``q_j`` spread evenly along the stroke:
+
+- parameters ``x = (theta0, kappa_0..kappa_{N-1}, log l_0..log l_{N-1})``; the
+  origin stays at the stroke's first point, N never changes, G1 holds by
+  construction (the curve *is* its curvatures and lengths), and the log keeps
+  every length positive whatever the step;
+- residuals: the signed normal distance ``n_j . (C(sigma_j) - q_j)`` from each
+  target to its foot point ``sigma_j`` on the curve, plus the tip against the
+  stroke's last point (weighted, both components). By the envelope theorem
+  the gradient of a point-to-curve distance is ``n . dC/dx`` at the foot point,
+  so this is true Gauss-Newton on the squared distances (not the slow
+  point-to-point iteration of ICP);
+- foot points are updated by safeguarded Newton steps along the curve from
+  their previous position (a step is kept only if it brings the point
+  closer), so correspondences slide continuously and do not jump to another
+  branch of a loop: the fit follows the stroke in drawing order, as the
+  Frechet distance does;
+- Jacobian in closed form: for a point in element e, the derivative with
+  respect to an earlier element i is a rotation (``d kappa_i``) or a rotation
+  plus a shift (``d l_i``) of everything after gate ``i+1``; see
+  :func:`jacobian`. It is checked against finite differences in the tests.
+
+All work is O(T N) numpy per iteration on (T, N) arrays.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .curve import ArcCurve
+from .special import psi
+
+#: Weight of the tip residual relative to one target.
+TIP_WEIGHT = 4.0
+#: Largest change of theta0, of any arc's turning (at fixed length) or of any log length per step.
+MAX_STEP = 0.5
+#: Newton steps on the foot points after every parameter update.
+FOOT_STEPS = 2
+
+
+@dataclass(frozen=True)
+class RefineResult:
+    """Outcome of :func:`refine`.
+
+    Attributes
+    ----------
+    curve : ArcCurve
+    rms : float
+        Root mean square target-to-curve distance (unit).
+    iterations : int
+        Levenberg-Marquardt iterations taken.
+    """
+
+    curve: ArcCurve
+    rms: float
+    iterations: int
+
+
+def _chords(u: np.ndarray, turn: np.ndarray, start: np.ndarray) -> np.ndarray:
+    """Chord ``u sinc(turn/2) e^{i turn/2} start`` of arcs of length u turning by ``turn``.
+
+    The same as ``u phi1(i turn) start``, but through numpy's sinc, which is
+    exact at and near zero and much cheaper than the series in :mod:`special`.
+    """
+    half = 0.5 * turn
+    return u * np.sinc(half / np.pi) * start * np.exp(1j * half)
+
+
+class _Shape:
+    """Gates of the curve given by ``x`` (complex positions)."""
+
+    def __init__(self, z0: complex, x: np.ndarray, n: int):
+        self.theta0 = x[0]
+        self.kappa = x[1 : n + 1]
+        self.lengths = np.exp(x[n + 1 :])
+        turn = self.kappa * self.lengths
+        self.gate_s = np.concatenate(([0.0], np.cumsum(self.lengths)))
+        self.gate_angle = self.theta0 + np.concatenate(([0.0], np.cumsum(turn)))
+        self.unit = np.exp(1j * self.gate_angle)
+        chords = _chords(self.lengths, turn, self.unit[:-1])
+        self.gates = z0 + np.concatenate(([0.0], np.cumsum(chords)))
+        self.total = float(self.gate_s[-1])
+
+    def locate(self, sigma: np.ndarray):
+        element = np.clip(np.searchsorted(self.gate_s, sigma, side="right") - 1, 0, len(self.kappa) - 1)
+        return element, sigma - self.gate_s[element]
+
+    def at(self, element: np.ndarray, u: np.ndarray):
+        """Points (complex), unit tangents (complex) and curvatures at offsets ``u`` in ``element``."""
+        k = self.kappa[element]
+        start = self.unit[element]
+        turn = k * u
+        point = self.gates[element] + _chords(u, turn, start)
+        return point, start * np.exp(1j * turn), k
+
+
+def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int) -> np.ndarray:
+    """Foot points of ``q`` on the curve by safeguarded Newton steps from ``sigma``.
+
+    A step is kept only where it brings the foot point closer to its target,
+    so the distances never grow: the cost the refinement compares between
+    iterations is then a continuous, descending function of the foot points,
+    and each foot point slides along its own branch without jumping to another.
+    """
+    limit = shape.total / 16.0
+    element, u = shape.locate(sigma)
+    point, tangent, k = shape.at(element, u)
+    distance = np.abs(q - point)
+    for _ in range(steps):
+        d = (q - point) * np.conj(tangent)
+        # d.real along the tangent, d.imag along the normal; the curvature term is Newton's
+        step = d.real / np.maximum(1.0 - k * d.imag, 0.3)
+        trial = np.clip(sigma + np.clip(step, -limit, limit), 0.0, shape.total)
+        element, u = shape.locate(trial)
+        trial_point, trial_tangent, trial_k = shape.at(element, u)
+        trial_distance = np.abs(q - trial_point)
+        better = trial_distance < distance
+        sigma = np.where(better, trial, sigma)
+        point = np.where(better, trial_point, point)
+        tangent = np.where(better, trial_tangent, tangent)
+        k = np.where(better, trial_k, k)
+        distance = np.where(better, trial_distance, distance)
+    return sigma
+
+
+def _residuals(shape: _Shape, q: np.ndarray, tip: complex, sigma: np.ndarray):
+    """Distances from the targets to their foot points, and the weighted tip offset.
+
+    Inside the curve the foot point is a perpendicular one and the residual is
+    the signed normal distance; a foot point held at either end is not
+    perpendicular, and there the residual is the full distance, along the
+    unit vector from the target to the end. Either way ``direction . dC/dx``
+    is the residual's gradient.
+    """
+    element, u = shape.locate(sigma)
+    point, tangent, _ = shape.at(element, u)
+    offset = point - q
+    direction = 1j * tangent
+    at_end = (sigma <= 0.0) | (sigma >= shape.total)
+    if at_end.any():
+        size = np.abs(offset[at_end])
+        direction[at_end] = np.where(size > 0.0, offset[at_end] / np.where(size > 0.0, size, 1.0),
+                                     direction[at_end])
+    distance = (offset * np.conj(direction)).real
+    end = TIP_WEIGHT * (shape.gates[-1] - tip)
+    return np.concatenate((distance, [end.real, end.imag])), (element, u, point, tangent, direction)
+
+
+def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, point: np.ndarray,
+             tangent: np.ndarray, direction: np.ndarray) -> np.ndarray:
+    """Derivatives of the residuals of :func:`_residuals` with respect to ``x``, shape (T + 2, 2N + 1).
+
+    For a point ``C`` at offset ``u`` in element ``e`` and an earlier element ``i < e``:
+    ``dC/dkappa_i = i (M_i + l_i (C - g_{i+1}))`` with the element moment
+    ``M_i = l_i^2 psi_1(i kappa_i l_i) e^{i phi_i}``, and
+    ``dC/dl_i = t_{i+1} + i kappa_i (C - g_{i+1})``; inside its own element,
+    ``dC/dkappa_e = i u^2 psi_1(i kappa_e u) e^{i phi_e}`` and, with ``u / l_e``
+    held fixed, ``dC/dl_e = (u / l_e) t(C)``. The tip is a point past the last element.
+    """
+    n = len(shape.kappa)
+    lengths = shape.lengths
+    moment = lengths**2 * psi(1j * shape.kappa * lengths, 1) * shape.unit[:-1]
+    points = np.concatenate((point, [shape.gates[-1]]))
+    elements = np.concatenate((element, [n]))
+    rel = points[:, None] - shape.gates[None, 1:]
+    before = np.arange(n)[None, :] < elements[:, None]
+    d_kappa = np.where(before, 1j * (moment[None, :] + lengths[None, :] * rel), 0.0)
+    d_log_l = np.where(before, lengths[None, :] * (shape.unit[None, 1:] + 1j * shape.kappa[None, :] * rel), 0.0)
+    rows = np.arange(len(element))
+    d_kappa[rows, element] += 1j * u * u * psi(1j * shape.kappa[element] * u, 1) * shape.unit[element]
+    d_log_l[rows, element] += u * tangent
+    d_theta = 1j * (points - z0)
+    full = np.concatenate((d_theta[:, None], d_kappa, d_log_l), axis=1)
+    normal_rows = (full[:-1] * np.conj(direction)[:, None]).real
+    tip = TIP_WEIGHT * full[-1]
+    return np.vstack((normal_rows, tip.real, tip.imag))
+
+
+def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
+    """Root mean square distance from the targets to their foot points on ``curve`` (unit).
+
+    The same distances :func:`refine` minimizes, before any step: a cheap way
+    to rank starting curves.
+    """
+    z0 = complex(curve.origin[0], curve.origin[1])
+    q = targets[:, 0] + 1j * targets[:, 1]
+    x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
+    shape = _Shape(z0, x, curve.n_arcs)
+    sigma = _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS + 2)
+    r, _ = _residuals(shape, q, q[-1], sigma)
+    return float(np.sqrt(np.mean(r[:-2] ** 2)))
+
+
+def refine(curve: ArcCurve, targets: np.ndarray, *, max_iter: int = 30, tol: float = 1e-2) -> RefineResult:
+    """Fit all of ``curve``'s parameters to the targets, keeping its origin and N.
+
+    Parameters
+    ----------
+    curve : ArcCurve
+        Starting curve; its origin is kept and should be ``targets[0]``.
+    targets : ndarray, shape (T, 2)
+        Points along the stroke in drawing order, evenly spaced in arclength;
+        the last one is where the tip should end.
+    max_iter : int
+        Largest number of Levenberg-Marquardt iterations.
+    tol : float
+        Stop when an accepted step lowers the cost by less than this fraction.
+
+    Returns
+    -------
+    RefineResult
+    """
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _refine(curve, targets, max_iter, tol)
+
+
+def _refine(curve: ArcCurve, targets: np.ndarray, max_iter: int, tol: float) -> RefineResult:
+    n = curve.n_arcs
+    z0 = complex(curve.origin[0], curve.origin[1])
+    q = targets[:, 0] + 1j * targets[:, 1]
+    tip = q[-1]
+    x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
+    shape = _Shape(z0, x, n)
+    fraction = np.linspace(0.0, 1.0, len(q))
+    sigma = _project(shape, q, fraction * shape.total, FOOT_STEPS + 2)
+    r, feet = _residuals(shape, q, tip, sigma)
+    cost = float(r @ r)
+    damping = 1e-3
+    iterations = 0
+    for iterations in range(1, max_iter + 1):
+        jac = jacobian(shape, z0, *feet)
+        element, u = feet[0], feet[1]
+        normal = jac.T @ jac
+        gradient = jac.T @ r
+        diag = np.diag(normal).copy()
+        diag = np.maximum(diag, 1e-12 * max(1.0, float(diag.max())))
+        accepted = False
+        while damping < 1e10:
+            step = np.linalg.solve(normal + damping * np.diag(diag), -gradient)
+            # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
+            size = max(abs(step[0]), float(np.max(np.abs(step[1 : n + 1]) * shape.lengths)),
+                       float(np.max(np.abs(step[n + 1 :]))))
+            if size > MAX_STEP:
+                step *= MAX_STEP / size
+            trial_x = x + step
+            trial = _Shape(z0, trial_x, n)
+            # keep each foot point at the same fraction of its element, then re-project
+            trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
+            trial_sigma = _project(trial, q, trial_sigma, FOOT_STEPS)
+            trial_r, trial_feet = _residuals(trial, q, tip, trial_sigma)
+            trial_cost = float(trial_r @ trial_r)
+            if np.isfinite(trial_cost) and trial_cost <= cost:
+                accepted = True
+                break
+            damping *= 6.0
+        if not accepted:
+            break
+        decrease = (cost - trial_cost) / max(cost, 1e-300)
+        x, shape, sigma, cost = trial_x, trial, trial_sigma, trial_cost
+        r, feet = trial_r, trial_feet
+        damping = max(damping * 0.3, 1e-9)
+        if decrease < tol:
+            break
+    rms = float(np.sqrt(np.mean(r[:-2] ** 2)))
+    result = ArcCurve(curve.origin, float(x[0]), x[1 : n + 1], np.exp(x[n + 1 :]))
+    return RefineResult(result, rms, iterations)

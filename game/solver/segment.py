@@ -1,0 +1,103 @@
+"""Segmentation of a curvature profile into exactly N constant pieces (dynamic programming).
+
+Paper section 5.1 (after Pei and Horng 1996): with ``c_0 .. c_{m-1}`` the
+curvature at samples evenly spaced in arclength, the best split of samples
+``0..i`` into ``p`` pieces is
+
+    M(i, p) = min_{k < i} M(k, p-1) + E(k, i),
+
+where a piece ``k..i`` (both ends included, neighbours share their gate
+sample) costs its least-squares misfit to a constant plus a penalty on short
+pieces. Prefix sums of ``c`` and ``c^2`` give every ``E(k, i)`` at once as an
+``(m, m)`` matrix; each layer ``p`` is then one broadcast add and one
+``argmin`` over ``k``: O(m^2 N) work in N numpy calls, no Python double loop.
+
+Two cost matrices are provided:
+
+- :func:`paper_costs`: the paper's ``E_fit + exp(-l/L)``, with the curvature
+  made dimensionless as ``c * L`` (the paper does not state its units; in
+  pixels the penalty would swamp the fit and the split would ignore shape).
+- :func:`ours_costs`: the misfit integrated over arclength (``ds``-weighted,
+  so it does not depend on the sampling) and the short-piece penalty scaled
+  by the curve's own curvature variance and by N, so one setting works for
+  any stroke and any N: ``penalty * var * exp(-l N / L)``.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .errors import SolverInputError
+
+#: Weight of the short-piece penalty in :func:`ours_costs`.
+SHORT_PIECE_PENALTY = 0.05
+
+
+def _misfits(c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``sum_{k..i} (c - mean)^2`` for every pair ``k <= i`` and the sample counts, both (m, m)."""
+    s1 = np.concatenate(([0.0], np.cumsum(c)))
+    s2 = np.concatenate(([0.0], np.cumsum(c * c)))
+    count = np.arange(1, len(c) + 1)[None, :] - np.arange(len(c))[:, None]
+    sum1 = s1[None, 1:] - s1[:-1, None]
+    sum2 = s2[None, 1:] - s2[:-1, None]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        misfit = sum2 - sum1 * sum1 / count
+    return np.maximum(misfit, 0.0), count
+
+
+def paper_costs(curvatures: np.ndarray, arclengths: np.ndarray) -> np.ndarray:
+    """The paper's piece cost ``E_fit(k, i) + exp(-l_ki / L)``, shape (m, m), row k, column i."""
+    length = float(arclengths[-1])
+    misfit, _ = _misfits(np.asarray(curvatures, dtype=float) * length)
+    piece = arclengths[None, :] - arclengths[:, None]
+    return misfit + np.exp(-piece / length)
+
+
+def ours_costs(curvatures: np.ndarray, arclengths: np.ndarray, n_pieces: int,
+               penalty: float = SHORT_PIECE_PENALTY) -> np.ndarray:
+    """Arclength-weighted misfit plus a scaled short-piece penalty, shape (m, m).
+
+    The misfit is ``int (c L - mean)^2 ds / L`` over the piece (dimensionless);
+    the penalty is ``penalty * V * exp(-l N / L)`` with ``V`` the misfit of the
+    whole curve as a single piece, so the balance does not change with the
+    stroke's size, its sampling or N.
+    """
+    length = float(arclengths[-1])
+    ds = length / (len(arclengths) - 1)
+    misfit, _ = _misfits(np.asarray(curvatures, dtype=float) * length)
+    misfit *= ds / length
+    scale = max(float(misfit[0, -1]), 1e-12)
+    piece = arclengths[None, :] - arclengths[:, None]
+    return misfit + penalty * scale * np.exp(-piece * n_pieces / length)
+
+
+def segment(costs: np.ndarray, n_pieces: int) -> np.ndarray:
+    """Gate sample indices of the cheapest split into exactly ``n_pieces`` pieces.
+
+    Parameters
+    ----------
+    costs : ndarray, shape (m, m)
+        ``costs[k, i]``: cost of one piece from sample k to sample i (k < i);
+        entries with ``k >= i`` are ignored.
+    n_pieces : int, 1 <= n_pieces <= m - 1
+
+    Returns
+    -------
+    ndarray of int, shape (n_pieces + 1,): 0 = g_0 < g_1 < ... < g_N = m - 1.
+    """
+    m = costs.shape[0]
+    if not 1 <= n_pieces <= m - 1:
+        raise SolverInputError(f"cannot split {m} samples into {n_pieces} pieces")
+    masked = np.where(np.triu(np.ones((m, m), dtype=bool), k=1), costs, np.inf)
+    best = np.full(m, np.inf)
+    best[0] = 0.0
+    choice = np.empty((n_pieces, m), dtype=np.intp)
+    for layer in range(n_pieces):
+        total = best[:, None] + masked
+        choice[layer] = np.argmin(total, axis=0)
+        best = total[choice[layer], np.arange(m)]
+    gates = np.empty(n_pieces + 1, dtype=np.intp)
+    gates[-1] = m - 1
+    for layer in range(n_pieces - 1, -1, -1):
+        gates[layer] = choice[layer, gates[layer + 1]]
+    return gates
