@@ -33,6 +33,8 @@ from .stroke import PreparedStroke, prepare_stroke, resample_polyline
 
 #: Hard upper bound on N: the dynamic program is O(m^2 N) with m >= 3 N.
 MAX_ARCS = 100
+#: Stroke length each arc needs (px): a 2 px arc is below what a player can see or draw.
+MIN_ARC_LENGTH = 2.0
 #: Samples of the curvature profile for the dynamic program (at least 3 N + 1).
 DP_SAMPLES = 150
 #: Targets along the stroke for the refinement.
@@ -74,11 +76,22 @@ def as_prepared(points) -> PreparedStroke:
 
 
 def max_arcs(points) -> int:
-    """Most arcs a stroke can carry: one per segment between distinct points, at most ``MAX_ARCS``."""
-    return min(len(as_prepared(points).raw) - 1, MAX_ARCS)
+    """Most arcs a stroke can carry: one per ``MIN_ARC_LENGTH`` of its length, at least 1, at most ``MAX_ARCS``.
+
+    The smooth curve, not the raw samples, carries the arcs, so a fast stroke
+    of 15 points can still take 20 arcs; what it cannot do is give each of
+    them a meaningful length.
+    """
+    return _capacity(as_prepared(points))
 
 
-def check_arcs(n_arcs, capacity: int, n_points: int) -> int:
+def _capacity(prepared: PreparedStroke) -> int:
+    return int(max(1, min(MAX_ARCS, math.floor(prepared.raw_length / MIN_ARC_LENGTH))))
+
+
+def check_arcs(n_arcs, prepared: PreparedStroke) -> int:
+    """``n_arcs`` as an int after checking ``1 <= n_arcs <= max_arcs``; SolverInputError otherwise."""
+    capacity = _capacity(prepared)
     if isinstance(n_arcs, bool) or not isinstance(n_arcs, numbers.Integral):
         raise SolverInputError(f"the number of arcs must be a whole number, not {n_arcs!r}")
     n = int(n_arcs)
@@ -86,24 +99,34 @@ def check_arcs(n_arcs, capacity: int, n_points: int) -> int:
         raise SolverInputError(f"the number of arcs must be at least 1, not {n}")
     if n > capacity:
         raise SolverInputError(
-            f"{n} arcs is more than this stroke can carry: at most {capacity} "
-            f"for {n_points} distinct points"
+            f"{n} arcs is more than this stroke can carry: at most {capacity} for its "
+            f"length of {prepared.raw_length:.4g} (one arc per {MIN_ARC_LENGTH:g})"
         )
     return n
 
 
-def _best_start(origin, gate_points, gate_angles, gate_arclengths, min_length, targets) -> ArcCurve:
-    """The better of two starts for the refinement, by distance to the targets.
+def _starts(origin, s, smooth, angles, gates, min_length):
+    """Two starting curves for one set of gates: floating tangents and intrinsic lengths."""
+    floating = floating_tangents(origin, smooth[gates], angles[gates], s[gates], min_length=min_length)
+    lengths = np.maximum(np.diff(s[gates]), min_length)
+    intrinsic = ArcCurve(origin, float(angles[gates[0]]), np.diff(angles[gates]) / lengths, lengths)
+    return floating, intrinsic
 
-    One is the floating-tangents reconstruction (gates matched in the least
-    squares sense); the other keeps the stroke's own piece lengths and
+
+def _best_start(origin, s, smooth, angles, gates, min_length, targets) -> ArcCurve:
+    """The best of four starts for the refinement, by distance to the targets.
+
+    For the gates of the segmentation and for evenly spaced gates, two
+    curves each: the floating-tangents reconstruction (gates matched in the
+    least-squares sense) and the one keeping the stroke's own piece lengths and
     turnings (``kappa_k = Delta_k / l_k``), which never distorts the lengths
-    when a piece is badly matched by one arc, as happens at small N.
+    when a piece is badly matched by one arc, as happens at small N. Ranking
+    costs one projection of the targets per candidate.
     """
-    floating = floating_tangents(origin, gate_points, gate_angles, gate_arclengths, min_length=min_length)
-    lengths = np.maximum(np.diff(gate_arclengths), min_length)
-    intrinsic = ArcCurve(origin, float(gate_angles[0]), np.diff(gate_angles) / lengths, lengths)
-    return min((floating, intrinsic), key=lambda curve: target_rms(curve, targets))
+    even = np.round(np.linspace(0, len(s) - 1, len(gates))).astype(np.intp)
+    candidates = _starts(origin, s, smooth, angles, gates, min_length) + _starts(
+        origin, s, smooth, angles, even, min_length)
+    return min(candidates, key=lambda curve: target_rms(curve, targets))
 
 
 def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
@@ -130,12 +153,12 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
     """
     prepared = as_prepared(points)
     raw = prepared.raw
-    n = check_arcs(n_arcs, min(len(raw) - 1, MAX_ARCS), len(raw))
+    n = check_arcs(n_arcs, prepared)
     s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
     gates = segment(ours_costs(curvatures, s, n), n)
     min_length = MIN_LENGTH_FRACTION * prepared.length / n
     targets = resample_polyline(raw, TARGETS)
-    initial = _best_start(raw[0], smooth[gates], angles[gates], s[gates], min_length, targets)
+    initial = _best_start(raw[0], s, smooth, angles, gates, min_length, targets)
     if not refined:
         return FitResult(initial, initial, gates, math.nan, 0)
     result = refine(initial, targets)

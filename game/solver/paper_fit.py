@@ -28,7 +28,7 @@ from __future__ import annotations
 import numpy as np
 
 from .curve import ArcCurve
-from .fit import DP_SAMPLES, as_prepared, check_arcs, max_arcs
+from .fit import DP_SAMPLES, as_prepared, check_arcs
 from .segment import paper_costs, segment
 
 #: Length given to an arc whose chord vanished (fraction of L).
@@ -96,14 +96,14 @@ def paper_fit(points, n_arcs: int) -> ArcCurve:
     Parameters
     ----------
     points : array-like, shape (n, 2), or PreparedStroke
-    n_arcs : int, ``1 <= N <= max_arcs(points)``
+    n_arcs : int, ``1 <= N <= fit.max_arcs(points)``
 
     Returns
     -------
     ArcCurve of N arcs; its origin is the floating ``p'_0``, not the stroke's start.
     """
     prepared = as_prepared(points)
-    n = check_arcs(n_arcs, max_arcs(prepared), len(prepared.raw))
+    n = check_arcs(n_arcs, prepared)
     s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
     gates = segment(paper_costs(curvatures, s), n)
     _, new_gates = lemma_tangents(smooth[gates], angles[gates])

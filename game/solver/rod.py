@@ -59,6 +59,15 @@ ROD_KEYS = (
 
 
 # ----------------------------------------------------------------- the core
+@lru_cache(maxsize=None)
+def _moment_basis(nodes: int) -> np.ndarray:
+    """``w_q x_q^j`` for j = 0..3 on ``[0, 1]``, shape (Q, 4), read-only."""
+    x, w = gauss_unit(nodes)
+    basis = w[:, None] * x[:, None] ** np.arange(4)
+    basis.setflags(write=False)
+    return basis
+
+
 def load_moments(
     theta0: np.ndarray,
     curvatures: np.ndarray,
@@ -70,7 +79,12 @@ def load_moments(
     """Per-element moments ``m_k,e = int_e u^k conj(f(s)) t(s) du`` of the load.
 
     ``f(s) = (L - s) gravity + tip_force`` is the resultant of the loads beyond
-    ``s``; ``u`` is the local arclength in element ``e``.
+    ``s``; ``u`` is the local arclength in element ``e``. With ``A_e = L - s_e``,
+    ``f = gravity (A_e - u) + tip_force`` is linear in ``u``, so
+    ``m_k,e = l^(k+1) (c_e p_k - conj(gravity) l p_(k+1))`` with
+    ``c_e = conj(gravity) A_e + conj(tip_force)`` and the arc moments
+    ``p_j = int_0^1 x^j exp(i (theta_e + kappa_e l_e x)) dx``, summed at the
+    Gauss nodes in one matrix product.
 
     Parameters
     ----------
@@ -88,20 +102,20 @@ def load_moments(
     lengths = np.asarray(lengths, dtype=float)
     curvatures = np.asarray(curvatures, dtype=float)
     q = nodes_needed(curvatures, lengths) if nodes is None else int(nodes)
-    x, w = gauss_unit(q)
+    x, _ = gauss_unit(q)
+    turn = curvatures * lengths
+    start_angle = np.asarray(theta0, dtype=float)[..., None] + np.cumsum(turn, axis=-1) - turn
+    arc = np.exp(1j * (start_angle[..., None] + turn[..., None] * x)) @ _moment_basis(q)  # (..., N, 4)
     ends = np.cumsum(lengths, axis=-1)
-    total = ends[..., -1:]
-    start_angle = np.asarray(theta0, dtype=float)[..., None] + np.cumsum(curvatures * lengths, axis=-1) - curvatures * lengths
-    u = lengths[..., None] * x  # (..., N, Q)
-    arm = (total - ends)[..., None] + (lengths[..., None] - u)  # L - s at every node
-    load = np.conj(np.asarray(gravity, dtype=complex))[..., None, None] * arm + np.conj(
-        np.asarray(tip_force, dtype=complex)
-    )[..., None, None]
-    weighted = (lengths[..., None] * w) * load * np.exp(1j * (start_angle[..., None] + curvatures[..., None] * u))
-    m0 = weighted.sum(axis=-1)
-    m1 = (weighted * u).sum(axis=-1)
-    m2 = (weighted * (u * u)).sum(axis=-1)
-    return np.stack((m0, m1, m2))
+    arm = ends[..., -1:] - ends + lengths
+    weight = np.conj(np.asarray(gravity, dtype=complex))[..., None]
+    constant = weight * arm + np.conj(np.asarray(tip_force, dtype=complex))[..., None]
+    powers = lengths[..., None] ** _POWERS  # l, l^2, l^3
+    moments = powers * (constant[..., None] * arc[..., :3] - (weight * lengths)[..., None] * arc[..., 1:])
+    return np.moveaxis(moments, -1, 0)
+
+
+_POWERS = np.arange(1, 4)
 
 
 def _beyond(m0: np.ndarray) -> np.ndarray:
@@ -177,7 +191,7 @@ def _vector(values: Any, name: str, size: int | None = None) -> np.ndarray:
         raise SolverInputError(f"{name} must be numbers") from None
     if size is not None and array.size != size:
         raise SolverInputError(f"{name} must hold {size} numbers, not {array.size}")
-    if not np.all(np.isfinite(array)):
+    if not np.isfinite(array).all():
         raise SolverInputError(f"{name} must be finite numbers")
     array.setflags(write=False)
     return array

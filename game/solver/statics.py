@@ -40,7 +40,7 @@ def _pair(values: Any, name: str) -> np.ndarray:
         array = np.array(values, dtype=float).reshape(-1)
     except (TypeError, ValueError):
         raise SolverInputError(f"{name} must be two numbers") from None
-    if array.shape != (2,) or not np.all(np.isfinite(array)):
+    if array.shape != (2,) or not np.isfinite(array).all():
         raise SolverInputError(f"{name} must be two finite numbers [x, y]")
     return array
 
