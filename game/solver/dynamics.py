@@ -46,7 +46,7 @@ _TRUNCATION = 1e-18
 
 # ------------------------------------------------------------ arc integrals
 def _series_terms(turn: float) -> int:
-    """Even number of Taylor terms with ``turn^n / n!`` below the truncation."""
+    """Number of Taylor terms (even) with ``turn^n / n!`` below the truncation."""
     n, term = 0, 1.0
     while term > _TRUNCATION or n < 4:
         n += 1
@@ -56,30 +56,33 @@ def _series_terms(turn: float) -> int:
 
 @lru_cache(maxsize=None)
 def _series_table(nodes: int, terms: int) -> np.ndarray:
-    """Coefficients (terms, 8 (Q + 1)) of the powers ``[Y^0, Y^2, ..., Y^1, Y^3, ...]``.
+    """Coefficients (terms / 2, 2 (3 (Q + 1) + 1)) of the even powers ``Y^(2m)``.
 
-    ``exp(i Y x) = sum_n (i Y)^n x^n / n!`` and
-    ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi = sum_n (i Y)^n x^(n+k+1) / (n! (n+k+1))``;
-    the columns are (quantity, point, real/imag) flattened so that the matmul's
-    output is a complex array viewed in place.
+    ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi = sum_n (i Y)^n x^(n+k+1) / (n! (n+k+1))``.
+    Even n give the real part, odd n the imaginary part; the odd powers are the
+    even ones times ``Y``, so one table of pairs (real from ``Y^(2m)``,
+    imaginary from ``Y^(2m+1)`` divided by ``Y``) serves both, and the matmul's
+    output is viewed in place as complex. Columns: ``I_0, I_1, I_2`` at the Q
+    nodes and at ``x = 1``, then ``I_3(1)``.
     """
     x, _ = gauss_unit(nodes)
     ends = np.append(x, 1.0)
-    table = np.zeros((terms, 4, ends.size, 2))
-    for n in range(terms):
-        unit = 1j**n / math.factorial(n)
-        values = [ends**n] + [ends ** (n + k + 1) / (n + k + 1) for k in range(3)]
-        for c, value in enumerate(values):
-            table[n, c, :, 0] = unit.real * value
-            table[n, c, :, 1] = unit.imag * value
-    order = np.concatenate((np.arange(0, terms, 2), np.arange(1, terms, 2)))
-    table = np.ascontiguousarray(table[order].reshape(terms, -1))
+    points = [(k, ends) for k in range(3)] + [(3, np.ones(1))]
+    table = np.zeros((terms // 2, 3 * ends.size + 1, 2))
+    for m in range(terms // 2):
+        for part, n in enumerate((2 * m, 2 * m + 1)):
+            sign = (-1.0) ** m
+            column = 0
+            for k, at in points:
+                table[m, column : column + at.size, part] = sign * at ** (n + k + 1) / ((n + k + 1) * math.factorial(n))
+                column += at.size
+    table = table.reshape(terms // 2, -1)
     table.setflags(write=False)
     return table
 
 
-def arc_integrals(turn: np.ndarray, nodes: int) -> np.ndarray:
-    """Tangent factor and partial arc integrals at the nodes and the end of every element.
+def arc_integrals(turn: np.ndarray, nodes: int) -> tuple[np.ndarray, np.ndarray]:
+    """Partial arc integrals at the nodes and the end of every element.
 
     Parameters
     ----------
@@ -88,10 +91,10 @@ def arc_integrals(turn: np.ndarray, nodes: int) -> np.ndarray:
 
     Returns
     -------
-    complex ndarray, shape (B, N, 4, Q + 1)
-        ``[exp(i Y x), I_0(x), I_1(x), I_2(x)]`` with
-        ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi``, at ``x`` = the Q Gauss nodes
-        of ``[0, 1]``, then ``x = 1``.
+    partial : complex ndarray, shape (B, N, 3, Q + 1)
+        ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi`` for ``k = 0, 1, 2`` at ``x`` =
+        the Q Gauss nodes of ``[0, 1]``, then ``x = 1``.
+    third : complex ndarray, shape (B, N), ``I_3(1)``.
 
     Notes
     -----
@@ -105,14 +108,17 @@ def arc_integrals(turn: np.ndarray, nodes: int) -> np.ndarray:
         x, _ = gauss_unit(nodes)
         ends = np.append(x, 1.0)
         z = 1j * turn[..., None] * ends
-        values = (np.exp(z), ends * psi(z, 0), ends**2 * psi(z, 1), ends**3 * psi(z, 2))
-        return np.stack(values, axis=-2)
+        partial = np.stack([ends ** (k + 1) * psi(z, k) for k in range(3)], axis=-2)
+        one = 1j * turn
+        # I_3 = (e^z - 3 I_2) / z, exact for |z| > pi
+        return partial, (np.exp(one) - 3.0 * partial[..., 2, -1]) / one
     terms = _series_terms(largest)
     rows = turn.reshape(-1, 1)
     even = (rows * rows) ** np.arange(terms // 2)
-    powers = np.concatenate((even, even * rows), axis=1)
-    values = (powers @ _series_table(nodes, terms)).view(complex)
-    return values.reshape(*turn.shape, 4, nodes + 1)
+    values = (even @ _series_table(nodes, terms)).reshape(rows.shape[0], -1, 2)
+    values[:, :, 1] *= rows
+    values = values.view(complex).reshape(*turn.shape, -1)
+    return values[..., :-1].reshape(*turn.shape, 3, nodes + 1), values[..., -1]
 
 
 # ------------------------------------------------------------- value types
@@ -401,100 +407,98 @@ def assemble(
     rho_s = model.rho_s
     n_nodes = nodes_needed(q, lengths) if nodes is None else int(nodes)
     x, wq = gauss_unit(n_nodes)
+    index = np.arange(model.n_arcs)
 
     turn = q * lengths
     start = clamp.angle[:, None] + np.cumsum(turn, axis=1) - turn
-    eps = np.exp(1j * start)
-    arcs = arc_integrals(turn, n_nodes)  # (B, N, 4, Q+1)
-    scaled = arcs[:, :, 1:, :] * (eps * lengths)[:, :, None, None]
-    scaled[:, :, 1:, :] *= lengths[:, :, None, None]
-    scaled[:, :, 2, :] *= lengths[:, :, None]
+    partial, third = arc_integrals(turn, n_nodes)
+    # eps l^(k+1) I_k: chord-like integrals int_0^u v^k t dv in world orientation
+    scale = np.exp(1j * start) * lengths
+    powers = np.stack((scale, scale * lengths, scale * lengths * lengths), axis=2)
+    scaled = partial * powers[:, :, :, None]
     chord = scaled[:, :, 0, -1]
     gate_next = np.cumsum(chord, axis=1)  # r_{e+1} - r0
     tip = gate_next[:, -1]
     rho = (gate_next - chord)[:, :, None] + scaled[:, :, 0, :-1]  # (B, N, Q)
     own = 1j * scaled[:, :, 1, :-1]
-    d = 1j * lengths * gate_next - 1j * scaled[:, :, 1, -1]
+    d = 1j * (lengths * gate_next - scaled[:, :, 1, -1])
     tip_jac = 1j * lengths * tip[:, None] - d
 
-    # per-element node sums, then the suffix sums over the elements beyond
-    wl = lengths[:, :, None] * wq
-    sum_rho_e = np.sum(rho * wl, axis=2)
-    sum_rho2_e = np.sum((rho.real**2 + rho.imag**2) * wl, axis=2)
-    sum_own_e = np.sum(own * wl, axis=2)
-    sum_own2_e = np.sum((own.real**2 + own.imag**2) * wl, axis=2)
-    cross_e = np.sum((rho.real * own.imag - rho.imag * own.real) * wl, axis=2)
+    # per-element node sums (weights l w), then suffix sums over the elements beyond
+    sum_rho_e = (rho @ wq) * lengths
+    squares = np.stack(
+        (
+            rho.real * rho.real + rho.imag * rho.imag,
+            own.real * own.real + own.imag * own.imag,
+            rho.real * own.imag - rho.imag * own.real,
+        ),
+        axis=2,
+    )
+    sum_rho2_e, sum_own2_e, cross_e = np.moveaxis((squares @ wq) * lengths[:, :, None], 2, 0)
+    sum_own_e = (own @ wq) * lengths
     alpha = _beyond(sum_rho2_e)
     beta = 1j * _beyond(sum_rho_e)
     gamma = _beyond(lengths)
     red = beta.real * d.real + beta.imag * d.imag
     swing = lengths * alpha - red + cross_e
     mean_jac = gamma * d - lengths * beta - sum_own_e
-    diagonal = lengths * lengths * alpha - 2.0 * lengths * red + gamma * (d.real**2 + d.imag**2) + sum_own2_e
     left = np.stack((lengths, d.real, d.imag), axis=2)
     right = np.stack((swing, mean_jac.real, mean_jac.imag), axis=1)
     upper = np.where(_upper(model.n_arcs), left @ right, 0.0)
     mass = upper + np.swapaxes(upper, 1, 2)
-    index = np.arange(model.n_arcs)
-    mass[:, index, index] = diagonal
+    mass[:, index, index] = lengths * (lengths * alpha - 2.0 * red) + gamma * (d.real**2 + d.imag**2) + sum_own2_e
     mass *= rho_s[:, None, None]
 
-    r0_vel = _complex(clamp.velocity)
-    r0_acc = _complex(clamp.acceleration)
+    r0_vel = clamp.velocity[:, 0] + 1j * clamp.velocity[:, 1]
+    g_eff = (model.gravity[:, 0] - clamp.acceleration[:, 0]) + 1j * (model.gravity[:, 1] - clamp.acceleration[:, 1])
+    loads = model.tip_load if tip_force is None else model.tip_load + tip_force
     w0, a0 = clamp.angular_velocity, clamp.angular_acceleration
-    g_eff = _complex(model.gravity) - r0_acc
-    load = _complex(model.tip_load) if tip_force is None else _complex(model.tip_load + tip_force)
+
+    ei_l = model.ei[:, None] * lengths
+    force = (
+        tip_jac.real * loads[:, 0:1]
+        + tip_jac.imag * loads[:, 1:2]
+        - rho_s[:, None] * (mean_jac.real * g_eff.real[:, None] + mean_jac.imag * g_eff.imag[:, None] + a0[:, None] * swing)
+        - ei_l * (q - model.natural_curvatures + model.damping[:, None] * v)
+    )
 
     # centripetal: theta' = c0 + c1 u inside element e
-    c1 = v
     c0 = w0[:, None] + np.cumsum(lengths * v, axis=1) - lengths * v
-    if np.any(c0) or np.any(c1):
-        swept = (
-            (c0 * c0)[:, :, None] * scaled[:, :, 0, :]
-            + (2.0 * c0 * c1)[:, :, None] * scaled[:, :, 1, :]
-            + (c1 * c1)[:, :, None] * scaled[:, :, 2, :]
-        )
+    if np.any(c0) or np.any(v):
+        swept = np.einsum("bnk,bnkq->bnq", np.stack((c0 * c0, 2.0 * c0 * v, v * v), axis=2), scaled)
         sigma = (np.cumsum(swept[:, :, -1], axis=1) - swept[:, :, -1])[:, :, None] + swept[:, :, :-1]
-        sigma_e = np.sum(sigma * wl, axis=2)
-        rho_x_sigma_e = np.sum((rho.real * sigma.imag - rho.imag * sigma.real) * wl, axis=2)
-        own_sigma_e = np.sum((own.real * sigma.real + own.imag * sigma.imag) * wl, axis=2)
+        sigma_e = (sigma @ wq) * lengths
+        pairs = np.stack(
+            (rho.real * sigma.imag - rho.imag * sigma.real, own.real * sigma.real + own.imag * sigma.imag), axis=2
+        )
+        rho_x_sigma_e, own_sigma_e = np.moveaxis((pairs @ wq) * lengths[:, :, None], 2, 0)
         beyond_sigma = _beyond(sigma_e)
-        centripetal = (
+        force += rho_s[:, None] * (
             lengths * _beyond(rho_x_sigma_e) - (d.real * beyond_sigma.real + d.imag * beyond_sigma.imag) + own_sigma_e
         )
         sum_sigma = sigma_e.sum(axis=1)
         moment_sigma = rho_x_sigma_e.sum(axis=1)
     else:
-        centripetal = np.zeros_like(q)
         sum_sigma = np.zeros(q.shape[0], dtype=complex)
         moment_sigma = np.zeros(q.shape[0])
 
-    ei_l = model.ei[:, None] * lengths
-    nu = model.drag
-    force = (
-        rho_s[:, None] * (centripetal - (mean_jac.real * g_eff.real[:, None] + mean_jac.imag * g_eff.imag[:, None]))
-        - rho_s[:, None] * a0[:, None] * swing
-        - ei_l * (q - model.natural_curvatures)
-        - model.damping[:, None] * ei_l * v
-        + (tip_jac.real * load.real[:, None] + tip_jac.imag * load.imag[:, None])
-    )
     damping = np.zeros_like(mass)
     damping[:, index, index] = model.damping[:, None] * ei_l
+    nu = model.drag
     if np.any(nu):
         drag_matrix = (nu / rho_s)[:, None, None] * mass
-        damping = damping + drag_matrix
-        clamp_drag = -(mean_jac.real * r0_vel.real[:, None] + mean_jac.imag * r0_vel.imag[:, None]) + w0[:, None] * swing
-        force = force - nu[:, None] * clamp_drag - np.einsum("bij,bj->bi", drag_matrix, v)
+        damping += drag_matrix
+        clamp_drag = w0[:, None] * swing - (mean_jac.real * r0_vel.real[:, None] + mean_jac.imag * r0_vel.imag[:, None])
+        force -= nu[:, None] * clamp_drag + (drag_matrix @ v[:, :, None])[:, :, 0]
 
     hessian = None
     if stiffness:
-        arm = (gamma[:, :, None] + lengths[:, :, None] * (1.0 - x))  # L - s at the nodes
-        resultant = (rho_s * np.conj(g_eff))[:, None, None] * arm + np.conj(load)[:, None, None]
-        tangent = arcs[:, :, 0, :-1] * eps[:, :, None]
-        weighted = resultant * tangent * wl
-        u = lengths[:, :, None] * x
-        moments = np.stack((weighted.sum(axis=2), (weighted * u).sum(axis=2), (weighted * (u * u)).sum(axis=2)))
-        hessian = load_hessian(moments, lengths)
+        # tangent moments tau_k = int_e u^k t du = eps l^(k+1) I_k(1), k = 0..3
+        tau = np.concatenate((scaled[:, :, :, -1], (powers[:, :, 2] * lengths * third)[:, :, None]), axis=2)
+        reach = (gamma + lengths)[:, :, None]
+        weight = (rho_s * np.conj(g_eff))[:, None, None]
+        moments = weight * (reach * tau[:, :, :3] - tau[:, :, 1:]) + (loads[:, 0] - 1j * loads[:, 1])[:, None, None] * tau[:, :, :3]
+        hessian = load_hessian(np.moveaxis(moments, 2, 0), lengths)
         hessian[:, index, index] += ei_l
 
     return Assembly(
