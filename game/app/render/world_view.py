@@ -13,8 +13,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from game.solver.curve import ArcCurve
-
 from ..camera import Camera
 from . import ui
 from .level_view import draw_anchor, draw_character
@@ -50,15 +48,6 @@ class View:
     attempt_tick: int
 
 
-def rope_shape(rope) -> ArcCurve:
-    """The rope's current centre line as a curve: clamp pose now, curvatures now."""
-    clamp = rope.clamp
-    body = clamp.body
-    origin = body.local_to_world(clamp.local_point)
-    lengths = rope.rod.curve.lengths
-    return ArcCurve((origin.x, origin.y), float(body.angle) + clamp.local_angle, rope.curvatures, lengths)
-
-
 def capture(world, previous: View | None = None) -> View:
     """Read ``world`` into a :class:`View` (``previous`` keeps the facing when standing still)."""
     body = world.character
@@ -72,7 +61,7 @@ def capture(world, previous: View | None = None) -> View:
         old = before.get(index)
         rest = old.rest if old is not None and old.rod is rod else rod.curve.sample(ROPE_SAMPLES)
         ratio = rod.ei / rod.ei_min_exact if rod.ei_min_exact > 0 else float("inf")
-        ropes.append(RopeView(index, rod, rope_shape(rope).sample(ROPE_SAMPLES), rest, index in world.links, ratio))
+        ropes.append(RopeView(index, rod, rope.shape().sample(ROPE_SAMPLES), rest, index in world.links, ratio))
     return View(np.array((body.position.x, body.position.y)), facing, anchors, tuple(ropes), world.phase,
                 world.attempt_tick)
 
