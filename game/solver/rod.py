@@ -34,7 +34,7 @@ closed form. All core functions broadcast over leading batch axes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property, lru_cache
 from typing import Any, Mapping
 
@@ -100,18 +100,22 @@ def load_moments(
     complex ndarray, shape (3, ..., N)
     """
     lengths = np.asarray(lengths, dtype=float)
-    curvatures = np.asarray(curvatures, dtype=float)
-    q = nodes_needed(curvatures, lengths) if nodes is None else int(nodes)
+    turn = np.asarray(curvatures, dtype=float) * lengths
+    q = nodes_needed(turn, 1.0) if nodes is None else int(nodes)
     x, _ = gauss_unit(q)
-    turn = curvatures * lengths
-    start_angle = np.asarray(theta0, dtype=float)[..., None] + np.cumsum(turn, axis=-1) - turn
+    start_angle = np.cumsum(turn, axis=-1)
+    start_angle -= turn
+    start_angle += np.asarray(theta0, dtype=float)[..., None]
     arc = np.exp(1j * (start_angle[..., None] + turn[..., None] * x)) @ _moment_basis(q)  # (..., N, 4)
     ends = np.cumsum(lengths, axis=-1)
-    arm = ends[..., -1:] - ends + lengths
-    weight = np.conj(np.asarray(gravity, dtype=complex))[..., None]
-    constant = weight * arm + np.conj(np.asarray(tip_force, dtype=complex))[..., None]
-    powers = lengths[..., None] ** _POWERS  # l, l^2, l^3
-    moments = powers * (constant[..., None] * arc[..., :3] - (weight * lengths)[..., None] * arc[..., 1:])
+    arm = ends[..., -1:] - ends
+    arm += lengths
+    weight = np.conj(gravity)
+    tip = np.conj(tip_force)
+    if np.ndim(weight) or np.ndim(tip):
+        weight, tip = np.asarray(weight)[..., None], np.asarray(tip)[..., None]
+    constant = weight * arm + tip
+    moments = lengths[..., None] ** _POWERS * (constant[..., None] * arc[..., :3] - (weight * lengths)[..., None] * arc[..., 1:])
     return np.moveaxis(moments, -1, 0)
 
 
@@ -120,17 +124,7 @@ _POWERS = np.arange(1, 4)
 
 def _beyond(m0: np.ndarray) -> np.ndarray:
     """``sum_{e > i} m0_e`` for every i, shape of ``m0``."""
-    total = m0.sum(axis=-1, keepdims=True)
-    return total - np.cumsum(m0, axis=-1)
-
-
-def load_gradient(moments: np.ndarray, lengths: np.ndarray) -> np.ndarray:
-    """``-int a_i f . n ds`` (energy unit x unit), shape (..., N), from :func:`load_moments`.
-
-    ``f . n = -Im(conj(f) t)``; ``a_i = l_i`` beyond element i and ``u`` inside.
-    """
-    m0, m1, _ = moments
-    return np.imag(np.asarray(lengths) * _beyond(m0) + m1)
+    return m0.sum(axis=-1, keepdims=True) - np.cumsum(m0, axis=-1)
 
 
 @lru_cache(maxsize=64)
@@ -139,22 +133,48 @@ def _pair_index(n: int) -> tuple[np.ndarray, np.ndarray]:
     return np.minimum.outer(ar, ar), np.maximum.outer(ar, ar)
 
 
-def load_hessian(moments: np.ndarray, lengths: np.ndarray) -> np.ndarray:
-    """``int a_i a_j f . t ds``, shape (..., N, N), from :func:`load_moments`.
+def load_terms(moments: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The load's gradient and Hessian from :func:`load_moments`.
 
-    For ``i < j`` only nodes in element ``j`` and beyond see both levers:
-    ``l_i (l_j sum_{e>j} m0_e + m1_j)``; on the diagonal ``l_i^2 sum_{e>i} m0_e + m2_i``.
+    With ``a_i = l_i`` beyond element i, ``u`` inside it and 0 before, and
+    ``b_i = sum_{e>i} m0_e``:
+
+    - gradient ``-int a_i f . n ds = Im(l_i b_i + m1_i)`` (``f . n = -Im(conj(f) t)``),
+    - Hessian ``int a_i a_j f . t ds``: for ``i < j`` only element ``j`` and those
+      beyond see both levers, ``l_i Re(l_j b_j + m1_j)``; on the diagonal
+      ``l_i^2 Re(b_i) + Re(m2_i)``.
+
+    Parameters
+    ----------
+    moments : complex (3, ..., N)
+    lengths : (..., N)
+
+    Returns
+    -------
+    gradient : (..., N), force x unit^2
+    hessian : (..., N, N), symmetric, force x unit^3
     """
     m0, m1, m2 = moments
     lengths = np.asarray(lengths, dtype=float)
-    beyond = np.real(_beyond(m0))
-    reach = lengths * beyond + np.real(m1)
-    lo, hi = _pair_index(lengths.shape[-1])
-    hessian = lengths[..., lo] * reach[..., hi]
-    diagonal = lengths * lengths * beyond + np.real(m2)
+    beyond = _beyond(m0)
+    reach = lengths * beyond + m1
     n = lengths.shape[-1]
-    hessian[..., np.arange(n), np.arange(n)] = diagonal
-    return hessian
+    lo, hi = _pair_index(n)
+    hessian = lengths[..., lo] * reach.real[..., hi]
+    diagonal = hessian.reshape(hessian.shape[:-2] + (n * n,))[..., :: n + 1]
+    diagonal[...] = lengths * lengths * beyond.real + m2.real
+    return reach.imag, hessian
+
+
+def load_gradient(moments: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """The load's gradient ``-int a_i f . n ds``, shape (..., N); see :func:`load_terms`."""
+    m0, m1, _ = moments
+    return np.imag(np.asarray(lengths, dtype=float) * _beyond(m0) + m1)
+
+
+def load_hessian(moments: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    """The load's Hessian ``int a_i a_j f . t ds``, shape (..., N, N); see :func:`load_terms`."""
+    return load_terms(moments, lengths)[1]
 
 
 def swept_integral(theta0: np.ndarray, curvatures: np.ndarray, lengths: np.ndarray) -> np.ndarray:
@@ -267,6 +287,23 @@ class Rod:
         set_(self, "ei_min_exact", _threshold(self.ei_min_exact, "ei_min_exact"))
         set_(self, "ei_min_paper", _threshold(self.ei_min_paper, "ei_min_paper"))
 
+    @classmethod
+    def _validated(cls, curve: ArcCurve, ei: float, rho_s: float, gravity: np.ndarray, natural_curvatures: np.ndarray,
+                   tip_force: np.ndarray, ei_min_exact: float, ei_min_paper: float) -> "Rod":
+        """A rod from values the caller has already checked (the statics' fast path).
+
+        ``__post_init__`` would re-validate every field, a fifth of the time of
+        :func:`~game.solver.statics.rest_rod` at N = 10; the arrays are made
+        read-only here as it would.
+        """
+        rod = object.__new__(cls)
+        for array in (gravity, natural_curvatures, tip_force):
+            array.setflags(write=False)
+        values = (curve, ei, rho_s, gravity, natural_curvatures, tip_force, ei_min_exact, ei_min_paper)
+        for name, value in zip(_FIELD_NAMES, values):
+            object.__setattr__(rod, name, value)
+        return rod
+
     # ------------------------------------------------------------ physics
     @property
     def n_arcs(self) -> int:
@@ -319,7 +356,7 @@ class Rod:
         moments = self._moments(kappa, self.rho_s * self._complex(self.gravity), self._complex(self.tip_force))
         hessian = load_hessian(moments, lengths)
         n = self.n_arcs
-        hessian[..., np.arange(n), np.arange(n)] += self.ei * lengths
+        hessian.reshape(hessian.shape[:-2] + (n * n,))[..., :: n + 1] += self.ei * lengths
         return hessian
 
     def hessian_parts(self, kappa: Any) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -382,3 +419,6 @@ class Rod:
             ei_min_exact=data["ei_min_exact"],
             ei_min_paper=data["ei_min_paper"],
         )
+
+
+_FIELD_NAMES = tuple(f.name for f in fields(Rod))

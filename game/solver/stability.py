@@ -52,13 +52,42 @@ def stiffness_thresholds(load_hessian: np.ndarray, lengths: np.ndarray) -> tuple
     (exact, paper) : floats >= 0, force x unit^2; ``exact <= paper`` up to round-off.
     """
     lengths = np.asarray(lengths, dtype=float)
+    n = lengths.size
     root = np.sqrt(lengths)
     # one eigvalsh call for both spectra: half the fixed cost at game sizes
-    spectra = np.linalg.eigvalsh(np.stack((load_hessian / np.multiply.outer(root, root), load_hessian)))
+    both = np.empty((2, n, n))
+    np.divide(load_hessian, np.multiply.outer(root, root), out=both[0])
+    both[1] = load_hessian
+    spectra = np.linalg.eigvalsh(both)
+    lowest, highest = spectra[:, 0], spectra[:, -1]
     # a negative eigenvalue at the round-off level of the spectrum is a zero one
-    noise = _ROUND_OFF * lengths.size * np.abs(spectra).max(axis=1)
-    softest = np.where(spectra[:, 0] < -noise, spectra[:, 0], 0.0)
-    return -float(softest[0]), -float(softest[1]) / float(lengths.min())
+    noise = _ROUND_OFF * n * np.maximum(-lowest, highest)
+    exact = -lowest[0] if lowest[0] < -noise[0] else 0.0
+    paper = -lowest[1] / lengths.min() if lowest[1] < -noise[1] else 0.0
+    return float(exact), float(paper)
+
+
+def batch_stiffness_thresholds(load_hessian: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`stiffness_thresholds` of B rests at once (one batched eigvalsh).
+
+    Parameters
+    ----------
+    load_hessian : (B, N, N)
+    lengths : (B, N)
+
+    Returns
+    -------
+    (exact, paper) : arrays of shape (B,)
+    """
+    lengths = np.asarray(lengths, dtype=float)
+    n = lengths.shape[-1]
+    root = np.sqrt(lengths)
+    both = np.concatenate((load_hessian / (root[:, :, None] * root[:, None, :]), load_hessian))
+    spectra = np.linalg.eigvalsh(both).reshape(2, -1, n)
+    lowest, highest = spectra[..., 0], spectra[..., -1]
+    noise = _ROUND_OFF * n * np.maximum(-lowest, highest)
+    softest = np.where(lowest < -noise, lowest, 0.0)
+    return -softest[0] + 0.0, -softest[1] / lengths.min(axis=-1) + 0.0
 
 
 @dataclass(frozen=True)

@@ -23,14 +23,20 @@ the same rope drawn straight up against gravity would just stand.
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 
 from .curve import as_curve
 from .errors import SolverInputError
-from .rod import Rod, load_gradient, load_hessian, load_moments
-from .stability import MassLimits, default_stiffness_floor, mass_limits, stiffness_thresholds
+from .rod import Rod, load_hessian, load_moments, load_terms
+from .stability import (
+    MassLimits,
+    batch_stiffness_thresholds,
+    default_stiffness_floor,
+    mass_limits,
+    stiffness_thresholds,
+)
 
 BOUNDS = ("exact", "paper")
 
@@ -80,7 +86,8 @@ def rest_rod(
         whether its rest is stable (``Rod.stable``); ``margin`` and ``bound`` are
         then unused.
     margin : float
-        Default ``ei = margin * max(threshold, floor)`` (see module docstring), > 0.
+        Default ``ei = margin * threshold``, or ``margin * floor`` when the threshold
+        is 0 (see module docstring); > 0.
     bound : {"exact", "paper"}
         Which threshold the default stiffness uses.
     tip_force : (2,) float, optional
@@ -107,20 +114,84 @@ def rest_rod(
     moments = load_moments(
         curve.theta0, kappa, lengths, rho_s * complex(gravity[0], gravity[1]), complex(tip[0], tip[1])
     )
-    exact, paper = stiffness_thresholds(load_hessian(moments, lengths), lengths)
+    gradient, hessian = load_terms(moments, lengths)
+    exact, paper = stiffness_thresholds(hessian, lengths)
     if ei is None:
-        margin = _positive(margin, "margin")
-        floor = default_stiffness_floor(
-            curve.total_length, rho_s * math.hypot(gravity[0], gravity[1]), math.hypot(tip[0], tip[1])
-        )
         threshold = exact if bound == "exact" else paper
-        ei = margin * (threshold if threshold > 0.0 else floor)
-        if not ei > 0.0:
-            raise SolverInputError("no gravity and no tip load: every stiffness rests in the curve, give ei")
+        ei = float(_default_stiffness(threshold, curve.total_length, rho_s, gravity, tip, margin))
     else:
         ei = _positive(ei, "ei")
-    natural = kappa + load_gradient(moments, lengths) / (ei * lengths)
-    return Rod(curve, ei, rho_s, gravity, natural, tip, exact, paper)
+    natural = kappa + gradient / (ei * lengths)
+    if not np.isfinite(natural).all():
+        raise SolverInputError(f"ei = {ei!r} is too small for these loads: the natural curvatures overflow")
+    return Rod._validated(curve, ei, rho_s, gravity, natural, tip, exact, paper)
+
+
+def _default_stiffness(threshold, total_length, rho_s, gravity, tip, margin):
+    """``margin * threshold``, or ``margin * floor`` where the threshold is 0 (scalars or arrays)."""
+    margin = _positive(margin, "margin")
+    weight = rho_s * math.hypot(gravity[0], gravity[1])
+    floor = default_stiffness_floor(total_length, weight, math.hypot(tip[0], tip[1]))
+    ei = margin * np.where(threshold > 0.0, threshold, floor)
+    if not np.all(ei > 0.0):
+        raise SolverInputError("no gravity and no tip load: every stiffness rests in the curve, give ei")
+    return ei
+
+
+def rest_rods(
+    curves: Sequence[Any],
+    rho_s: float,
+    gravity: Any,
+    *,
+    ei: float | None = None,
+    margin: float = 1.5,
+    bound: str = "exact",
+    tip_force: Any = None,
+) -> list[Rod]:
+    """:func:`rest_rod` of many curves at once, batched by element count.
+
+    Same parameters as :func:`rest_rod`, shared by every curve; the result is
+    the same as calling it curve by curve (to round-off: the node count is
+    chosen per batch), for a fraction of the time per rope when many ropes are
+    made at once (a head of strands, a level's ropes).
+
+    Returns
+    -------
+    list of Rod, in the order of ``curves``
+    """
+    curves = [as_curve(curve) for curve in curves]
+    rho_s = _positive(rho_s, "rho_s")
+    gravity = _pair(gravity, "gravity")
+    tip = np.zeros(2) if tip_force is None else _pair(tip_force, "tip_force")
+    if bound not in BOUNDS:
+        raise SolverInputError(f"bound must be 'exact' or 'paper', not {bound!r}")
+    if ei is not None:
+        ei = _positive(ei, "ei")
+    rods: list[Rod | None] = [None] * len(curves)
+    groups: dict[int, list[int]] = {}
+    for index, curve in enumerate(curves):
+        groups.setdefault(curve.n_arcs, []).append(index)
+    for members in groups.values():
+        batch = [curves[i] for i in members]
+        lengths = np.stack([c.lengths for c in batch])
+        kappa = np.stack([c.curvatures for c in batch])
+        theta0 = np.array([c.theta0 for c in batch])
+        moments = load_moments(theta0, kappa, lengths, rho_s * complex(gravity[0], gravity[1]), complex(tip[0], tip[1]))
+        gradient, hessian = load_terms(moments, lengths)
+        exact, paper = batch_stiffness_thresholds(hessian, lengths)
+        if ei is None:
+            stiffness = _default_stiffness(exact if bound == "exact" else paper, lengths.sum(axis=1), rho_s, gravity, tip, margin)
+        else:
+            stiffness = np.full(len(batch), ei)
+        natural = kappa + gradient / (stiffness[:, None] * lengths)
+        if not np.isfinite(natural).all():
+            raise SolverInputError(f"ei = {ei!r} is too small for these loads: the natural curvatures overflow")
+        for row, index in enumerate(members):
+            rods[index] = Rod._validated(
+                curves[index], float(stiffness[row]), rho_s, gravity.copy(), natural[row], tip.copy(),
+                float(exact[row]), float(paper[row]),
+            )
+    return rods
 
 
 def rho_s_limits(curve: Any, ei: float, gravity: Any, *, tip_force: Any = None) -> MassLimits:

@@ -14,7 +14,7 @@ from game.solver.curve import ArcCurve
 from game.solver.errors import SolverInputError
 from game.solver.rod import Rod
 from game.solver.stability import SELF_WEIGHT_BUCKLING, TIP_LOAD_BUCKLING, default_stiffness_floor
-from game.solver.statics import rho_s_limits
+from game.solver.statics import rest_rods, rho_s_limits
 from tests.solver.test_rod import quad_load_gradient, random_rod
 
 DIRECTIONS = [2 * math.pi * k / 12 for k in range(12)]
@@ -138,6 +138,20 @@ def test_stiffer_rods_need_less_natural_curvature():
     soft = rest_rod(curve, 1.0, [0.0, -9.81])
     stiff = rest_rod(curve, 1.0, [0.0, -9.81], ei=10 * soft.ei)
     assert np.allclose(stiff.natural_curvatures - curve.curvatures, (soft.natural_curvatures - curve.curvatures) / 10)
+
+
+def test_batched_rests_equal_single_ones():
+    mixed = curves(9, seed=50, n_max=6) + [ArcCurve([0, 0], -math.pi / 2, [0.0, 0.0], [1.0, 1.0])]
+    for options in ({}, {"bound": "paper", "margin": 2.0}, {"ei": 3.0, "tip_force": [0.5, -1.0]}):
+        batch = rest_rods(mixed, 0.9, [0.2, -9.81], **options)
+        for curve, rod in zip(mixed, batch):
+            single = rest_rod(curve, 0.9, [0.2, -9.81], **options)
+            assert rod.curve is curve or rod.curve == curve
+            assert rod.ei == pytest.approx(single.ei, rel=1e-12)
+            assert rod.ei_min_exact == pytest.approx(single.ei_min_exact, rel=1e-12, abs=1e-300)
+            assert rod.ei_min_paper == pytest.approx(single.ei_min_paper, rel=1e-12, abs=1e-300)
+            assert np.allclose(rod.natural_curvatures, single.natural_curvatures, rtol=1e-12, atol=1e-12)
+            assert np.array_equal(rod.tip_force, single.tip_force)
 
 
 # ----------------------------------------------------------- analytic rods
