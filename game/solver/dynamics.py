@@ -339,6 +339,14 @@ def _beyond(per_element: np.ndarray) -> np.ndarray:
     return per_element.sum(axis=-1, keepdims=True) - np.cumsum(per_element, axis=-1)
 
 
+_POWERS = np.arange(3)
+
+
+def _node_sum(values: np.ndarray, weights: np.ndarray) -> np.ndarray:
+    """Quadrature over each element's nodes: (B, N, Q) values, (B, N, Q) weights -> (B, N)."""
+    return (values * weights).sum(axis=2)
+
+
 @lru_cache(maxsize=None)
 def _upper(n: int) -> np.ndarray:
     mask = np.triu(np.ones((n, n), dtype=bool), k=1)
@@ -414,7 +422,7 @@ def assemble(
     partial, third = arc_integrals(turn, n_nodes)
     # eps l^(k+1) I_k: chord-like integrals int_0^u v^k t dv in world orientation
     scale = np.exp(1j * start) * lengths
-    powers = np.stack((scale, scale * lengths, scale * lengths * lengths), axis=2)
+    powers = scale[:, :, None] * lengths[:, :, None] ** _POWERS
     scaled = partial * powers[:, :, :, None]
     chord = scaled[:, :, 0, -1]
     gate_next = np.cumsum(chord, axis=1)  # r_{e+1} - r0
@@ -425,25 +433,20 @@ def assemble(
     tip_jac = 1j * lengths * tip[:, None] - d
 
     # per-element node sums (weights l w), then suffix sums over the elements beyond
-    sum_rho_e = (rho @ wq) * lengths
-    squares = np.stack(
-        (
-            rho.real * rho.real + rho.imag * rho.imag,
-            own.real * own.real + own.imag * own.imag,
-            rho.real * own.imag - rho.imag * own.real,
-        ),
-        axis=2,
-    )
-    sum_rho2_e, sum_own2_e, cross_e = np.moveaxis((squares @ wq) * lengths[:, :, None], 2, 0)
-    sum_own_e = (own @ wq) * lengths
+    wl = wq * lengths[:, :, None]
+    sum_rho_e = _node_sum(rho, wl)
+    sum_rho2_e = _node_sum(rho.real * rho.real + rho.imag * rho.imag, wl)
+    sum_own2_e = _node_sum(own.real * own.real + own.imag * own.imag, wl)
+    cross_e = _node_sum(rho.real * own.imag - rho.imag * own.real, wl)
+    sum_own_e = _node_sum(own, wl)
     alpha = _beyond(sum_rho2_e)
     beta = 1j * _beyond(sum_rho_e)
     gamma = _beyond(lengths)
     red = beta.real * d.real + beta.imag * d.imag
     swing = lengths * alpha - red + cross_e
     mean_jac = gamma * d - lengths * beta - sum_own_e
-    left = np.stack((lengths, d.real, d.imag), axis=2)
-    right = np.stack((swing, mean_jac.real, mean_jac.imag), axis=1)
+    left = np.concatenate((lengths[:, :, None], d.real[:, :, None], d.imag[:, :, None]), axis=2)
+    right = np.concatenate((swing[:, None], mean_jac.real[:, None], mean_jac.imag[:, None]), axis=1)
     upper = np.where(_upper(model.n_arcs), left @ right, 0.0)
     mass = upper + np.swapaxes(upper, 1, 2)
     mass[:, index, index] = lengths * (lengths * alpha - 2.0 * red) + gamma * (d.real**2 + d.imag**2) + sum_own2_e
@@ -465,13 +468,12 @@ def assemble(
     # centripetal: theta' = c0 + c1 u inside element e
     c0 = w0[:, None] + np.cumsum(lengths * v, axis=1) - lengths * v
     if np.any(c0) or np.any(v):
-        swept = np.einsum("bnk,bnkq->bnq", np.stack((c0 * c0, 2.0 * c0 * v, v * v), axis=2), scaled)
+        swept = (c0 * c0)[:, :, None] * scaled[:, :, 0] + (2.0 * c0 * v)[:, :, None] * scaled[:, :, 1]
+        swept += (v * v)[:, :, None] * scaled[:, :, 2]
         sigma = (np.cumsum(swept[:, :, -1], axis=1) - swept[:, :, -1])[:, :, None] + swept[:, :, :-1]
-        sigma_e = (sigma @ wq) * lengths
-        pairs = np.stack(
-            (rho.real * sigma.imag - rho.imag * sigma.real, own.real * sigma.real + own.imag * sigma.imag), axis=2
-        )
-        rho_x_sigma_e, own_sigma_e = np.moveaxis((pairs @ wq) * lengths[:, :, None], 2, 0)
+        sigma_e = _node_sum(sigma, wl)
+        rho_x_sigma_e = _node_sum(rho.real * sigma.imag - rho.imag * sigma.real, wl)
+        own_sigma_e = _node_sum(own.real * sigma.real + own.imag * sigma.imag, wl)
         beyond_sigma = _beyond(sigma_e)
         force += rho_s[:, None] * (
             lengths * _beyond(rho_x_sigma_e) - (d.real * beyond_sigma.real + d.imag * beyond_sigma.imag) + own_sigma_e
@@ -494,11 +496,11 @@ def assemble(
     hessian = None
     if stiffness:
         # tangent moments tau_k = int_e u^k t du = eps l^(k+1) I_k(1), k = 0..3
-        tau = np.concatenate((scaled[:, :, :, -1], (powers[:, :, 2] * lengths * third)[:, :, None]), axis=2)
-        reach = (gamma + lengths)[:, :, None]
-        weight = (rho_s * np.conj(g_eff))[:, None, None]
-        moments = weight * (reach * tau[:, :, :3] - tau[:, :, 1:]) + (loads[:, 0] - 1j * loads[:, 1])[:, None, None] * tau[:, :, :3]
-        hessian = load_hessian(np.moveaxis(moments, 2, 0), lengths)
+        tau = np.concatenate((scaled[:, :, :, -1], (powers[:, :, 2] * lengths * third)[:, :, None]), axis=2).T
+        reach = (gamma + lengths).T
+        weight = rho_s * np.conj(g_eff)
+        moments = weight * (reach * tau[:3] - tau[1:]) + (loads[:, 0] - 1j * loads[:, 1]) * tau[:3]
+        hessian = load_hessian(np.swapaxes(moments, 1, 2), lengths)
         hessian[:, index, index] += ei_l
 
     return Assembly(

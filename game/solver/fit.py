@@ -39,6 +39,8 @@ MIN_ARC_LENGTH = 2.0
 DP_SAMPLES = 150
 #: Targets along the stroke for the refinement.
 TARGETS = 200
+#: Every how many targets are used to rank the starting curves.
+RANKING_STRIDE = 4
 #: Shortest arc, as a fraction of the mean arc length L / N.
 MIN_LENGTH_FRACTION = 1e-3
 #: A sign lobe of the curvature counts for :func:`suggest_min_arcs` when it turns more than this (rad).
@@ -121,12 +123,13 @@ def _best_start(origin, s, smooth, angles, gates, min_length, targets) -> ArcCur
     least-squares sense) and the one keeping the stroke's own piece lengths and
     turnings (``kappa_k = Delta_k / l_k``), which never distorts the lengths
     when a piece is badly matched by one arc, as happens at small N. Ranking
-    costs one projection of the targets per candidate.
+    costs one projection of every ``RANKING_STRIDE``-th target per candidate.
     """
     even = np.round(np.linspace(0, len(s) - 1, len(gates))).astype(np.intp)
     candidates = _starts(origin, s, smooth, angles, gates, min_length) + _starts(
         origin, s, smooth, angles, even, min_length)
-    return min(candidates, key=lambda curve: target_rms(curve, targets))
+    coarse = targets[::RANKING_STRIDE]
+    return min(candidates, key=lambda curve: target_rms(curve, coarse))
 
 
 def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:

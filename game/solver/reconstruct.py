@@ -25,7 +25,6 @@ from __future__ import annotations
 import numpy as np
 
 from .curve import ArcCurve
-from .special import phi1
 
 #: Weight of the pull towards the stroke's gate-to-gate arclengths (dimensionless).
 LENGTH_PRIOR = 0.05
@@ -73,8 +72,9 @@ def nonnegative_least_squares(a: np.ndarray, b: np.ndarray, *, max_iter: int | N
 
 def chord_factors(angles: np.ndarray) -> np.ndarray:
     """Unit-length chord of each arc between consecutive gate angles, complex (N,)."""
-    turning = np.diff(angles)
-    return phi1(1j * turning) * np.exp(1j * angles[:-1])
+    half = 0.5 * np.diff(angles)
+    # phi1(i Delta) = sinc(Delta / 2) e^{i Delta / 2}; numpy's sinc is exact at 0
+    return np.sinc(half / np.pi) * np.exp(1j * (angles[:-1] + half))
 
 
 def floating_tangents(origin: np.ndarray, gate_points: np.ndarray, gate_angles: np.ndarray,

@@ -29,12 +29,12 @@ All work is O(T N) numpy per iteration on (T, N) arrays.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from .curve import ArcCurve
-from .special import psi
 
 #: Weight of the tip residual relative to one target.
 TIP_WEIGHT = 4.0
@@ -70,6 +70,25 @@ def _chords(u: np.ndarray, turn: np.ndarray, start: np.ndarray) -> np.ndarray:
     """
     half = 0.5 * turn
     return u * np.sinc(half / np.pi) * start * np.exp(1j * half)
+
+
+_SERIES = 1.0 / (np.array([math.factorial(k) for k in range(15)]) * (np.arange(15) + 2.0))
+
+
+def _moment(turn: np.ndarray) -> np.ndarray:
+    """``psi_1(i turn) = int_0^1 x e^{i turn x} dx`` for real ``turn``.
+
+    Closed form ``((a - 1) e^a + 1) / a^2`` with ``a = i turn`` where
+    ``|turn| >= 1/2``; below, 15 terms of ``sum a^k / (k! (k + 2))`` (truncation
+    under 1e-17). The same function as :func:`special.psi` with ``k = 1``, for
+    imaginary arguments only, in a few array operations.
+    """
+    a = 1j * turn
+    small = np.abs(turn) < 0.5
+    safe = np.where(small, 1j, a)
+    closed = ((safe - 1.0) * np.exp(safe) + 1.0) / (safe * safe)
+    series = np.polyval(_SERIES[::-1], np.where(small, a, 0.0))
+    return np.where(small, series, closed)
 
 
 class _Shape:
@@ -165,7 +184,7 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     """
     n = len(shape.kappa)
     lengths = shape.lengths
-    moment = lengths**2 * psi(1j * shape.kappa * lengths, 1) * shape.unit[:-1]
+    moment = lengths**2 * _moment(shape.kappa * lengths) * shape.unit[:-1]
     points = np.concatenate((point, [shape.gates[-1]]))
     elements = np.concatenate((element, [n]))
     rel = points[:, None] - shape.gates[None, 1:]
@@ -173,7 +192,7 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     d_kappa = np.where(before, 1j * (moment[None, :] + lengths[None, :] * rel), 0.0)
     d_log_l = np.where(before, lengths[None, :] * (shape.unit[None, 1:] + 1j * shape.kappa[None, :] * rel), 0.0)
     rows = np.arange(len(element))
-    d_kappa[rows, element] += 1j * u * u * psi(1j * shape.kappa[element] * u, 1) * shape.unit[element]
+    d_kappa[rows, element] += 1j * u * u * _moment(shape.kappa[element] * u) * shape.unit[element]
     d_log_l[rows, element] += u * tangent
     d_theta = 1j * (points - z0)
     full = np.concatenate((d_theta[:, None], d_kappa, d_log_l), axis=1)
@@ -192,7 +211,7 @@ def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
     q = targets[:, 0] + 1j * targets[:, 1]
     x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
     shape = _Shape(z0, x, curve.n_arcs)
-    sigma = _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS + 2)
+    sigma = _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS)
     r, _ = _residuals(shape, q, q[-1], sigma)
     return float(np.sqrt(np.mean(r[:-2] ** 2)))
 

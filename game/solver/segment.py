@@ -67,8 +67,11 @@ def ours_costs(curvatures: np.ndarray, arclengths: np.ndarray, n_pieces: int,
     misfit, _ = _misfits(np.asarray(curvatures, dtype=float) * length)
     misfit *= ds / length
     scale = max(float(misfit[0, -1]), 1e-12)
-    piece = arclengths[None, :] - arclengths[:, None]
-    return misfit + penalty * scale * np.exp(-piece * n_pieces / length)
+    # evenly spaced samples: the penalty depends on i - k only
+    lag = np.arange(len(arclengths))
+    offsets = lag[None, :] - lag[:, None]
+    shape = penalty * scale * np.exp(-np.abs(lag) * ds * n_pieces / length)
+    return misfit + shape[np.abs(offsets)]
 
 
 def segment(costs: np.ndarray, n_pieces: int) -> np.ndarray:
@@ -88,14 +91,16 @@ def segment(costs: np.ndarray, n_pieces: int) -> np.ndarray:
     m = costs.shape[0]
     if not 1 <= n_pieces <= m - 1:
         raise SolverInputError(f"cannot split {m} samples into {n_pieces} pieces")
-    masked = np.where(np.triu(np.ones((m, m), dtype=bool), k=1), costs, np.inf)
+    # row i holds the costs of the pieces ending at i: reductions run along contiguous memory
+    ending = np.where(np.tril(np.ones((m, m), dtype=bool), k=-1), costs.T, np.inf)
     best = np.full(m, np.inf)
     best[0] = 0.0
     choice = np.empty((n_pieces, m), dtype=np.intp)
+    total = np.empty((m, m))
     for layer in range(n_pieces):
-        total = best[:, None] + masked
-        choice[layer] = np.argmin(total, axis=0)
-        best = total[choice[layer], np.arange(m)]
+        np.add(ending, best[None, :], out=total)
+        choice[layer] = np.argmin(total, axis=1)
+        best = np.take_along_axis(total, choice[layer][:, None], axis=1)[:, 0]
     gates = np.empty(n_pieces + 1, dtype=np.intp)
     gates[-1] = m - 1
     for layer in range(n_pieces - 1, -1, -1):
