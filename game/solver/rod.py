@@ -61,9 +61,9 @@ ROD_KEYS = (
 # ----------------------------------------------------------------- the core
 @lru_cache(maxsize=None)
 def _moment_basis(nodes: int) -> np.ndarray:
-    """``w_q x_q^j`` for j = 0..3 on ``[0, 1]``, shape (Q, 4), read-only."""
+    """``w_q x_q^j`` for j = 0, 1, 2 on ``[0, 1]``, shape (Q, 3), read-only."""
     x, w = gauss_unit(nodes)
-    basis = w[:, None] * x[:, None] ** np.arange(4)
+    basis = w[:, None] * x[:, None] ** np.arange(3)
     basis.setflags(write=False)
     return basis
 
@@ -79,12 +79,10 @@ def load_moments(
     """Per-element moments ``m_k,e = int_e u^k conj(f(s)) t(s) du`` of the load.
 
     ``f(s) = (L - s) gravity + tip_force`` is the resultant of the loads beyond
-    ``s``; ``u`` is the local arclength in element ``e``. With ``A_e = L - s_e``,
-    ``f = gravity (A_e - u) + tip_force`` is linear in ``u``, so
-    ``m_k,e = l^(k+1) (c_e p_k - conj(gravity) l p_(k+1))`` with
-    ``c_e = conj(gravity) A_e + conj(tip_force)`` and the arc moments
-    ``p_j = int_0^1 x^j exp(i (theta_e + kappa_e l_e x)) dx``, summed at the
-    Gauss nodes in one matrix product.
+    ``s``; ``u = l_e x`` is the local arclength in element ``e``. With
+    ``A_e = L - s_e``, ``f = gravity (A_e - l_e x) + tip_force``, so
+    ``m_k,e = l_e^(k+1) int_0^1 x^k conj(f) exp(i (theta_e + kappa_e l_e x)) dx``:
+    the Gauss sums of all three are one matrix product.
 
     Parameters
     ----------
@@ -105,8 +103,7 @@ def load_moments(
     x, _ = gauss_unit(q)
     start_angle = np.cumsum(turn, axis=-1)
     start_angle -= turn
-    start_angle += np.asarray(theta0, dtype=float)[..., None]
-    arc = np.exp(1j * (start_angle[..., None] + turn[..., None] * x)) @ _moment_basis(q)  # (..., N, 4)
+    start_angle += theta0 if np.ndim(theta0) == 0 else np.asarray(theta0, dtype=float)[..., None]
     ends = np.cumsum(lengths, axis=-1)
     arm = ends[..., -1:] - ends
     arm += lengths
@@ -114,9 +111,11 @@ def load_moments(
     tip = np.conj(tip_force)
     if np.ndim(weight) or np.ndim(tip):
         weight, tip = np.asarray(weight)[..., None], np.asarray(tip)[..., None]
-    constant = weight * arm + tip
-    moments = lengths[..., None] ** _POWERS * (constant[..., None] * arc[..., :3] - (weight * lengths)[..., None] * arc[..., 1:])
-    return np.moveaxis(moments, -1, 0)
+    # conj(f) at the nodes, linear in x: conj(g) (A_e - l_e x) + conj(F)
+    load = (weight * arm + tip)[..., None] - (weight * lengths)[..., None] * x
+    load = load * np.exp(1j * (start_angle[..., None] + turn[..., None] * x))
+    moments = (load @ _moment_basis(q)) * lengths[..., None] ** _POWERS  # (..., N, 3)
+    return moments.transpose((moments.ndim - 1, *range(moments.ndim - 1)))
 
 
 _POWERS = np.arange(1, 4)

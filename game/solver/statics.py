@@ -43,12 +43,13 @@ BOUNDS = ("exact", "paper")
 
 def _pair(values: Any, name: str) -> np.ndarray:
     try:
-        array = np.array(values, dtype=float).reshape(-1)
+        x, y = values
+        x, y = float(x), float(y)
     except (TypeError, ValueError):
-        raise SolverInputError(f"{name} must be two numbers") from None
-    if array.shape != (2,) or not np.isfinite(array).all():
+        raise SolverInputError(f"{name} must be two finite numbers [x, y]") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
         raise SolverInputError(f"{name} must be two finite numbers [x, y]")
-    return array
+    return np.array((x, y))
 
 
 def _positive(value: Any, name: str) -> float:
@@ -130,6 +131,8 @@ def rest_rod(
 def _default_stiffness(threshold, total_length, rho_s, gravity, tip, margin):
     """``margin * threshold``, or ``margin * floor`` where the threshold is 0 (scalars or arrays)."""
     margin = _positive(margin, "margin")
+    if np.ndim(threshold) == 0 and threshold > 0.0:
+        return margin * threshold
     weight = rho_s * math.hypot(gravity[0], gravity[1])
     floor = default_stiffness_floor(total_length, weight, math.hypot(tip[0], tip[1]))
     ei = margin * np.where(threshold > 0.0, threshold, floor)
