@@ -1,0 +1,153 @@
+"""The property panel's fields: a label, the value as text, and how typed text becomes a command.
+
+:func:`level_fields` are the level's settings (name, par time, gravity, arcs
+allowed, stiffness margin, longest rope, size); :func:`selection_fields` are
+those of the one selected thing (position, size, angle, clamp angle, goal
+corners). Angles are shown and typed in degrees, lengths in world pixels,
+times in seconds; "none" clears an optional value (par time, longest rope)
+and "free" frees an anchor's clamp. A bad entry raises ValueError with a
+one-line message for the status line. No pygame here.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Callable
+
+from game.sim.level import Level
+
+from .model import (
+    ANCHOR, BLOCK, CHARACTER, GOAL, Command, Move, PlaceCharacter, Ref, SetAnchorAngle, SetBox, SetGoal,
+    SetSetting,
+)
+
+NONE_WORDS = ("", "none", "-", "off")
+
+
+@dataclass(frozen=True)
+class Field:
+    """One editable line of the panel."""
+
+    key: str
+    label: str
+    text: str
+    parse: Callable[[str], Command]
+
+
+def _number(text: str, what: str) -> float:
+    try:
+        value = float(text.strip())
+    except ValueError:
+        raise ValueError(f"{what}: type a number, not {text.strip()!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{what}: type a finite number")
+    return value
+
+
+def _whole(text: str, what: str) -> int:
+    value = _number(text, what)
+    if value != int(value):
+        raise ValueError(f"{what}: type a whole number")
+    return int(value)
+
+
+def _optional(text: str, what: str) -> float | None:
+    return None if text.strip().lower() in NONE_WORDS else _number(text, what)
+
+
+def fmt(value: float | None, none: str = "none") -> str:
+    """A number as the panel shows it: up to 2 decimals, no trailing zeros."""
+    if value is None:
+        return none
+    text = f"{value:.2f}".rstrip("0").rstrip(".")
+    return "0" if text == "-0" else text
+
+
+def level_fields(level: Level) -> list[Field]:
+    """The level's own settings."""
+    g = level.gravity
+    arcs = (level.min_arcs, level.max_arcs, level.default_arcs)
+    b = level.bounds
+
+    def arcs_field(slot: int, label: str) -> Field:
+        def parse(text: str) -> Command:
+            values = list(arcs)
+            values[slot] = _whole(text, label)
+            return SetSetting("arcs", tuple(values))
+
+        return Field(f"arcs.{slot}", label, str(arcs[slot]), parse)
+
+    def name(text: str) -> Command:
+        if not text.strip():
+            raise ValueError("name: the level needs a name")
+        return SetSetting("name", text.strip())
+
+    return [
+        Field("name", "Name", level.name, name),
+        Field("par_time", "Par time (s)", fmt(level.par_time), lambda t: SetSetting("par_time", _optional(t, "par time"))),
+        Field("gravity.x", "Gravity x", fmt(g[0]), lambda t: SetSetting("gravity", (_number(t, "gravity x"), g[1]))),
+        Field("gravity.y", "Gravity y", fmt(g[1]), lambda t: SetSetting("gravity", (g[0], _number(t, "gravity y")))),
+        arcs_field(0, "Arcs min"),
+        arcs_field(1, "Arcs max"),
+        arcs_field(2, "Arcs default"),
+        Field("margin", "Stiffness margin", fmt(level.rope.margin), lambda t: SetSetting("margin", _number(t, "margin"))),
+        Field("max_length", "Longest rope (px)", fmt(level.rope.max_length),
+              lambda t: SetSetting("max_length", _optional(t, "longest rope"))),
+        Field("bounds.w", "Level width", fmt(b[2] - b[0]),
+              lambda t: SetSetting("bounds", (b[0], b[1], b[0] + _number(t, "width"), b[3]))),
+        Field("bounds.h", "Level height", fmt(b[3] - b[1]),
+              lambda t: SetSetting("bounds", (b[0], b[1], b[2], b[1] + _number(t, "height")))),
+    ]
+
+
+def _position_fields(ref: Ref, position, make) -> list[Field]:
+    x, y = position
+    return [
+        Field("x", "x", fmt(x), lambda t: make((_number(t, "x"), y))),
+        Field("y", "y", fmt(y), lambda t: make((x, _number(t, "y")))),
+    ]
+
+
+def selection_fields(level: Level, selection: tuple[Ref, ...]) -> list[Field]:
+    """Fields of the selected thing (none for an empty or multiple selection)."""
+    if len(selection) != 1:
+        return []
+    ref = selection[0]
+    if ref.kind == BLOCK:
+        block = level.blocks[ref.index]
+        if block.shape == "polygon":
+            xs, ys = zip(*block.points)
+            centre = (sum(xs) / len(xs), sum(ys) / len(ys))
+            return _position_fields(ref, centre, lambda p: Move((ref,), (p[0] - centre[0], p[1] - centre[1])))
+        c, s, a = block.center, block.size, block.angle
+        fields = _position_fields(ref, c, lambda p: SetBox(ref.index, p, s, a))
+        return fields + [
+            Field("w", "width", fmt(s[0]), lambda t: SetBox(ref.index, c, (_number(t, "width"), s[1]), a)),
+            Field("h", "height", fmt(s[1]), lambda t: SetBox(ref.index, c, (s[0], _number(t, "height")), a)),
+            Field("angle", "angle (deg)", fmt(math.degrees(a)),
+                  lambda t: SetBox(ref.index, c, s, math.radians(_number(t, "angle")))),
+        ]
+    if ref.kind == ANCHOR:
+        anchor = level.anchors[ref.index]
+        p = anchor.position
+
+        def clamp(text: str) -> Command:
+            if text.strip().lower() in ("free", "none", ""):
+                return SetAnchorAngle(ref.index, None)
+            return SetAnchorAngle(ref.index, math.radians(_number(text, "clamp angle")))
+
+        move = lambda q: Move((ref,), (q[0] - p[0], q[1] - p[1]))  # noqa: E731
+        clamp_text = "free" if anchor.angle is None else fmt(math.degrees(anchor.angle))
+        return _position_fields(ref, p, move) + [Field("clamp", "clamp (deg)", clamp_text, clamp)]
+    if ref.kind == CHARACTER:
+        return _position_fields(ref, level.character.start, PlaceCharacter)
+    if ref.kind == GOAL:
+        lo, hi = level.goal.min, level.goal.max
+        return [
+            Field("min.x", "left", fmt(lo[0]), lambda t: SetGoal((_number(t, "left"), lo[1]), hi)),
+            Field("min.y", "bottom", fmt(lo[1]), lambda t: SetGoal((lo[0], _number(t, "bottom")), hi)),
+            Field("max.x", "right", fmt(hi[0]), lambda t: SetGoal(lo, (_number(t, "right"), hi[1]))),
+            Field("max.y", "top", fmt(hi[1]), lambda t: SetGoal(lo, (hi[0], _number(t, "top")))),
+        ]
+    return []
