@@ -44,6 +44,7 @@ from .curve import CURVE_KEYS, ArcCurve
 from .errors import SolverInputError
 from .kinematics import gauss_unit, nodes_needed
 from .special import psi
+from .stability import stiffness_thresholds
 
 ROD_KEYS = (
     *CURVE_KEYS,
@@ -55,10 +56,24 @@ ROD_KEYS = (
     "ei_min_exact",
     "ei_min_paper",
 )
-"""Keys of :meth:`Rod.to_dict`; :meth:`Rod.from_dict` needs all but ``tip_force``."""
+"""Keys of :meth:`Rod.to_dict`; :meth:`Rod.from_dict` needs all but :data:`_OPTIONAL_KEYS`."""
+
+# absent: no tip load, thresholds recomputed from the loads
+_OPTIONAL_KEYS = ("tip_force", "ei_min_exact", "ei_min_paper")
 
 
 # ----------------------------------------------------------------- the core
+_POWERS = np.arange(1, 4)
+
+
+def _start_angles(theta0: Any, turn: np.ndarray) -> np.ndarray:
+    """Tangent angle at the start of every element, shape of ``turn`` (..., N)."""
+    start = np.cumsum(turn, axis=-1)
+    start -= turn
+    start += theta0 if np.ndim(theta0) == 0 else np.asarray(theta0, dtype=float)[..., None]
+    return start
+
+
 @lru_cache(maxsize=None)
 def _moment_basis(nodes: int) -> np.ndarray:
     """``w_q x_q^j`` for j = 0, 1, 2 on ``[0, 1]``, shape (Q, 3), read-only."""
@@ -101,9 +116,7 @@ def load_moments(
     turn = np.asarray(curvatures, dtype=float) * lengths
     q = nodes_needed(turn, 1.0) if nodes is None else int(nodes)
     x, _ = gauss_unit(q)
-    start_angle = np.cumsum(turn, axis=-1)
-    start_angle -= turn
-    start_angle += theta0 if np.ndim(theta0) == 0 else np.asarray(theta0, dtype=float)[..., None]
+    start_angle = _start_angles(theta0, turn)
     ends = np.cumsum(lengths, axis=-1)
     arm = ends[..., -1:] - ends
     arm += lengths
@@ -116,9 +129,6 @@ def load_moments(
     load = load * np.exp(1j * (start_angle[..., None] + turn[..., None] * x))
     moments = (load @ _moment_basis(q)) * lengths[..., None] ** _POWERS  # (..., N, 3)
     return moments.transpose((moments.ndim - 1, *range(moments.ndim - 1)))
-
-
-_POWERS = np.arange(1, 4)
 
 
 def _beyond(m0: np.ndarray) -> np.ndarray:
@@ -183,23 +193,19 @@ def swept_integral(theta0: np.ndarray, curvatures: np.ndarray, lengths: np.ndarr
     exp(i theta_e) (A l psi0(i kappa l) - l^2 psi1(i kappa l))`` with ``A = L - s_e``.
     """
     lengths = np.asarray(lengths, dtype=float)
-    curvatures = np.asarray(curvatures, dtype=float)
-    turn = curvatures * lengths
-    start_angle = np.asarray(theta0, dtype=float)[..., None] + np.cumsum(turn, axis=-1) - turn
+    turn = np.asarray(curvatures, dtype=float) * lengths
     ends = np.cumsum(lengths, axis=-1)
     arm = ends[..., -1:] - ends + lengths
     z = 1j * turn
-    per_element = np.exp(1j * start_angle) * (arm * lengths * psi(z, 0) - lengths * lengths * psi(z, 1))
+    per_element = np.exp(1j * _start_angles(theta0, turn)) * (arm * lengths * psi(z, 0) - lengths * lengths * psi(z, 1))
     return per_element.sum(axis=-1)
 
 
 def tip_offset(theta0: np.ndarray, curvatures: np.ndarray, lengths: np.ndarray) -> np.ndarray:
     """``r(L) - r0``, complex, shape (...): the sum of the element chords."""
     lengths = np.asarray(lengths, dtype=float)
-    curvatures = np.asarray(curvatures, dtype=float)
-    turn = curvatures * lengths
-    start_angle = np.asarray(theta0, dtype=float)[..., None] + np.cumsum(turn, axis=-1) - turn
-    return (lengths * psi(1j * turn, 0) * np.exp(1j * start_angle)).sum(axis=-1)
+    turn = np.asarray(curvatures, dtype=float) * lengths
+    return (lengths * psi(1j * turn, 0) * np.exp(1j * _start_angles(theta0, turn))).sum(axis=-1)
 
 
 # ------------------------------------------------------------------ the rod
@@ -259,10 +265,16 @@ class Rod:
     tip_force : ndarray, shape (2,)
         Constant load at the free end (force); zeros when none.
     ei_min_exact : float
-        Exact stability threshold: the rest in ``curve`` is stable iff
-        ``ei > ei_min_exact`` (0 when every stiffness is stable).
+        Exact stability threshold at the curve's curvatures: the Hessian there
+        is positive definite iff ``ei > ei_min_exact`` (0 when every stiffness
+        is). Computed from the loads when not given.
     ei_min_paper : float
-        The paper's sufficient bound (its eq. 12), ``>= ei_min_exact``.
+        The paper's sufficient bound (its eq. 12), ``>= ei_min_exact``; computed
+        when not given.
+
+    The thresholds depend on the curve and the loads only, not on ``ei`` or
+    ``natural_curvatures``; ``curve`` is a rest (the gradient vanishes there)
+    when ``natural_curvatures`` come from paper eq. 9, as ``rest_rod``'s do.
     """
 
     curve: ArcCurve
@@ -271,8 +283,8 @@ class Rod:
     gravity: np.ndarray
     natural_curvatures: np.ndarray
     tip_force: np.ndarray = field(default_factory=lambda: np.zeros(2))
-    ei_min_exact: float = 0.0
-    ei_min_paper: float = 0.0
+    ei_min_exact: float | None = None
+    ei_min_paper: float | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.curve, ArcCurve):
@@ -283,6 +295,12 @@ class Rod:
         set_(self, "gravity", _vector(self.gravity, "gravity", 2))
         set_(self, "natural_curvatures", _vector(self.natural_curvatures, "natural_curvatures", self.curve.n_arcs))
         set_(self, "tip_force", _vector(self.tip_force, "tip_force", 2))
+        if self.ei_min_exact is None or self.ei_min_paper is None:
+            weight = self.rho_s * self._complex(self.gravity)
+            load = load_hessian(self._moments(self.curve.curvatures, weight, self._complex(self.tip_force)), self.curve.lengths)
+            exact, paper = stiffness_thresholds(load, self.curve.lengths)
+            set_(self, "ei_min_exact", exact if self.ei_min_exact is None else self.ei_min_exact)
+            set_(self, "ei_min_paper", paper if self.ei_min_paper is None else self.ei_min_paper)
         set_(self, "ei_min_exact", _threshold(self.ei_min_exact, "ei_min_exact"))
         set_(self, "ei_min_paper", _threshold(self.ei_min_paper, "ei_min_paper"))
 
@@ -311,7 +329,11 @@ class Rod:
 
     @property
     def stable(self) -> bool:
-        """Whether the rest in ``curve`` is a strict local minimum of the energy."""
+        """Whether the Hessian at the curve's curvatures is positive definite.
+
+        For a rod from ``rest_rod``: whether its rest in ``curve`` is a strict
+        local minimum of the energy.
+        """
         return self.ei > self.ei_min_exact
 
     def _kappa(self, kappa: Any) -> np.ndarray:
@@ -396,7 +418,8 @@ class Rod:
     def from_dict(cls, data: Mapping[str, Any]) -> "Rod":
         """Inverse of :meth:`to_dict` (and of the ``rod`` command's output).
 
-        ``tip_force`` may be absent (no load); other extra keys are ignored.
+        ``tip_force`` may be absent (no load), and so may the thresholds (then
+        computed from the loads); other extra keys are ignored.
 
         Raises
         ------
@@ -405,7 +428,7 @@ class Rod:
         """
         if not isinstance(data, Mapping):
             raise SolverInputError("a rod must be a JSON object")
-        missing = [key for key in ROD_KEYS if key not in data and key != "tip_force"]
+        missing = [key for key in ROD_KEYS if key not in data and key not in _OPTIONAL_KEYS]
         if missing:
             raise SolverInputError(f"rod is missing key(s): {', '.join(missing)}")
         return cls(
@@ -415,8 +438,8 @@ class Rod:
             gravity=data["gravity"],
             natural_curvatures=data["natural_curvatures"],
             tip_force=data.get("tip_force", (0.0, 0.0)),
-            ei_min_exact=data["ei_min_exact"],
-            ei_min_paper=data["ei_min_paper"],
+            ei_min_exact=data.get("ei_min_exact"),
+            ei_min_paper=data.get("ei_min_paper"),
         )
 
 

@@ -245,11 +245,24 @@ def test_bad_rod_data_raises_one_line_errors(change, message):
 
 def test_missing_keys_are_named():
     data = random_rod(2, 901).to_dict()
-    del data["rho_s"], data["ei_min_paper"]
-    with pytest.raises(SolverInputError, match="rho_s, ei_min_paper"):
+    del data["rho_s"], data["natural_curvatures"]
+    with pytest.raises(SolverInputError, match="rho_s, natural_curvatures"):
         Rod.from_dict(data)
     with pytest.raises(SolverInputError, match="JSON object"):
         Rod.from_dict([1, 2])
+
+
+def test_thresholds_not_given_are_computed_from_the_loads():
+    from game.solver.statics import rest_rod
+
+    rod = random_rod(7, 903)
+    rested = rest_rod(rod.curve, rod.rho_s, rod.gravity, ei=rod.ei, tip_force=rod.tip_force)
+    assert rested.ei_min_exact > 0.0
+    assert rod.ei_min_exact == rested.ei_min_exact and rod.ei_min_paper == rested.ei_min_paper
+    data = rested.to_dict()
+    del data["ei_min_exact"], data["ei_min_paper"]
+    back = Rod.from_dict(data)
+    assert back.ei_min_exact == rested.ei_min_exact and back.stable is rested.stable
 
 
 def test_wrong_curvature_count_is_rejected():
