@@ -68,9 +68,8 @@ def time_table(sizes: list[int], n_curves: int, repeat: int, rng: np.random.Gene
         cpu = [median_cpu_time(lambda c=c: rest_rod(c, RHO_S, GRAVITY), repeat=repeat) for c in curves]
         batch = [drawn_curve(rng, n) for _ in range(BATCH)]
         batched = report.median_time(lambda: rest_rods(batch, RHO_S, GRAVITY), repeat=max(3, repeat // 5)) / BATCH
-        rows.append(
-            (n, 1e3 * float(np.median(single)), 1e3 * float(np.median(cpu)), GOALS_MS.get(n, "-"), PAPER_MS.get(n, "-"), 1e3 * batched)
-        )
+        wall, cpu_ms = 1e3 * float(np.median(single)), 1e3 * float(np.median(cpu))
+        rows.append((n, wall, cpu_ms, GOALS_MS.get(n, "-"), PAPER_MS.get(n, "-"), 1e3 * batched))
     return rows
 
 
@@ -82,7 +81,7 @@ def ratio_table(sizes: list[int], n_curves: int, rng: np.random.Generator) -> tu
         free = sum(r.ei_min_exact == 0.0 for r in rods) / len(rods)
         if ratios.size:
             every_ratio.extend(ratios.tolist())
-            stats = (float(np.median(ratios)), float(np.percentile(ratios, 10)), float(ratios.min()), float(ratios.max()))
+            stats = tuple(float(v) for v in (np.median(ratios), np.percentile(ratios, 10), ratios.min(), ratios.max()))
         else:
             stats = ("-", "-", "-", "-")
         rows.append((n, n_curves, round(100.0 * free, 1), *stats))
@@ -124,10 +123,8 @@ def main(argv: list[str]) -> int:
     sizes = [10, 30] if quick else [5, 10, 20, 30, 50]
     times = time_table(sizes, 3 if quick else 25, 5 if quick else 40, rng)
     print("Inverse statics plus stability (rest_rod), median over curves of the median time:\n")
-    report.print_table(
-        ["N", "rest_rod wall (ms)", "rest_rod CPU (ms)", "goal (ms)", "paper (ms)", f"rest_rods x{BATCH}, per rope (ms)"],
-        times,
-    )
+    headers = ["N", "rest_rod wall (ms)", "rest_rod CPU (ms)", "goal (ms)", "paper (ms)"]
+    report.print_table([*headers, f"rest_rods x{BATCH}, per rope (ms)"], times)
     ratio_rows, ratios = ratio_table([2, 5, 10, 20, 30, 50], 40 if quick else 500, rng)
     print("\nExact threshold over the paper's bound (curves with a positive threshold):\n")
     report.print_table(

@@ -297,7 +297,8 @@ class Rod:
         set_(self, "tip_force", _vector(self.tip_force, "tip_force", 2))
         if self.ei_min_exact is None or self.ei_min_paper is None:
             weight = self.rho_s * self._complex(self.gravity)
-            load = load_hessian(self._moments(self.curve.curvatures, weight, self._complex(self.tip_force)), self.curve.lengths)
+            moments = self._moments(self.curve.curvatures, weight, self._complex(self.tip_force))
+            load = load_hessian(moments, self.curve.lengths)
             exact, paper = stiffness_thresholds(load, self.curve.lengths)
             set_(self, "ei_min_exact", exact if self.ei_min_exact is None else self.ei_min_exact)
             set_(self, "ei_min_paper", paper if self.ei_min_paper is None else self.ei_min_paper)
@@ -305,8 +306,17 @@ class Rod:
         set_(self, "ei_min_paper", _threshold(self.ei_min_paper, "ei_min_paper"))
 
     @classmethod
-    def _validated(cls, curve: ArcCurve, ei: float, rho_s: float, gravity: np.ndarray, natural_curvatures: np.ndarray,
-                   tip_force: np.ndarray, ei_min_exact: float, ei_min_paper: float) -> "Rod":
+    def _validated(
+        cls,
+        curve: ArcCurve,
+        ei: float,
+        rho_s: float,
+        gravity: np.ndarray,
+        natural_curvatures: np.ndarray,
+        tip_force: np.ndarray,
+        ei_min_exact: float,
+        ei_min_paper: float,
+    ) -> "Rod":
         """A rod from values the caller has already checked (the statics' fast path).
 
         ``__post_init__`` would re-validate every field, a fifth of the time of

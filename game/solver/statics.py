@@ -183,7 +183,8 @@ def rest_rods(
         gradient, hessian = load_terms(moments, lengths)
         exact, paper = batch_stiffness_thresholds(hessian, lengths)
         if ei is None:
-            stiffness = _default_stiffness(exact if bound == "exact" else paper, lengths.sum(axis=1), rho_s, gravity, tip, margin)
+            threshold = exact if bound == "exact" else paper
+            stiffness = _default_stiffness(threshold, lengths.sum(axis=1), rho_s, gravity, tip, margin)
         else:
             stiffness = np.full(len(batch), ei)
         natural = kappa + gradient / (stiffness[:, None] * lengths)

@@ -58,7 +58,8 @@ def test_given_stiffness_bound_and_tip_force(rod_only, tmp_path, capsys):
     assert status == 0 and data["ei"] == 1.0 and data["margin"] is None and data["tip_force"] == [1.0, -3.0]
     assert data["stable"] is (data["ei_min_exact"] < 1.0)
     assert (data["hessian_min_eigenvalue"] > 0) is data["stable"]
-    status, out, _ = run_rod(tmp_path, capsys, CURVE, "--rho-s", "1", "--gravity", "0", "-9", "--bound", "paper", "--margin", "2")
+    options = ["--rho-s", "1", "--gravity", "0", "-9", "--bound", "paper", "--margin", "2"]
+    status, out, _ = run_rod(tmp_path, capsys, CURVE, *options)
     data = json.loads(out)
     assert data["ei"] == 2.0 * data["ei_min_paper"] and data["bound"] == "paper"
 

@@ -22,7 +22,8 @@ def random_rod(n, seed, *, loops=True, tip=True):
     curvatures[rng.random(n) < 0.2] = 0.0
     if loops:
         looped = rng.random(n) < 0.15
-        curvatures[looped] = rng.choice([-1, 1], looped.sum()) * rng.uniform(2.2, 4.0, looped.sum()) * math.pi / lengths[looped]
+        turns = rng.choice([-1, 1], looped.sum()) * rng.uniform(2.2, 4.0, looped.sum()) * math.pi
+        curvatures[looped] = turns / lengths[looped]
         if n >= 3:
             curvatures[1] = 2.5 * math.pi / lengths[1]
     curve = ArcCurve(rng.normal(0, 1, 2), rng.uniform(-math.pi, math.pi), curvatures, lengths)
