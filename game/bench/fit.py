@@ -27,7 +27,7 @@ import time
 import numpy as np
 
 from game.bench import report
-from game.solver.fit import fit_arcs
+from game.solver.fit import count_self_crossings, fit_arcs
 from game.solver.frechet import discrete_frechet
 from game.solver.paper_fit import paper_fit
 from game.solver.stroke import resample_polyline
@@ -41,24 +41,6 @@ def frechet_error(curve, points: np.ndarray) -> float:
     """The issue's measure: curve at 300 points against the stroke polyline resampled at 300 (px)."""
     stroke = resample_polyline(np.asarray(points, dtype=float), SAMPLES)
     return discrete_frechet(curve.sample(SAMPLES), stroke)
-
-
-def self_crossings(points: np.ndarray) -> int:
-    """Number of proper crossings between non-adjacent segments of a polyline."""
-    a, b = points[:-1], points[1:]
-    d = b - a
-
-    def cross(u, v):
-        return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
-
-    # segment i against segment j: both straddle tests strictly signed
-    ab_c = cross(d[:, None, :], a[None, :, :] - a[:, None, :])
-    ab_d = cross(d[:, None, :], b[None, :, :] - a[:, None, :])
-    cd_a = cross(d[None, :, :], a[:, None, :] - a[None, :, :])
-    cd_b = cross(d[None, :, :], b[:, None, :] - a[None, :, :])
-    hit = (ab_c * ab_d < 0) & (cd_a * cd_b < 0)
-    upper = np.triu(np.ones(hit.shape, dtype=bool), k=2)
-    return int(np.count_nonzero(hit & upper))
 
 
 def _time(function, repeat: int) -> float:
@@ -87,7 +69,7 @@ def main(argv: list[str]) -> int:
     if args.quick:
         strokes, arc_counts, repeat, speed_repeat = strokes[::6], (4, 12), 1, 10
 
-    stroke_loops = [self_crossings(resample_polyline(s.points, SAMPLES)) for s in strokes]
+    stroke_loops = [count_self_crossings(resample_polyline(s.points, SAMPLES)) for s in strokes]
     rows, summary = [], []
     started = time.perf_counter()
     for n in arc_counts:
@@ -98,8 +80,8 @@ def main(argv: list[str]) -> int:
             paper = paper_fit(stroke.points, n)
             ours_err.append(frechet_error(ours, stroke.points))
             paper_err.append(frechet_error(paper, stroke.points))
-            ours_loops += self_crossings(ours.sample(SAMPLES)) > loops
-            paper_loops += self_crossings(paper.sample(SAMPLES)) > loops
+            ours_loops += count_self_crossings(ours.sample(SAMPLES)) > loops
+            paper_loops += count_self_crossings(paper.sample(SAMPLES)) > loops
             ours_t.append(_time(lambda: fit_arcs(stroke.points, n), repeat))
             paper_t.append(_time(lambda: paper_fit(stroke.points, n), repeat))
         mean_ours, mean_paper = float(np.mean(ours_err)), float(np.mean(paper_err))

@@ -287,9 +287,19 @@ class Clamp:
         """The fixed clamps of rods, at their curves' origins and angles."""
         return cls.fixed(np.stack([rod.curve.origin for rod in rods]), [rod.curve.theta0 for rod in rods])
 
+    @classmethod
+    def _trusted(cls, *values: np.ndarray) -> "Clamp":
+        """A Clamp from arrays already checked (hot paths skip the validation)."""
+        clamp = object.__new__(cls)
+        for name, value in zip(_CLAMP_FIELDS, values):
+            object.__setattr__(clamp, name, value)
+        return clamp
+
     def advanced(self, dt: float) -> "Clamp":
         """The clamps ``dt`` seconds later, at constant acceleration."""
-        return Clamp(
+        if np.all(self.still):
+            return self
+        return Clamp._trusted(
             self.position + dt * self.velocity + 0.5 * dt * dt * self.acceleration,
             self.angle + dt * self.angular_velocity + 0.5 * dt * dt * self.angular_acceleration,
             self.velocity + dt * self.acceleration,
@@ -311,7 +321,7 @@ class Clamp:
 
     def take(self, index: np.ndarray) -> "Clamp":
         """The clamps at ``index``."""
-        return Clamp(*(getattr(self, name)[index] for name in _CLAMP_FIELDS))
+        return Clamp._trusted(*(getattr(self, name)[index] for name in _CLAMP_FIELDS))
 
 
 _CLAMP_FIELDS = ("position", "angle", "velocity", "angular_velocity", "acceleration", "angular_acceleration")

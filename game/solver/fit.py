@@ -9,7 +9,10 @@ Pipeline (each stage its own module):
 3. :func:`~game.solver.reconstruct.floating_tangents`: arcs through the gate
    tangents, lengths by bounded least squares (all >= ``l_min > 0``);
 4. :func:`~game.solver.refine.refine`: every parameter fitted to the whole
-   stroke by Levenberg-Marquardt on point-to-curve distances.
+   stroke by Levenberg-Marquardt on point-to-curve distances, from the best
+   of four starts; should the result cross itself more often than the stroke
+   does (a loop the player did not draw), the next start is refined too, and
+   a fit without an added loop wins over a closer one with it.
 
 The curve starts at the stroke's first point. A :class:`PreparedStroke` can
 be passed instead of raw points, so that a game previewing several N for one
@@ -36,9 +39,11 @@ MAX_ARCS = 100
 #: Stroke length each arc needs (px): a 2 px arc is below what a player can see or draw.
 MIN_ARC_LENGTH = 2.0
 #: Samples of the curvature profile for the dynamic program (at least 3 N + 1).
-DP_SAMPLES = 150
+DP_SAMPLES = 120
 #: Targets along the stroke for the refinement.
-TARGETS = 200
+TARGETS = 160
+#: Samples of the fitted curve and of the stroke for counting self-crossings.
+LOOP_SAMPLES = 120
 #: Every how many targets are used to rank the starting curves.
 RANKING_STRIDE = 4
 #: Shortest arc, as a fraction of the mean arc length L / N.
@@ -115,8 +120,26 @@ def _starts(origin, s, smooth, angles, gates, min_length):
     return floating, intrinsic
 
 
-def _best_start(origin, s, smooth, angles, gates, min_length, targets) -> ArcCurve:
-    """The best of four starts for the refinement, by distance to the targets.
+def count_self_crossings(points: np.ndarray) -> int:
+    """Number of proper crossings between non-adjacent segments of a polyline, shape (k, 2).
+
+    Segments i and j cross when the ends of each lie strictly on both sides of
+    the other. With ``side(i, p) = d_i x p - d_i x a_i`` the four side tests of
+    all pairs are outer products: a few (k, k) array operations.
+    """
+    a = np.asarray(points, dtype=float)
+    d = np.diff(a, axis=0)
+    start, end = a[:-1], a[1:]
+    own = d[:, 0] * start[:, 1] - d[:, 1] * start[:, 0]
+    side_start = np.outer(d[:, 0], start[:, 1]) - np.outer(d[:, 1], start[:, 0]) - own[:, None]
+    side_end = np.outer(d[:, 0], end[:, 1]) - np.outer(d[:, 1], end[:, 0]) - own[:, None]
+    straddle = side_start * side_end < 0.0
+    # neighbours share an end (side 0) and never count; each crossing counts twice
+    return int(np.count_nonzero(straddle & straddle.T)) // 2
+
+
+def _candidates(origin, s, smooth, angles, gates, min_length, targets) -> list[ArcCurve]:
+    """Four starts for the refinement, best first by distance to the targets.
 
     For the gates of the segmentation and for evenly spaced gates, two
     curves each: the floating-tangents reconstruction (gates matched in the
@@ -129,7 +152,7 @@ def _best_start(origin, s, smooth, angles, gates, min_length, targets) -> ArcCur
     candidates = _starts(origin, s, smooth, angles, gates, min_length) + _starts(
         origin, s, smooth, angles, even, min_length)
     coarse = targets[::RANKING_STRIDE]
-    return min(candidates, key=lambda curve: target_rms(curve, coarse))
+    return sorted(candidates, key=lambda curve: target_rms(curve, coarse))
 
 
 def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
@@ -161,11 +184,20 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
     gates = segment(ours_costs(curvatures, s, n), n)
     min_length = MIN_LENGTH_FRACTION * prepared.length / n
     targets = resample_polyline(raw, TARGETS)
-    initial = _best_start(raw[0], s, smooth, angles, gates, min_length, targets)
+    starts = _candidates(raw[0], s, smooth, angles, gates, min_length, targets)
     if not refined:
-        return FitResult(initial, initial, gates, math.nan, 0)
-    result = refine(initial, targets)
-    return FitResult(result.curve, initial, gates, result.rms, result.iterations)
+        return FitResult(starts[0], starts[0], gates, math.nan, 0)
+    stroke_loops = count_self_crossings(resample_polyline(raw, LOOP_SAMPLES))
+    fits = []
+    for start in starts:
+        result = refine(start, targets)
+        loops = count_self_crossings(result.curve.sample(LOOP_SAMPLES))
+        fits.append((loops > stroke_loops, result.rms, start, result))
+        if loops <= stroke_loops:
+            break
+    # no added loop first, then the closest; the other starts only run after an added loop
+    _, _, start, result = min(fits, key=lambda fit: fit[:2])
+    return FitResult(result.curve, start, gates, result.rms, result.iterations)
 
 
 def fit_arcs(points, n_arcs: int) -> ArcCurve:

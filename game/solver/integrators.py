@@ -114,7 +114,7 @@ class ImplicitMidpoint(Integrator):
     name = "midpoint"
     order = 2
 
-    def __init__(self, tolerance: float = 1e-12, max_iterations: int = 25):
+    def __init__(self, tolerance: float = 1e-10, max_iterations: int = 25):
         if not tolerance > 0.0 or max_iterations < 1:
             raise SolverInputError("midpoint needs tolerance > 0 and max_iterations >= 1")
         self.tolerance = float(tolerance)
@@ -123,22 +123,23 @@ class ImplicitMidpoint(Integrator):
     def step(self, model, state, h, clamp, tip_force=None):
         middle = clamp_at(clamp, 0.5 * h)
         q0, v0 = state.curvatures, state.rates
-        vm = v0.copy()
+        vm = v0
         converged = np.zeros(model.n_ropes, dtype=bool)
         iterations = 0
+        # the iteration converges geometrically (ratio ~1e-3 at game steps), so
+        # stopping at a change below the tolerance leaves an error far below it
         while iterations < self.max_iterations:
             parts = assemble(model, RopeState(q0 + 0.5 * h * vm, vm), middle, tip_force)
-            residual = (parts.mass @ (vm - v0)[:, :, None])[:, :, 0] - 0.5 * h * parts.force
+            residual = (parts.mass @ (vm - v0)[:, :, None]) - 0.5 * h * parts.force[:, :, None]
             matrix = parts.mass + (0.5 * h) * parts.damping + (0.25 * h * h) * parts.stiffness
-            delta = _solve(matrix, -residual)
+            delta = -np.linalg.solve(matrix, residual)[:, :, 0]
             vm = vm + delta
             iterations += 1
             converged = h * np.max(np.abs(delta * model.lengths), axis=1) <= self.tolerance
             if np.all(converged):
                 break
         rates = 2.0 * vm - v0
-        new = RopeState(q0 + h * vm, rates)
-        return StepResult(new, (rates - v0) / h, iterations, converged)
+        return StepResult(RopeState(q0 + h * vm, rates), (rates - v0) / h, iterations, converged)
 
 
 INTEGRATORS = {cls.name: cls for cls in (LinearlyImplicitEuler, ImplicitMidpoint)}

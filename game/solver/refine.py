@@ -7,7 +7,9 @@ targets ``q_j`` spread evenly along the stroke:
 - parameters ``x = (theta0, kappa_0..kappa_{N-1}, log l_0..log l_{N-1})``; the
   origin stays at the stroke's first point, N never changes, G1 holds by
   construction (the curve *is* its curvatures and lengths), and the log keeps
-  every length positive whatever the step;
+  every length positive whatever the step; each step is projected so that no
+  arc turns by more than ``MAX_TURNING`` (short of a full circle), so no arc
+  can overlap itself;
 - residuals: the signed normal distance ``n_j . (C(sigma_j) - q_j)`` from each
   target to its foot point ``sigma_j`` on the curve, plus the tip against the
   stroke's last point (weighted, both components). By the envelope theorem
@@ -36,6 +38,9 @@ import numpy as np
 
 from .curve import ArcCurve
 
+#: Largest turning of one arc (rad): just short of a full circle, so that no
+#: single arc can overlap itself and draw a loop the stroke does not have.
+MAX_TURNING = 1.9 * math.pi
 #: Weight of the tip residual relative to one target.
 TIP_WEIGHT = 4.0
 #: Largest change of theta0, of any arc's turning (at fixed length) or of any log length per step.
@@ -148,6 +153,14 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int) -> np.
     return sigma
 
 
+def _cap_turning(x: np.ndarray, n: int) -> np.ndarray:
+    """``x`` with every arc's turning ``|kappa_i l_i|`` clipped to ``MAX_TURNING`` (projected LM)."""
+    limit = MAX_TURNING / np.exp(x[n + 1 :])
+    capped = x.copy()
+    capped[1 : n + 1] = np.clip(x[1 : n + 1], -limit, limit)
+    return capped
+
+
 def _residuals(shape: _Shape, q: np.ndarray, tip: complex, sigma: np.ndarray):
     """Distances from the targets to their foot points, and the weighted tip offset.
 
@@ -244,7 +257,7 @@ def _refine(curve: ArcCurve, targets: np.ndarray, max_iter: int, tol: float) -> 
     z0 = complex(curve.origin[0], curve.origin[1])
     q = targets[:, 0] + 1j * targets[:, 1]
     tip = q[-1]
-    x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
+    x = _cap_turning(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n)
     shape = _Shape(z0, x, n)
     fraction = np.linspace(0.0, 1.0, len(q))
     sigma = _project(shape, q, fraction * shape.total, FOOT_STEPS + 2)
@@ -267,7 +280,7 @@ def _refine(curve: ArcCurve, targets: np.ndarray, max_iter: int, tol: float) -> 
                        float(np.max(np.abs(step[n + 1 :]))))
             if size > MAX_STEP:
                 step *= MAX_STEP / size
-            trial_x = x + step
+            trial_x = _cap_turning(x + step, n)
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
             trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
@@ -286,6 +299,6 @@ def _refine(curve: ArcCurve, targets: np.ndarray, max_iter: int, tol: float) -> 
         damping = max(damping * 0.3, 1e-9)
         if decrease < tol:
             break
-    rms = float(np.sqrt(np.mean(r[:-2] ** 2)))
+    rms = float(np.sqrt(np.mean(r[: len(q)] ** 2)))
     result = ArcCurve(curve.origin, float(x[0]), x[1 : n + 1], np.exp(x[n + 1 :]))
     return RefineResult(result, rms, iterations)
