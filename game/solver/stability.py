@@ -162,20 +162,29 @@ def _positive_definite(matrix: np.ndarray) -> bool:
 
 
 def _stable_interval(base: np.ndarray, gravity_hessian: np.ndarray) -> tuple[float, float]:
-    """The interval of rhoS > 0 where ``base + rhoS S`` is positive definite, base not."""
-    try:
-        mu = np.linalg.eigvals(np.linalg.solve(base, gravity_hessian))
-    except np.linalg.LinAlgError:
-        # base singular: shift it by a mass that is not a root
-        shift = 1.0 / max(1.0, float(np.abs(gravity_hessian).max()))
-        low, high = _stable_interval(base + shift * gravity_hessian, gravity_hessian)
-        return low + shift, high + shift
-    real = mu[np.abs(mu.imag) <= 1e-9 * np.abs(mu).max(initial=1.0)].real
-    roots = np.sort(-1.0 / real[real < 0.0])
-    edges = np.concatenate(([0.0], roots, [math.inf]))
+    """The interval of rhoS > 0 where ``base + rhoS S`` is positive definite, base not.
+
+    ``base + rhoS S = B* + (rhoS - r*) S`` with ``B* = base + r* S``: it is singular
+    where ``rhoS = r* - 1 / mu`` for the real eigenvalues mu of ``B*^-1 S``. The
+    shift ``r* = 0`` is tried first, then a mass of the problem's own scale.
+    """
+    scale = float(np.abs(gravity_hessian).max())
+    if scale == 0.0:
+        return 0.0, 0.0  # the mass changes nothing, and base is not positive definite
+    for shift in (0.0, float(np.abs(base).max()) / scale):
+        try:
+            mu = np.linalg.eigvals(np.linalg.solve(base + shift * gravity_hessian, gravity_hessian))
+            break
+        except np.linalg.LinAlgError:
+            continue
+    else:
+        return 0.0, 0.0
+    real = mu[np.abs(mu.imag) <= 1e-9 * np.abs(mu).max()].real
+    roots = shift - 1.0 / real[real != 0.0]
+    edges = np.concatenate(([0.0], np.sort(roots[roots > 0.0]), [math.inf]))
     for left, right in zip(edges[:-1], edges[1:]):
-        middle = 2.0 * left + 1.0 if math.isinf(right) else 0.5 * (left + right)
-        if _positive_definite(base + middle * gravity_hessian):
+        inside = 2.0 * left + 1.0 if math.isinf(right) else 0.5 * (left + right)
+        if _positive_definite(base + inside * gravity_hessian):
             return float(left), float(right)
     return 0.0, 0.0
 

@@ -13,7 +13,7 @@ from game.solver import rest_rod
 from game.solver.curve import ArcCurve
 from game.solver.errors import SolverInputError
 from game.solver.rod import Rod
-from game.solver.stability import SELF_WEIGHT_BUCKLING, TIP_LOAD_BUCKLING, default_stiffness_floor
+from game.solver.stability import SELF_WEIGHT_BUCKLING, TIP_LOAD_BUCKLING, MassLimits, default_stiffness_floor
 from game.solver.statics import rest_rods, rho_s_limits
 from tests.solver.test_rod import quad_load_gradient, random_rod
 
@@ -252,6 +252,18 @@ def test_a_compressive_tip_load_needs_a_minimum_weight():
         rod = rest_rod(curve, limits.low * factor, [0.0, -9.81], ei=ei, tip_force=push)
         assert rod.stable is stable
         assert positive_definite(rod.hessian(curve.curvatures)) is stable
+
+
+def test_minimum_weight_of_one_element_is_analytic():
+    """One straight element hanging down, pushed up at the tip by P: the Hessian
+    is the scalar ``EI L - P L^3 / 3 + rhoS g L^4 / 12``."""
+    length, ei, push, g = 1.5, 0.4, 2.0, 9.81
+    curve = ArcCurve([0.0, 0.0], -math.pi / 2, [0.0], [length])
+    limits = rho_s_limits(curve, ei, [0.0, -g], tip_force=[0.0, push])
+    want = (push * length**3 / 3 - ei * length) / (g * length**4 / 12)
+    assert limits.low == pytest.approx(want, rel=1e-12) and limits.high == math.inf
+    horizontal = ArcCurve([0.0, 0.0], 0.0, [0.0], [length])  # S = 0: the mass cannot help
+    assert rho_s_limits(horizontal, ei, [0.0, -g], tip_force=[-push, 0.0]) == MassLimits(0.0, 0.0, 0.0)
 
 
 # ------------------------------------------------------------- bad input
