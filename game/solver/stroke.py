@@ -41,7 +41,7 @@ from .errors import SolverInputError
 
 #: Smallest smoothing bandwidth (Gaussian sigma, px): covers integer rounding
 #: (0.29 px rms) and about 1 px of hand jitter.
-NOISE_FLOOR_PX = 4.0
+NOISE_FLOOR_PX = 6.0
 #: Bandwidth in units of the estimated noise of the raw points (see
 #: :func:`_noise_sigma`); curvature noise falls like h**-2.5.
 NOISE_SIGMAS = 10.0

@@ -1,0 +1,72 @@
+"""Dynamic-programming segmentation: optimal against brute force, exact breakpoints, exactly N."""
+
+import itertools
+
+import numpy as np
+import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
+
+from game.solver.errors import SolverInputError
+from game.solver.segment import ours_costs, paper_costs, segment
+
+
+def _brute_force(costs, n_pieces):
+    m = costs.shape[0]
+    best, best_gates = np.inf, None
+    for inner in itertools.combinations(range(1, m - 1), n_pieces - 1):
+        gates = (0, *inner, m - 1)
+        total = sum(costs[a, b] for a, b in zip(gates[:-1], gates[1:]))
+        if total < best - 1e-12:
+            best, best_gates = total, gates
+    return best, best_gates
+
+
+@given(st.integers(0, 10_000), st.integers(2, 11), st.integers(1, 5))
+@example(0, 2, 1)
+@example(7, 11, 5)
+@settings(max_examples=60, deadline=None)
+def test_dynamic_program_matches_brute_force(seed, m, n_pieces):
+    n_pieces = min(n_pieces, m - 1)
+    rng = np.random.default_rng(seed)
+    curvature = rng.normal(0.0, 0.02, m)
+    s = np.linspace(0.0, 300.0, m)
+    for costs in (paper_costs(curvature, s), ours_costs(curvature, s, n_pieces)):
+        gates = segment(costs, n_pieces)
+        total = sum(costs[a, b] for a, b in zip(gates[:-1], gates[1:]))
+        best, _ = _brute_force(costs, n_pieces)
+        assert total == pytest.approx(best, rel=1e-12, abs=1e-15)
+
+
+def test_piecewise_constant_profile_is_split_at_its_jumps():
+    # curvature samples of three arcs, jumps after samples 39 and 89; neighbouring pieces
+    # share their gate sample, so the gate lands on one side of the jump or the other
+    s = np.linspace(0.0, 600.0, 121)
+    curvature = np.where(s < 200.0, 0.01, np.where(s < 450.0, -0.02, 0.005))
+    for costs in (paper_costs(curvature, s), ours_costs(curvature, s, 3, penalty=0.0)):
+        gates = segment(costs, 3)
+        assert gates[0] == 0 and gates[3] == 120
+        assert gates[1] in (39, 40) and gates[2] in (89, 90)
+
+
+@pytest.mark.parametrize("n_pieces", [1, 2, 7, 8, 49])
+def test_exactly_n_pieces_in_order(n_pieces):
+    s = np.linspace(0.0, 100.0, 50)
+    gates = segment(ours_costs(np.sin(s / 7.0), s, n_pieces), n_pieces)
+    assert len(gates) == n_pieces + 1
+    assert gates[0] == 0 and gates[-1] == 49
+    assert np.all(np.diff(gates) >= 1)
+
+
+def test_short_piece_penalty_spreads_pieces_on_a_constant_profile():
+    s = np.linspace(0.0, 500.0, 101)
+    gates = segment(ours_costs(np.full(101, 0.01), s, 4), 4)
+    assert np.all(np.diff(gates) >= 20)  # no free lunch from tiny pieces: near-even split
+    gates = segment(paper_costs(np.full(101, 0.01), s), 4)
+    assert np.all(np.diff(gates) >= 20)
+
+
+def test_too_many_pieces_is_an_input_error():
+    s = np.linspace(0.0, 10.0, 5)
+    with pytest.raises(SolverInputError):
+        segment(paper_costs(np.zeros(5), s), 5)
