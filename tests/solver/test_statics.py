@@ -18,6 +18,7 @@ from game.solver.statics import rest_rods, rho_s_limits
 from tests.solver.test_rod import quad_load_gradient, random_rod
 
 DIRECTIONS = [2 * math.pi * k / 12 for k in range(12)]
+curvature_lists = st.lists(st.floats(-12.0, 12.0), min_size=1, max_size=12)
 
 
 def positive_definite(matrix):
@@ -69,6 +70,24 @@ def test_gradient_vanishes_by_independent_quadrature(n):
         assert np.abs(residual).max() <= 1e-10 * load_scale(rod)
 
 
+@given(
+    curvatures=curvature_lists,
+    theta0=st.floats(-math.pi, math.pi),
+    angle=st.floats(0.0, 2 * math.pi),
+    tip_force=st.one_of(st.none(), st.tuples(st.floats(-5, 5), st.floats(-5, 5))),
+    ei=st.one_of(st.none(), st.floats(1e-3, 1e3)),
+)
+@example([0.0], 0.0, 1.5 * math.pi, None, None)  # straight horizontal: the floor stiffness
+@example([12.0, -12.0, 0.0, 6.0], 0.3, 0.5, (3.0, -4.0), None)  # loops
+@example([1e-9, 2.0], -1.0, 0.0, (0.0, 0.0), 1e-3)  # sideways gravity, soft
+@settings(max_examples=40, deadline=None)
+def test_rest_is_an_equilibrium_for_any_curve_and_load(curvatures, theta0, angle, tip_force, ei):
+    lengths = np.linspace(0.4, 1.6, len(curvatures))
+    curve = ArcCurve([0.5, -0.5], theta0, curvatures, lengths)
+    rod = rest_rod(curve, 0.6, 9.81 * np.array([math.cos(angle), math.sin(angle)]), ei=ei, tip_force=tip_force)
+    assert np.all(np.abs(rod.gradient(curve.curvatures)) <= 1e-12 * load_scale(rod) * lengths)
+
+
 def test_stable_rest_springs_back_after_a_push():
     for curve in curves(6, seed=3, n_max=12):
         rod = rest_rod(curve, 1.0, [0.0, -9.81], tip_force=[0.3, -1.0])
@@ -99,8 +118,6 @@ def test_exact_threshold_separates_stable_from_unstable():
                 assert positive_definite(paper.hessian(curve.curvatures))
     assert tested >= 100
 
-
-curvature_lists = st.lists(st.floats(-12.0, 12.0), min_size=1, max_size=12)
 
 
 @given(
