@@ -114,8 +114,7 @@ def test_overlays_freeze_the_world_and_come_back(make_app):
     app.frame([key(pygame.K_SPACE)], FRAME)
     app.frame([key(pygame.K_ESCAPE)], FRAME)
     assert app.scenes.top is scene
-    app.frame([], FRAME)
-    assert scene.world.tick == tick + 1
+    assert scene.world.tick == tick + 1, "the frame that resumes ticks the level once"
 
 
 def test_window_resize_keeps_the_stroke_in_world_coordinates(make_app):

@@ -248,8 +248,11 @@ class PlayScene(Scene):
             ui.panel(surface, pill, radius=22)
             ui.text(surface, assets, hint, pill.center, 28, anchor="center")
         if self.message is not None and self.message[2] > self.world.tick:
-            ui.text(surface, assets, self.message[0], (width // 2, 24), 30, self.message[1], anchor="midtop",
-                    bold=True)
+            font = assets.font(26)
+            box = pygame.Rect(0, 0, font.size(self.message[0])[0] + 36, 38)
+            box.midtop = (width // 2, 14)
+            ui.panel(surface, box, radius=12, border=self.message[1])
+            ui.text(surface, assets, self.message[0], box.center, 26, self.message[1], anchor="center")
         if self.draft.state == "empty":
             keys = pygame.Rect(0, 0, 330, 34)
             keys.topright = (width - 12, 12)
