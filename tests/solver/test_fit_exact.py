@@ -1,0 +1,137 @@
+"""Exact cases of the fit: known arcs are recovered, and each stage's mathematics is checked."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import nnls
+
+from game.solver import refine as refine_module
+from game.solver.curve import ArcCurve
+from game.solver.fit import fit_stroke
+from game.solver.paper_fit import arcs_through, lemma_tangents
+from game.solver.reconstruct import floating_tangents, nonnegative_least_squares
+
+KNOWN = {
+    "one arc": ArcCurve([100.0, 50.0], 0.4, [1 / 120.0], [300.0]),
+    "s with a straight": ArcCurve([0.0, 0.0], 0.0, [0.012, 0.0, -0.015], [140.0, 90.0, 160.0]),
+    "five arcs": ArcCurve([10.0, 20.0], 0.3, [0.01, -0.02, 0.005, 0.0, 0.03], [100.0, 80.0, 150.0, 60.0, 90.0]),
+    # a drawn loop: 1.3 turns over two arcs (one arc stays under MAX_TURNING, short of a full circle)
+    "loop": ArcCurve([300.0, 300.0], -0.2, [0.004, 0.03, 0.025, -0.01], [120.0, 160.0, 140.0, 150.0]),
+    "eight arcs": ArcCurve([0.0, 0.0], 1.0, [0.02, -0.01, 0.015, -0.02, 0.01, 0.0, 0.025, -0.005],
+                           [60.0, 90.0, 70.0, 80.0, 60.0, 50.0, 80.0, 100.0]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(KNOWN))
+def test_a_curve_of_n_known_arcs_is_recovered_to_a_tenth_of_a_pixel(name):
+    true = KNOWN[name]
+    points = true.sample(1200)
+    fit = fit_stroke(points, true.n_arcs).curve
+    s = np.linspace(0.0, 1.0, 2000)
+    gap = np.hypot(*(fit.points_at(s * fit.total_length) - true.points_at(s * true.total_length)).T)
+    assert gap.max() < 0.1
+    assert np.allclose(fit.origin, true.origin)
+    assert abs(fit.total_length - true.total_length) < 0.1
+
+
+def test_floating_tangents_are_exact_on_gates_of_a_true_arc_curve():
+    true = KNOWN["five arcs"]
+    curve = floating_tangents(true.origin, true.gate_points, true.gate_angles, true.gate_arclengths,
+                              min_length=1.0)
+    assert np.allclose(curve.lengths, true.lengths, rtol=1e-9)
+    assert np.allclose(curve.curvatures, true.curvatures, atol=1e-12)
+
+
+def test_floating_tangents_keep_drawn_winding_and_straight_pieces():
+    # a straight piece then a full loop: Delta = 2 pi comes from the unwrapped angles
+    angles = np.array([0.0, 0.0, 2 * math.pi])
+    points = np.array([[0.0, 0.0], [100.0, 0.0], [100.0, 0.0]])
+    curve = floating_tangents(points[0], points, angles, np.array([0.0, 100.0, 100.0 + 2 * math.pi * 30]),
+                              min_length=0.5)
+    assert curve.curvatures[0] == 0.0
+    assert curve.curvatures[1] * curve.lengths[1] == pytest.approx(2 * math.pi)
+    assert np.all(curve.lengths >= 0.5)
+
+
+def test_floating_tangent_lengths_respect_the_lower_bound():
+    # gates that would need a negative length (swapped gates, the paper's Figure 5)
+    angles = np.array([0.0, 0.3, 0.6, 0.9])
+    points = np.array([[0.0, 0.0], [50.0, 5.0], [40.0, 8.0], [90.0, 20.0]])
+    curve = floating_tangents(points[0], points, angles, np.array([0.0, 50.0, 60.0, 110.0]), min_length=2.0)
+    assert np.all(curve.lengths >= 2.0 - 1e-12)
+    t = np.exp(1j * angles)
+    _, gates = lemma_tangents(points, angles)
+    alpha = np.diff(gates) / (1j * (t[1:] - t[:-1]))
+    assert np.any(alpha.real > 0)  # the paper's alpha changes sign here: a loop in its reconstruction
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_nonnegative_least_squares_agrees_with_scipy(seed):
+    rng = np.random.default_rng(seed)
+    a = rng.normal(size=(20, 8))
+    b = rng.normal(size=20) - a @ rng.normal(size=8)
+    ours = nonnegative_least_squares(a, b)
+    reference, _ = nnls(a, b)
+    assert np.all(ours >= 0.0)
+    assert np.linalg.norm(a @ ours - b) == pytest.approx(np.linalg.norm(a @ reference - b), rel=1e-9, abs=1e-12)
+
+
+def test_lemma_tangents_interpolate_cocircular_gates_exactly():
+    true = ArcCurve([10.0, 20.0], 0.3, [0.01, -0.02, 0.005, 0.03], [100.0, 80.0, 150.0, 90.0])
+    start, gates = lemma_tangents(true.gate_points, true.gate_angles)
+    assert np.allclose(np.stack((gates.real, gates.imag), -1), true.gate_points, atol=1e-9)
+    curve = arcs_through(gates, true.gate_angles, true.total_length)
+    assert np.allclose(curve.lengths, true.lengths, rtol=1e-9)
+
+
+def test_lemma_tangents_cannot_carry_a_straight_piece_but_the_length_form_can():
+    true = KNOWN["five arcs"]  # its fourth element is straight: d_3 = 0 in Lemma 5.1
+    _, gates = lemma_tangents(true.gate_points, true.gate_angles)
+    assert abs(gates[4] - gates[3]) < 1e-9  # the straight piece collapsed to a point
+    ours = floating_tangents(true.origin, true.gate_points, true.gate_angles, true.gate_arclengths,
+                             min_length=1.0)
+    assert ours.lengths[3] == pytest.approx(60.0)
+
+
+def _residual_with_fixed_feet(shape_x, z0, n, element, fraction, direction, q):
+    shape = refine_module._Shape(z0, shape_x, n)
+    u = fraction * shape.lengths[element]
+    point, _, _ = shape.at(element, u)
+    distance = ((point - q) * np.conj(direction)).real
+    end = refine_module.TIP_WEIGHT * (shape.gates[-1] - q[-1])
+    return np.concatenate((distance, [end.real, end.imag]))
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_refinement_jacobian_matches_finite_differences(seed):
+    rng = np.random.default_rng(seed)
+    n = 2 + seed
+    x = np.concatenate(([rng.uniform(-3, 3)], rng.normal(0.0, 0.03, n), np.log(rng.uniform(10.0, 80.0, n))))
+    if seed == 3:
+        x[1] = 0.0  # a straight element
+    z0 = complex(*rng.normal(size=2))
+    shape = refine_module._Shape(z0, x, n)
+    q = rng.uniform(-100, 100, 30) + 1j * rng.uniform(-100, 100, 30)
+    sigma = np.sort(rng.uniform(0.0, shape.total, 30))
+    sigma[-3:] = shape.total  # feet held at the tip use the full distance
+    _, feet = refine_module._residuals(shape, q, q[-1], sigma)
+    jac = refine_module.jacobian(shape, z0, *feet)
+    element, u = feet[0], feet[1]
+    fraction = u / shape.lengths[element]
+    numeric = np.empty_like(jac)
+    h = 1e-6
+    for k in range(x.size):
+        step = np.zeros_like(x)
+        step[k] = h
+        plus = _residual_with_fixed_feet(x + step, z0, n, element, fraction, feet[4], q)
+        minus = _residual_with_fixed_feet(x - step, z0, n, element, fraction, feet[4], q)
+        numeric[:, k] = (plus - minus) / (2 * h)
+    assert np.allclose(jac, numeric, rtol=1e-6, atol=1e-6 * np.abs(jac).max())
+
+
+def test_arc_moment_matches_the_series_module():
+    from game.solver.special import psi
+
+    turn = np.concatenate((np.linspace(-7, 7, 201), [1e-12, -1e-7, 0.4999, 0.5, 0.5001]))
+    assert np.allclose(refine_module._moment(turn), psi(1j * turn, 1), rtol=1e-14, atol=1e-15)
