@@ -33,10 +33,10 @@ import numpy as np
 # its own weight q per length: (3/2 j)^2, j the first zero of J_{-1/3}
 # (Greenhill 1881). tests/solver/test_statics.py checks it against the rod.
 SELF_WEIGHT_BUCKLING = 7.83734743894348
-# eigenvalues of a symmetric matrix are exact to a few N eps times its norm
-_ROUND_OFF = 16.0 * np.finfo(float).eps
 # (P L^2 / EI) at which a clamped-free column buckles under a tip load P (Euler).
 TIP_LOAD_BUCKLING = math.pi**2 / 4.0
+# eigenvalues of a symmetric matrix are exact to a few N eps times its norm
+_ROUND_OFF = 16.0 * np.finfo(float).eps
 
 
 def stiffness_thresholds(load_hessian: np.ndarray, lengths: np.ndarray) -> tuple[float, float]:
