@@ -1,0 +1,414 @@
+"""Replays: a versioned file of per-tick input with checkpoints, a recorder and a player.
+
+File format (``"format": "springline-replay"``, ``"version": "1.0"``), JSON:
+
+- ``level``: {``file`` (name of the level file, looked up in ``levels/``),
+  ``name``, ``content_hash`` (:attr:`Level.content_hash`)}; a replay whose
+  level has changed is refused;
+- ``pymunk``, ``game``, ``numpy``: versions it was recorded with;
+- ``fixed_step`` (s, 1/60), ``substeps`` (4), ``seed`` (the world's);
+- ``ticks``: how many ticks were recorded; ``outcome``: ``won`` | ``lost`` |
+  ``unfinished`` at the end;
+- ``inputs``: a list of entries ``{tick, held, pressed, strokes}`` written only
+  for ticks where something changed. ``held`` (keys down) lasts until the next
+  entry; ``pressed`` (keys that went down) and ``strokes`` (each
+  ``{points: [[x, y], ...], n_arcs}``, finished during that tick) hold for
+  that tick only. The entry for tick ``t`` drives the step from ``t`` to
+  ``t + 1``;
+- ``checkpoint_every`` K and ``checkpoints``: after every K-th tick and after
+  the last, ``{tick, hash, state}``: the world's exact :meth:`World.state_hash`
+  and its toleranced :meth:`World.snapshot` (phase, each body's x, y, angle,
+  vx, vy, angular velocity, each rope's curvatures).
+
+What is exact and what is toleranced: on one machine with the same pymunk and
+numpy a replay reproduces every hash bit for bit (``--exact`` demands it).
+Elsewhere rounding in numpy's kernels may differ, so by default a checkpoint
+passes when its hash matches *or* its state is within :data:`TOLERANCE` of the
+recorded one with the same phase, and the replay passes when every checkpoint
+passes and the outcome is the recorded one.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import pathlib
+from dataclasses import dataclass, field
+from importlib import metadata
+from typing import Any, Callable
+
+import numpy as np
+import pymunk
+
+from .atomic_io import write_text_atomic
+from .input import KEYS, InputError, Stroke, TickInput
+from .level import SUBSTEPS, TICK, Level, default_levels_dir, load_level
+from .world import World
+
+FORMAT_NAME = "springline-replay"
+FORMAT_VERSION = (1, 0)
+DEFAULT_EVERY = 60
+
+#: largest departure a checkpoint may show from the recorded state:
+#: body positions (px), angles (rad), velocities (px/s, rad/s), rope curvatures (1/px)
+TOLERANCE = {"position": 1.0, "angle": 0.01, "velocity": 10.0, "angular_velocity": 0.1, "curvature": 2e-4}
+
+
+class ReplayError(ValueError):
+    """A replay that cannot be played; the message is one line."""
+
+
+def _version(package: str) -> str:
+    try:
+        return metadata.version(package)
+    except metadata.PackageNotFoundError:
+        return "unknown"
+
+
+@dataclass(frozen=True)
+class Checkpoint:
+    tick: int
+    hash: str
+    state: dict = field(compare=False)
+
+
+@dataclass(frozen=True)
+class Replay:
+    """A recorded run (see the module docstring for every field)."""
+
+    level_file: str
+    level_name: str
+    level_hash: str
+    inputs: tuple[tuple[int, TickInput], ...]
+    ticks: int
+    outcome: str
+    checkpoints: tuple[Checkpoint, ...]
+    checkpoint_every: int = DEFAULT_EVERY
+    seed: int = 0
+    fixed_step: float = TICK
+    substeps: int = SUBSTEPS
+    pymunk_version: str = pymunk.version
+    game_version: str = field(default_factory=lambda: _version("springline"))
+    numpy_version: str = np.__version__
+
+    def to_dict(self) -> dict:
+        return {
+            "format": FORMAT_NAME,
+            "version": f"{FORMAT_VERSION[0]}.{FORMAT_VERSION[1]}",
+            "level": {"file": self.level_file, "name": self.level_name, "content_hash": self.level_hash},
+            "pymunk": self.pymunk_version,
+            "game": self.game_version,
+            "numpy": self.numpy_version,
+            "fixed_step": self.fixed_step,
+            "substeps": self.substeps,
+            "seed": self.seed,
+            "ticks": self.ticks,
+            "outcome": self.outcome,
+            "inputs": [_input_dict(tick, value) for tick, value in self.inputs],
+            "checkpoint_every": self.checkpoint_every,
+            "checkpoints": [{"tick": c.tick, "hash": c.hash, "state": c.state} for c in self.checkpoints],
+        }
+
+    def tick_inputs(self) -> Callable[[int], TickInput]:
+        """A function from tick to that tick's input (``held`` carried between entries)."""
+        by_tick = dict(self.inputs)
+        held: list[frozenset] = [frozenset()]
+
+        def at(tick: int) -> TickInput:
+            entry = by_tick.get(tick)
+            if entry is None:
+                return TickInput(held=held[0])
+            held[0] = entry.held
+            return entry
+
+        return at
+
+
+def _input_dict(tick: int, value: TickInput) -> dict:
+    return {
+        "tick": tick,
+        "held": sorted(value.held),
+        "pressed": sorted(value.pressed),
+        "strokes": [
+            {"points": [[x, y] for x, y in s.points], "n_arcs": s.n_arcs} for s in value.strokes
+        ],
+    }
+
+
+# ------------------------------------------------------------------ read
+def _need(data: dict, key: str, kind, where: str = "") -> Any:
+    if key not in data:
+        raise ReplayError(f"replay is missing {where}{key}")
+    value = data[key]
+    if kind is int and (isinstance(value, bool) or not isinstance(value, int)):
+        raise ReplayError(f"replay {where}{key} must be a whole number")
+    if kind is float and (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)):
+        raise ReplayError(f"replay {where}{key} must be a number")
+    if kind in (str, list, dict) and not isinstance(value, kind):
+        raise ReplayError(f"replay {where}{key} must be a {kind.__name__}")
+    return value
+
+
+def replay_from_dict(data: Any) -> Replay:
+    """Validate a parsed replay; raises :class:`ReplayError` naming the first problem."""
+    if not isinstance(data, dict) or data.get("format") != FORMAT_NAME:
+        raise ReplayError(f'not a replay file (expected "format": "{FORMAT_NAME}")')
+    version = str(data.get("version", ""))
+    if version.split(".")[0] != str(FORMAT_VERSION[0]):
+        raise ReplayError(f"replay format {version or '?'} is not supported (this game reads {FORMAT_VERSION[0]}.x)")
+    level = _need(data, "level", dict)
+    inputs = []
+    previous = -1
+    for i, entry in enumerate(_need(data, "inputs", list)):
+        where = f"inputs[{i}]."
+        if not isinstance(entry, dict):
+            raise ReplayError(f"replay inputs[{i}] must be an object")
+        tick = _need(entry, "tick", int, where)
+        if tick <= previous:
+            raise ReplayError(f"replay {where}tick must increase")
+        previous = tick
+        strokes = []
+        for j, raw in enumerate(entry.get("strokes", [])):
+            if not isinstance(raw, dict) or not isinstance(raw.get("points"), list):
+                raise ReplayError(f"replay {where}strokes[{j}] must hold a list of points")
+            try:
+                points = tuple((p[0], p[1]) for p in raw["points"])
+                if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for p in points for v in p):
+                    raise InputError("stroke points must be numbers")
+                strokes.append(Stroke(points, raw.get("n_arcs")))
+            except (InputError, TypeError, IndexError, KeyError) as error:
+                raise ReplayError(f"replay {where}strokes[{j}]: {error}") from None
+        try:
+            held, pressed = entry.get("held", []), entry.get("pressed", [])
+            if not isinstance(held, list) or not isinstance(pressed, list):
+                raise InputError(f"held and pressed must list keys ({', '.join(KEYS)})")
+            inputs.append((tick, TickInput(frozenset(held), frozenset(pressed), tuple(strokes))))
+        except (InputError, TypeError) as error:
+            raise ReplayError(f"replay {where[:-1]}: {error}") from None
+    checkpoints = []
+    for i, raw in enumerate(_need(data, "checkpoints", list)):
+        where = f"checkpoints[{i}]."
+        if not isinstance(raw, dict):
+            raise ReplayError(f"replay checkpoints[{i}] must be an object")
+        state = _need(raw, "state", dict, where)
+        if not isinstance(state.get("bodies"), list) or not isinstance(state.get("ropes"), dict):
+            raise ReplayError(f"replay {where}state must hold bodies and ropes")
+        checkpoints.append(Checkpoint(_need(raw, "tick", int, where), _need(raw, "hash", str, where), state))
+    outcome = _need(data, "outcome", str)
+    if outcome not in ("won", "lost", "unfinished"):
+        raise ReplayError("replay outcome must be won, lost or unfinished")
+    replay = Replay(
+        level_file=_need(level, "file", str, "level."),
+        level_name=str(level.get("name", "")),
+        level_hash=_need(level, "content_hash", str, "level."),
+        inputs=tuple(inputs),
+        ticks=_need(data, "ticks", int),
+        outcome=outcome,
+        checkpoints=tuple(checkpoints),
+        checkpoint_every=_need(data, "checkpoint_every", int),
+        seed=_need(data, "seed", int),
+        fixed_step=_need(data, "fixed_step", float),
+        substeps=_need(data, "substeps", int),
+        pymunk_version=str(data.get("pymunk", "unknown")),
+        game_version=str(data.get("game", "unknown")),
+        numpy_version=str(data.get("numpy", "unknown")),
+    )
+    if replay.fixed_step != TICK or replay.substeps != SUBSTEPS:
+        raise ReplayError(
+            f"replay uses a step of {replay.fixed_step:.6g} s x {replay.substeps}; this game steps {TICK:.6g} s x {SUBSTEPS}"
+        )
+    if replay.ticks < 0 or any(c.tick > replay.ticks for c in replay.checkpoints):
+        raise ReplayError("replay checkpoints lie beyond its last tick")
+    return replay
+
+
+def load_replay(path: str | os.PathLike) -> Replay:
+    """Read a replay file; one-line :class:`ReplayError` on any problem."""
+    name = os.path.basename(os.fspath(path))
+    try:
+        text = pathlib.Path(path).read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ReplayError(f"{name}: no such replay file") from None
+    except (OSError, UnicodeDecodeError) as error:
+        raise ReplayError(f"{name}: cannot read ({error})") from None
+    try:
+        data = json.loads(text, parse_constant=_reject_constant)
+    except json.JSONDecodeError as error:
+        raise ReplayError(f"{name}: not valid JSON ({error.msg} at line {error.lineno}); truncated?") from None
+    except ReplayError as error:
+        raise ReplayError(f"{name}: {error}") from None
+    try:
+        return replay_from_dict(data)
+    except ReplayError as error:
+        raise ReplayError(f"{name}: {error}") from None
+
+
+def _reject_constant(name: str) -> Any:
+    raise ReplayError(f"{name} is not a number a replay may hold")
+
+
+def save_replay(replay: Replay, path: str | os.PathLike) -> None:
+    """Write ``replay`` atomically."""
+    write_text_atomic(path, json.dumps(replay.to_dict(), separators=(",", ":"), allow_nan=False) + "\n")
+
+
+# -------------------------------------------------------------- recording
+class Recorder:
+    """Steps a world and records its input and checkpoints.
+
+    Parameters
+    ----------
+    world : World
+        A fresh world (tick 0).
+    level_file : str
+        The level's file name in ``levels/``.
+    every : int
+        Checkpoint interval K (ticks).
+    """
+
+    def __init__(self, world: World, level_file: str, *, every: int = DEFAULT_EVERY):
+        if world.tick != 0:
+            raise ReplayError("record from a fresh world")
+        self.world = world
+        self.level_file = level_file
+        self.every = int(every)
+        self.inputs: list[tuple[int, TickInput]] = []
+        self.checkpoints: list[Checkpoint] = []
+        self._held: frozenset = frozenset()
+
+    def step(self, tick_input: TickInput) -> list:
+        """Step the world under ``tick_input`` and record it."""
+        if tick_input.held != self._held or tick_input.pressed or tick_input.strokes:
+            self.inputs.append((self.world.tick, tick_input))
+            self._held = tick_input.held
+        events = self.world.step(tick_input)
+        if self.world.tick % self.every == 0:
+            self._checkpoint()
+        return events
+
+    def _checkpoint(self) -> None:
+        world = self.world
+        if not self.checkpoints or self.checkpoints[-1].tick != world.tick:
+            self.checkpoints.append(Checkpoint(world.tick, world.state_hash(), world.snapshot()))
+
+    def finish(self) -> Replay:
+        """The replay of everything stepped so far."""
+        self._checkpoint()
+        world = self.world
+        return Replay(
+            level_file=self.level_file,
+            level_name=world.level.name,
+            level_hash=world.level.content_hash,
+            inputs=tuple(self.inputs),
+            ticks=world.tick,
+            outcome=world.outcome,
+            checkpoints=tuple(self.checkpoints),
+            checkpoint_every=self.every,
+            seed=world.seed,
+        )
+
+
+# ---------------------------------------------------------------- playing
+@dataclass(frozen=True)
+class Verification:
+    """What playing a replay showed.
+
+    Attributes
+    ----------
+    outcome, ticks, state_hash : the run's result
+    ok : bool
+        Outcome as recorded and every checkpoint exact or within tolerance.
+    exact : bool
+        Every checkpoint hash matched bit for bit.
+    first_hash_mismatch : int or None
+        First tick whose hash differed.
+    first_failure : int or None
+        First tick beyond tolerance (or the last tick when only the outcome differs).
+    reason : str
+        Why it failed, one line ("" when ok).
+    """
+
+    outcome: str
+    ticks: int
+    state_hash: str
+    ok: bool
+    exact: bool
+    first_hash_mismatch: int | None
+    first_failure: int | None
+    reason: str
+
+
+def state_departure(recorded: dict, state: dict) -> str:
+    """``""`` when ``state`` is within :data:`TOLERANCE` of ``recorded``, else which quantity departs and by how much."""
+    if recorded.get("phase") != state["phase"]:
+        return f"phase is {state['phase']}, recorded {recorded.get('phase')}"
+    bodies, was = state["bodies"], recorded["bodies"]
+    if len(bodies) != len(was):
+        return f"{len(bodies)} bodies, recorded {len(was)}"
+    limits = [("position", 0, 2), ("angle", 2, 3), ("velocity", 3, 5), ("angular_velocity", 5, 6)]
+    for index, (now, then) in enumerate(zip(bodies, was)):
+        for name, lo, hi in limits:
+            gap = float(np.max(np.abs(np.subtract(now[lo:hi], then[lo:hi]))))
+            if not gap <= TOLERANCE[name]:
+                return f"body {index} {name} departs by {gap:.3g} (tolerance {TOLERANCE[name]:g})"
+    ropes, were = state["ropes"], recorded["ropes"]
+    if sorted(ropes) != sorted(were):
+        return f"ropes on anchors {sorted(ropes)}, recorded {sorted(were)}"
+    for key in ropes:
+        if len(ropes[key]) != len(were[key]):
+            return f"rope {key} has {len(ropes[key])} arcs, recorded {len(were[key])}"
+        gap = float(np.max(np.abs(np.subtract(ropes[key], were[key])))) if ropes[key] else 0.0
+        if not gap <= TOLERANCE["curvature"]:
+            return f"rope {key} curvature departs by {gap:.3g} 1/px (tolerance {TOLERANCE['curvature']:g})"
+    return ""
+
+
+def check_level(replay: Replay, level: Level) -> None:
+    """Refuse a replay recorded against another version of the level."""
+    if level.content_hash != replay.level_hash:
+        raise ReplayError(
+            f"the level {replay.level_file} has changed since this replay was recorded "
+            f"(content hash {level.content_hash[:12]}, replay expects {replay.level_hash[:12]})"
+        )
+
+
+def find_level(replay: Replay, levels_dir: str | os.PathLike | None = None) -> Level:
+    """Load the replay's level from ``levels_dir`` (default ``levels/``) and check it is unchanged."""
+    folder = pathlib.Path(levels_dir) if levels_dir is not None else default_levels_dir()
+    level = load_level(folder / replay.level_file)
+    check_level(replay, level)
+    return level
+
+
+def play(replay: Replay, level: Level, *, exact: bool = False, on_tick: Callable[[World], None] | None = None) -> Verification:
+    """Rebuild the world from ``level``, feed the replay's input, compare every checkpoint.
+
+    ``on_tick`` (tests only) is called with the world after each tick.
+    """
+    check_level(replay, level)
+    world = World(level, seed=replay.seed)
+    input_at = replay.tick_inputs()
+    checkpoints = {c.tick: c for c in replay.checkpoints}
+    first_hash = first_fail = None
+    reason = ""
+    for tick in range(replay.ticks):
+        world.step(input_at(tick))
+        if on_tick is not None:
+            on_tick(world)
+        checkpoint = checkpoints.get(world.tick)
+        if checkpoint is None:
+            continue
+        if world.state_hash() == checkpoint.hash:
+            continue
+        if first_hash is None:
+            first_hash = world.tick
+        departure = "state hash differs" if exact else state_departure(checkpoint.state, world.snapshot())
+        if departure and first_fail is None:
+            first_fail, reason = world.tick, f"tick {world.tick}: {departure}"
+    if first_fail is None and world.outcome != replay.outcome:
+        first_fail, reason = world.tick, f"outcome {world.outcome}, recorded {replay.outcome}"
+    return Verification(
+        world.outcome, world.tick, world.state_hash(), first_fail is None, first_hash is None, first_hash, first_fail,
+        reason,
+    )

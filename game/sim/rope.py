@@ -1,0 +1,241 @@
+"""A solver rope living in the world: its rod, its state, its clamp, and the batched step.
+
+All rope physics is the solver's (:mod:`game.solver.dynamics`); this module
+only keeps one rope's state between substeps and offers what the coupling
+needs (:mod:`game.sim.coupling`): tip position, velocity and inverse
+effective mass, impulses at the tip, position shifts of the tip, the clamp
+reaction.
+
+:func:`step_ropes` advances every awake rope of the world in one solver call
+per group of equal N (the solver batches ropes of one N). A rope sleeps, and
+costs nothing, while its clamp is still, nothing holds its tip and the solver
+finds it at rest; anything that touches it wakes it.
+"""
+
+from __future__ import annotations
+
+from collections import defaultdict
+from dataclasses import fields
+from typing import Sequence
+
+import numpy as np
+
+from game.solver.curve import ArcCurve
+from game.solver.dynamics import (
+    Clamp,
+    RopeModel,
+    RopeState,
+    TipCoupling,
+    apply_tip_impulse,
+    clamp_reaction,
+    energy,
+    tip_coupling,
+)
+from game.solver.integrators import LinearlyImplicitEuler
+
+from .coupling import AnchorPoint, ClampMotion
+
+_INTEGRATOR = LinearlyImplicitEuler()
+_MODEL_FIELDS = tuple(f.name for f in fields(RopeModel))
+_CLAMP_FIELDS = tuple(f.name for f in fields(Clamp))
+#: a rope whose fastest curvature rate times its length (rad/s) stays below this ...
+SLEEP_RATE = 1e-6
+#: ... for this many substeps in a row, with a still clamp and a free tip, sleeps
+SLEEP_SUBSTEPS = 30
+
+
+def _clamps(motions: Sequence[ClampMotion]) -> Clamp:
+    """The solver's clamp of several ropes, shape (B,)."""
+    return Clamp(
+        np.array([m.position for m in motions]),
+        np.array([m.angle for m in motions]),
+        np.array([m.velocity for m in motions]),
+        np.array([m.angular_velocity for m in motions]),
+        np.array([m.acceleration for m in motions]),
+        np.array([m.angular_acceleration for m in motions]),
+    )
+
+
+class Rope:
+    """One rope: ``rod`` (from :func:`game.solver.rest_rod`) clamped at ``clamp``.
+
+    Parameters
+    ----------
+    rod : the stable rod (its curve is the rest shape)
+    clamp : AnchorPoint
+    damping : float
+        Internal friction gamma (s).
+
+    Attributes
+    ----------
+    held : bool
+        Set by the world while a :class:`~game.sim.coupling.TipLink` holds the tip.
+    asleep : bool
+    """
+
+    def __init__(self, rod, clamp: AnchorPoint, *, damping: float = 0.0):
+        self.rod = rod
+        self.clamp = clamp
+        # A rod made for a tip load (loaded statics) gets that load from the
+        # body holding it, through the tip constraint: not as a constant force.
+        self.model = RopeModel(
+            lengths=rod.curve.lengths[None], ei=[rod.ei], rho_s=[rod.rho_s], gravity=rod.gravity[None],
+            natural_curvatures=rod.natural_curvatures[None], tip_load=np.zeros((1, 2)), damping=[damping], drag=[0.0],
+        )
+        self.state = RopeState.at_rest([rod])
+        self.motion = clamp.motion(1.0)
+        self.held = False
+        self.asleep = False
+        self.calm_substeps = 0
+        self.tip_force = np.zeros(2)
+        self._coupling = None
+        self._clamp: Clamp | None = None
+        self._reaction: tuple[np.ndarray, float] | None = None
+
+    # ------------------------------------------------------------- reading
+    @property
+    def curvatures(self) -> np.ndarray:
+        """Current curvatures (N,), 1/px."""
+        return self.state.curvatures[0]
+
+    @property
+    def rates(self) -> np.ndarray:
+        """Current curvature rates (N,), 1/(px s)."""
+        return self.state.rates[0]
+
+    def shape(self) -> ArcCurve:
+        """The rope's centre line now: clamp pose now, curvatures now."""
+        return ArcCurve(self.motion.position, self.motion.angle, self.curvatures, self.rod.curve.lengths)
+
+    def energy(self) -> float:
+        """Kinetic plus potential energy (mass px^2/s^2)."""
+        return float(energy(self.model, self.state, self._clamp_now())[0])
+
+    def _clamp_now(self) -> Clamp:
+        if self._clamp is None:
+            self._clamp = _clamps([self.motion])
+        return self._clamp
+
+    def _tip(self):
+        if self._coupling is None:
+            self._coupling = tip_coupling(self.model, self.state, self._clamp_now())
+        return self._coupling
+
+    def tip_position(self) -> np.ndarray:
+        return self._tip().position[0]
+
+    def tip_velocity(self) -> np.ndarray:
+        return self._tip().velocity[0]
+
+    def tip_inverse_mass(self) -> np.ndarray:
+        """``W = J(L) M^-1 J(L)^T`` (2, 2)."""
+        return self._tip().inverse_mass[0]
+
+    # ------------------------------------------------------------- writing
+    def _set(self, state: RopeState, *, wake: bool = True) -> None:
+        self.state = state
+        self._coupling = None
+        if wake:
+            self.asleep = False
+            self.calm_substeps = 0
+
+    def apply_tip_impulse(self, impulse: np.ndarray) -> None:
+        """An impulse (2,) at the tip changes the rates by ``M^-1 J^T P``."""
+        coupling = self._tip()
+        self._set(apply_tip_impulse(self.state, coupling, impulse[None]))
+        # The tip velocity is linear in the rates; nothing else moved.
+        self._coupling = TipCoupling(
+            coupling.position, coupling.velocity + coupling.inverse_mass @ impulse, coupling.inverse_mass,
+            coupling.mobility,
+        )
+
+    def shift_tip(self, shift: np.ndarray) -> None:
+        """Move the curvatures by ``M^-1 J^T shift`` (the tip moves by about ``W shift``), rates untouched."""
+        mobility = self._tip().mobility[0]
+        self._set(RopeState(self.state.curvatures + (mobility @ shift)[None], self.state.rates))
+
+    def reset(self, curvatures, rates=None) -> None:
+        """Put the rope in another state (curvatures (N,), rates (N,) default zero), awake."""
+        curvatures = np.asarray(curvatures, dtype=float).reshape(1, -1)
+        rates = np.zeros_like(curvatures) if rates is None else np.asarray(rates, dtype=float).reshape(1, -1)
+        self._set(RopeState(curvatures, rates))
+
+    def apply_clamp_reaction(self) -> None:
+        """Push the last step's clamp reaction onto a dynamic anchor body."""
+        if self._reaction is not None:
+            force, torque = self._reaction
+            self.clamp.apply_reaction(-force, -torque)
+
+    def _after_step(self, state: RopeState, motion: ClampMotion, h: float) -> None:
+        previous = self.state
+        self.motion = motion
+        self._clamp = None
+        self._set(state, wake=False)
+        if self.clamp.dynamic:
+            accelerations = (state.rates - previous.rates) / h
+            force, torque = clamp_reaction(
+                self.model, state, self._clamp_now(), accelerations, self.tip_force[None]
+            )
+            self._reaction = (force[0], float(torque[0]))
+
+
+def step_ropes(ropes: Sequence[Rope], h: float) -> None:
+    """Advance the awake ropes by ``h`` seconds, batched by N, clamps read from their bodies."""
+    groups: dict[int, list[tuple[Rope, ClampMotion]]] = defaultdict(list)
+    for rope in ropes:
+        motion = rope.clamp.motion(h)
+        if rope.asleep and motion.still and not rope.held and not np.any(rope.tip_force):
+            rope.motion, rope._clamp = motion, None
+            continue
+        groups[rope.rod.n_arcs].append((rope, motion))
+    for members in groups.values():
+        _step_group(members, h)
+
+
+_GROUP_MODELS: dict[tuple, RopeModel] = {}
+
+
+def _group_model(ropes: list[Rope]) -> RopeModel:
+    """The stacked model of a group, built once per set of ropes (validation is not free)."""
+    key = tuple(ropes)
+    model = _GROUP_MODELS.get(key)
+    if model is None:
+        if len(ropes) == 1:
+            model = ropes[0].model
+        else:
+            model = RopeModel(*(np.concatenate([getattr(r.model, name) for r in ropes]) for name in _MODEL_FIELDS))
+        if len(_GROUP_MODELS) >= 16:
+            _GROUP_MODELS.clear()
+        _GROUP_MODELS[key] = model
+    return model
+
+
+def _step_group(members: list[tuple[Rope, ClampMotion]], h: float) -> None:
+    ropes = [rope for rope, _ in members]
+    model = _group_model(ropes)
+    if len(ropes) == 1:
+        state = ropes[0].state
+    else:
+        state = RopeState(
+            np.concatenate([r.state.curvatures for r in ropes]), np.concatenate([r.state.rates for r in ropes])
+        )
+    # The integrator wants the clamp over the step: it moves from where the
+    # body was (the rope's last motion) to where pymunk has put it.
+    start = _clamps([rope.motion for rope in ropes])
+    end = _clamps([motion for _, motion in members])
+
+    def clamp_path(dt: float) -> Clamp:
+        if dt == h:
+            return end
+        w = dt / h
+        return Clamp(*((1.0 - w) * getattr(start, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
+
+    forces = np.array([rope.tip_force for rope in ropes])
+    result = _INTEGRATOR.step(model, state, h, clamp_path, forces if np.any(forces) else None)
+    for index, (rope, motion) in enumerate(members):
+        own = RopeState(result.state.curvatures[index : index + 1], result.state.rates[index : index + 1])
+        rope._after_step(own, motion, h)
+        calm = motion.still and not rope.held
+        calm = calm and float(np.max(np.abs(rope.rates))) * rope.rod.curve.total_length < SLEEP_RATE
+        rope.calm_substeps = rope.calm_substeps + 1 if calm else 0
+        rope.asleep = rope.calm_substeps >= SLEEP_SUBSTEPS

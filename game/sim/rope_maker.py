@@ -1,0 +1,142 @@
+"""A stroke becomes a rope, or gets a reason the game can show.
+
+Steps: the stroke must start within :data:`SNAP_RADIUS` of an anchor, and its
+first point snaps onto it; for an anchor with a clamp angle the stroke must
+leave along it (within :data:`MAX_CLAMP_DEVIATION`), a short lead-in along the
+clamp direction is fitted with it and the fitted curve is turned about the
+anchor so that it starts exactly at the clamp angle. The stroke is fitted with
+the chosen number of arcs (the level's default unless the player chose one,
+always within the level's range) by :func:`game.solver.fit_arcs`, checked
+against the level's longest rope, and turned into a stable rope by
+:func:`game.solver.rest_rod` (the level's threshold and margin, 1.5 and the
+exact threshold unless it says otherwise). The tip is held by the character
+when it ends within :data:`GRAB_RADIUS` of the character's hand.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from game.solver import SolverInputError
+
+from .input import Stroke
+from .level import Level
+
+#: a stroke starting this close to an anchor (px) snaps to it
+SNAP_RADIUS = 30.0
+#: a rope ending this close to the hand (px) is held
+GRAB_RADIUS = 36.0
+#: shortest rope (px)
+MIN_LENGTH = 20.0
+#: largest angle (rad) between a fixed clamp's direction and the stroke's start
+MAX_CLAMP_DEVIATION = math.radians(75.0)
+#: points closer than this (px) to the previous kept point are dropped as repeats
+MIN_SPACING = 0.5
+#: the lead-in along a fixed clamp direction: points at these distances (px)
+LEAD_IN = (2.0, 4.0, 6.0)
+
+
+class RopeRefused(ValueError):
+    """A stroke that cannot become a rope; the message is for the player."""
+
+
+@dataclass(frozen=True)
+class MadeRope:
+    """A stroke turned into a rope.
+
+    Attributes
+    ----------
+    anchor : int
+        Index of the level's anchor it starts from.
+    rod : object
+        The stable rod from :func:`game.solver.rest_rod`.
+    attached : bool
+        Whether its tip ends near the character's hand.
+    """
+
+    anchor: int
+    rod: object
+    attached: bool
+
+
+def _clean(points) -> np.ndarray:
+    kept = [points[0]]
+    for p in points[1:]:
+        if math.dist(p, kept[-1]) >= MIN_SPACING:
+            kept.append(p)
+    return np.array(kept, dtype=float)
+
+
+def _direction_at_start(points: np.ndarray, reach: float = 15.0) -> float:
+    distance = np.linalg.norm(points - points[0], axis=1)
+    far = np.nonzero(distance >= min(reach, distance.max()))[0][0]
+    d = points[far] - points[0]
+    return math.atan2(d[1], d[0])
+
+
+def make_rope(stroke: Stroke, level: Level, anchors, hand) -> MadeRope:
+    """Turn ``stroke`` into a stable rope on ``level``.
+
+    Parameters
+    ----------
+    stroke : Stroke
+    level : Level
+    anchors : sequence of (position (2,), angle or None)
+        Current anchor positions (px) and clamp angles (rad).
+    hand : ndarray (2,)
+        The character's hand now (px).
+
+    Raises
+    ------
+    RopeRefused
+        With a reason the game can show.
+    """
+    if len(stroke.points) < 2:
+        raise RopeRefused("draw a line from an anchor")
+    if not anchors:
+        raise RopeRefused("this level has no anchor")
+    start = np.array(stroke.points[0])
+    distances = [float(np.linalg.norm(start - np.asarray(p, dtype=float))) for p, _ in anchors]
+    index = int(np.argmin(distances))
+    if distances[index] > SNAP_RADIUS:
+        raise RopeRefused("start the rope on an anchor")
+    n_arcs = level.default_arcs if stroke.n_arcs is None else stroke.n_arcs
+    if not level.min_arcs <= n_arcs <= level.max_arcs:
+        raise RopeRefused(f"this level allows {level.min_arcs} to {level.max_arcs} arcs, not {n_arcs}")
+    anchor_point = np.asarray(anchors[index][0], dtype=float)
+    clamp_angle = anchors[index][1]
+    points = _clean([tuple(anchor_point)] + [p for p in stroke.points[1:] if math.dist(p, anchor_point) > MIN_SPACING])
+    if len(points) < 2 or float(np.sum(np.linalg.norm(np.diff(points, axis=0), axis=1))) < MIN_LENGTH:
+        raise RopeRefused("the rope is too short")
+    if clamp_angle is not None:
+        deviation = abs((_direction_at_start(points) - clamp_angle + math.pi) % (2.0 * math.pi) - math.pi)
+        if deviation > MAX_CLAMP_DEVIATION:
+            raise RopeRefused("leave the anchor in the direction of its arrow")
+        direction = np.array((math.cos(clamp_angle), math.sin(clamp_angle)))
+        lead = anchor_point + np.outer(LEAD_IN, direction)
+        later = points[np.linalg.norm(points - anchor_point, axis=1) > LEAD_IN[-1]]
+        points = np.vstack((anchor_point, lead, later))
+    # The fitting and the statics load with the first stroke, not with the world.
+    from game.solver import fit_arcs, rest_rod
+
+    try:
+        curve = fit_arcs(points, n_arcs)
+        curve = curve.transformed(offset=anchor_point - curve.origin)
+        if clamp_angle is not None:
+            turn = clamp_angle - curve.theta0
+            turned = curve.transformed(angle=turn)
+            curve = turned.transformed(offset=anchor_point - turned.origin)
+        if level.rope.max_length is not None and curve.total_length > level.rope.max_length:
+            raise RopeRefused(
+                f"the rope is too long ({curve.total_length:.0f} px; at most {level.rope.max_length:.0f})"
+            )
+        rod = rest_rod(
+            curve, level.rope.rho_s, level.gravity, margin=level.rope.margin, bound=level.rope.bound
+        )
+    except SolverInputError as error:
+        raise RopeRefused(f"cannot make a rope: {error}") from None
+    attached = float(np.linalg.norm(curve.tip - np.asarray(hand, dtype=float))) <= GRAB_RADIUS
+    return MadeRope(index, rod, attached)

@@ -1,0 +1,296 @@
+"""The world: a level's pymunk space and its ropes, advanced at a fixed step.
+
+One :meth:`World.step` is one tick of :data:`~game.sim.level.TICK` = 1/60 s:
+the tick's input is applied (strokes become ropes, keys move the phase
+machine of :mod:`game.sim.rules`), then :data:`~game.sim.level.SUBSTEPS`
+substeps of 1/240 s each advance, in this order, the kinematic anchors, the
+character's feet, the clamp reactions onto dynamic anchors, the pymunk space,
+every awake rope (one batched solver call), and the tip constraints; last, the
+rules look for a win or a loss. Nothing reads the clock or a global random
+source: the same level and inputs give the same state bit for bit (pymunk
+single-threaded, fixed step). The only generator is :attr:`World.rng`, seeded
+at construction and part of the state hash.
+
+A retry rebuilds the whole space from the level (pymunk's contact caches make
+a restored copy diverge), so every attempt starts from the same state; the
+tick counter keeps counting across attempts.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+import struct
+
+import numpy as np
+import pymunk
+
+from . import rope as rope_module
+from .coupling import AnchorPoint, TipLink
+from .input import NO_INPUT, Stroke, TickInput
+from .level import SUBSTEPS, TICK, Level
+from .rope_maker import RopeRefused, make_rope
+from .rules import STANDING, Event, Rules
+
+#: collision category of the character (ropes have no shapes: they collide with nothing)
+CHARACTER_CATEGORY = 0b10
+#: friction of the character's box against blocks
+CHARACTER_FRICTION = 0.9
+
+
+class World:
+    """A running level.
+
+    Parameters
+    ----------
+    level : Level
+    seed : int
+        Seed of :attr:`rng`.
+
+    Attributes
+    ----------
+    tick : int
+        Ticks stepped since construction (across retries).
+    attempt : int
+        Number of retries so far.
+    attempt_tick : int
+        Ticks since the current attempt started (the level timer).
+    events : list of Event
+        Events of the last tick.
+    """
+
+    def __init__(self, level: Level, *, seed: int = 0):
+        self.level = level
+        self.seed = int(seed)
+        self.rng = np.random.default_rng(self.seed)
+        self.tick = 0
+        self.attempt = 0
+        self.events: list[Event] = []
+        self._build()
+
+    # ------------------------------------------------------------- building
+    def _build(self) -> None:
+        level = self.level
+        space = pymunk.Space(threaded=False)
+        space.gravity = level.gravity
+        space.iterations = 20
+        space.sleep_time_threshold = 0.5
+        for block in level.blocks:
+            shape = pymunk.Poly(space.static_body, block.vertices)
+            shape.friction = block.friction
+            space.add(shape)
+        self.anchor_bodies: list[pymunk.Body] = []
+        for anchor in level.anchors:
+            if anchor.motion is None:
+                body = space.static_body
+            else:
+                body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+                body.position = anchor.position
+                space.add(body)
+            self.anchor_bodies.append(body)
+        c = level.character
+        body = pymunk.Body(c.mass, math.inf)
+        body.position = c.start
+        shape = pymunk.Poly.create_box(body, c.size, radius=1.0)
+        shape.friction = CHARACTER_FRICTION
+        shape.filter = pymunk.ShapeFilter(categories=CHARACTER_CATEGORY)
+        space.add(body, shape)
+        self.space = space
+        self.character = body
+        self.character_shape = shape
+        self.ropes: dict[int, rope_module.Rope] = {}
+        self.links: dict[int, TipLink] = {}
+        self.rules = Rules(level)
+        self.attempt_tick = 0
+        self._time = 0.0
+
+    def retry(self) -> None:
+        """Start the level again (a fresh space; the tick counter goes on)."""
+        self.attempt += 1
+        self._build()
+
+    # ---------------------------------------------------------------- state
+    @property
+    def phase(self) -> str:
+        return self.rules.phase
+
+    @property
+    def outcome(self) -> str:
+        """``"won"``, ``"lost"`` or ``"unfinished"``."""
+        return self.rules.phase if self.rules.finished else "unfinished"
+
+    @property
+    def hand(self) -> np.ndarray:
+        """World position of the character's hand (px)."""
+        p = self.character.local_to_world(self.level.character.hand)
+        return np.array((p.x, p.y))
+
+    def anchor_point(self, index: int) -> np.ndarray:
+        """Current world position of anchor ``index`` (px)."""
+        body = self.anchor_bodies[index]
+        if body.body_type == pymunk.Body.STATIC:
+            return np.array(self.level.anchors[index].position, dtype=float)
+        return np.array((body.position.x, body.position.y))
+
+    # ----------------------------------------------------------------- ropes
+    def add_stroke(self, stroke: Stroke) -> Event:
+        """Turn a stroke into a rope (replacing the anchor's previous rope) or refuse it."""
+        if not self.rules.may_draw:
+            return Event("rope_refused", self.tick, "ropes can only be drawn before the jump")
+        anchors = [(self.anchor_point(i), self.level.anchors[i].angle) for i in range(len(self.level.anchors))]
+        try:
+            made = make_rope(stroke, self.level, anchors, self.hand)
+        except RopeRefused as refusal:
+            return Event("rope_refused", self.tick, str(refusal))
+        index = made.anchor
+        clamp = AnchorPoint.at_world(self.anchor_bodies[index], made.rod.curve.origin, made.rod.curve.theta0)
+        self.add_rope(made.rod, clamp, key=index, hold=made.attached)
+        detail = f"{made.rod.curve.n_arcs} arcs, {made.rod.curve.total_length:.0f} px"
+        if made.attached:
+            detail += ", held"
+        return Event("rope_made", self.tick, detail, index)
+
+    def add_rope(self, rod, clamp: AnchorPoint, *, key: int, hold: bool = False) -> rope_module.Rope:
+        """Put a rope (any rod, clamped at ``clamp``) into the world under ``key``, replacing any there.
+
+        With ``hold`` the character's hand takes the rope's tip where it is now.
+        Keys below the number of anchors are the anchors' ropes.
+        """
+        rope = rope_module.Rope(rod, clamp, damping=self.level.rope.damping)
+        self.ropes[key] = rope
+        self.links.pop(key, None)
+        if hold:
+            tip = rope.tip_position()
+            local = self.character.world_to_local((float(tip[0]), float(tip[1])))
+            self.links[key] = TipLink(rope, self.character, (local.x, local.y))
+            rope.held = True
+        self.ropes = dict(sorted(self.ropes.items()))
+        self.links = dict(sorted(self.links.items()))
+        return rope
+
+    # ------------------------------------------------------------------ step
+    def step(self, tick_input: TickInput = NO_INPUT) -> list[Event]:
+        """Advance one tick under ``tick_input``; returns (and keeps in :attr:`events`) its events."""
+        events: list[Event] = []
+        if "retry" in tick_input.pressed:
+            self.retry()
+            events.append(Event("retry", self.tick, "retry"))
+        for stroke in tick_input.strokes:
+            events.append(self.add_stroke(stroke))
+        if "action" in tick_input.pressed:
+            phase_events = self.rules.on_action(self.tick)
+            if any(e.kind == "let_go" for e in phase_events):
+                for link in self.links.values():
+                    link.release()
+                    link.rope.held = False
+                self.links.clear()
+            events += phase_events
+        h = TICK / SUBSTEPS
+        walk = tick_input.walk if self.rules.grip else 0
+        for _ in range(SUBSTEPS):
+            self._substep(h, walk)
+        self.tick += 1
+        self.attempt_tick += 1
+        v = self.character.velocity
+        events += self.rules.check(self.tick, tuple(self.character.position), math.hypot(v.x, v.y))
+        self.events = events
+        return events
+
+    def _substep(self, h: float, walk: int) -> None:
+        self._move_anchors(h)
+        if self.rules.grip:
+            self._feet(h, walk)
+        ropes = list(self.ropes.values())
+        for link in self.links.values():
+            link.preload()
+        for rope in ropes:
+            rope.apply_clamp_reaction()
+        self.space.step(h)
+        self._time += h
+        if ropes:
+            rope_module.step_ropes(ropes, h)
+            for link in self.links.values():
+                link.solve(h)
+
+    def _move_anchors(self, h: float) -> None:
+        # Velocity chosen so the body lands exactly on the motion law at the
+        # end of the substep: no drift however long the level runs.
+        t_next = self._time + h
+        for anchor, body in zip(self.level.anchors, self.anchor_bodies):
+            motion = anchor.motion
+            if motion is None:
+                continue
+            s = math.sin(2.0 * math.pi * t_next / motion.period + motion.phase)
+            target = (anchor.position[0] + motion.amplitude[0] * s, anchor.position[1] + motion.amplitude[1] * s)
+            body.velocity = ((target[0] - body.position.x) / h, (target[1] - body.position.y) / h)
+
+    def _on_ground(self) -> bool:
+        below = []
+        bottom = self.character.position.y - self.level.character.size[1] / 2.0 + 2.0
+
+        def visit(arbiter: pymunk.Arbiter) -> None:
+            below.extend(p.point_a.y <= bottom or p.point_b.y <= bottom for p in arbiter.contact_point_set.points)
+
+        self.character.each_arbiter(visit)
+        return any(below)
+
+    def _feet(self, h: float, walk: int) -> None:
+        # The feet push horizontally toward the walking speed with at most
+        # `grip` times the character's weight: a rope pulling harder wins.
+        if not self._on_ground():
+            return
+        c = self.level.character
+        body = self.character
+        target = walk * c.walk_speed
+        limit = c.grip * c.mass * math.hypot(*self.level.gravity) * h
+        impulse = min(max(c.mass * (target - body.velocity.x), -limit), limit)
+        if impulse:
+            body.apply_impulse_at_local_point((impulse, 0.0))
+
+    # ------------------------------------------------------------- checking
+    def bodies(self) -> list[pymunk.Body]:
+        """The moving bodies in a fixed order: the character, then moving anchors."""
+        return [self.character] + [b for b in self.anchor_bodies if b.body_type != pymunk.Body.STATIC]
+
+    def state_hash(self) -> str:
+        """SHA-256 (hex) over the exact bits of every body and rope, the tick, phase and generator."""
+        digest = hashlib.sha256()
+        digest.update(struct.pack("<qqq", self.tick, self.attempt, self.attempt_tick))
+        digest.update(self.rules.phase.encode())
+        for body in self.bodies():
+            digest.update(
+                struct.pack(
+                    "<6d", body.position.x, body.position.y, body.angle, body.velocity.x, body.velocity.y,
+                    body.angular_velocity,
+                )
+            )
+        for index, rope in self.ropes.items():
+            digest.update(struct.pack("<q?", index, index in self.links))
+            digest.update(np.ascontiguousarray(rope.curvatures, dtype="<f8").tobytes())
+            digest.update(np.ascontiguousarray(rope.rates, dtype="<f8").tobytes())
+        digest.update(repr(self.rng.bit_generator.state).encode())
+        return digest.hexdigest()
+
+    def snapshot(self) -> dict:
+        """The toleranced state a replay checkpoint keeps (JSON-ready floats)."""
+        return {
+            "phase": self.rules.phase,
+            "bodies": [
+                [body.position.x, body.position.y, body.angle, body.velocity.x, body.velocity.y, body.angular_velocity]
+                for body in self.bodies()
+            ],
+            "ropes": {str(i): [float(k) for k in rope.curvatures] for i, rope in self.ropes.items()},
+        }
+
+    def energy(self) -> float:
+        """Total mechanical energy (mass px^2/s^2): bodies' kinetic + gravity, plus every rope's."""
+        g = np.array(self.level.gravity, dtype=float)
+        total = 0.0
+        for body in self.bodies():
+            if body.body_type == pymunk.Body.DYNAMIC:
+                # (pymunk's Body.kinetic_energy leaves out the 1/2)
+                v = body.velocity
+                spin = 0.5 * body.moment * body.angular_velocity**2 if math.isfinite(body.moment) else 0.0
+                kinetic = 0.5 * body.mass * (v.x * v.x + v.y * v.y) + spin
+                total += kinetic - body.mass * float(g @ np.array(body.position))
+        return total + sum(rope.energy() for rope in self.ropes.values())

@@ -1,0 +1,157 @@
+"""Replay format, recorder and player: exact on one machine, toleranced across machines, refusals in one line."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+from game.sim.input import TickInput
+from game.sim.level import save_level
+from game.sim.replay import (
+    ReplayError,
+    Recorder,
+    check_level,
+    load_replay,
+    play,
+    replay_from_dict,
+    save_replay,
+    state_departure,
+)
+from game.sim.world import World
+
+from .helpers import make_level
+
+
+def _walk_and_jump(level, ticks=150):
+    recorder = Recorder(World(level), "test.json", every=20)
+    for tick in range(ticks):
+        held = frozenset({"left"}) if 10 <= tick < 40 else frozenset()
+        pressed = frozenset({"action"}) if tick in (50, 51) else frozenset()
+        recorder.step(TickInput(held, pressed))
+    return recorder.finish()
+
+
+def test_recorded_input_is_sparse_and_round_trips(tmp_path):
+    level = make_level()
+    replay = _walk_and_jump(level)
+    assert [tick for tick, _ in replay.inputs] == [10, 40, 50, 51]
+    assert replay.ticks == 150 and replay.checkpoints[-1].tick == 150
+    path = tmp_path / "r.json"
+    save_replay(replay, path)
+    again = load_replay(path)
+    assert again.to_dict() == replay.to_dict()
+
+
+def test_playing_reproduces_every_hash():
+    level = make_level()
+    replay = _walk_and_jump(level)
+    result = play(replay, level, exact=True)
+    assert result.ok and result.exact and result.first_hash_mismatch is None
+    assert result.state_hash == replay.checkpoints[-1].hash
+    assert result.outcome == replay.outcome
+
+
+def test_a_changed_level_is_refused_in_one_line():
+    replay = _walk_and_jump(make_level(), ticks=5)
+    with pytest.raises(ReplayError, match="has changed since this replay was recorded") as error:
+        check_level(replay, make_level(gravity=[0.0, -800.0]))
+    assert "\n" not in str(error.value)
+
+
+def test_tampered_checkpoint_gives_the_first_mismatching_tick():
+    level = make_level()
+    data = _walk_and_jump(level).to_dict()
+    data["checkpoints"][3]["hash"] = "0" * 64
+    result = play(replay_from_dict(data), level, exact=True)
+    assert not result.ok and result.first_failure == data["checkpoints"][3]["tick"]
+    # Without --exact the recorded state still vouches for that checkpoint.
+    assert play(replay_from_dict(data), level).ok
+
+
+def test_state_beyond_tolerance_fails_and_says_which():
+    level = make_level()
+    data = _walk_and_jump(level).to_dict()
+    checkpoint = data["checkpoints"][2]
+    checkpoint["hash"] = "0" * 64
+    checkpoint["state"]["bodies"][0][0] += 5.0
+    result = play(replay_from_dict(data), level)
+    assert not result.ok and result.first_failure == checkpoint["tick"]
+    assert "body 0 position departs by 5" in result.reason
+
+
+def test_small_departure_is_within_tolerance():
+    state = {"phase": "standing", "bodies": [[0.0, 0.0, 0.0, 0.0, 0.0, 0.0]], "ropes": {"0": [0.01, 0.02]}}
+    near = {"phase": "standing", "bodies": [[0.5, -0.5, 0.0, 3.0, 0.0, 0.0]], "ropes": {"0": [0.0101, 0.02]}}
+    assert state_departure(state, near) == ""
+    far = {**near, "ropes": {"0": [0.011, 0.02]}}
+    assert "rope 0 curvature departs" in state_departure(state, far)
+    assert "phase is flying" in state_departure(state, {**near, "phase": "flying"})
+
+
+def test_changed_outcome_fails():
+    level = make_level()
+    data = _walk_and_jump(level).to_dict()
+    data["outcome"] = "won"
+    result = play(replay_from_dict(data), level)
+    assert not result.ok and "outcome" in result.reason
+
+
+@pytest.mark.parametrize(
+    "mutate, message",
+    [
+        (lambda d: d.update(format="x"), "not a replay file"),
+        (lambda d: d.update(version="9.0"), "replay format 9.0 is not supported"),
+        (lambda d: d.pop("inputs"), "replay is missing inputs"),
+        (lambda d: d["inputs"][0].update(held=["jump"]), "unknown key 'jump'"),
+        (lambda d: d["inputs"][1].update(tick=0), "tick must increase"),
+        (lambda d: d.update(fixed_step=0.01), "replay uses a step of 0.01 s"),
+        (lambda d: d["checkpoints"][0].pop("state"), "replay is missing checkpoints[0].state"),
+        (lambda d: d.update(outcome="draw"), "outcome must be won, lost or unfinished"),
+        (lambda d: d["inputs"][0].update(strokes=[{"points": [[0, "a"]]}]), "stroke points must be numbers"),
+    ],
+)
+def test_bad_replays_get_one_line_errors(mutate, message):
+    data = _walk_and_jump(make_level(), ticks=60).to_dict()
+    mutate(data)
+    with pytest.raises(ReplayError) as error:
+        replay_from_dict(data)
+    assert message in str(error.value) and "\n" not in str(error.value)
+
+
+def test_truncated_replay_file(tmp_path):
+    path = tmp_path / "cut.json"
+    save_replay(_walk_and_jump(make_level(), ticks=30), path)
+    text = path.read_text()
+    path.write_text(text[: len(text) // 3])
+    with pytest.raises(ReplayError, match="cut.json: not valid JSON .*truncated"):
+        load_replay(path)
+
+
+def _cli(*args):
+    return subprocess.run(
+        [sys.executable, "-m", "game", "replay", *args], capture_output=True, text=True, timeout=120
+    )
+
+
+def test_command_line_verifies_and_refuses(tmp_path):
+    level = make_level()
+    save_level(level, tmp_path / "test.json")
+    good = tmp_path / "good.json"
+    save_replay(_walk_and_jump(level), good)
+    run = _cli(str(good), "--headless", "--exact", "--levels", str(tmp_path))
+    assert run.returncode == 0, run.stderr
+    line = json.loads(run.stdout)
+    assert set(line) >= {"outcome", "ticks", "state_hash"} and line["ticks"] == 150
+
+    data = json.loads(good.read_text())
+    data["checkpoints"][1]["hash"] = "f" * 64
+    bad = tmp_path / "bad.json"
+    bad.write_text(json.dumps(data))
+    run = _cli(str(bad), "--headless", "--exact", "--levels", str(tmp_path))
+    assert run.returncode == 1 and json.loads(run.stdout)["first_mismatch"] == data["checkpoints"][1]["tick"]
+
+    save_level(make_level(name="Changed"), tmp_path / "test.json")
+    run = _cli(str(good), "--headless", "--levels", str(tmp_path))
+    assert run.returncode == 2 and run.stdout == ""
+    assert run.stderr.count("\n") == 1 and "has changed" in run.stderr
