@@ -51,6 +51,8 @@ NOISE_CAP = 3.0
 SPACING_FRACTION = 0.6
 #: Half-width of the local window in bandwidths.
 WINDOW_SIGMAS = 2.5
+#: Largest half window in fine samples (bounds the cost; the bandwidth is capped to match).
+MAX_HALF_WINDOW = 48
 #: Cap on the internal resolution: beyond it the spacing grows with the stroke.
 MAX_FINE_SAMPLES = 4000
 
@@ -253,6 +255,8 @@ def prepare_stroke(points, *, noise_px: float = NOISE_FLOOR_PX, samples: int | N
     floor = max(noise_px, 2.0 * ds)
     noise_h = min(NOISE_SIGMAS * _noise_sigma(raw), NOISE_CAP * floor)
     h = np.maximum(_local_bandwidth(raw, s_raw, s, floor), noise_h)
+    # very sparse strokes (two points far apart) would ask for huge windows: cap them
+    h = np.minimum(h, MAX_HALF_WINDOW * ds / WINDOW_SIGMAS)
     position, d1, d2 = _local_cubic(s, xy, h, ds)
     speed = np.hypot(d1[:, 0], d1[:, 1])
     speed = np.maximum(speed, 1e-9 * max(1.0, float(speed.max())))
