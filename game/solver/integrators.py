@@ -5,8 +5,10 @@ its ``order`` (tests measure it: log-log slope of the error against ``h``):
 
 - :class:`LinearlyImplicitEuler` (``"implicit-euler"``, order 1): one
   linear solve per step, ``(M + h C + h^2 H) dv = h (f - h H v)``,
-  ``v += dv``, ``q += h v`` (Baraff-Witkin). For a linear rope it is
-  unconditionally stable and dissipative; it is the game's default at 1/60 s.
+  ``v += dv``, ``q += h v`` (Baraff-Witkin), with the unstable modes of H
+  (if any) treated explicitly (:func:`stable_stiffness`). For a linear rope
+  it is unconditionally stable and dissipative; it is the game's default at
+  1/60 s.
 - :class:`ImplicitMidpoint` (``"midpoint"``, order 2): symmetric, near energy
   conserving; solves ``M(q_m)(v_m - v_0) = h/2 f(q_m, v_m, t + h/2)``,
   ``q_m = q_0 + h/2 v_m`` by Newton iterations with the matrix
@@ -25,7 +27,17 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .dynamics import ClampPath, RopeModel, RopeState, assemble, clamp_at
+from .dynamics import (
+    Clamp,
+    ClampPath,
+    RopeModel,
+    RopeState,
+    assemble,
+    clamp_at,
+    energy,
+    kinetic_energy,
+    potential_energy,
+)
 from .errors import SolverInputError
 
 
@@ -82,22 +94,116 @@ def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
     return np.linalg.solve(matrix, rhs[..., None])[..., 0]
 
 
+def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
+    """The stiffness with its unstable modes (negative curvature) removed, (B, N, N).
+
+    A linearly implicit step treats the modes it is given implicitly; on a mode
+    that falls (negative stiffness, a rope tipping over after leaving its
+    stable rest) that gains energy, while treating it explicitly loses some
+    (symplectic Euler on ``x'' = lambda x``: ``dE = -h^2 lambda (lambda x^2 + v1^2) / 2``).
+    So negative eigenvalues of ``H x = lambda M x`` are set to zero, in the
+    M-orthogonal modes where the 1-D argument holds mode by mode. The
+    Cholesky test costs one factorization; only ropes that fail it pay the
+    eigendecomposition.
+    """
+    try:
+        np.linalg.cholesky(stiffness)
+        return stiffness
+    except np.linalg.LinAlgError:
+        pass
+    lower = np.linalg.cholesky(mass)
+    half = np.linalg.solve(lower, stiffness)
+    scaled = np.linalg.solve(lower, np.swapaxes(half, 1, 2))  # L^-1 H L^-T, symmetric
+    values, vectors = np.linalg.eigh(0.5 * (scaled + np.swapaxes(scaled, 1, 2)))
+    back = lower @ vectors
+    return (back * np.maximum(values, 0.0)[:, None, :]) @ np.swapaxes(back, 1, 2)
+
+
 class LinearlyImplicitEuler(Integrator):
-    """First order, one linear solve per step, stable for stiff ropes at game steps."""
+    """First order, one linear solve per step, stable for stiff ropes at game steps.
+
+    Parameters
+    ----------
+    energy_guard : bool
+        Where a rope's clamp is still and no external tip force acts, the step
+        never raises its mechanical energy: the linear solve dissipates on
+        every mode it linearizes, but the velocity terms (centripetal, the
+        change of M along the step) are explicit and can add a little energy
+        in violent motion (a rope falling over). Then the new rates are scaled
+        down to the old energy, and should the new shape alone hold more
+        energy, the step is shortened along its own direction (bisection). The
+        check needs the assembly at the new state, which the next step reuses
+        when it is called with the returned state and the same clamp object.
+    """
 
     name = "implicit-euler"
     order = 1
 
+    def __init__(self, energy_guard: bool = True):
+        self.energy_guard = bool(energy_guard)
+        self._cache: tuple | None = None
+
+    def _assembled(self, model, state, clamp, tip_force):
+        cache = self._cache
+        if cache is not None and cache[0] is model and cache[1] is state and cache[2] is clamp and cache[3] is tip_force:
+            return cache[4]
+        return assemble(model, state, clamp, tip_force)
+
     def step(self, model, state, h, clamp, tip_force=None):
         end = clamp_at(clamp, h)
-        parts = assemble(model, state, end, tip_force)
+        parts = self._assembled(model, state, end, tip_force)
+        self._cache = None
         v = state.rates
-        hv = (parts.stiffness @ v[:, :, None])[:, :, 0]
-        matrix = parts.mass + h * parts.damping + (h * h) * parts.stiffness
+        stiffness = stable_stiffness(parts.stiffness, parts.mass)
+        hv = (stiffness @ v[:, :, None])[:, :, 0]
+        matrix = parts.mass + h * parts.damping + (h * h) * stiffness
         dv = _solve(matrix, h * (parts.force - h * hv))
         rates = v + dv
         new = RopeState(state.curvatures + h * rates, rates)
-        return StepResult(new, dv / h, 1, np.ones(model.n_ropes, dtype=bool))
+        if self.energy_guard:
+            guarded = end.still & (isinstance(clamp, Clamp) or np.all(clamp_at(clamp, 0.0).still))
+            if tip_force is not None:
+                guarded &= ~np.any(np.asarray(tip_force) != 0.0, axis=1)
+            if np.any(guarded):
+                new = self._guard(model, state, parts, new, end, tip_force, guarded, h)
+        return StepResult(new, (new.rates - v) / h, 1, np.ones(model.n_ropes, dtype=bool))
+
+    def _guard(self, model, old, old_parts, new, clamp, tip_force, guarded, h):
+        budget = energy(model, old, clamp, old_parts)
+        # round-off of an energy is a few ulps of its largest term; a gain
+        # below this is noise, not the integrator
+        slack = 1e-13 * np.abs(budget)
+        parts = assemble(model, new, clamp, tip_force)
+        potential = potential_energy(model, new, clamp, parts)
+        kinetic = kinetic_energy(model, new, clamp, parts)
+        gaining = guarded & (potential + kinetic > budget + slack)
+        if np.any(gaining):
+            room = np.clip(budget - potential, 0.0, None)
+            scale = np.where(gaining, np.sqrt(room / np.maximum(kinetic, np.finfo(float).tiny)), 1.0)
+            scale = np.minimum(scale, 1.0)
+            rates = new.rates * scale[:, None]
+            curvatures = new.curvatures
+            stuck = gaining & (potential > budget + slack)
+            if np.any(stuck):
+                curvatures, rates = self._shorten(model, old, new, clamp, budget + slack, stuck)
+            new = RopeState(curvatures, rates)
+            parts = assemble(model, new, clamp, tip_force)
+        self._cache = (model, new, clamp, tip_force, parts)
+        return new
+
+    def _shorten(self, model, old, new, clamp, limit, stuck):
+        """Bisection on the fraction of the step for the ropes whose new shape exceeds the budget."""
+        low, high = np.zeros(model.n_ropes), np.ones(model.n_ropes)
+        for _ in range(30):
+            middle = 0.5 * (low + high)
+            trial = RopeState(
+                old.curvatures + middle[:, None] * (new.curvatures - old.curvatures), middle[:, None] * new.rates
+            )
+            over = energy(model, trial, clamp) > limit
+            high = np.where(over, middle, high)
+            low = np.where(over, low, middle)
+        fraction = np.where(stuck, low, 1.0)[:, None]
+        return old.curvatures + fraction * (new.curvatures - old.curvatures), fraction * new.rates
 
 
 class ImplicitMidpoint(Integrator):
@@ -157,6 +263,7 @@ def integrator(name: str) -> Integrator:
         For an unknown name.
     """
     try:
-        return INTEGRATORS[name]()
+        cls = INTEGRATORS[name]
     except KeyError:
         raise SolverInputError(f"unknown integrator {name!r}; choose from {', '.join(INTEGRATORS)}") from None
+    return cls()
