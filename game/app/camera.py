@@ -37,30 +37,24 @@ class Camera:
         width, height = (max(1, int(v)) for v in self.screen_size)
         object.__setattr__(self, "world_rect", (x0, y0, x1, y1))
         object.__setattr__(self, "screen_size", (width, height))
+        usable_w = max(1.0, width - 2.0 * self.margin)
+        usable_h = max(1.0, height - 2.0 * self.margin)
+        scale = min(usable_w / (x1 - x0), usable_h / (y1 - y0))
+        object.__setattr__(self, "_scale", scale)
+        # screen position of the world point (x_min, y_max): the framed
+        # region is centred in the window
+        object.__setattr__(self, "_offset", ((width - scale * (x1 - x0)) / 2.0, (height - scale * (y1 - y0)) / 2.0))
 
     @property
     def scale(self) -> float:
         """Screen pixels per world pixel."""
-        x0, y0, x1, y1 = self.world_rect
-        width, height = self.screen_size
-        usable_w = max(1.0, width - 2.0 * self.margin)
-        usable_h = max(1.0, height - 2.0 * self.margin)
-        return min(usable_w / (x1 - x0), usable_h / (y1 - y0))
-
-    @property
-    def _offset(self) -> tuple[float, float]:
-        # screen position of the world point (x_min, y_max): the framed
-        # region is centred in the window
-        x0, y0, x1, y1 = self.world_rect
-        width, height = self.screen_size
-        scale = self.scale
-        return (width - scale * (x1 - x0)) / 2.0, (height - scale * (y1 - y0)) / 2.0
+        return self._scale
 
     def to_screen(self, points) -> np.ndarray:
         """World points ``(..., 2)`` to screen points of the same shape (floats)."""
         p = np.asarray(points, dtype=float)
         ox, oy = self._offset
-        scale = self.scale
+        scale = self._scale
         x0, _, _, y1 = self.world_rect
         out = np.empty_like(p)
         out[..., 0] = ox + scale * (p[..., 0] - x0)
@@ -71,7 +65,7 @@ class Camera:
         """Screen points ``(..., 2)`` to world points (inverse of :meth:`to_screen`)."""
         p = np.asarray(points, dtype=float)
         ox, oy = self._offset
-        scale = self.scale
+        scale = self._scale
         x0, _, _, y1 = self.world_rect
         out = np.empty_like(p)
         out[..., 0] = x0 + (p[..., 0] - ox) / scale

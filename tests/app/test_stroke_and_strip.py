@@ -122,3 +122,13 @@ def test_fit_error_on_an_arc_against_the_closed_form():
     arc = ArcCurve((radius, 0.0), math.pi / 2, [1.0 / radius], [math.pi * radius])
     outside = [[0.0, 130.0], [-110.0, 0.0], [0.0, 95.0]]
     assert fit_error(arc, outside) == pytest.approx(30.0, abs=1e-3)
+
+
+def test_batched_outlines_equal_one_at_a_time():
+    rng = np.random.default_rng(3)
+    ropes = np.cumsum(rng.normal(size=(5, 30, 2)), axis=1)
+    left, right = strip_outline(ropes, 9.0, 3.0)
+    for i in range(5):
+        one_left, one_right = strip_outline(ropes[i], 9.0, 3.0)
+        np.testing.assert_array_equal(left[i], one_left)
+        np.testing.assert_array_equal(right[i], one_right)

@@ -10,44 +10,52 @@ from __future__ import annotations
 import numpy as np
 import pygame
 
-CHUNK = 6
+CHUNK = 8
 
 
 def strip_outline(points: np.ndarray, width_start: float, width_end: float) -> tuple[np.ndarray, np.ndarray]:
-    """Left and right edges of a strip along ``points``.
+    """Left and right edges of strips along ``points``.
 
     Parameters
     ----------
-    points : ndarray, shape (k, 2)
-        Centre line in screen pixels, k >= 2.
+    points : ndarray, shape (..., k, 2)
+        Centre lines in screen pixels, k >= 2 (several strips at once when batched).
     width_start, width_end : float
         Full width at the first and the last point (screen px).
 
     Returns
     -------
-    left, right : ndarray, shape (k, 2)
+    left, right : ndarray, shape (..., k, 2)
     """
     p = np.asarray(points, dtype=float)
-    tangent = np.gradient(p, axis=0)
-    norm = np.hypot(tangent[:, 0], tangent[:, 1])
+    tangent = np.gradient(p, axis=-2)
+    norm = np.hypot(tangent[..., 0], tangent[..., 1])
     norm[norm == 0.0] = 1.0
-    normal = np.stack((-tangent[:, 1], tangent[:, 0]), axis=1) / norm[:, None]
-    half = np.linspace(width_start, width_end, len(p))[:, None] / 2.0
+    normal = np.stack((-tangent[..., 1], tangent[..., 0]), axis=-1) / norm[..., None]
+    half = np.linspace(width_start, width_end, p.shape[-2])[:, None] / 2.0
     return p + half * normal, p - half * normal
 
 
+def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.ndarray, right: np.ndarray,
+               width_start: float) -> None:
+    """Fill one strip from its edges (see :func:`strip_outline`), with a round cap at the start."""
+    if not (np.all(np.isfinite(left)) and np.all(np.isfinite(right))):
+        return
+    count = len(points)
+    for start in range(0, count - 1, CHUNK):
+        stop = min(start + CHUNK, count - 1) + 1
+        polygon = np.concatenate((left[start:stop], right[start:stop][::-1]))
+        pygame.draw.polygon(surface, colour, polygon.tolist())
+    pygame.draw.circle(surface, colour, (int(points[0, 0]), int(points[0, 1])), max(1, int(width_start / 2)))
+
+
 def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start: float, width_end: float) -> None:
-    """Fill a tapered strip along ``points`` (screen px), with a round cap at the start."""
+    """Fill a tapered strip along ``points`` (k, 2) (screen px), with a round cap at the start."""
     p = np.asarray(points, dtype=float)
     if len(p) < 2 or not np.all(np.isfinite(p)):
         return
     left, right = strip_outline(p, width_start, width_end)
-    for start in range(0, len(p) - 1, CHUNK):
-        stop = min(start + CHUNK, len(p) - 1) + 1
-        polygon = np.concatenate((left[start:stop], right[start:stop][::-1]))
-        pygame.draw.polygon(surface, colour, polygon.tolist())
-    radius = max(1, int(width_start / 2))
-    pygame.draw.circle(surface, colour, (int(p[0, 0]), int(p[0, 1])), radius)
+    fill_strip(surface, colour, p, left, right, width_start)
 
 
 def draw_dashed(surface: pygame.Surface, colour, points: np.ndarray, width: int = 2, dash: int = 3) -> None:

@@ -16,15 +16,30 @@ SHADOW = (0, 0, 0, 70)
 def text(surface, assets, message: str, pos, size: int = 24, colour=INK, *, anchor: str = "topleft",
          bold: bool = False, shadow: bool = False) -> pygame.Rect:
     """Draw one line of text with its ``anchor`` (a pygame.Rect attribute) at ``pos``."""
-    font = assets.font(size, bold)
-    image = font.render(message, True, colour)
+    image = rendered(assets, message, size, colour, bold)
     rect = image.get_rect(**{anchor: (int(pos[0]), int(pos[1]))})
     if shadow:
-        back = font.render(message, True, (0, 0, 0))
-        back.set_alpha(90)
+        back = rendered(assets, message, size, (0, 0, 0), bold, 90)
         surface.blit(back, rect.move(2, 2))
     surface.blit(image, rect)
     return rect
+
+
+_TEXT_CACHE: dict[tuple, pygame.Surface] = {}
+
+
+def rendered(assets, message: str, size: int, colour, bold: bool = False, alpha: int = 255) -> pygame.Surface:
+    """The text rendered once and kept (HUD lines repeat every frame)."""
+    key = (id(assets), message, size, tuple(colour), bold, alpha)
+    image = _TEXT_CACHE.get(key)
+    if image is None:
+        if len(_TEXT_CACHE) > 512:
+            _TEXT_CACHE.clear()
+        image = assets.font(size, bold).render(message, True, colour)
+        if alpha != 255:
+            image.set_alpha(alpha)
+        _TEXT_CACHE[key] = image
+    return image
 
 
 def panel(surface, rect, colour=PAPER, alpha: int = 235, border=INK, radius: int = 14) -> pygame.Rect:

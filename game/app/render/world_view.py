@@ -16,7 +16,7 @@ import numpy as np
 from ..camera import Camera
 from . import ui
 from .level_view import draw_anchor, draw_character
-from .strip import draw_dashed, draw_strip
+from .strip import draw_dashed, fill_strip, strip_outline
 
 ROPE_SAMPLES = 64
 ROPE_COLOUR = (52, 36, 40)
@@ -87,12 +87,18 @@ def blend(a: View, b: View, alpha: float) -> View:
 def draw_view(surface, assets, camera: Camera, level, view: View, *, ghosts: bool = True) -> None:
     """Ropes (with their rest ghosts), anchors and the character."""
     scale = camera.scale
-    if ghosts:
-        for rope in view.ropes:
-            draw_dashed(surface, GHOST_COLOUR, camera.to_screen(rope.rest), max(1, int(2 * scale)))
-    for rope in view.ropes:
-        draw_strip(surface, ROPE_COLOUR, camera.to_screen(rope.points), ROPE_WIDTH[0] * scale,
-                   ROPE_WIDTH[1] * scale)
+    if view.ropes:
+        # every rope has ROPE_SAMPLES points: one camera transform and one
+        # outline computation for all of them
+        centres = camera.to_screen(np.stack([rope.points for rope in view.ropes]))
+        if ghosts:
+            rests = camera.to_screen(np.stack([rope.rest for rope in view.ropes]))
+            for rest in rests:
+                draw_dashed(surface, GHOST_COLOUR, rest, max(1, int(2 * scale)))
+        width_start, width_end = ROPE_WIDTH[0] * scale, ROPE_WIDTH[1] * scale
+        lefts, rights = strip_outline(centres, width_start, width_end)
+        for centre, left, right in zip(centres, lefts, rights):
+            fill_strip(surface, ROPE_COLOUR, centre, left, right, width_start)
     for anchor, position in zip(level.anchors, view.anchors):
         draw_anchor(surface, assets, camera, position)
         if anchor.angle is not None:

@@ -28,6 +28,8 @@ from ..stroke import StrokeDraft
 from .base import Scene
 
 MESSAGE_TICKS = 200
+#: most lines of rope readouts under the level's name
+ROPE_LINES = 4
 
 HINTS = {
     "draw": "Draw a rope: press on the ring and drag to the climber's hand",
@@ -237,9 +239,13 @@ class PlayScene(Scene):
         if best is not None:
             time_text += f"    best {ui.format_ticks(best, TICK)}"
         ui.text(surface, assets, time_text, (rect.left + 14, rect.top + 38), 24, ui.MUTED)
-        for k, rope in enumerate(view.ropes):
+        shown = view.ropes if len(view.ropes) <= ROPE_LINES else view.ropes[: ROPE_LINES - 1]
+        for k, rope in enumerate(shown):
             label = f"rope {rope.anchor + 1}: EI = {rope.stiffness:.2f} x threshold" + ("  held" if rope.held else "")
             ui.text(surface, assets, label, (rect.left + 4, rect.bottom + 10 + 24 * k), 22, ui.INK)
+        if len(shown) < len(view.ropes):
+            ui.text(surface, assets, f"and {len(view.ropes) - len(shown)} more ropes",
+                    (rect.left + 4, rect.bottom + 10 + 24 * len(shown)), 22, ui.MUTED)
         hint = self.hint()
         if hint:
             font = assets.font(28)
