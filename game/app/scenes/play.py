@@ -33,6 +33,7 @@ ROPE_LINES = 4
 
 HINTS = {
     "draw": "Draw a rope: press on the ring and drag to the climber's hand",
+    "missed": "The rope must end on the climber's hand: draw again from the ring",
     "standing": "Left / Right load the rope   Space: let it pull you",
     "pulled": "Space: let go!",
     "flying": "Fly to the flag...",
@@ -195,14 +196,14 @@ class PlayScene(Scene):
         if self.draft.state != "empty":
             return ""
         if self.world.phase == "standing" and not any(r.held for r in self.current.ropes):
-            return HINTS["draw"]
+            return HINTS["missed"] if self.current.ropes else HINTS["draw"]
         return HINTS.get(self.world.phase, "")
 
     def draw(self, surface, alpha: float) -> None:
         self.layer.draw(surface, self.camera)
         view = blend(self.previous, self.current, alpha)
         draw_view(surface, self.app.assets, self.camera, self.level, view, ghosts=self.ghosts)
-        if self.hint() == HINTS["draw"]:
+        if self.hint() in (HINTS["draw"], HINTS["missed"]):
             self.draw_snap_rings(surface, view, alpha)
         draw_stroke(surface, self.app.assets, self.camera, self.draft)
         self.draw_hud(surface, view)
