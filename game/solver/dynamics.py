@@ -14,14 +14,15 @@ The generalized coordinates are the curvatures ``q = kappa`` of the N elements
 Positions are complex numbers. Beyond its own element a Jacobian column is
 affine in the position, ``J_i(s) = i l_i (r(s) - r0) - d_i``, and inside its
 element it is ``o(s) = i exp(i theta_i) int_0^u v exp(i kappa_i v) dv``. So
-every integral above reduces to a handful of per-element node sums
+every integral above reduces to a handful of per-element integrals
 (``int rho``, ``int |rho|^2``, ``int o``, ``int |o|^2``, ``int rho x o`` with
-``rho = r - r0``) and suffix sums over the elements beyond: the mass matrix is
-``M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j))`` for ``i < j`` (``P``, ``Z`` per
-element, ``-Z_j = int J_j ds``), built in O(N Q + N^2) without the
-(N Q, N) Jacobian. The partial arc integrals at the nodes come from one real
-matmul of the powers of each element's turn with constant tables
-(:func:`arc_integrals`). Everything is batched over B ropes of the same N.
+``rho = r - r0``, and their centripetal counterparts) and suffix sums over the
+elements beyond: the mass matrix is ``M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j))``
+for ``i < j`` (``P``, ``Z`` per element, ``-Z_j = int J_j ds``), built in
+O(N^2) without the (N Q, N) Jacobian and without quadrature nodes. The
+per-element integrals are functions of the element's turn alone, all of them
+from one real matmul of its powers with a constant table
+(:func:`element_integrals`). Everything is batched over B ropes of the same N.
 """
 
 from __future__ import annotations
@@ -39,86 +40,110 @@ from .rod import load_hessian
 from .special import psi
 
 SERIES_TURN_LIMIT = math.pi
-"""Largest element turn ``|kappa l|`` (rad) evaluated by the series of :func:`arc_integrals`."""
+"""Largest element turn ``|kappa l|`` (rad) evaluated by the series of :func:`element_integrals`."""
 
 _TRUNCATION = 1e-18
 
+# Columns of element_integrals: I_k(1) for k = 0..3, J_k for k = 0..2, then
+# L_ab for (a, b) = (0,0), (0,1), (0,2), (1,1), (1,2)
+_PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2))
+ELEMENT_COLUMNS = 4 + 3 + len(_PAIRS)
 
-# ------------------------------------------------------------ arc integrals
+
+# ------------------------------------------------------- element integrals
 def _series_terms(turn: float) -> int:
-    """Number of Taylor terms (even) with ``turn^n / n!`` below the truncation."""
+    """Number of Taylor terms (even) with ``(2 turn)^n / n!`` below the truncation."""
     n, term = 0, 1.0
     while term > _TRUNCATION or n < 4:
         n += 1
-        term *= turn / n
+        term *= 2.0 * turn / n
     return n + 1 + (n + 1) % 2
 
 
-@lru_cache(maxsize=None)
-def _series_table(nodes: int, terms: int) -> np.ndarray:
-    """Coefficients (terms / 2, 2 (3 (Q + 1) + 1)) of the even powers ``Y^(2m)``.
+def _series_coefficients(p: int) -> list[float]:
+    """Real ``r_p`` of every column: each integral is ``sum_p (i Y)^p r_p``."""
+    f = math.factorial
+    ends = [1.0 / (f(p) * (p + k + 1)) for k in range(4)]
+    means = [1.0 / (f(p) * (p + k + 1) * (p + k + 2)) for k in range(3)]
+    products = [
+        sum(
+            (-1.0) ** m / (f(m) * (m + a + 1) * f(p - m) * (p - m + b + 1) * (p + a + b + 3))
+            for m in range(p + 1)
+        )
+        for a, b in _PAIRS
+    ]
+    return ends + means + products
 
-    ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi = sum_n (i Y)^n x^(n+k+1) / (n! (n+k+1))``.
-    Even n give the real part, odd n the imaginary part; the odd powers are the
-    even ones times ``Y``, so one table of pairs (real from ``Y^(2m)``,
-    imaginary from ``Y^(2m+1)`` divided by ``Y``) serves both, and the matmul's
-    output is viewed in place as complex. Columns: ``I_0, I_1, I_2`` at the Q
-    nodes and at ``x = 1``, then ``I_3(1)``.
+
+@lru_cache(maxsize=None)
+def _series_table(terms: int) -> np.ndarray:
+    """Coefficients (terms / 2, 2 * columns) of the even powers ``Y^(2m)``.
+
+    ``(i Y)^p`` is real for even p and imaginary for odd p; the odd powers are
+    the even ones times ``Y``, so one table of pairs (real part from
+    ``Y^(2m)``, imaginary part from ``Y^(2m+1)`` divided by ``Y``) serves
+    both, and the matmul's output is viewed in place as complex.
     """
-    x, _ = gauss_unit(nodes)
-    ends = np.append(x, 1.0)
-    points = [(k, ends) for k in range(3)] + [(3, np.ones(1))]
-    table = np.zeros((terms // 2, 3 * ends.size + 1, 2))
+    table = np.zeros((terms // 2, ELEMENT_COLUMNS, 2))
     for m in range(terms // 2):
-        for part, n in enumerate((2 * m, 2 * m + 1)):
-            sign = (-1.0) ** m
-            column = 0
-            for k, at in points:
-                table[m, column : column + at.size, part] = sign * at ** (n + k + 1) / ((n + k + 1) * math.factorial(n))
-                column += at.size
+        sign = (-1.0) ** m
+        table[m, :, 0] = sign * np.array(_series_coefficients(2 * m))
+        table[m, :, 1] = sign * np.array(_series_coefficients(2 * m + 1))
     table = table.reshape(terms // 2, -1)
     table.setflags(write=False)
     return table
 
 
-def arc_integrals(turn: np.ndarray, nodes: int) -> tuple[np.ndarray, np.ndarray]:
-    """Partial arc integrals at the nodes and the end of every element.
+def element_integrals(turn: np.ndarray) -> np.ndarray:
+    """The integrals over one element that the dynamics needs, per element.
+
+    With ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi`` (an arc of turn ``Y = kappa l``
+    traversed up to the fraction x of its length):
+
+    - ``I_k(1)``, ``k = 0..3`` (chord, moments),
+    - ``J_k = int_0^1 I_k(x) dx``, ``k = 0..2``,
+    - ``L_ab = int_0^1 conj(I_a(x)) I_b(x) dx`` for ``(a, b)`` in
+      (0,0), (0,1), (0,2), (1,1), (1,2).
 
     Parameters
     ----------
-    turn : (B, N) element turns ``Y = kappa l`` (rad)
-    nodes : int, Gauss nodes per element Q
+    turn : (B, N) element turns (rad)
 
     Returns
     -------
-    partial : complex ndarray, shape (B, N, 3, Q + 1)
-        ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi`` for ``k = 0, 1, 2`` at ``x`` =
-        the Q Gauss nodes of ``[0, 1]``, then ``x = 1``.
-    third : complex ndarray, shape (B, N), ``I_3(1)``.
+    complex ndarray, shape (B, N, 12), in the order above.
 
     Notes
     -----
-    The Taylor series in ``Y`` has terms bounded by ``|Y|^n / n!``: for
-    ``|Y| <= pi`` it loses at most one digit. Larger turns (more than half a
-    loop in one element) use the closed forms of :func:`~game.solver.special.psi`.
+    Every column is a power series ``sum_p (i Y)^p r_p`` with real ``r_p``
+    bounded by ``2^p / p!``: one real matmul of the powers of ``Y`` with a
+    constant table, losing at most two digits for ``|Y| <= pi``. Larger turns
+    (more than half a loop in one element) integrate the closed forms of
+    :func:`~game.solver.special.psi` by Gauss-Legendre quadrature instead.
     """
     turn = np.asarray(turn, dtype=float)
     largest = float(np.max(np.abs(turn)))
     if largest > SERIES_TURN_LIMIT:
-        x, _ = gauss_unit(nodes)
-        ends = np.append(x, 1.0)
-        z = 1j * turn[..., None] * ends
-        partial = np.stack([ends ** (k + 1) * psi(z, k) for k in range(3)], axis=-2)
-        one = 1j * turn
-        # I_3 = (e^z - 3 I_2) / z, exact for |z| > pi
-        return partial, (np.exp(one) - 3.0 * partial[..., 2, -1]) / one
+        return _quadrature_integrals(turn)
     terms = _series_terms(largest)
     rows = turn.reshape(-1, 1)
     even = (rows * rows) ** np.arange(terms // 2)
-    values = (even @ _series_table(nodes, terms)).reshape(rows.shape[0], -1, 2)
+    values = (even @ _series_table(terms)).reshape(rows.shape[0], -1, 2)
     values[:, :, 1] *= rows
-    values = values.view(complex).reshape(*turn.shape, -1)
-    return values[..., :-1].reshape(*turn.shape, 3, nodes + 1), values[..., -1]
+    return values.view(complex).reshape(*turn.shape, ELEMENT_COLUMNS)
+
+
+def _quadrature_integrals(turn: np.ndarray) -> np.ndarray:
+    x, w = gauss_unit(nodes_needed(2.0 * turn, np.ones_like(turn)))
+    z = 1j * turn[..., None] * x
+    partial = [x ** (k + 1) * psi(z, k) for k in range(3)]
+    one = 1j * turn[..., None]
+    ends = [psi(one, k)[..., 0] for k in range(3)]
+    # I_3(1) = (e^z - 3 I_2(1)) / z, stable for |z| > pi
+    ends.append((np.exp(one[..., 0]) - 3.0 * ends[2]) / one[..., 0])
+    means = [partial[k] @ w for k in range(3)]
+    products = [(np.conj(partial[a]) * partial[b]) @ w for a, b in _PAIRS]
+    return np.stack(ends + means + products, axis=-1)
 
 
 # ------------------------------------------------------------- value types
@@ -349,12 +374,7 @@ def _beyond(per_element: np.ndarray) -> np.ndarray:
     return per_element.sum(axis=-1, keepdims=True) - np.cumsum(per_element, axis=-1)
 
 
-_POWERS = np.arange(3)
-
-
-def _node_sum(values: np.ndarray, weights: np.ndarray) -> np.ndarray:
-    """Quadrature over each element's nodes: (B, N, Q) values, (B, N, Q) weights -> (B, N)."""
-    return (values * weights).sum(axis=2)
+_POWERS = np.arange(4)
 
 
 @lru_cache(maxsize=None)
@@ -403,7 +423,6 @@ def assemble(
     tip_force: np.ndarray | None = None,
     *,
     stiffness: bool = True,
-    nodes: int | None = None,
 ) -> Assembly:
     """Mass matrix, forces and (optionally) the stiffness of B ropes at one state.
 
@@ -417,38 +436,33 @@ def assemble(
         to the potential energy (its work is the caller's).
     stiffness : bool
         Also build ``H`` (needed by implicit steps, not by explicit evaluations).
-    nodes : int, optional
-        Gauss nodes per element; default :func:`~game.solver.kinematics.nodes_needed`.
     """
     q, v = state.curvatures, state.rates
     lengths = model.lengths
     rho_s = model.rho_s
-    n_nodes = nodes_needed(q, lengths) if nodes is None else int(nodes)
-    x, wq = gauss_unit(n_nodes)
     index = np.arange(model.n_arcs)
 
     turn = q * lengths
     start = clamp.angle[:, None] + np.cumsum(turn, axis=1) - turn
-    partial, third = arc_integrals(turn, n_nodes)
-    # eps l^(k+1) I_k: chord-like integrals int_0^u v^k t dv in world orientation
-    scale = np.exp(1j * start) * lengths
-    powers = scale[:, :, None] * lengths[:, :, None] ** _POWERS
-    scaled = partial * powers[:, :, :, None]
-    chord = scaled[:, :, 0, -1]
+    f = element_integrals(turn)
+    eps = np.exp(1j * start)
+    l2 = lengths * lengths
+    l3 = l2 * lengths
+    chord = eps * lengths * f[:, :, 0]
     gate_next = np.cumsum(chord, axis=1)  # r_{e+1} - r0
+    gate = gate_next - chord  # r_e - r0
     tip = gate_next[:, -1]
-    rho = (gate_next - chord)[:, :, None] + scaled[:, :, 0, :-1]  # (B, N, Q)
-    own = 1j * scaled[:, :, 1, :-1]
-    d = 1j * (lengths * gate_next - scaled[:, :, 1, -1])
+    d = 1j * (lengths * gate_next - eps * l2 * f[:, :, 1])
     tip_jac = 1j * lengths * tip[:, None] - d
 
-    # per-element node sums (weights l w), then suffix sums over the elements beyond
-    wl = wq * lengths[:, :, None]
-    sum_rho_e = _node_sum(rho, wl)
-    sum_rho2_e = _node_sum(rho.real * rho.real + rho.imag * rho.imag, wl)
-    sum_own2_e = _node_sum(own.real * own.real + own.imag * own.imag, wl)
-    cross_e = _node_sum(rho.real * own.imag - rho.imag * own.real, wl)
-    sum_own_e = _node_sum(own, wl)
+    # integrals over each element of rho = r - r0 = gate + eps l I0(x) and of
+    # the own Jacobian column o = i eps l^2 I1(x) (du = l dx)
+    g_eps = np.conj(gate) * eps
+    sum_rho_e = lengths * gate + eps * l2 * f[:, :, 4]
+    sum_rho2_e = lengths * (gate.real**2 + gate.imag**2) + 2.0 * l2 * (g_eps * f[:, :, 4]).real + l3 * f[:, :, 7].real
+    sum_own_e = 1j * eps * l3 * f[:, :, 5]
+    sum_own2_e = l3 * l2 * f[:, :, 10].real
+    cross_e = l3 * ((g_eps * f[:, :, 5]).real + lengths * f[:, :, 8].real)
     alpha = _beyond(sum_rho2_e)
     beta = 1j * _beyond(sum_rho_e)
     gamma = _beyond(lengths)
@@ -475,15 +489,25 @@ def assemble(
         - ei_l * (q - model.natural_curvatures + model.damping[:, None] * v)
     )
 
-    # centripetal: theta' = c0 + c1 u inside element e
+    # centripetal: theta' = c0 + c1 u inside element e, so that inside it
+    # sigma = sigma_e + eps sum_k c_k l^(k+1) I_k(x) with c = (c0^2, 2 c0 c1, c1^2)
     c0 = w0[:, None] + np.cumsum(lengths * v, axis=1) - lengths * v
     if np.any(c0) or np.any(v):
-        swept = (c0 * c0)[:, :, None] * scaled[:, :, 0] + (2.0 * c0 * v)[:, :, None] * scaled[:, :, 1]
-        swept += (v * v)[:, :, None] * scaled[:, :, 2]
-        sigma = (np.cumsum(swept[:, :, -1], axis=1) - swept[:, :, -1])[:, :, None] + swept[:, :, :-1]
-        sigma_e = _node_sum(sigma, wl)
-        rho_x_sigma_e = _node_sum(rho.real * sigma.imag - rho.imag * sigma.real, wl)
-        own_sigma_e = _node_sum(own.real * sigma.real + own.imag * sigma.imag, wl)
+        k0, k1, k2 = c0 * c0 * lengths, 2.0 * c0 * v * l2, v * v * l3
+        increment = eps * (k0 * f[:, :, 0] + k1 * f[:, :, 1] + k2 * f[:, :, 2])
+        sigma_start = np.cumsum(increment, axis=1) - increment
+        mean_s = k0 * f[:, :, 4] + k1 * f[:, :, 5] + k2 * f[:, :, 6]
+        sigma_e = lengths * (sigma_start + eps * mean_s)
+        # int conj(I0) S and int conj(I1) S, S = sum_k c_k l^(k+1) I_k
+        with_0 = k0 * f[:, :, 7] + k1 * f[:, :, 8] + k2 * f[:, :, 9]
+        with_1 = k0 * np.conj(f[:, :, 8]) + k1 * f[:, :, 10] + k2 * f[:, :, 11]
+        rho_x_sigma_e = lengths * (
+            (np.conj(gate) * sigma_start).imag
+            + (g_eps * mean_s).imag
+            + lengths * (np.conj(eps * f[:, :, 4]) * sigma_start).imag
+            + lengths * with_0.imag
+        )
+        own_sigma_e = l3 * ((np.conj(1j * eps * f[:, :, 5]) * sigma_start).real + with_1.imag)
         beyond_sigma = _beyond(sigma_e)
         force += rho_s[:, None] * (
             lengths * _beyond(rho_x_sigma_e) - (d.real * beyond_sigma.real + d.imag * beyond_sigma.imag) + own_sigma_e
@@ -506,7 +530,8 @@ def assemble(
     hessian = None
     if stiffness:
         # tangent moments tau_k = int_e u^k t du = eps l^(k+1) I_k(1), k = 0..3
-        tau = np.concatenate((scaled[:, :, :, -1], (powers[:, :, 2] * lengths * third)[:, :, None]), axis=2).T
+        tau = (eps * lengths)[:, :, None] * f[:, :, :4] * (lengths[:, :, None] ** _POWERS)
+        tau = tau.T
         reach = (gamma + lengths).T
         weight = rho_s * np.conj(g_eff)
         moments = weight * (reach * tau[:3] - tau[1:]) + (loads[:, 0] - 1j * loads[:, 1]) * tau[:3]

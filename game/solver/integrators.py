@@ -52,12 +52,15 @@ class StepResult:
         (what :func:`~game.solver.dynamics.clamp_reaction` wants)
     iterations : int, linear solves made
     converged : (B,) bool, False where an iterative solve ran out of iterations
+    assembled : (RopeState, Clamp, Assembly), the configuration the step
+        linearized about, for a clamp reaction without another assembly
     """
 
     state: RopeState
     accelerations: np.ndarray
     iterations: int
     converged: np.ndarray
+    assembled: tuple
 
 
 class Integrator:
@@ -106,17 +109,36 @@ def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     Cholesky test costs one factorization; only ropes that fail it pay the
     eigendecomposition.
     """
-    try:
-        np.linalg.cholesky(stiffness)
+    falling = ~positive_definite(stiffness)
+    if not np.any(falling):
         return stiffness
-    except np.linalg.LinAlgError:
-        pass
-    lower = np.linalg.cholesky(mass)
-    half = np.linalg.solve(lower, stiffness)
+    which = np.flatnonzero(falling)
+    lower = np.linalg.cholesky(mass[which])
+    half = np.linalg.solve(lower, stiffness[which])
     scaled = np.linalg.solve(lower, np.swapaxes(half, 1, 2))  # L^-1 H L^-T, symmetric
     values, vectors = np.linalg.eigh(0.5 * (scaled + np.swapaxes(scaled, 1, 2)))
     back = lower @ vectors
-    return (back * np.maximum(values, 0.0)[:, None, :]) @ np.swapaxes(back, 1, 2)
+    fixed = stiffness.copy()
+    fixed[which] = (back * np.maximum(values, 0.0)[:, None, :]) @ np.swapaxes(back, 1, 2)
+    return fixed
+
+
+def positive_definite(matrices: np.ndarray) -> np.ndarray:
+    """(B,) bool: which symmetric (B, N, N) matrices are positive definite.
+
+    A Cholesky factorization run across the batch, column by column, so that
+    one failing matrix does not stop the others (numpy's raises for all).
+    """
+    work = np.array(matrices, dtype=float)
+    n = work.shape[-1]
+    ok = np.ones(work.shape[0], dtype=bool)
+    for k in range(n):
+        pivot = work[:, k, k]
+        ok &= pivot > 0.0
+        root = np.sqrt(np.where(ok, pivot, 1.0))
+        column = work[:, k + 1 :, k] / root[:, None]
+        work[:, k + 1 :, k + 1 :] -= column[:, :, None] * column[:, None, :]
+    return ok
 
 
 class LinearlyImplicitEuler(Integrator):
@@ -166,7 +188,7 @@ class LinearlyImplicitEuler(Integrator):
                 guarded &= ~np.any(np.asarray(tip_force) != 0.0, axis=1)
             if np.any(guarded):
                 new = self._guard(model, state, parts, new, end, tip_force, guarded, h)
-        return StepResult(new, (new.rates - v) / h, 1, np.ones(model.n_ropes, dtype=bool))
+        return StepResult(new, (new.rates - v) / h, 1, np.ones(model.n_ropes, dtype=bool), (state, end, parts))
 
     def _guard(self, model, old, old_parts, new, clamp, tip_force, guarded, h):
         budget = energy(model, old, clamp, old_parts)
@@ -245,7 +267,8 @@ class ImplicitMidpoint(Integrator):
             if np.all(converged):
                 break
         rates = 2.0 * vm - v0
-        return StepResult(RopeState(q0 + h * vm, rates), (rates - v0) / h, iterations, converged)
+        at = RopeState(q0 + 0.5 * h * (vm - delta), vm - delta)
+        return StepResult(RopeState(q0 + h * vm, rates), (rates - v0) / h, iterations, converged, (at, middle, parts))
 
 
 INTEGRATORS = {cls.name: cls for cls in (LinearlyImplicitEuler, ImplicitMidpoint)}

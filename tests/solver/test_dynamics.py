@@ -16,9 +16,9 @@ from game.solver.dynamics import (
     RopeState,
     accelerations,
     apply_tip_impulse,
-    arc_integrals,
     assemble,
     clamp_reaction,
+    element_integrals,
     energy,
     kinetic_energy,
     potential_energy,
@@ -82,19 +82,21 @@ def test_mass_force_and_energy_match_the_independent_assembly(n, spread, seed):
     assert np.linalg.eigvalsh(parts.mass[0])[0] > 0
 
 
-def test_arc_integrals_match_the_closed_forms_on_both_paths():
-    rng = np.random.default_rng(4)
-    x, _ = gauss_unit(9)
-    ends = np.append(x, 1.0)
-    fine_x, fine_w = gauss_unit(40)
-    for limit in (1e-12, 0.5, SERIES_TURN_LIMIT, 7.0):
-        turn = rng.uniform(-limit, limit, (3, 6))
-        partial, third = arc_integrals(turn, 9)
-        z = 1j * turn[..., None] * ends
-        for k in range(3):
-            assert np.abs(partial[..., k, :] - ends ** (k + 1) * psi(z, k)).max() < 1e-14
-        want = (fine_w * fine_x**3 * np.exp(1j * turn[..., None] * fine_x)).sum(axis=-1)
-        assert np.abs(third - want).max() < 1e-13
+@pytest.mark.parametrize("limit", [1e-12, 0.5, 2.0, SERIES_TURN_LIMIT, 7.0, 20.0])
+def test_element_integrals_match_brute_force_quadrature(limit):
+    """Series (|Y| <= pi) and quadrature path against 60-node nested Gauss sums."""
+    rng = np.random.default_rng(int(limit * 7))
+    turn = rng.uniform(-limit, limit, (3, 4))
+    got = element_integrals(turn)
+    x, w = gauss_unit(60)
+    z = 1j * turn[..., None] * x
+    partial = [x ** (k + 1) * psi(z, k) for k in range(3)]
+    ends = [(w * x**k * np.exp(1j * turn[..., None] * x)).sum(axis=-1) for k in range(4)]
+    means = [(partial[k] * w).sum(axis=-1) for k in range(3)]
+    pairs = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2)]
+    products = [(np.conj(partial[a]) * partial[b] * w).sum(axis=-1) for a, b in pairs]
+    want = np.stack(ends + means + products, axis=-1)
+    assert np.abs(got - want).max() < 2e-14
 
 
 def test_stiffness_is_the_rods_hessian_and_minus_the_force_jacobian():
