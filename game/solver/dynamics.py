@@ -139,8 +139,7 @@ def _quadrature_integrals(turn: np.ndarray) -> np.ndarray:
     partial = [x ** (k + 1) * psi(z, k) for k in range(3)]
     one = 1j * turn[..., None]
     ends = [psi(one, k)[..., 0] for k in range(3)]
-    # I_3(1) = (e^z - 3 I_2(1)) / z, stable for |z| > pi
-    ends.append((np.exp(one[..., 0]) - 3.0 * ends[2]) / one[..., 0])
+    ends.append((x**3 * np.exp(z)) @ w)
     means = [partial[k] @ w for k in range(3)]
     products = [(np.conj(partial[a]) * partial[b]) @ w for a, b in _PAIRS]
     return np.stack(ends + means + products, axis=-1)
@@ -377,6 +376,35 @@ def _beyond(per_element: np.ndarray) -> np.ndarray:
 _POWERS = np.arange(4)
 
 
+def _swept_force(k: np.ndarray, geometry: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Generalized force (per unit rhoS) of the swept field ``sigma``, linear in ``k``.
+
+    ``k`` (3, ..., N) are the coefficients of ``S = k0 I0 + k1 I1 + k2 I2`` per
+    element (the last axis); extra leading axes (a derivative index) broadcast
+    against the geometry. Returns the force ``int J^T sigma ds`` (..., N) and
+    the per-element ``int sigma du`` and ``int rho x sigma du``.
+    """
+    lengths, l3, eps, gate, g_eps, d, f = geometry
+    k0, k1, k2 = k
+    increment = eps * (k0 * f[..., 0] + k1 * f[..., 1] + k2 * f[..., 2])
+    sigma_start = np.cumsum(increment, axis=-1) - increment
+    mean_s = k0 * f[..., 4] + k1 * f[..., 5] + k2 * f[..., 6]
+    sigma_e = lengths * (sigma_start + eps * mean_s)
+    # int conj(I0) S dx and int conj(I1) S dx
+    with_0 = k0 * f[..., 7] + k1 * f[..., 8] + k2 * f[..., 9]
+    with_1 = k0 * np.conj(f[..., 8]) + k1 * f[..., 10] + k2 * f[..., 11]
+    rho_x_sigma_e = lengths * (
+        (np.conj(gate) * sigma_start).imag
+        + (g_eps * mean_s).imag
+        + lengths * (np.conj(eps * f[..., 4]) * sigma_start).imag
+        + lengths * with_0.imag
+    )
+    own_sigma_e = l3 * ((np.conj(1j * eps * f[..., 5]) * sigma_start).real + with_1.imag)
+    beyond_sigma = _beyond(sigma_e)
+    force = lengths * _beyond(rho_x_sigma_e) - (d.real * beyond_sigma.real + d.imag * beyond_sigma.imag) + own_sigma_e
+    return force, sigma_e, rho_x_sigma_e
+
+
 @lru_cache(maxsize=None)
 def _upper(n: int) -> np.ndarray:
     mask = np.triu(np.ones((n, n), dtype=bool), k=1)
@@ -393,7 +421,9 @@ class Assembly:
     ----------
     mass : (B, N, N) M, symmetric positive definite
     force : (B, N) f, all generalized forces at this state
-    damping : (B, N, N) ``C = -df/dq'`` of the friction and drag (``gamma K + nu / rhoS M``)
+    damping : (B, N, N) ``-df/dq'`` of the friction and drag (``gamma K + nu / rhoS M``)
+    gyroscopic : (B, N, N) ``df/dq'`` of the centripetal force (quadratic in the
+        rates, zero at rest; not symmetric), for implicit steps
     stiffness : (B, N, N) or None, ``H``: ``EI diag(l)`` plus the Hessian of the
         gravity (effective: ``g - r0''``) and tip-load potential; the velocity
         and clamp-rotation terms are left out (explicit)
@@ -404,6 +434,7 @@ class Assembly:
     mass: np.ndarray
     force: np.ndarray
     damping: np.ndarray
+    gyroscopic: np.ndarray
     stiffness: np.ndarray | None
     tip_jacobian: np.ndarray
     tip_offset: np.ndarray
@@ -490,30 +521,27 @@ def assemble(
     )
 
     # centripetal: theta' = c0 + c1 u inside element e, so that inside it
-    # sigma = sigma_e + eps sum_k c_k l^(k+1) I_k(x) with c = (c0^2, 2 c0 c1, c1^2)
+    # sigma = sigma_e + eps S(x), S = k0 I0 + k1 I1 + k2 I2 with
+    # (k0, k1, k2) = (c0^2 l, 2 c0 c1 l^2, c1^2 l^3)
     c0 = w0[:, None] + np.cumsum(lengths * v, axis=1) - lengths * v
+    gyroscopic = np.zeros_like(mass)
     if np.any(c0) or np.any(v):
-        k0, k1, k2 = c0 * c0 * lengths, 2.0 * c0 * v * l2, v * v * l3
-        increment = eps * (k0 * f[:, :, 0] + k1 * f[:, :, 1] + k2 * f[:, :, 2])
-        sigma_start = np.cumsum(increment, axis=1) - increment
-        mean_s = k0 * f[:, :, 4] + k1 * f[:, :, 5] + k2 * f[:, :, 6]
-        sigma_e = lengths * (sigma_start + eps * mean_s)
-        # int conj(I0) S and int conj(I1) S, S = sum_k c_k l^(k+1) I_k
-        with_0 = k0 * f[:, :, 7] + k1 * f[:, :, 8] + k2 * f[:, :, 9]
-        with_1 = k0 * np.conj(f[:, :, 8]) + k1 * f[:, :, 10] + k2 * f[:, :, 11]
-        rho_x_sigma_e = lengths * (
-            (np.conj(gate) * sigma_start).imag
-            + (g_eps * mean_s).imag
-            + lengths * (np.conj(eps * f[:, :, 4]) * sigma_start).imag
-            + lengths * with_0.imag
-        )
-        own_sigma_e = l3 * ((np.conj(1j * eps * f[:, :, 5]) * sigma_start).real + with_1.imag)
-        beyond_sigma = _beyond(sigma_e)
-        force += rho_s[:, None] * (
-            lengths * _beyond(rho_x_sigma_e) - (d.real * beyond_sigma.real + d.imag * beyond_sigma.imag) + own_sigma_e
-        )
+        geometry = (lengths, l3, eps, gate, g_eps, d, f)
+        k = np.stack((c0 * c0 * lengths, 2.0 * c0 * v * l2, v * v * l3))
+        centripetal, sigma_e, rho_x_sigma_e = _swept_force(k, geometry)
+        force += rho_s[:, None] * centripetal
         sum_sigma = sigma_e.sum(axis=1)
         moment_sigma = rho_x_sigma_e.sum(axis=1)
+        # its derivative in the rates (linear in k): dk/dv_j is (2 c0 l, 2 c1 l^2, 0) l_j
+        # on the elements beyond j and (0, 2 c0 l^2, 2 c1 l^3) on element j
+        beyond_j = np.where(_upper(model.n_arcs)[None], lengths[:, :, None], 0.0)  # (B, j, e)
+        dk = np.zeros((3, *beyond_j.shape))
+        dk[0] = beyond_j * (2.0 * c0 * lengths)[:, None, :]
+        dk[1] = beyond_j * (2.0 * v * l2)[:, None, :]
+        dk[1][:, index, index] += 2.0 * c0 * l2
+        dk[2][:, index, index] = 2.0 * v * l3
+        wide = tuple(part[:, None] for part in geometry[:-1]) + (f[:, None],)
+        gyroscopic = rho_s[:, None, None] * np.swapaxes(_swept_force(dk, wide)[0], 1, 2)
     else:
         sum_sigma = np.zeros(q.shape[0], dtype=complex)
         moment_sigma = np.zeros(q.shape[0])
@@ -542,6 +570,7 @@ def assemble(
         mass=mass,
         force=force,
         damping=damping,
+        gyroscopic=gyroscopic,
         stiffness=hessian,
         tip_jacobian=np.stack((tip_jac.real, tip_jac.imag), axis=1),
         tip_offset=_pairs(tip),

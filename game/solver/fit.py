@@ -46,8 +46,10 @@ TARGETS = 160
 LOOP_SAMPLES = 120
 #: Every how many targets are used to rank the starting curves.
 RANKING_STRIDE = 4
-#: Shortest arc, as a fraction of the mean arc length L / N.
-MIN_LENGTH_FRACTION = 1e-3
+#: Shortest arc, as a fraction of the mean arc length L / N: shorter arcs add
+#: nothing a player can see, slow the refinement down, and stiffen the rope
+#: (the stability threshold grows as the shortest element shrinks).
+MIN_LENGTH_FRACTION = 0.05
 #: A sign lobe of the curvature counts for :func:`suggest_min_arcs` when it turns more than this (rad).
 LOBE_TURNING = 0.2
 
@@ -190,7 +192,7 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
     stroke_loops = count_self_crossings(resample_polyline(raw, LOOP_SAMPLES))
     fits = []
     for start in starts:
-        result = refine(start, targets)
+        result = refine(start, targets, min_length=min_length)
         loops = count_self_crossings(result.curve.sample(LOOP_SAMPLES))
         fits.append((loops > stroke_loops, result.rms, start, result))
         if loops <= stroke_loops:

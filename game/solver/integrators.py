@@ -4,7 +4,8 @@ Each integrator advances B ropes of the same N by one step ``h`` and declares
 its ``order`` (tests measure it: log-log slope of the error against ``h``):
 
 - :class:`LinearlyImplicitEuler` (``"implicit-euler"``, order 1): one
-  linear solve per step, ``(M + h C + h^2 H) dv = h (f - h H v)``,
+  linear solve per step, ``(M + h (C - G) + h^2 H) dv = h (f - h H v)``
+  (``C = -df/dv`` of friction and drag, ``G = df/dv`` of the centripetal force),
   ``v += dv``, ``q += h v`` (Baraff-Witkin), with the unstable modes of H
   (if any) treated explicitly (:func:`stable_stiffness`). For a linear rope
   it is unconditionally stable and dissipative; it is the game's default at
@@ -178,7 +179,7 @@ class LinearlyImplicitEuler(Integrator):
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
         hv = (stiffness @ v[:, :, None])[:, :, 0]
-        matrix = parts.mass + h * parts.damping + (h * h) * stiffness
+        matrix = parts.mass + h * (parts.damping - parts.gyroscopic) + (h * h) * stiffness
         dv = _solve(matrix, h * (parts.force - h * hv))
         rates = v + dv
         new = RopeState(state.curvatures + h * rates, rates)
@@ -259,7 +260,7 @@ class ImplicitMidpoint(Integrator):
         while iterations < self.max_iterations:
             parts = assemble(model, RopeState(q0 + 0.5 * h * vm, vm), middle, tip_force)
             residual = (parts.mass @ (vm - v0)[:, :, None]) - 0.5 * h * parts.force[:, :, None]
-            matrix = parts.mass + (0.5 * h) * parts.damping + (0.25 * h * h) * parts.stiffness
+            matrix = parts.mass + (0.5 * h) * (parts.damping - parts.gyroscopic) + (0.25 * h * h) * parts.stiffness
             delta = -np.linalg.solve(matrix, residual)[:, :, 0]
             vm = vm + delta
             iterations += 1

@@ -42,9 +42,10 @@ from .curve import ArcCurve
 #: single arc can overlap itself and draw a loop the stroke does not have.
 MAX_TURNING = 1.9 * math.pi
 #: Weight of the tip residual relative to one target.
-TIP_WEIGHT = 4.0
+TIP_WEIGHT = 2.0
 #: Largest change of theta0, of any arc's turning (at fixed length) or of any log length per step.
 MAX_STEP = 0.5
+DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
 #: Newton steps on the foot points after every parameter update.
 FOOT_STEPS = 2
 
@@ -112,7 +113,8 @@ class _Shape:
         self.total = float(self.gate_s[-1])
 
     def locate(self, sigma: np.ndarray):
-        element = np.clip(np.searchsorted(self.gate_s, sigma, side="right") - 1, 0, len(self.kappa) - 1)
+        # searching the inner gates only gives 0 .. N-1 directly, the tip included
+        element = np.searchsorted(self.gate_s[1:-1], sigma, side="right")
         return element, sigma - self.gate_s[element]
 
     def at(self, element: np.ndarray, u: np.ndarray):
@@ -140,7 +142,7 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int) -> np.
         d = (q - point) * np.conj(tangent)
         # d.real along the tangent, d.imag along the normal; the curvature term is Newton's
         step = d.real / np.maximum(1.0 - k * d.imag, 0.3)
-        trial = np.clip(sigma + np.clip(step, -limit, limit), 0.0, shape.total)
+        trial = np.minimum(np.maximum(sigma + np.minimum(np.maximum(step, -limit), limit), 0.0), shape.total)
         element, u = shape.locate(trial)
         trial_point, trial_tangent, trial_k = shape.at(element, u)
         trial_distance = np.abs(q - trial_point)
@@ -153,11 +155,13 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int) -> np.
     return sigma
 
 
-def _cap_turning(x: np.ndarray, n: int) -> np.ndarray:
-    """``x`` with every arc's turning ``|kappa_i l_i|`` clipped to ``MAX_TURNING`` (projected LM)."""
-    limit = MAX_TURNING / np.exp(x[n + 1 :])
+def _feasible(x: np.ndarray, n: int, log_min_length: float) -> np.ndarray:
+    """``x`` projected on the bounds: every length at least the minimum, every turning
+    ``|kappa_i l_i|`` at most ``MAX_TURNING`` (projected Levenberg-Marquardt)."""
     capped = x.copy()
-    capped[1 : n + 1] = np.clip(x[1 : n + 1], -limit, limit)
+    capped[n + 1 :] = np.maximum(x[n + 1 :], log_min_length)
+    limit = MAX_TURNING / np.exp(capped[n + 1 :])
+    capped[1 : n + 1] = np.minimum(np.maximum(x[1 : n + 1], -limit), limit)
     return capped
 
 
@@ -229,7 +233,8 @@ def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
     return float(np.sqrt(np.mean(r[:-2] ** 2)))
 
 
-def refine(curve: ArcCurve, targets: np.ndarray, *, max_iter: int = 30, tol: float = 1e-2) -> RefineResult:
+def refine(curve: ArcCurve, targets: np.ndarray, *, min_length: float = 0.0, max_iter: int = 30,
+           tol: float = 1e-2) -> RefineResult:
     """Fit all of ``curve``'s parameters to the targets, keeping its origin and N.
 
     Parameters
@@ -239,32 +244,37 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, max_iter: int = 30, tol: flo
     targets : ndarray, shape (T, 2)
         Points along the stroke in drawing order, evenly spaced in arclength;
         the last one is where the tip should end.
+    min_length : float
+        Lower bound of every arc length (unit). Without one, an arc the stroke
+        does not need (at a sharp corner, say) shrinks towards zero length a
+        constant factor per step, and the iteration creeps.
     max_iter : int
         Largest number of Levenberg-Marquardt iterations.
     tol : float
-        Stop when an accepted step lowers the cost by less than this fraction.
+        Stop when two accepted steps in a row lower the cost by less than this fraction each.
 
     Returns
     -------
     RefineResult
     """
     with np.errstate(over="ignore", invalid="ignore"):
-        return _refine(curve, targets, max_iter, tol)
+        return _refine(curve, targets, min_length, max_iter, tol)
 
 
-def _refine(curve: ArcCurve, targets: np.ndarray, max_iter: int, tol: float) -> RefineResult:
+def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: int, tol: float) -> RefineResult:
     n = curve.n_arcs
     z0 = complex(curve.origin[0], curve.origin[1])
     q = targets[:, 0] + 1j * targets[:, 1]
     tip = q[-1]
-    x = _cap_turning(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n)
+    log_min = math.log(min_length) if min_length > 0.0 else -np.inf
+    x = _feasible(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n, log_min)
     shape = _Shape(z0, x, n)
     fraction = np.linspace(0.0, 1.0, len(q))
     sigma = _project(shape, q, fraction * shape.total, FOOT_STEPS + 2)
     r, feet = _residuals(shape, q, tip, sigma)
     cost = float(r @ r)
-    damping = 1e-3
-    iterations = 0
+    damping = DAMPING_START
+    iterations = slow = 0
     for iterations in range(1, max_iter + 1):
         jac = jacobian(shape, z0, *feet)
         element, u = feet[0], feet[1]
@@ -280,7 +290,7 @@ def _refine(curve: ArcCurve, targets: np.ndarray, max_iter: int, tol: float) -> 
                        float(np.max(np.abs(step[n + 1 :]))))
             if size > MAX_STEP:
                 step *= MAX_STEP / size
-            trial_x = _cap_turning(x + step, n)
+            trial_x = _feasible(x + step, n, log_min)
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
             trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
@@ -290,14 +300,16 @@ def _refine(curve: ArcCurve, targets: np.ndarray, max_iter: int, tol: float) -> 
             if np.isfinite(trial_cost) and trial_cost <= cost:
                 accepted = True
                 break
-            damping *= 6.0
+            damping *= DAMPING_UP
         if not accepted:
             break
         decrease = (cost - trial_cost) / max(cost, 1e-300)
         x, shape, sigma, cost = trial_x, trial, trial_sigma, trial_cost
         r, feet = trial_r, trial_feet
-        damping = max(damping * 0.3, 1e-9)
-        if decrease < tol:
+        damping = max(damping * DAMPING_DOWN, 1e-9)
+        # one small decrease can be a step the damping held back: stop after two in a row
+        slow = slow + 1 if decrease < tol else 0
+        if slow == 2:
             break
     rms = float(np.sqrt(np.mean(r[: len(q)] ** 2)))
     result = ArcCurve(curve.origin, float(x[0]), x[1 : n + 1], np.exp(x[n + 1 :]))

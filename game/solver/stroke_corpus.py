@@ -90,7 +90,8 @@ def pointer_samples(clean: np.ndarray, rng: np.random.Generator, *, mean_step: f
     mean_step : float
         Mean distance between samples (px).
     jitter : float
-        Standard deviation of the hand's jitter per coordinate (px).
+        Root mean square displacement of the hand's jitter (px): Gaussian with
+        ``jitter / sqrt(2)`` per coordinate, independent from sample to sample.
     rest : int
         Repeated samples of the first point (a resting pen).
 
@@ -109,7 +110,7 @@ def pointer_samples(clean: np.ndarray, rng: np.random.Generator, *, mean_step: f
     where = np.interp(times, travelled, np.linspace(0.0, s[-1], len(tau)))
     xy = np.stack([np.interp(where, s, clean[:, k]) for k in range(2)], axis=-1)
     if jitter > 0.0:
-        xy = xy + rng.normal(0.0, jitter, xy.shape)
+        xy = xy + rng.normal(0.0, jitter / np.sqrt(2.0), xy.shape)
     xy = np.round(xy)
     return np.concatenate((np.repeat(xy[:1], rest, axis=0), xy))
 
