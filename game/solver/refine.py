@@ -234,7 +234,7 @@ def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
 
 
 def refine(curve: ArcCurve, targets: np.ndarray, *, min_length: float = 0.0, max_iter: int = 30,
-           tol: float = 1e-2) -> RefineResult:
+           tol: float = 3e-6) -> RefineResult:
     """Fit all of ``curve``'s parameters to the targets, keeping its origin and N.
 
     Parameters
@@ -251,7 +251,9 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, min_length: float = 0.0, max
     max_iter : int
         Largest number of Levenberg-Marquardt iterations.
     tol : float
-        Stop when two accepted steps in a row lower the cost by less than this fraction each.
+        Stop when two accepted steps in a row lower the rms distance by less
+        than ``tol`` times the stroke's length each (3e-6: 0.002 px on a 600 px
+        stroke, far below what a player sees).
 
     Returns
     -------
@@ -267,6 +269,7 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
     q = targets[:, 0] + 1j * targets[:, 1]
     tip = q[-1]
     log_min = math.log(min_length) if min_length > 0.0 else -np.inf
+    stroke_length = float(np.sum(np.abs(np.diff(q))))
     x = _feasible(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n, log_min)
     shape = _Shape(z0, x, n)
     fraction = np.linspace(0.0, 1.0, len(q))
@@ -303,12 +306,12 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
             damping *= DAMPING_UP
         if not accepted:
             break
-        decrease = (cost - trial_cost) / max(cost, 1e-300)
+        decrease = math.sqrt(cost / len(q)) - math.sqrt(trial_cost / len(q))
         x, shape, sigma, cost = trial_x, trial, trial_sigma, trial_cost
         r, feet = trial_r, trial_feet
         damping = max(damping * DAMPING_DOWN, 1e-9)
         # one small decrease can be a step the damping held back: stop after two in a row
-        slow = slow + 1 if decrease < tol else 0
+        slow = slow + 1 if decrease < tol * stroke_length else 0
         if slow == 2:
             break
     rms = float(np.sqrt(np.mean(r[: len(q)] ** 2)))
