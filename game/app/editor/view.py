@@ -184,12 +184,12 @@ def _toolbar(surface, scene) -> None:
     for keys, what in KEY_HELP:
         if y > surface.get_height() - 50:
             break
-        ui.text(surface, assets, keys, (10, y), 17, ui.ACCENT, bold=True)
-        ui.text(surface, assets, what, (LEFT_TEXT, y), 17, BAR_TEXT)
+        ui.text(surface, assets, keys, (8, y), 16, ui.ACCENT, bold=True)
+        ui.text(surface, assets, what, (LEFT_TEXT, y), 16, BAR_TEXT)
         y += 17
 
 
-LEFT_TEXT = 90
+LEFT_TEXT = 82
 
 
 def _tool_label(tool: str) -> tuple[str, str]:

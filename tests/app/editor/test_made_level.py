@@ -1,0 +1,61 @@
+"""The level made only in the editor: it is rebuilt identically by its script of editor gestures, it
+passes the editor's checks, and its solution replay (recorded by the editor's test-play) verifies."""
+
+import pygame
+import pytest
+
+from game.sim.level import default_levels_dir, list_levels, load_level
+from game.sim.replay import find_level, load_replay, play
+from game.app.application import load_entries
+from game.app.editor import validation
+from game.app.editor.driver import Driver
+from game.app.editor.make_level import LEVEL_FILE, build, save_as
+from game.app.editor.scene import EditorScene
+from game.app.editor.testplay import TestPlayScene
+
+LEVEL = default_levels_dir() / LEVEL_FILE
+REPLAY = default_levels_dir().parent / "tests" / "replays" / LEVEL_FILE
+
+
+def test_the_editor_made_level_is_among_the_levels_and_passes_the_checks():
+    level = load_level(LEVEL)
+    assert validation.problems(level) == []
+    assert LEVEL in list_levels()
+    entry = next(e for e in load_entries() if e.path == LEVEL)
+    assert entry.level is not None and entry.level.to_dict() == level.to_dict()
+
+
+def test_the_editor_gestures_rebuild_the_level_file_byte_for_byte(make_app, tmp_path):
+    app = make_app(False, levels=[])
+    d = Driver(app, app.reset(EditorScene(app, None)))
+    build(d)
+    save_as(d, tmp_path / LEVEL_FILE)
+    assert (tmp_path / LEVEL_FILE).read_text() == LEVEL.read_text()
+
+
+def test_the_solution_replay_verifies():
+    replay = load_replay(REPLAY)
+    assert replay.level_file == LEVEL_FILE and replay.outcome == "won"
+    result = play(replay, find_level(replay))
+    assert result.ok and result.outcome == "won", result.reason
+
+
+def test_test_play_records_the_same_replay_from_the_same_play(make_app, tmp_path):
+    """The committed replay's input, played into the editor's test-play, wins and is recorded again."""
+    recorded = load_replay(REPLAY)
+    app = make_app(False, levels=[])
+    out = tmp_path / "again.json"
+    d = Driver(app, app.reset(EditorScene(app, LEVEL, load_level(LEVEL), replay_path=out)))
+    d.press(pygame.K_t)
+    play_scene = app.scenes.top
+    assert isinstance(play_scene, TestPlayScene)
+    input_at = recorded.tick_inputs()
+    for tick in range(recorded.ticks):
+        play_scene.step_with(input_at(tick))
+        if app.scenes.top is not play_scene:
+            break
+    assert app.scenes.top is d.scene, "the win brings the editor back"
+    again = load_replay(out)
+    assert again.ticks == recorded.ticks and again.outcome == "won"
+    assert [c.hash for c in again.checkpoints] == [c.hash for c in recorded.checkpoints]
+    assert d.scene.status[0].startswith("solved in")
