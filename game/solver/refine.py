@@ -126,13 +126,18 @@ class _Shape:
         return point, start * np.exp(1j * turn), k
 
 
-def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int) -> np.ndarray:
+def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int):
     """Foot points of ``q`` on the curve by safeguarded Newton steps from ``sigma``.
 
     A step is kept only where it brings the foot point closer to its target,
     so the distances never grow: the cost the refinement compares between
     iterations is then a continuous, descending function of the foot points,
     and each foot point slides along its own branch without jumping to another.
+
+    Returns
+    -------
+    (sigma, element, u, point, tangent): arclength, element, offset in it,
+    complex position and unit tangent of every foot point.
     """
     limit = shape.total / 16.0
     element, u = shape.locate(sigma)
@@ -143,16 +148,18 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int) -> np.
         # d.real along the tangent, d.imag along the normal; the curvature term is Newton's
         step = d.real / np.maximum(1.0 - k * d.imag, 0.3)
         trial = np.minimum(np.maximum(sigma + np.minimum(np.maximum(step, -limit), limit), 0.0), shape.total)
-        element, u = shape.locate(trial)
-        trial_point, trial_tangent, trial_k = shape.at(element, u)
+        trial_element, trial_u = shape.locate(trial)
+        trial_point, trial_tangent, trial_k = shape.at(trial_element, trial_u)
         trial_distance = np.abs(q - trial_point)
         better = trial_distance < distance
         sigma = np.where(better, trial, sigma)
+        element = np.where(better, trial_element, element)
+        u = np.where(better, trial_u, u)
         point = np.where(better, trial_point, point)
         tangent = np.where(better, trial_tangent, tangent)
         k = np.where(better, trial_k, k)
         distance = np.where(better, trial_distance, distance)
-    return sigma
+    return sigma, element, u, point, tangent
 
 
 def _feasible(x: np.ndarray, n: int, log_min_length: float) -> np.ndarray:
@@ -165,7 +172,7 @@ def _feasible(x: np.ndarray, n: int, log_min_length: float) -> np.ndarray:
     return capped
 
 
-def _residuals(shape: _Shape, q: np.ndarray, tip: complex, sigma: np.ndarray):
+def _residuals(shape: _Shape, q: np.ndarray, tip: complex, foot):
     """Distances from the targets to their foot points, and the weighted tip offset.
 
     Inside the curve the foot point is a perpendicular one and the residual is
@@ -174,8 +181,7 @@ def _residuals(shape: _Shape, q: np.ndarray, tip: complex, sigma: np.ndarray):
     unit vector from the target to the end. Either way ``direction . dC/dx``
     is the residual's gradient.
     """
-    element, u = shape.locate(sigma)
-    point, tangent, _ = shape.at(element, u)
+    sigma, element, u, point, tangent = foot
     offset = point - q
     direction = 1j * tangent
     at_end = (sigma <= 0.0) | (sigma >= shape.total)
@@ -228,8 +234,7 @@ def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
     q = targets[:, 0] + 1j * targets[:, 1]
     x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
     shape = _Shape(z0, x, curve.n_arcs)
-    sigma = _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS)
-    r, _ = _residuals(shape, q, q[-1], sigma)
+    r, _ = _residuals(shape, q, q[-1], _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS))
     return float(np.sqrt(np.mean(r[:-2] ** 2)))
 
 
@@ -273,8 +278,9 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
     x = _feasible(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n, log_min)
     shape = _Shape(z0, x, n)
     fraction = np.linspace(0.0, 1.0, len(q))
-    sigma = _project(shape, q, fraction * shape.total, FOOT_STEPS + 2)
-    r, feet = _residuals(shape, q, tip, sigma)
+    foot = _project(shape, q, fraction * shape.total, FOOT_STEPS + 2)
+    sigma = foot[0]
+    r, feet = _residuals(shape, q, tip, foot)
     cost = float(r @ r)
     damping = DAMPING_START
     iterations = slow = 0
@@ -297,8 +303,9 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
             trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
-            trial_sigma = _project(trial, q, trial_sigma, FOOT_STEPS)
-            trial_r, trial_feet = _residuals(trial, q, tip, trial_sigma)
+            trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS)
+            trial_sigma = trial_foot[0]
+            trial_r, trial_feet = _residuals(trial, q, tip, trial_foot)
             trial_cost = float(trial_r @ trial_r)
             if np.isfinite(trial_cost) and trial_cost <= cost:
                 accepted = True

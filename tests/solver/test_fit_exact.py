@@ -115,7 +115,9 @@ def test_refinement_jacobian_matches_finite_differences(seed):
     q = rng.uniform(-100, 100, 30) + 1j * rng.uniform(-100, 100, 30)
     sigma = np.sort(rng.uniform(0.0, shape.total, 30))
     sigma[-3:] = shape.total  # feet held at the tip use the full distance
-    _, feet = refine_module._residuals(shape, q, q[-1], sigma)
+    element, u = shape.locate(sigma)
+    point, tangent, _ = shape.at(element, u)
+    _, feet = refine_module._residuals(shape, q, q[-1], (sigma, element, u, point, tangent))
     jac = refine_module.jacobian(shape, z0, *feet)
     element, u = feet[0], feet[1]
     fraction = u / shape.lengths[element]
