@@ -5,7 +5,10 @@ and each stage loads only when used:
 
 - :class:`ArcCurve` (``curve``): the G1 curve of N circular arcs;
 - :func:`fit_arcs` (``fit``): a stroke to a curve of exactly N arcs;
-- :func:`rest_rod` (``statics``): the stable rod that rests in a curve;
+- :func:`suggest_min_arcs` (``fit``): a sensible smallest N for a stroke;
+- :func:`rest_rod`, :func:`rest_rods` (``statics``): the stable rod that
+  rests in a curve (one, or many batched); :func:`rho_s_limits`: the dual
+  form (stable masses for a given stiffness); :class:`Rod` (``rod``);
 - :class:`SolverInputError` (``errors``): bad input, with a one-line message.
 """
 
@@ -14,8 +17,12 @@ from importlib import import_module
 _EXPORTS = {
     "ArcCurve": ".curve",
     "SolverInputError": ".errors",
+    "Rod": ".rod",
     "fit_arcs": ".fit",
+    "suggest_min_arcs": ".fit",
     "rest_rod": ".statics",
+    "rest_rods": ".statics",
+    "rho_s_limits": ".statics",
 }
 
 __all__ = sorted(_EXPORTS)
