@@ -380,6 +380,14 @@ class History:
         return after
 
     @property
+    def undo_depth(self) -> int:
+        return len(self._undo)
+
+    @property
+    def redo_depth(self) -> int:
+        return len(self._redo)
+
+    @property
     def can_undo(self) -> bool:
         return bool(self._undo)
 

@@ -22,7 +22,7 @@ import numpy as np
 import pygame
 
 from game.sim.level import Character, Goal, Level, LevelError, default_levels_dir, save_level
-from game.sim.replay import save_replay
+from game.sim.replay import ReplayError, load_replay, save_replay
 
 from ..camera import Camera
 from ..render import ui
@@ -124,8 +124,8 @@ class EditorScene(Scene):
         self.status = ("", ui.INK)
         self.confirm_hash: str | None = None
         self.autosaved = self.history.revision
-        self.replay = None
         self.replay_saved: Path | None = None
+        self.replay = self._existing_replay()
         self._layer_key = None
         self._layer = None
         self._problems_key = None
@@ -590,6 +590,21 @@ class EditorScene(Scene):
             self.prompt += text
 
     # ----------------------------------------------------------- test-play
+    def _existing_replay(self):
+        """The solution replay already beside the level, if one loads (to show whether it still matches)."""
+        if self.path is None:
+            return None
+        try:
+            return load_replay(self.replay_path or default_replay_path(self.path))
+        except ReplayError:
+            return None
+
+    def replay_state(self) -> str:
+        """"none", "matches" (the replay was recorded on the level as it is now) or "stale"."""
+        if self.replay is None:
+            return "none"
+        return "matches" if self.replay.level_hash == self.level.content_hash else "stale"
+
     def test_play(self) -> TestPlayScene | None:
         """Play the level as it is now (T); the editor comes back unchanged."""
         if not self.level.anchors:

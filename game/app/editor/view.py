@@ -27,6 +27,11 @@ BAR_TEXT = (236, 230, 244)
 GRID_MINOR = (255, 255, 255, 38)
 GRID_MAJOR = (255, 255, 255, 96)
 OUTSIDE = (20, 16, 30, 110)
+REPLAY_LINES = {
+    "none": ("no solution replay yet (T to test-play)", ui.MUTED),
+    "matches": ("solution replay matches the level", ui.GOOD),
+    "stale": ("solution replay is stale: test-play again", ui.BAD),
+}
 
 
 def draw_editor(scene, surface: pygame.Surface) -> None:
@@ -94,7 +99,10 @@ def _things(canvas, scene, camera, level) -> None:
     hand = hand_start(level)
     pygame.draw.circle(canvas, ui.ACCENT, camera.point(hand), max(3, int(camera.length(5))), 2)
     if level.rope.max_length is not None:
-        _circle_dashed(canvas, camera, hand, level.rope.max_length + GRAB_RADIUS)
+        radius = level.rope.max_length + GRAB_RADIUS
+        _circle_dashed(canvas, camera, hand, radius)
+        label = camera.point((hand[0], hand[1] + radius))
+        ui.text(canvas, assets, "rope reach", (label[0], label[1] + 4), 18, (255, 255, 255), anchor="midtop")
 
 
 def _circle_dashed(canvas, camera, centre, radius: float) -> None:
@@ -225,6 +233,10 @@ def _checks(surface, scene, rect) -> None:
     problems = scene.problems()
     ui.text(surface, assets, "Checks", (rect.left, rect.top), 26, ui.INK, bold=True)
     y = rect.top + 26
+    state = scene.replay_state()
+    replay_line, colour = REPLAY_LINES[state]
+    ui.text(surface, assets, replay_line, (rect.left + 4, y), 21, colour)
+    y += 22
     if not problems:
         ui.text(surface, assets, "all checks pass", (rect.left + 4, y), 21, ui.GOOD)
         return
@@ -263,10 +275,7 @@ def _title_bar(surface, scene) -> None:
     ui.text(surface, assets, "Springline editor", (12, 22), 30, ui.ACCENT, anchor="midleft", bold=True)
     ui.text(surface, assets, scene.title, (230, 22), 26, BAR_TEXT, anchor="midleft")
     history = scene.history
-    parts = [f"zoom {scene.zoom * 100:.0f}%", f"undo {len(history._undo)}", f"redo {len(history._redo)}"]
-    if scene.replay is not None:
-        parts.insert(0, "solution replay " + ("matches" if scene.replay.level_hash == scene.level.content_hash
-                                              else "is stale"))
+    parts = [f"zoom {scene.zoom * 100:.0f}%", f"undo {history.undo_depth}", f"redo {history.redo_depth}"]
     ui.text(surface, assets, "   ".join(parts), (width - 12, 22), 22, BAR_TEXT, anchor="midright")
 
 

@@ -59,3 +59,14 @@ def test_test_play_records_the_same_replay_from_the_same_play(make_app, tmp_path
     assert again.ticks == recorded.ticks and again.outcome == "won"
     assert [c.hash for c in again.checkpoints] == [c.hash for c in recorded.checkpoints]
     assert d.scene.status[0].startswith("solved in")
+
+
+def test_the_editor_shows_whether_the_solution_replay_still_matches(make_app):
+    app = make_app(False, levels=[])
+    d = Driver(app, app.reset(EditorScene(app, LEVEL, load_level(LEVEL))))
+    assert d.scene.replay_state() == "matches"
+    d.click((1010, 400))
+    d.press(pygame.K_RIGHT)
+    assert d.scene.replay_state() == "stale"
+    d.ctrl(pygame.K_z)
+    assert d.scene.replay_state() == "matches"
