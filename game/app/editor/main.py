@@ -57,7 +57,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser = argparse.ArgumentParser(prog="python -m game edit", description="Springline's level editor.")
     parser.add_argument("level", nargs="?", default=None, help="level file or name in levels/ (default: a new level)")
     parser.add_argument("--replay", type=Path, default=None,
-                        help="where test-play solutions are saved (default tests/replays/<level>.json)")
+                        help="where test-play solutions are saved (default tests/replays/<level>.replay.json)")
     parser.add_argument("--size", type=_size, default=WINDOW_SIZE, help="window size, e.g. 1280x720")
     return parser.parse_args(argv)
 

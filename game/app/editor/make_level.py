@@ -118,7 +118,7 @@ def make(levels: Path, replays: Path, data: Path) -> tuple[Path, Path | None]:
     app = App(assets, [], (1280, 720), screen=screen, progress_path=data / "progress.json")
     levels.mkdir(parents=True, exist_ok=True)
     level_path = levels / LEVEL_FILE
-    replay_path = replays / LEVEL_FILE
+    replay_path = replays / LEVEL_FILE.replace(".json", ".replay.json")
     d = Driver(app, app.reset(EditorScene(app, None, replay_path=replay_path)))
     build(d)
     save_as(d, level_path)

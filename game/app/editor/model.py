@@ -364,7 +364,8 @@ class History:
         self.limit = int(limit)
         self._undo: list[tuple[Command, Level]] = []
         self._redo: list[tuple[Command, Level]] = []
-        self._saved_hash = level.content_hash
+        self._hashed: tuple[Level, str] = (level, level.content_hash)
+        self._saved_hash = self._hashed[1]
         self.revision = 0
 
     def apply(self, command: Command) -> Level:
@@ -415,11 +416,18 @@ class History:
         self.revision += 1
         return command
 
+    @property
+    def content_hash(self) -> str:
+        """:attr:`Level.content_hash` of the current level (computed once per level)."""
+        if self._hashed[0] is not self.level:
+            self._hashed = (self.level, self.level.content_hash)
+        return self._hashed[1]
+
     def mark_saved(self) -> None:
         """The current level is what the file now holds."""
-        self._saved_hash = self.level.content_hash
+        self._saved_hash = self.content_hash
 
     @property
     def dirty(self) -> bool:
         """Whether the level differs from the last saved one."""
-        return self.level.content_hash != self._saved_hash
+        return self.content_hash != self._saved_hash

@@ -26,7 +26,6 @@ from game.sim.replay import ReplayError, load_replay, save_replay
 
 from ..camera import Camera
 from ..render import ui
-from ..render.level_view import LevelLayer
 from ..scenes.base import Scene
 from . import autosave, geometry as geo, validation
 from .layout import BOTTOM, HANDLE, LEFT, RIGHT, ROW, TOOL_LABELS, TOP
@@ -36,7 +35,7 @@ from .model import (
 )
 from .testplay import TestPlayScene
 from .tools import ANGLE_STEP, TOOLS, Tools
-from .view import draw_editor
+from .view import CanvasCache, draw_editor
 
 ZOOM_STEP = 1.2
 ZOOM_RANGE = (0.2, 8.0)
@@ -60,14 +59,14 @@ def new_level() -> Level:
 
 
 def default_replay_path(level_path: Path | None) -> Path:
-    """Where a test-play solution goes: ``tests/replays/<name>.json`` for a level of ``levels/``,
-    else ``<name>.replay.json`` beside the level."""
+    """Where a test-play solution goes: ``tests/replays/<name>.replay.json`` for a level of
+    ``levels/``, else ``<name>.replay.json`` beside the level."""
     if level_path is None:
         return Path.cwd() / "untitled.replay.json"
     level_path = Path(level_path)
     levels = default_levels_dir()
     if level_path.resolve().parent == levels.resolve():
-        return levels.parent / "tests" / "replays" / level_path.name
+        return levels.parent / "tests" / "replays" / (level_path.stem + ".replay.json")
     return level_path.with_name(level_path.stem + ".replay.json")
 
 
@@ -126,8 +125,7 @@ class EditorScene(Scene):
         self.autosaved = self.history.revision
         self.replay_saved: Path | None = None
         self.replay = self._existing_replay()
-        self._layer_key = None
-        self._layer = None
+        self.canvas_cache = CanvasCache()
         self._problems_key = None
         self._problems: list[validation.Problem] = []
         self.say("new level: place blocks, an anchor, the climber and the goal" if not self.path or
@@ -168,9 +166,6 @@ class EditorScene(Scene):
     def pause(self) -> None:
         self.space_held = self.shift_held = False
         self.pan = None
-
-    def resume(self) -> None:
-        self._layer_key = None
 
     def resize(self, size) -> None:
         self.size = (int(size[0]), int(size[1]))
@@ -603,7 +598,7 @@ class EditorScene(Scene):
         """"none", "matches" (the replay was recorded on the level as it is now) or "stale"."""
         if self.replay is None:
             return "none"
-        return "matches" if self.replay.level_hash == self.level.content_hash else "stale"
+        return "matches" if self.replay.level_hash == self.history.content_hash else "stale"
 
     def test_play(self) -> TestPlayScene | None:
         """Play the level as it is now (T); the editor comes back unchanged."""
@@ -636,12 +631,6 @@ class EditorScene(Scene):
     # ------------------------------------------------------------- drawing
     def draw(self, surface, alpha: float) -> None:
         draw_editor(self, surface)
-
-    def layer(self, level: Level) -> LevelLayer:
-        if self._layer_key is not level:
-            self._layer = LevelLayer(self.app.assets, self.app.backdrop, level)
-            self._layer_key = level
-        return self._layer
 
 
 class _Replace:

@@ -11,7 +11,7 @@ import pygame
 from game.sim.rope_maker import GRAB_RADIUS
 
 from ..render import ui
-from ..render.level_view import draw_anchor, draw_character
+from ..render.level_view import LevelLayer, draw_anchor, draw_character
 from ..render.strip import draw_dashed
 from ..render.world_view import draw_clamp_arrow
 from . import geometry as geo
@@ -41,10 +41,7 @@ def draw_editor(scene, surface: pygame.Surface) -> None:
     canvas = surface.subsurface(rect)
     level = scene.tools.preview(scene.level)
     camera = scene.camera()
-    scene.layer(level).draw(canvas, camera)
-    _bounds(canvas, camera, level)
-    if scene.tools.snapping:
-        _grid(canvas, camera, scene.tools.grid)
+    canvas.blit(scene.canvas_cache.surface(scene, level, camera), (0, 0))
     _things(canvas, scene, camera, level)
     _marks(canvas, scene, camera, level)
     pygame.draw.rect(surface, (20, 16, 28), rect, 2)
@@ -57,6 +54,27 @@ def draw_editor(scene, surface: pygame.Surface) -> None:
 
 
 # ----------------------------------------------------------------- canvas
+class CanvasCache:
+    """The static part of the canvas (the game's level picture, the bounds, the grid) as one opaque
+    surface, rebuilt only when the level, the view or the grid changes: a steady frame is one blit."""
+
+    def __init__(self) -> None:
+        self._key = None
+        self._level = None
+        self._surface: pygame.Surface | None = None
+
+    def surface(self, scene, level, camera) -> pygame.Surface:
+        key = (camera.world_rect, camera.screen_size, scene.tools.snapping, scene.tools.grid)
+        if self._surface is None or key != self._key or level is not self._level:
+            surface = pygame.Surface(camera.screen_size)
+            LevelLayer(scene.app.assets, scene.app.backdrop, level).draw(surface, camera)
+            _bounds(surface, camera, level)
+            if scene.tools.snapping:
+                _grid(surface, camera, scene.tools.grid)
+            self._surface, self._key, self._level = surface, key, level
+        return self._surface
+
+
 def _grid(canvas, camera, step: float) -> None:
     scale = camera.scale
     while step * scale < 8.0:

@@ -14,7 +14,7 @@ from game.app.editor.scene import EditorScene
 from game.app.editor.testplay import TestPlayScene
 
 LEVEL = default_levels_dir() / LEVEL_FILE
-REPLAY = default_levels_dir().parent / "tests" / "replays" / LEVEL_FILE
+REPLAY = default_levels_dir().parent / "tests" / "replays" / LEVEL_FILE.replace(".json", ".replay.json")
 
 
 def test_the_editor_made_level_is_among_the_levels_and_passes_the_checks():
@@ -45,7 +45,9 @@ def test_test_play_records_the_same_replay_from_the_same_play(make_app, tmp_path
     recorded = load_replay(REPLAY)
     app = make_app(False, levels=[])
     out = tmp_path / "again.json"
-    d = Driver(app, app.reset(EditorScene(app, LEVEL, load_level(LEVEL), replay_path=out)))
+    copy = tmp_path / LEVEL_FILE
+    copy.write_text(LEVEL.read_text())
+    d = Driver(app, app.reset(EditorScene(app, copy, load_level(copy), replay_path=out)))
     d.press(pygame.K_t)
     play_scene = app.scenes.top
     assert isinstance(play_scene, TestPlayScene)
@@ -61,9 +63,11 @@ def test_test_play_records_the_same_replay_from_the_same_play(make_app, tmp_path
     assert d.scene.status[0].startswith("solved in")
 
 
-def test_the_editor_shows_whether_the_solution_replay_still_matches(make_app):
+def test_the_editor_shows_whether_the_solution_replay_still_matches(make_app, tmp_path):
+    copy = tmp_path / LEVEL_FILE
+    copy.write_text(LEVEL.read_text())
     app = make_app(False, levels=[])
-    d = Driver(app, app.reset(EditorScene(app, LEVEL, load_level(LEVEL))))
+    d = Driver(app, app.reset(EditorScene(app, copy, load_level(copy), replay_path=REPLAY)))
     assert d.scene.replay_state() == "matches"
     d.click((1010, 400))
     d.press(pygame.K_RIGHT)
