@@ -55,40 +55,50 @@ def draw_editor(scene, surface: pygame.Surface) -> None:
 
 # ----------------------------------------------------------------- canvas
 class CanvasCache:
-    """The static part of the canvas (the game's level picture, the bounds, the grid) as one opaque
-    surface, rebuilt only when the level, the view or the grid changes: a steady frame is one blit."""
+    """The static part of the canvas as one opaque surface: the game's level picture (rebuilt when the
+    level or the view changes) with the bounds and grid overlay on top (rebuilt only when the view or
+    the grid changes), so a steady frame is one blit and an edit redraws only the level."""
 
     def __init__(self) -> None:
         self._key = None
         self._level = None
         self._surface: pygame.Surface | None = None
+        self._overlay_key = None
+        self._overlay: pygame.Surface | None = None
+
+    def overlay(self, scene, level, camera) -> pygame.Surface:
+        key = (camera.world_rect, camera.screen_size, scene.tools.snapping, scene.tools.grid, level.bounds)
+        if key != self._overlay_key:
+            overlay = pygame.Surface(camera.screen_size, pygame.SRCALPHA)
+            _bounds(overlay, camera, level)
+            if scene.tools.snapping:
+                _grid(overlay, camera, scene.tools.grid)
+            self._overlay, self._overlay_key = overlay, key
+        return self._overlay
 
     def surface(self, scene, level, camera) -> pygame.Surface:
         key = (camera.world_rect, camera.screen_size, scene.tools.snapping, scene.tools.grid)
         if self._surface is None or key != self._key or level is not self._level:
             surface = pygame.Surface(camera.screen_size)
             LevelLayer(scene.app.assets, scene.app.backdrop, level).draw(surface, camera)
-            _bounds(surface, camera, level)
-            if scene.tools.snapping:
-                _grid(surface, camera, scene.tools.grid)
+            surface.blit(self.overlay(scene, level, camera), (0, 0))
             self._surface, self._key, self._level = surface, key, level
         return self._surface
 
 
 def _grid(canvas, camera, step: float) -> None:
+    """Grid lines every ``step`` world px (doubled until they are 8 screen px apart), every 5th brighter."""
     scale = camera.scale
     while step * scale < 8.0:
         step *= 2.0
-    layer = pygame.Surface(canvas.get_size(), pygame.SRCALPHA)
     x0, y0, x1, y1 = camera.world_rect
     width, height = canvas.get_size()
     for i in range(math.floor(x0 / step), math.ceil(x1 / step) + 1):
         sx = camera.point((i * step, 0.0))[0]
-        pygame.draw.line(layer, GRID_MAJOR if i % 5 == 0 else GRID_MINOR, (sx, 0), (sx, height))
+        pygame.draw.line(canvas, GRID_MAJOR if i % 5 == 0 else GRID_MINOR, (sx, 0), (sx, height))
     for j in range(math.floor(y0 / step), math.ceil(y1 / step) + 1):
         sy = camera.point((0.0, j * step))[1]
-        pygame.draw.line(layer, GRID_MAJOR if j % 5 == 0 else GRID_MINOR, (0, sy), (width, sy))
-    canvas.blit(layer, (0, 0))
+        pygame.draw.line(canvas, GRID_MAJOR if j % 5 == 0 else GRID_MINOR, (0, sy), (width, sy))
 
 
 def _bounds(canvas, camera, level) -> None:
@@ -96,10 +106,8 @@ def _bounds(canvas, camera, level) -> None:
     x0, y0, x1, y1 = level.bounds
     (left, top), (right, bottom) = camera.to_screen(np.array([[x0, y1], [x1, y0]]))
     frame = pygame.Rect(round(left), round(top), round(right - left), round(bottom - top))
-    veil = pygame.Surface(canvas.get_size(), pygame.SRCALPHA)
-    veil.fill(OUTSIDE)
-    pygame.draw.rect(veil, (0, 0, 0, 0), frame)
-    canvas.blit(veil, (0, 0))
+    canvas.fill(OUTSIDE)
+    pygame.draw.rect(canvas, (0, 0, 0, 0), frame)
     pygame.draw.rect(canvas, (255, 255, 255), frame, 2)
 
 
