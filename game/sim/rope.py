@@ -42,6 +42,10 @@ _CLAMP_FIELDS = tuple(f.name for f in fields(Clamp))
 SLEEP_RATE = 1e-6
 #: ... for this many substeps in a row, with a still clamp and a free tip, sleeps
 SLEEP_SUBSTEPS = 30
+#: fastest element turning rate (rad/s, ``|l_i kappa_i'|``) a healthy step may give
+MAX_TURN_RATE = 2000.0
+#: times a failing step is halved before the rope is reset to its rest
+MAX_SPLITS = 2
 
 
 def _clamps(motions: Sequence[ClampMotion]) -> Clamp:
@@ -88,6 +92,7 @@ class Rope:
         self.asleep = False
         self.calm_substeps = 0
         self.tip_force = np.zeros(2)
+        self.snapped = False
         self._coupling = None
         self._clamp: Clamp | None = None
         self._reaction: tuple[np.ndarray, float] | None = None
@@ -179,6 +184,32 @@ class Rope:
             self._reaction = (force[0], float(torque[0]))
 
 
+def _healthy(state: RopeState, lengths: np.ndarray) -> np.ndarray:
+    turn_rate = np.abs(state.rates * lengths)
+    finite = np.all(np.isfinite(state.curvatures), axis=1) & np.all(np.isfinite(turn_rate), axis=1)
+    return finite & (np.max(np.where(np.isfinite(turn_rate), turn_rate, np.inf), axis=1) <= MAX_TURN_RATE)
+
+
+def _integrate(model: RopeModel, state: RopeState, h: float, path, forces, depth: int = 0):
+    """One solver step; where it fails (raises, NaN, absurd rates), two half steps, down to quarter steps.
+
+    Returns the new state and which ropes (B,) it is good for.
+    """
+    try:
+        with np.errstate(all="ignore"):
+            new = _INTEGRATOR.step(model, state, h, path, forces).state
+        ok = _healthy(new, model.lengths)
+    except (np.linalg.LinAlgError, FloatingPointError, ValueError):
+        new, ok = state, np.zeros(model.n_ropes, dtype=bool)
+    if np.all(ok) or depth >= MAX_SPLITS:
+        return new, ok
+    half = 0.5 * h
+    middle, ok_first = _integrate(model, state, half, path, forces, depth + 1)
+    later = path if isinstance(path, Clamp) else (lambda dt: path(half + dt))
+    end, ok_second = _integrate(model, middle, half, later, forces, depth + 1)
+    return end, ok_first & ok_second
+
+
 def step_ropes(ropes: Sequence[Rope], h: float) -> None:
     """Advance the awake ropes by ``h`` seconds, batched by N, clamps read from their bodies."""
     groups: dict[int, list[tuple[Rope, ClampMotion]]] = defaultdict(list)
@@ -231,9 +262,15 @@ def _step_group(members: list[tuple[Rope, ClampMotion]], h: float) -> None:
         return Clamp(*((1.0 - w) * getattr(start, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
 
     forces = np.array([rope.tip_force for rope in ropes])
-    result = _INTEGRATOR.step(model, state, h, clamp_path, forces if np.any(forces) else None)
+    result, ok = _integrate(model, state, h, clamp_path, forces if np.any(forces) else None)
     for index, (rope, motion) in enumerate(members):
-        own = RopeState(result.state.curvatures[index : index + 1], result.state.rates[index : index + 1])
+        if ok[index]:
+            own = RopeState(result.curvatures[index : index + 1], result.rates[index : index + 1])
+        else:
+            # The solver could not follow this rope even in quarter steps:
+            # it springs back to its rest shape and lets go of whatever it held.
+            own = RopeState.at_rest([rope.rod])
+            rope.snapped = True
         rope._after_step(own, motion, h)
         calm = motion.still and not rope.held
         calm = calm and float(np.max(np.abs(rope.rates))) * rope.rod.curve.total_length < SLEEP_RATE

@@ -35,7 +35,8 @@ class Event:
     ----------
     kind : str
         One of ``rope_made``, ``rope_refused``, ``released`` (the ropes pull),
-        ``let_go``, ``won``, ``lost``, ``retry``.
+        ``let_go``, ``won``, ``lost``, ``retry``, ``rope_snapped`` (the solver could not follow
+        a rope, which sprang back to its drawn shape and let go).
     tick : int
         World tick at which it happened.
     detail : str

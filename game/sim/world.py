@@ -30,7 +30,7 @@ from .coupling import AnchorPoint, TipLink
 from .input import NO_INPUT, Stroke, TickInput
 from .level import SUBSTEPS, TICK, Level
 from .rope_maker import RopeRefused, make_rope
-from .rules import STANDING, Event, Rules
+from .rules import PULLED, Event, Rules
 
 #: collision category of the character (ropes have no shapes: they collide with nothing)
 CHARACTER_CATEGORY = 0b10
@@ -103,6 +103,7 @@ class World:
         self.rules = Rules(level)
         self.attempt_tick = 0
         self._time = 0.0
+        self._snapped: list[int] = []
 
     def retry(self) -> None:
         """Start the level again (a fresh space; the tick counter goes on)."""
@@ -179,6 +180,8 @@ class World:
             events.append(self.add_stroke(stroke))
         if "action" in tick_input.pressed:
             phase_events = self.rules.on_action(self.tick)
+            # While the ropes pull, the feet neither grip nor drag on the block.
+            self.character_shape.friction = 0.0 if self.rules.phase == PULLED else CHARACTER_FRICTION
             if any(e.kind == "let_go" for e in phase_events):
                 for link in self.links.values():
                     link.release()
@@ -187,8 +190,12 @@ class World:
             events += phase_events
         h = TICK / SUBSTEPS
         walk = tick_input.walk if self.rules.grip else 0
+        self._snapped: list[int] = []
         for _ in range(SUBSTEPS):
             self._substep(h, walk)
+        events += [
+            Event("rope_snapped", self.tick, "the rope snapped back to its drawn shape", key) for key in self._snapped
+        ]
         self.tick += 1
         self.attempt_tick += 1
         v = self.character.velocity
@@ -209,6 +216,13 @@ class World:
         self._time += h
         if ropes:
             rope_module.step_ropes(ropes, h)
+            for key in [k for k, rope in self.ropes.items() if rope.snapped]:
+                self._snapped.append(key)
+                self.ropes[key].snapped = False
+                link = self.links.pop(key, None)
+                if link is not None:
+                    link.release()
+                    link.rope.held = False
             for link in self.links.values():
                 link.solve(h)
 

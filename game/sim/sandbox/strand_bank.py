@@ -1,0 +1,322 @@
+"""Every strand's dynamics, batched: one solver step per number of arcs and tick.
+
+Strands of the same N live in one :class:`_Group` of arrays (model, state,
+clamp in the body frame, the body's index). Each tick the bodies are read once
+(:class:`BodyMotion`: pose, velocity and acceleration of every body), every
+awake strand's clamp is computed from its body in one array operation, and
+each group advances by one call of the solver's linearly implicit Euler step
+(:class:`game.solver.integrators.LinearlyImplicitEuler`), unconditionally
+stable at the game's 1/60 s. The world's per-rope coupling
+(:class:`game.sim.coupling.AnchorPoint`) reads each clamp from pymunk one rope
+at a time; a head of hair has hundreds of strands on one body, so here the
+clamps are read per body and spread over the strands in bulk.
+
+Two-way coupling: the clamp reactions of the awake strands on dynamic bodies
+(:func:`game.solver.dynamics.clamp_reaction`) are summed per body into one
+force at the body's centre of gravity and one torque, applied over the next tick.
+
+Sleeping: a strand whose body is still (:data:`STILL_SPEED`) and whose shape
+moves and accelerates slower than :data:`SLEEP_SPEED` and
+:data:`SLEEP_ACCELERATION` everywhere sleeps: its rates
+are zeroed and it is left out of the step, so a still scene costs no rope
+work at all. It wakes when its body moves, or when its settings change.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from game.solver.dynamics import Clamp, RopeModel, RopeState, clamp_reaction
+from game.solver.integrators import LinearlyImplicitEuler
+
+#: a body slower than this (px/s at its farthest strand clamp) is still
+STILL_SPEED = 0.05
+#: nor accelerating faster than this (px/s^2)
+STILL_ACCELERATION = 0.5
+#: a strand whose points all move slower than this (px/s) relative to its clamp may sleep
+SLEEP_SPEED = 0.02
+#: and accelerate slower than this (px/s^2): not merely at a turning point
+SLEEP_ACCELERATION = 0.05
+
+#: Runaway guard: a strand whose element turn rate ``|l_i q'_i|`` exceeds this
+#: (rad/s) is put back at rest. A very soft strand held out sideways by a
+#: strong natural curl (stiffness near its threshold) can be thrown out of its
+#: basin by a violent clamp acceleration and coil up faster than the step can
+#: follow; the guard keeps the scene alive, and :attr:`StrandBank.resets` counts it.
+RUNAWAY_RATE = 2000.0
+
+
+@dataclass(frozen=True, eq=False)
+class BodyMotion:
+    """Pose and motion of the K bodies strands hang on, at one instant.
+
+    Attributes
+    ----------
+    position : (K, 2) body origin (px)
+    angle : (K,) rad
+    centre : (K, 2) centre of gravity in the world (px)
+    velocity : (K, 2) of the centre of gravity (px/s)
+    angular_velocity : (K,) rad/s
+    acceleration : (K, 2) px/s^2
+    angular_acceleration : (K,) rad/s^2
+    dynamic : (K,) bool, bodies that receive the strands' reactions
+    """
+
+    position: np.ndarray
+    angle: np.ndarray
+    centre: np.ndarray
+    velocity: np.ndarray
+    angular_velocity: np.ndarray
+    acceleration: np.ndarray
+    angular_acceleration: np.ndarray
+    dynamic: np.ndarray
+
+    @classmethod
+    def read(cls, bodies, previous: "BodyMotion | None", h: float) -> "BodyMotion":
+        """Read pymunk ``bodies``; accelerations are the velocity change since ``previous`` over ``h``."""
+        import pymunk
+
+        k = len(bodies)
+        rows = np.empty((k, 8))
+        dynamic = np.zeros(k, dtype=bool)
+        for i, body in enumerate(bodies):
+            p, c = body.position, body.local_to_world(body.center_of_gravity)
+            v = body.velocity
+            rows[i] = (p.x, p.y, body.angle, c.x, c.y, v.x, v.y, body.angular_velocity)
+            dynamic[i] = body.body_type == pymunk.Body.DYNAMIC
+        velocity, omega = rows[:, 5:7], rows[:, 7]
+        if previous is None or previous.velocity.shape != velocity.shape:
+            acceleration, alpha = np.zeros((k, 2)), np.zeros(k)
+        else:
+            acceleration = (velocity - previous.velocity) / h
+            alpha = (omega - previous.angular_velocity) / h
+        return cls(rows[:, 0:2], rows[:, 2], rows[:, 3:5], velocity, omega, acceleration, alpha, dynamic)
+
+
+def _rotate(vectors: np.ndarray, angles: np.ndarray) -> np.ndarray:
+    c, s = np.cos(angles), np.sin(angles)
+    return np.stack((c * vectors[:, 0] - s * vectors[:, 1], s * vectors[:, 0] + c * vectors[:, 1]), axis=1)
+
+
+def _cross_z(omega: np.ndarray, r: np.ndarray) -> np.ndarray:
+    """``omega e_z x r`` for (B,) and (B, 2)."""
+    return np.stack((-omega * r[:, 1], omega * r[:, 0]), axis=1)
+
+
+class _Group:
+    """Strands of one N: their arrays, in insertion order."""
+
+    def __init__(self, n_arcs: int):
+        self.n_arcs = n_arcs
+        self.ids: list[int] = []
+        self.rods: list = []
+        self.damping: list[float] = []
+        self.body = np.zeros(0, dtype=int)
+        self.local_point = np.zeros((0, 2))
+        self.local_angle = np.zeros(0)
+        self.curvatures = np.zeros((0, n_arcs))
+        self.rates = np.zeros((0, n_arcs))
+        self.asleep = np.zeros(0, dtype=bool)
+        self.model: RopeModel | None = None
+        self._sub: tuple[bytes, RopeModel] | None = None
+
+    def rebuild(self) -> None:
+        self.model = RopeModel.from_rods(self.rods, damping=np.array(self.damping)) if self.rods else None
+        self._sub = None
+
+    def submodel(self, index: np.ndarray) -> RopeModel:
+        key = index.tobytes()
+        if self._sub is None or self._sub[0] != key:
+            self._sub = (key, self.model if len(index) == len(self.ids) else self.model.take(index))
+        return self._sub[1]
+
+    def clamp(self, motion: BodyMotion, index: np.ndarray) -> Clamp:
+        b = self.body[index]
+        angle = motion.angle[b]
+        point = motion.position[b] + _rotate(self.local_point[index], angle)
+        r = point - motion.centre[b]
+        omega, alpha = motion.angular_velocity[b], motion.angular_acceleration[b]
+        velocity = motion.velocity[b] + _cross_z(omega, r)
+        acceleration = motion.acceleration[b] + _cross_z(alpha, r) - (omega * omega)[:, None] * r
+        return Clamp(point, angle + self.local_angle[index], velocity, omega, acceleration, alpha)
+
+
+class StrandBank:
+    """The dynamics of every strand of a sandbox.
+
+    Attributes
+    ----------
+    reactions : (K, 3) per body, the force (x, y) at its centre of gravity and
+        the torque the strands exerted over the last tick (zero for
+        kinematic bodies)
+    stepped : int, strands advanced in the last tick
+    resets : int, strands put back at rest by the runaway guard so far
+    """
+
+    def __init__(self) -> None:
+        self.integrator = LinearlyImplicitEuler()
+        self.groups: dict[int, _Group] = {}
+        self.where: dict[int, tuple[int, int]] = {}
+        self.reactions = np.zeros((0, 3))
+        self.stepped = 0
+        self.resets = 0
+
+    def __len__(self) -> int:
+        return len(self.where)
+
+    def __contains__(self, strand_id: int) -> bool:
+        return strand_id in self.where
+
+    # ------------------------------------------------------------ editing
+    def add(self, strand, curvatures: np.ndarray | None = None) -> None:
+        """Add a strand (:class:`~.strand.Strand`) at its rest (or at ``curvatures``), awake."""
+        if strand.id in self.where:
+            self.remove(strand.id)
+        n = strand.rod.n_arcs
+        group = self.groups.setdefault(n, _Group(n))
+        rest = np.asarray(strand.rod.curve.curvatures if curvatures is None else curvatures, dtype=float)
+        group.ids.append(strand.id)
+        group.rods.append(strand.rod)
+        group.damping.append(strand.settings.damping)
+        group.body = np.append(group.body, strand.body)
+        group.local_point = np.vstack((group.local_point, strand.local_point))
+        group.local_angle = np.append(group.local_angle, strand.local_angle)
+        group.curvatures = np.vstack((group.curvatures, rest))
+        group.rates = np.vstack((group.rates, np.zeros(n)))
+        group.asleep = np.append(group.asleep, False)
+        group.rebuild()
+        self.where[strand.id] = (n, len(group.ids) - 1)
+
+    def remove(self, strand_id: int) -> None:
+        """Remove a strand (unknown ids are ignored)."""
+        if strand_id not in self.where:
+            return
+        n, row = self.where.pop(strand_id)
+        group = self.groups[n]
+        keep = np.arange(len(group.ids)) != row
+        del group.ids[row], group.rods[row], group.damping[row]
+        for name in ("body", "local_point", "local_angle", "curvatures", "rates", "asleep"):
+            setattr(group, name, getattr(group, name)[keep])
+        if not group.ids:
+            del self.groups[n]
+        else:
+            group.rebuild()
+            for r, other in enumerate(group.ids):
+                self.where[other] = (n, r)
+
+    def clear(self) -> None:
+        self.groups.clear()
+        self.where.clear()
+
+    # ------------------------------------------------------------ reading
+    def curvatures(self, strand_id: int) -> np.ndarray:
+        n, row = self.where[strand_id]
+        return self.groups[n].curvatures[row].copy()
+
+    def rates(self, strand_id: int) -> np.ndarray:
+        n, row = self.where[strand_id]
+        return self.groups[n].rates[row].copy()
+
+    def asleep(self, strand_id: int) -> bool:
+        n, row = self.where[strand_id]
+        return bool(self.groups[n].asleep[row])
+
+    @property
+    def awake_count(self) -> int:
+        return int(sum(np.count_nonzero(~g.asleep) for g in self.groups.values()))
+
+    def clamps(self, motion: BodyMotion) -> dict[int, tuple[list[int], Clamp]]:
+        """Per N: the strand ids and their clamps now."""
+        return {n: (g.ids, g.clamp(motion, np.arange(len(g.ids)))) for n, g in self.groups.items()}
+
+    # ------------------------------------------------------------- stepping
+    def step(self, motion: BodyMotion, h: float) -> None:
+        """Advance every awake strand by ``h`` s, clamps at ``motion`` (the bodies at the end of the step)."""
+        reactions = np.zeros((len(motion.angle), 3))
+        speed = np.hypot(motion.velocity[:, 0], motion.velocity[:, 1])
+        accel = np.hypot(motion.acceleration[:, 0], motion.acceleration[:, 1])
+        self.stepped = 0
+        for group in self.groups.values():
+            reach = np.hypot(*group.local_point.T) if len(group.ids) else np.zeros(0)
+            b = group.body
+            moving = speed[b] + np.abs(motion.angular_velocity[b]) * reach > STILL_SPEED
+            moving |= accel[b] + np.abs(motion.angular_acceleration[b]) * reach > STILL_ACCELERATION
+            group.asleep &= ~moving
+            index = np.flatnonzero(~group.asleep)
+            if index.size == 0:
+                continue
+            self.stepped += index.size
+            model = group.submodel(index)
+            clamp = group.clamp(motion, index)
+            state = RopeState(group.curvatures[index], group.rates[index])
+            result = self.integrator.step(model, state, h, clamp)
+            new = self._guarded(group, index, result.state)
+            group.curvatures[index] = new.curvatures
+            group.rates[index] = new.rates
+            self._react(group, model, new, clamp, result.accelerations, index, motion, reactions)
+            # theta' is piecewise linear in s with the values cumsum(l q') at the element
+            # ends, so L max|cumsum(l q')| bounds every point's speed relative to the clamp
+            reach_l = model.lengths.sum(axis=1)
+            spin = np.abs(np.cumsum(model.lengths * new.rates, axis=1)).max(axis=1) * reach_l
+            swing = np.abs(np.cumsum(model.lengths * result.accelerations, axis=1)).max(axis=1) * reach_l
+            quiet = ~moving[index] & (spin < SLEEP_SPEED) & (swing < SLEEP_ACCELERATION)
+            if np.any(quiet):
+                rows = index[quiet]
+                group.asleep[rows] = True
+                group.rates[rows] = 0.0
+        self.reactions = reactions
+
+    def _guarded(self, group: _Group, index: np.ndarray, state: RopeState) -> RopeState:
+        """The step's state, with any strand that ran away put back at rest (counted in :attr:`resets`)."""
+        lengths = group.model.lengths[index]
+        wild = ~np.all(np.isfinite(state.curvatures) & np.isfinite(state.rates), axis=1)
+        with np.errstate(invalid="ignore"):
+            wild |= np.nan_to_num(np.abs(state.rates * lengths), nan=np.inf).max(axis=1) > RUNAWAY_RATE
+        if not np.any(wild):
+            return state
+        self.resets += int(np.count_nonzero(wild))
+        rest = np.stack([group.rods[i].curve.curvatures for i in index[wild]])
+        curvatures, rates = state.curvatures.copy(), state.rates.copy()
+        curvatures[wild], rates[wild] = rest, 0.0
+        return RopeState(curvatures, rates)
+
+    @staticmethod
+    def _react(group, model, state, clamp, accelerations, index, motion, reactions) -> None:
+        b = group.body[index]
+        on_dynamic = motion.dynamic[b]
+        if not np.any(on_dynamic):
+            return
+        force, torque = clamp_reaction(model, state, clamp, accelerations)
+        # the body receives -F at the clamp and -T
+        r = clamp.position - motion.centre[b]
+        moment = -torque - (r[:, 0] * force[:, 1] - r[:, 1] * force[:, 0])
+        rows = np.stack((-force[:, 0], -force[:, 1], moment), axis=1)
+        rows[~on_dynamic] = 0.0
+        np.add.at(reactions, b, rows)
+
+    def wake(self, strand_id: int | None = None) -> None:
+        """Wake one strand, or all."""
+        for n, group in self.groups.items():
+            if strand_id is None:
+                group.asleep[:] = False
+            elif strand_id in self.where and self.where[strand_id][0] == n:
+                group.asleep[self.where[strand_id][1]] = False
+
+    def static_load(self, motion: BodyMotion) -> np.ndarray:
+        """(K, 3) what the strands at rest in their drawn shapes exert on each body (force at centre, torque).
+
+        The head's neck carries this load, so that a head with hair rests exactly at home.
+        """
+        loads = np.zeros((len(motion.angle), 3))
+        still = BodyMotion(motion.position, motion.angle, motion.centre, np.zeros_like(motion.velocity),
+                           np.zeros_like(motion.angular_velocity), np.zeros_like(motion.acceleration),
+                           np.zeros_like(motion.angular_acceleration), np.ones_like(motion.dynamic))
+        for group in self.groups.values():
+            index = np.arange(len(group.ids))
+            clamp = group.clamp(still, index)
+            rest = RopeState(np.stack([rod.curve.curvatures for rod in group.rods]), np.zeros_like(group.rates))
+            self._react(group, group.model, rest, clamp, np.zeros_like(group.rates), index, still, loads)
+        return loads
+

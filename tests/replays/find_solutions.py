@@ -1,0 +1,144 @@
+"""Find a winning input for a level by scripted search, headless, and record it as a replay.
+
+``python tests/replays/find_solutions.py levels/01_first_swing.json [--straight] [--budget S]``
+
+Candidates: a stroke from an anchor to the character's hand (straight, or a
+prolate cycloid with 1 to 3 loops of a few radii, to either side), then a
+plan: walk left or right for a while, press action (the rope pulls), press
+action again some ticks later (let go). The search runs each stroke and walk
+once up to the release and branches the let-go tick on copies of the world;
+after letting go it drops the ropes from the copy (they no longer touch the
+character) so a branch costs pymunk time only. A branch that wins is then
+replayed from scratch through :class:`game.sim.replay.Recorder`, and only a
+replay that really wins is written (``tests/replays/<level>.replay.json``).
+
+``--straight`` searches straight ropes only and reports whether any wins (the
+loop levels must report none).
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+import itertools
+import pathlib
+import sys
+import time
+
+from game.sim.input import Stroke, TickInput
+from game.sim.level import load_level
+from game.sim.replay import Recorder, save_replay
+from game.sim.strokes import looped_stroke
+from game.sim.world import World
+
+HERE = pathlib.Path(__file__).resolve().parent
+WALKS = (0, 20, 40, 60, 90)
+LET_GO_AFTER = range(4, 120, 3)
+HORIZON = 420
+
+
+def strokes(level, world, straight: bool):
+    hand = world.hand
+    n_default = level.default_arcs
+    for index, anchor in enumerate(level.anchors):
+        start = anchor.position
+        yield index, looped_stroke(start, hand, 0, 0.0, n_arcs=max(level.min_arcs, min(4, level.max_arcs)))
+        if straight:
+            continue
+        for loops, radius, side in itertools.product((1, 2, 3), (30.0, 45.0, 60.0), (1.0, -1.0)):
+            n_arcs = min(level.max_arcs, max(level.min_arcs, n_default, 5 * loops + 2))
+            yield index, looped_stroke(start, hand, loops, radius, n_arcs=n_arcs, side=side)
+
+
+def plans():
+    for walk, direction in itertools.product(WALKS, ("left", "right")):
+        if walk == 0 and direction == "right":
+            continue
+        yield walk, direction
+
+
+def inputs_for(stroke: Stroke, walk: int, direction: str, release: int, let_go: int):
+    """Per-tick input of a plan, as a function of the tick."""
+
+    def at(tick: int) -> TickInput:
+        held = frozenset({direction}) if 1 <= tick <= walk else frozenset()
+        pressed = frozenset({"action"}) if tick in (release, let_go) else frozenset()
+        return TickInput(held, pressed, (stroke,) if tick == 0 else ())
+
+    return at
+
+
+def _copy(world: World) -> World:
+    return copy.deepcopy(world, {id(world.level): world.level})
+
+
+def search(path: pathlib.Path, straight: bool, budget: float):
+    level = load_level(path)
+    started = time.time()
+    probe = World(level)
+    for (anchor, stroke), (walk, direction) in itertools.product(list(strokes(level, probe, straight)), list(plans())):
+        if time.time() - started > budget:
+            return None
+        world = World(level)
+        event = world.step(inputs_for(stroke, walk, direction, -1, -1)(0))[0]
+        if event.kind != "rope_made":
+            continue
+        release = walk + 1
+        for tick in range(1, release):
+            world.step(inputs_for(stroke, walk, direction, release, -1)(tick))
+        if world.outcome != "unfinished":
+            continue
+        world.step(TickInput(pressed=frozenset({"action"})))
+        tick = release + 1
+        for after in LET_GO_AFTER:
+            while tick < release + after:
+                world.step()
+                tick += 1
+            if world.outcome != "unfinished":
+                break
+            branch = _copy(world)
+            branch.step(TickInput(pressed=frozenset({"action"})))
+            branch.ropes.clear()
+            for _ in range(HORIZON):
+                if branch.outcome != "unfinished":
+                    break
+                branch.step()
+            if branch.outcome == "won":
+                plan = inputs_for(stroke, walk, direction, release, release + after)
+                found = _record(level, path, plan, release + after)
+                if found is not None:
+                    return found, (anchor, len(stroke.points), walk, direction, release, release + after)
+    return None
+
+
+def _record(level, path: pathlib.Path, plan, let_go: int):
+    recorder = Recorder(World(level), path.name, every=30)
+    for tick in range(let_go + HORIZON + 1):
+        recorder.step(plan(tick))
+        if recorder.world.outcome != "unfinished":
+            break
+    replay = recorder.finish()
+    return replay if replay.outcome == "won" else None
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("level", type=pathlib.Path)
+    parser.add_argument("--straight", action="store_true", help="straight ropes only; report whether any wins")
+    parser.add_argument("--budget", type=float, default=900.0, help="seconds of search at most")
+    args = parser.parse_args(argv)
+    found = search(args.level, args.straight, args.budget)
+    if found is None:
+        print(f"{args.level.name}: no winning input found" + (" with a straight rope" if args.straight else ""))
+        return 1
+    replay, candidate = found
+    print(f"{args.level.name}: won in {replay.ticks} ticks with {candidate}")
+    if not args.straight:
+        target = HERE / (args.level.stem + ".replay.json")
+        save_replay(replay, target)
+        print(f"wrote {target}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main(sys.argv[1:]))

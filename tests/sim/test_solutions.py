@@ -1,0 +1,81 @@
+"""Every level has a solution replay that wins it headless, bit for bit in two processes.
+
+The loop levels also refuse straight ropes: the scripted search that found
+their solutions finds no win with a straight rope.
+"""
+
+import json
+import pathlib
+import subprocess
+import sys
+
+import pytest
+
+from game.sim.level import list_levels
+from game.sim.replay import find_level, load_replay, play
+from tests.replays.find_solutions import search
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+REPLAYS = sorted((ROOT / "tests" / "replays").glob("*.json"))
+#: levels that need loops in the rope (paper section 7: a straight rope fails)
+LOOP_LEVELS = ("06_first_loop.json", "07_over_the_wall.json")
+
+_HERE: dict = {}
+
+_SUBPROCESS_CODE = """
+import json, sys
+from game.sim.replay import find_level, load_replay, play
+for path in sys.argv[1:]:
+    replay = load_replay(path)
+    result = play(replay, find_level(replay), exact=True)
+    print(json.dumps({"file": path, "hash": result.state_hash, "ok": result.ok, "outcome": result.outcome}))
+"""
+
+
+@pytest.fixture(scope="module")
+def other_process():
+    """The same replays played in another interpreter, started at once so both run side by side."""
+    process = subprocess.Popen(
+        [sys.executable, "-c", _SUBPROCESS_CODE, *map(str, REPLAYS)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, cwd=ROOT,
+    )
+    yield process
+    if process.poll() is None:
+        process.kill()
+
+
+def test_every_level_has_a_solution_replay():
+    levels = [path.name for path in list_levels()]
+    assert len(levels) >= 8
+    solved = {load_replay(path).level_file for path in REPLAYS}
+    assert set(levels) <= solved, f"levels without a solution: {sorted(set(levels) - solved)}"
+
+
+@pytest.mark.parametrize("path", REPLAYS, ids=[p.name for p in REPLAYS])
+def _play_here(path):
+    if path.name not in _HERE:
+        replay = load_replay(path)
+        _HERE[path.name] = play(replay, find_level(replay), exact=True)
+    return _HERE[path.name]
+
+
+def test_solution_wins_with_every_checkpoint_exact(path, other_process):
+    assert load_replay(path).outcome == "won"
+    result = _play_here(path)
+    assert result.ok and result.exact and result.outcome == "won", result.reason
+
+
+def test_another_process_ends_in_the_same_states(other_process):
+    out, err = other_process.communicate(timeout=600)
+    assert other_process.returncode == 0, err
+    lines = [json.loads(line) for line in out.splitlines()]
+    assert [pathlib.Path(line["file"]).name for line in lines] == [p.name for p in REPLAYS]
+    for path, line in zip(REPLAYS, lines):
+        assert line["ok"] and line["outcome"] == "won"
+        assert line["hash"] == _play_here(path).state_hash
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", LOOP_LEVELS)
+def test_a_straight_rope_cannot_win_a_loop_level(name):
+    assert search(ROOT / "levels" / name, straight=True, budget=600.0) is None
