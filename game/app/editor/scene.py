@@ -157,11 +157,14 @@ class EditorScene(Scene):
     def update(self, dt: float) -> None:
         if self.history.revision != self.autosaved:
             self.autosaved = self.history.revision
-            if self.history.dirty:
-                try:
-                    autosave.write(self.level, self.path)
-                except OSError as error:
-                    self.say(f"autosave failed: {error}", ui.BAD)
+            if not self.history.dirty:
+                # back to what the file holds (undo to the save): an old side file would be offered wrongly
+                autosave.discard(self.path)
+                return
+            try:
+                autosave.write(self.level, self.path)
+            except OSError as error:
+                self.say(f"autosave failed: {error}", ui.BAD)
 
     def pause(self) -> None:
         self.space_held = self.shift_held = False

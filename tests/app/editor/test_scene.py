@@ -192,6 +192,31 @@ def test_every_edit_is_autosaved_and_offered_back_on_start(editor, tmp_path):
     assert declined.scene.restore is None and not side.exists()
 
 
+def test_undoing_back_to_the_saved_level_removes_the_autosave(editor, tmp_path):
+    target = tmp_path / "level.json"
+    d = editor(path=target)
+    build(d)
+    d.ctrl(pygame.K_s)
+    d.press(pygame.K_RIGHT)
+    assert autosave.side_path(target).exists()
+    d.ctrl(pygame.K_z)
+    assert not autosave.side_path(target).exists()
+    assert editor(path=target, level=load_level(target)).scene.restore is None
+
+
+def test_a_failed_autosave_is_a_message_not_a_crash(editor, tmp_path, monkeypatch):
+    d = editor(path=tmp_path / "level.json")
+
+    def full(*args, **kwargs):
+        raise OSError(errno.ENOSPC, "No space left on device")
+
+    monkeypatch.setattr(atomic_io.tempfile, "mkstemp", full)
+    d.press(pygame.K_a)
+    d.click((640, 560))
+    assert d.scene.status[0].startswith("autosave failed") and "disk is full" in d.scene.status[0]
+    assert len(d.scene.level.anchors) == 1
+
+
 def test_an_older_or_identical_autosave_is_not_offered(tmp_path):
     target = tmp_path / "level.json"
     level = new_level()
