@@ -30,8 +30,15 @@ def _size(text: str) -> tuple[int, int]:
     return width, height
 
 
+class OneLineParser(argparse.ArgumentParser):
+    """Argument errors are one line (``error: ...``, exit 2), like every other error of the game."""
+
+    def error(self, message: str):  # noqa: D401 - argparse hook
+        self.exit(2, f"error: {self.prog}: {message}\n")
+
+
 def parse(argv: list[str]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(prog="python -m game play", description="Springline, the rope-jump game.")
+    parser = OneLineParser(prog="python -m game play", description="Springline, the rope-jump game.")
     parser.add_argument("--level", type=int, default=None, help="start on level N (1 = first); default: the first")
     parser.add_argument("--title", action="store_true", help="start on the title screen instead of a level")
     parser.add_argument("--fullscreen", action="store_true", help="start fullscreen (F11 toggles)")
