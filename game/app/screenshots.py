@@ -35,8 +35,8 @@ from .assets import ASSET_DIR, Assets  # noqa: E402
 
 FRAME = 1.0 / 60.0
 SIZE = (1280, 720)
-#: ticks after the jump at which flight.png is taken
-AIRBORNE_TICKS = 18
+#: ticks after letting go at which flight.png is taken
+FLYING_TICKS = 12
 
 
 def loop_stroke(start, end, loops: int = 1, radius: float = 60.0, n: int = 120) -> np.ndarray:
@@ -138,17 +138,17 @@ def fly(app, scene) -> bool:
     scene.draft.discard()
     scene.restart(seed=replay.seed)
     input_at = replay.tick_inputs()
-    airborne = 0
+    flying = 0
     for tick in range(replay.ticks):
         scene.step_with(input_at(tick))
-        if scene.world.phase in ("pulled", "flying"):
-            airborne += 1
-            if airborne == AIRBORNE_TICKS:
+        if scene.world.phase == "flying":
+            flying += 1
+            if flying == FLYING_TICKS:
                 app.draw(app.screen, 0.0)
                 return True
         if scene.world.rules.finished:
             break
-    print("flight.png skipped: the replay never left the ground", file=sys.stderr)
+    print("flight.png skipped: the replay never let go of the rope", file=sys.stderr)
     return False
 
 

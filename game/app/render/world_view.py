@@ -18,7 +18,7 @@ from . import ui
 from .level_view import draw_anchor, draw_character
 from .strip import draw_dashed, fill_strip, strip_outline
 
-ROPE_SAMPLES = 64
+ROPE_SAMPLES = 96
 ROPE_COLOUR = (52, 36, 40)
 ROPE_WIDTH = (9.0, 3.0)
 GHOST_COLOUR = (255, 255, 255)
