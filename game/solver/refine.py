@@ -46,8 +46,8 @@ TIP_WEIGHT = 2.0
 #: Largest change of theta0, of any arc's turning (at fixed length) or of any log length per step.
 MAX_STEP = 0.5
 DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
-#: Newton steps on the foot points after every parameter update.
-FOOT_STEPS = 2
+#: Newton steps on the foot points after every parameter update (three from a fresh start).
+FOOT_STEPS = 1
 
 
 @dataclass(frozen=True)
@@ -234,7 +234,7 @@ def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
     q = targets[:, 0] + 1j * targets[:, 1]
     x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
     shape = _Shape(z0, x, curve.n_arcs)
-    r, _ = _residuals(shape, q, q[-1], _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS))
+    r, _ = _residuals(shape, q, q[-1], _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS + 2))
     return float(np.sqrt(np.mean(r[:-2] ** 2)))
 
 
