@@ -4,14 +4,17 @@ Cases, each a play scene driven through :meth:`App.frame`'s parts exactly
 as a 60 fps frame runs them (one world tick, then drawing):
 
 - ``typical``: level 1 replayed from its solution in ``tests/replays/``
-  (drawing the rope, walking, the pull, the flight); without a replay, a
-  looped rope drawn from the anchor to the hand, walked, released;
+  (drawing the rope, walking, the pull, the flight, the win), again and
+  again from a fresh world; without a replay, a looped rope drawn from the
+  anchor to the hand, walked, released;
 - ``20 ropes``: level 1 with 20 extra anchors along the top, each with a
   hanging looped rope, all swinging (anchors shaken kinematically).
 
-Columns: median and 99th-percentile frame time (update + draw), and the
-medians of update (world tick + view capture) and draw alone. Goal for the
-typical case: median <= 4 ms, p99 <= 8 ms.
+Columns: median and 99th-percentile frame time (update + draw, wall
+clock), the medians of update (world tick + view capture) and draw alone,
+and the median CPU time of a frame (this thread only: it shows how much of
+the wall time is other processes on a shared machine). Goal for the typical
+case: median <= 4 ms, p99 <= 8 ms.
 """
 
 from __future__ import annotations
@@ -70,7 +73,7 @@ def _solution_inputs(entry):
     return None
 
 
-def _scripted_inputs(scene, ticks: int):
+def _scripted_inputs(scene):
     from game.sim.input import TickInput
     from game.sim.strokes import looped_stroke
 
@@ -80,7 +83,7 @@ def _scripted_inputs(scene, ticks: int):
     inputs += [TickInput(held=frozenset({"right"}))] * 40 + [TickInput()] * 20
     inputs += [TickInput(pressed=frozenset({"action"}))] + [TickInput()] * 40
     inputs += [TickInput(pressed=frozenset({"action"}))]
-    return (inputs + [TickInput()] * ticks)[:ticks]
+    return inputs + [TickInput()] * 120
 
 
 def _scene(app, case: str):
@@ -107,14 +110,25 @@ def _scene(app, case: str):
 
 def measure(case: str, frames: int, screen, levels) -> dict:
     """Frame times of ``case`` over ``frames`` frames (after a short warm-up)."""
+    from game.sim.input import NO_INPUT
+
     with tempfile.TemporaryDirectory() as data:
         app = _app(screen, Path(data), levels)
         scene, inputs = _scene(app, case)
         if inputs is None:
-            inputs = _scripted_inputs(scene, frames + 10)
-        inputs = list(inputs) + [inputs[-1].__class__()] * max(0, frames + 10 - len(inputs))
-        update, draw = [], []
-        for index, tick_input in enumerate(inputs[: frames + 10]):
+            inputs = _scripted_inputs(scene)
+        update, draw, cpu = [], [], []
+        repeat = case == "typical"
+        for index in range(frames + 10):
+            if repeat and index and index % len(inputs) == 0:
+                # the attempt is over: play it again from a fresh world, as a retry does
+                app.reset(scene)
+                scene.restart()
+            if repeat or index < len(inputs):
+                tick_input = inputs[index % len(inputs)]
+            else:
+                tick_input = NO_INPUT
+            cpu_start = time.thread_time()
             start = time.perf_counter()
             scene.step_with(tick_input)
             middle = time.perf_counter()
@@ -123,6 +137,7 @@ def measure(case: str, frames: int, screen, levels) -> dict:
             if index >= 10:
                 update.append(middle - start)
                 draw.append(end - middle)
+                cpu.append(time.thread_time() - cpu_start)
         total = 1e3 * (np.array(update) + np.array(draw))
         return {
             "case": case,
@@ -132,6 +147,7 @@ def measure(case: str, frames: int, screen, levels) -> dict:
             "p99 ms": float(np.percentile(total, 99)),
             "update median ms": 1e3 * float(np.median(update)),
             "draw median ms": 1e3 * float(np.median(draw)),
+            "cpu median ms": 1e3 * float(np.median(cpu)),
             "_total": total,
         }
 
