@@ -133,8 +133,9 @@ def count_self_crossings(points: np.ndarray) -> int:
     d = np.diff(a, axis=0)
     start, end = a[:-1], a[1:]
     own = d[:, 0] * start[:, 1] - d[:, 1] * start[:, 0]
-    side_start = np.outer(d[:, 0], start[:, 1]) - np.outer(d[:, 1], start[:, 0]) - own[:, None]
-    side_end = np.outer(d[:, 0], end[:, 1]) - np.outer(d[:, 1], end[:, 0]) - own[:, None]
+    dx, dy = d[:, 0, None], d[:, 1, None]
+    side_start = dx * start[None, :, 1] - dy * start[None, :, 0] - own[:, None]
+    side_end = dx * end[None, :, 1] - dy * end[None, :, 0] - own[:, None]
     straddle = side_start * side_end < 0.0
     # neighbours share an end (side 0) and never count; each crossing counts twice
     return int(np.count_nonzero(straddle & straddle.T)) // 2

@@ -78,23 +78,30 @@ def _chords(u: np.ndarray, turn: np.ndarray, start: np.ndarray) -> np.ndarray:
     return u * np.sinc(half / np.pi) * start * np.exp(1j * half)
 
 
-_SERIES = 1.0 / (np.array([math.factorial(k) for k in range(15)]) * (np.arange(15) + 2.0))
+_SERIES_TERMS = 11
+_SERIES = 1.0 / (np.array([math.factorial(k) for k in range(_SERIES_TERMS)]) * (np.arange(_SERIES_TERMS) + 2.0))
 
 
 def _moment(turn: np.ndarray) -> np.ndarray:
     """``psi_1(i turn) = int_0^1 x e^{i turn x} dx`` for real ``turn``.
 
     Closed form ``((a - 1) e^a + 1) / a^2`` with ``a = i turn`` where
-    ``|turn| >= 1/2``; below, 15 terms of ``sum a^k / (k! (k + 2))`` (truncation
-    under 1e-17). The same function as :func:`special.psi` with ``k = 1``, for
-    imaginary arguments only, in a few array operations.
+    ``|turn| >= 1/4`` (cancellation costs at most about 1.2 digits there);
+    below, 11 terms of ``sum a^k / (k! (k + 2))`` (truncation under 3e-16).
+    The same function as :func:`special.psi` with ``k = 1``, for imaginary
+    arguments only, in a few array operations.
     """
-    a = 1j * turn
-    small = np.abs(turn) < 0.5
+    a = 1j * np.asarray(turn, dtype=float)
+    small = np.abs(a) < 0.25
     safe = np.where(small, 1j, a)
-    closed = ((safe - 1.0) * np.exp(safe) + 1.0) / (safe * safe)
-    series = np.polyval(_SERIES[::-1], np.where(small, a, 0.0))
-    return np.where(small, series, closed)
+    result = ((safe - 1.0) * np.exp(safe) + 1.0) / (safe * safe)
+    if small.any():
+        z = a[small]
+        series = np.full(z.shape, _SERIES[-1], dtype=complex)
+        for coefficient in _SERIES[-2::-1]:
+            series = series * z + coefficient
+        result[small] = series
+    return result
 
 
 class _Shape:
@@ -291,9 +298,12 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
         gradient = jac.T @ r
         diag = np.diag(normal).copy()
         diag = np.maximum(diag, 1e-12 * max(1.0, float(diag.max())))
+        index = np.arange(len(diag))
         accepted = False
         while damping < 1e10:
-            step = np.linalg.solve(normal + damping * np.diag(diag), -gradient)
+            damped = normal.copy()
+            damped[index, index] += damping * diag
+            step = np.linalg.solve(damped, -gradient)
             # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
             size = max(abs(step[0]), float(np.max(np.abs(step[1 : n + 1]) * shape.lengths)),
                        float(np.max(np.abs(step[n + 1 :]))))
