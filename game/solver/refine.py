@@ -213,22 +213,32 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     held fixed, ``dC/dl_e = (u / l_e) t(C)``. The tip is a point past the last element.
     """
     n = len(shape.kappa)
-    lengths = shape.lengths
-    moment = lengths**2 * _moment(shape.kappa * lengths) * shape.unit[:-1]
-    points = np.concatenate((point, [shape.gates[-1]]))
-    elements = np.concatenate((element, [n]))
-    rel = points[:, None] - shape.gates[None, 1:]
-    before = np.arange(n)[None, :] < elements[:, None]
-    d_kappa = np.where(before, 1j * (moment[None, :] + lengths[None, :] * rel), 0.0)
-    d_log_l = np.where(before, lengths[None, :] * (shape.unit[None, 1:] + 1j * shape.kappa[None, :] * rel), 0.0)
+    lengths, kappa = shape.lengths, shape.kappa
+    moment = lengths**2 * _moment(kappa * lengths) * shape.unit[:-1]
+    later, unit_next = shape.gates[1:], shape.unit[1:]
+    # target rows in real arithmetic: Re(c w) with c = conj(direction), and a = i c
+    c = np.conj(direction)
+    a = 1j * c
+    ar, ai, cr, ci = a.real[:, None], a.imag[:, None], c.real[:, None], c.imag[:, None]
+    # D[j, i] = Re(a_j (C_j - g_{i+1})), shared by both blocks
+    rel = (a * point).real[:, None] - (ar * later.real[None, :] - ai * later.imag[None, :])
+    before = np.arange(n)[None, :] < element[:, None]
+    d_kappa = np.where(before, ar * moment.real[None, :] - ai * moment.imag[None, :] + lengths * rel, 0.0)
+    d_log_l = np.where(before, lengths * (cr * unit_next.real[None, :] - ci * unit_next.imag[None, :]
+                                          + kappa * rel), 0.0)
     rows = np.arange(len(element))
-    d_kappa[rows, element] += 1j * u * u * _moment(shape.kappa[element] * u) * shape.unit[element]
-    d_log_l[rows, element] += u * tangent
-    d_theta = 1j * (points - z0)
-    full = np.concatenate((d_theta[:, None], d_kappa, d_log_l), axis=1)
-    normal_rows = (full[:-1] * np.conj(direction)[:, None]).real
-    tip = TIP_WEIGHT * full[-1]
-    return np.vstack((normal_rows, tip.real, tip.imag))
+    d_kappa[rows, element] += (a * u * u * _moment(kappa[element] * u) * shape.unit[element]).real
+    d_log_l[rows, element] += u * (c * tangent).real
+    d_theta = (a * (point - z0)).real
+    targets = np.concatenate((d_theta[:, None], d_kappa, d_log_l), axis=1)
+    # the tip: a point past the last element, both components
+    tip_rel = shape.gates[-1] - later
+    tip = TIP_WEIGHT * np.concatenate((
+        [1j * (shape.gates[-1] - z0)],
+        1j * (moment + lengths * tip_rel),
+        lengths * (unit_next + 1j * kappa * tip_rel),
+    ))
+    return np.vstack((targets, tip.real, tip.imag))
 
 
 def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
