@@ -63,11 +63,14 @@ class FitResult:
     curve : ArcCurve
         The G1 curve of exactly ``n_arcs`` arcs, starting at the stroke's start.
     initial : ArcCurve
-        The floating-tangents reconstruction before refinement.
+        The start the refinement began from: the best of the four candidate
+        starts (floating tangents or intrinsic lengths, on the segmentation's
+        or on even gates) by distance to the stroke.
     gates : ndarray of int, shape (N+1,)
         Gate sample indices chosen by the segmentation (of ``DP_SAMPLES`` or more).
     rms : float
-        Root mean square distance from the stroke's targets to the curve (unit).
+        Root mean square distance from the stroke's targets to the curve
+        (unit; NaN when refinement is off).
     iterations : int
         Refinement iterations (0 when refinement is off).
     """
