@@ -40,6 +40,7 @@ steps = st.lists(st.tuples(st.integers(-25, 25), st.integers(-25, 25)), min_size
 @example([(5, 0)] * 40, 30, 100, 100)             # a straight line with many arcs
 @example([(7, 1), (-1, 7), (-7, -1), (1, -7)] * 6, 30, 0, 0)  # going round the same square
 @example([(25, 25), (-25, -25)] * 3, 7, 0, 0)     # zigzag on one diagonal
+@example([(3000, 0), (0, 40)], 12, 0, 0)          # two points far apart: once asked for a 6000-sample window
 @settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 def test_any_stroke_gives_exactly_n_finite_positive_arcs_from_its_start(moves, n_arcs, x0, y0):
     points = np.concatenate(([[x0, y0]], np.array(moves, dtype=float))).cumsum(axis=0)
