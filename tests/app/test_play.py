@@ -55,7 +55,12 @@ def run_frames(app, scene, frames):
     return hashes
 
 
-@pytest.mark.parametrize("entry", ENTRIES[:3], ids=lambda e: e.id)
+#: level 1, and the first level with a moving anchor (its clamp motion is the likeliest to be
+#: disturbed by anything the drawing might read)
+SAME_STATE = ENTRIES[:1] + [e for e in ENTRIES[1:] if any(a.motion for a in e.level.anchors)][:1]
+
+
+@pytest.mark.parametrize("entry", SAME_STATE, ids=lambda e: e.id)
 def test_headless_and_drawn_runs_of_the_same_events_reach_the_same_state(make_app, entry):
     index = ENTRIES.index(entry)
     runs = []
