@@ -102,3 +102,11 @@ def test_title_frame_is_drawn(make_app, display):
     pixels = pygame.surfarray.array3d(display)
     assert pixels.std() > 20, "the title frame is blank"
     assert np.isfinite(pixels).all()
+
+
+def test_every_level_card_fits_in_a_small_window(make_app):
+    app = make_app(False, fake_levels(20))
+    scene = LevelSelectScene(app)
+    scene.resize((800, 600))
+    window = pygame.Rect(0, 0, 800, 600)
+    assert all(window.contains(rect) for rect in scene.card_rects())

@@ -4,10 +4,12 @@ Every step goes through the editor as a person would use it, with synthetic
 mouse and key events (:class:`~.driver.Driver`): tools chosen by key, blocks
 dragged out, polygon vertices clicked, the anchor, climber and goal placed,
 settings typed into the property panel, saved with Ctrl+Shift+S. Then the
-level is test-played with T: a rope is drawn from the anchor to the hand,
-confirmed with Enter, the climber walks left to load it, Space lets the rope
-pull, Space again lets go. The first win among a few let-go timings is the
-solution; the editor records its replay into ``tests/replays/`` beside the level.
+level is test-played with T: a rope is drawn from the anchor to the hand and
+confirmed with Enter; a winning plan (walk left or right for a while to load
+the rope, Space to let it pull, Space again to let go) is searched headless
+from that very state (:func:`find_plan`), then played with key events in the
+same test-play, and the editor records the replay of that play into
+``tests/replays/`` beside the level.
 
 ``--levels DIR`` and ``--replays DIR`` write elsewhere (the tests rebuild the
 level into a temporary folder and compare it with the committed one).
@@ -16,6 +18,7 @@ level into a temporary folder and compare it with the committed one).
 from __future__ import annotations
 
 import argparse
+import copy
 import os
 import sys
 from pathlib import Path
@@ -27,7 +30,9 @@ os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
 import numpy as np  # noqa: E402
 import pygame  # noqa: E402
 
+from game.sim.input import NO_INPUT, TickInput  # noqa: E402
 from game.sim.level import default_levels_dir  # noqa: E402
+from game.sim.world import World  # noqa: E402
 
 from ..application import App  # noqa: E402
 from ..assets import Assets  # noqa: E402
@@ -36,10 +41,11 @@ from .scene import EditorScene  # noqa: E402
 from .testplay import TestPlayScene  # noqa: E402
 
 LEVEL_FILE = "90_editor_made.json"
-#: (ticks walking left, ticks between the pull and letting go) tried in order
-ATTEMPTS = tuple((walk, letgo) for walk in (40, 36, 44) for letgo in (70, 68, 72, 74, 66, 76, 78))
-#: ticks a test-play may run after letting go before it counts as a miss
-FLIGHT_TICKS = 240
+#: walks (direction, ticks) tried in order, and the let-go delays after the pull (ticks)
+WALKS = tuple((d, w) for d in ("left", "right") for w in (40, 30, 50, 20, 60, 80))
+LET_GO = range(4, 140, 2)
+#: ticks a plan may run after letting go before it counts as a miss
+FLIGHT_TICKS = 300
 
 
 def build(d: Driver) -> None:
@@ -58,7 +64,7 @@ def build(d: Driver) -> None:
     d.press(pygame.K_o)
     d.drag((400, 140), (640, 320))
     d.press(pygame.K_v)
-    for key, text in (("name", "Editor's Leap"), ("par_time", "4"), ("arcs.1", "12"), ("arcs.0", "2"),
+    for key, text in (("name", "Editor's Leap"), ("par_time", "6"), ("arcs.1", "12"), ("arcs.0", "2"),
                       ("arcs.2", "10"), ("max_length", "380")):
         d.click_screen(field_position(d, key))
         d.type(text)
@@ -86,18 +92,67 @@ def rope_points(level, hand) -> np.ndarray:
     return a + t * (b - a) + sag
 
 
-def test_play(d: Driver, walk: int, letgo: int):
-    """One test-play: the rope, the walk, the pull, letting go; the replay when it was won."""
+def draw_rope(d: Driver) -> TestPlayScene:
+    """Start a test-play (T), draw the rope from the anchor to the hand and confirm it (Enter)."""
     d.press(pygame.K_t)
     play = d.app.scenes.top
     if not isinstance(play, TestPlayScene):
         raise RuntimeError(f"test-play did not start: {d.scene.status[0]}")
     d.stroke(rope_points(play.level, play.world.hand))
     d.press(pygame.K_RETURN)
-    d.frame([key_event(pygame.K_LEFT)], walk)
-    d.frame([key_event(pygame.K_LEFT, False)])
+    if not any(e.kind == "rope_made" for e in play.world.events):
+        raise RuntimeError(f"the rope was not made: {[e.detail for e in play.world.events]}")
+    return play
+
+
+def plan_inputs(direction: str, walk: int, let_go: int) -> list[TickInput]:
+    """Per-tick input of a plan after the rope: walk, one still tick, the pull, ``let_go`` ticks, let go."""
+    held = TickInput(held=frozenset({direction}))
+    action = TickInput(pressed=frozenset({"action"}))
+    return [held] * walk + [NO_INPUT, action] + [NO_INPUT] * let_go + [action]
+
+
+def find_plan(level, prefix: list[TickInput]) -> tuple[str, int, int] | None:
+    """A (direction, walk, let-go) plan that wins after ``prefix`` (the test-play so far), found headless.
+
+    Each walk is stepped once up to the pull; every let-go tick is tried on a
+    copy of that world, whose ropes are dropped after letting go (they no
+    longer touch the climber), so a branch costs pymunk time only. The plan is
+    then played for real through the test-play, which records the replay.
+    """
+    start = World(level, seed=0)
+    for tick_input in prefix:
+        start.step(tick_input)
+    for direction, walk in WALKS:
+        world = copy.deepcopy(start, {id(level): level})
+        for tick_input in plan_inputs(direction, walk, 0)[:-1]:
+            world.step(tick_input)
+        waited = 0
+        for let_go in LET_GO:
+            while waited < let_go:
+                world.step()
+                waited += 1
+            if world.outcome != "unfinished":
+                break
+            branch = copy.deepcopy(world, {id(level): level})
+            branch.step(TickInput(pressed=frozenset({"action"})))
+            branch.ropes.clear()
+            for _ in range(FLIGHT_TICKS):
+                if branch.outcome != "unfinished":
+                    break
+                branch.step()
+            if branch.outcome == "won":
+                return direction, walk, let_go
+    return None
+
+
+def play_plan(d: Driver, play: TestPlayScene, direction: str, walk: int, let_go: int):
+    """Play a plan with key events in the running test-play; the replay the editor kept when it won."""
+    key = pygame.K_LEFT if direction == "left" else pygame.K_RIGHT
+    d.frame([key_event(key)], walk)
+    d.frame([key_event(key, False)])
     d.press(pygame.K_SPACE)
-    d.frame(ticks=letgo)
+    d.frame(ticks=let_go)
     d.press(pygame.K_SPACE)
     for _ in range(FLIGHT_TICKS):
         if d.app.scenes.top is not play:
@@ -122,12 +177,14 @@ def make(levels: Path, replays: Path, data: Path) -> tuple[Path, Path | None]:
     d = Driver(app, app.reset(EditorScene(app, None, replay_path=replay_path)))
     build(d)
     save_as(d, level_path)
-    for walk, letgo in ATTEMPTS:
-        replay = test_play(d, walk, letgo)
-        print(f"walk {walk} ticks, let go after {letgo}: {'won' if replay else 'missed'}", file=sys.stderr)
-        if replay is not None:
-            return level_path, replay_path
-    return level_path, None
+    play = draw_rope(d)
+    plan = find_plan(play.level, list(play.inputs))
+    if plan is None:
+        d.press(pygame.K_ESCAPE)
+        return level_path, None
+    replay = play_plan(d, play, *plan)
+    print(f"plan {plan}: {'won' if replay else 'missed'} ({d.scene.status[0]})", file=sys.stderr)
+    return level_path, (replay_path if replay is not None else None)
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -28,11 +28,14 @@ class LevelSelectScene(Scene):
     def card_rects(self) -> list[pygame.Rect]:
         count = len(self.app.levels)
         columns = min(COLUMNS, max(1, count))
-        total_w = columns * CARD[0] + (columns - 1) * GAP
-        left = (self.size[0] - total_w) // 2
+        rows = max(1, -(-count // columns))
         top = 150
+        # cards shrink to fit the window: every level stays on screen
+        width = max(120, min(CARD[0], (self.size[0] - 40 - (columns - 1) * GAP) // columns))
+        height = max(84, min(CARD[1], (self.size[1] - top - 50 - (rows - 1) * GAP) // rows))
+        left = (self.size[0] - (columns * width + (columns - 1) * GAP)) // 2
         return [
-            pygame.Rect(left + (i % columns) * (CARD[0] + GAP), top + (i // columns) * (CARD[1] + GAP), *CARD)
+            pygame.Rect(left + (i % columns) * (width + GAP), top + (i // columns) * (height + GAP), width, height)
             for i in range(count)
         ]
 
