@@ -12,6 +12,7 @@ from .base import Scene
 COLUMNS = 4
 CARD = (250, 150)
 GAP = 24
+MIN_CARD_HEIGHT = 60
 
 
 class LevelSelectScene(Scene):
@@ -27,12 +28,14 @@ class LevelSelectScene(Scene):
 
     def card_rects(self) -> list[pygame.Rect]:
         count = len(self.app.levels)
-        columns = min(COLUMNS, max(1, count))
-        rows = max(1, -(-count // columns))
         top = 150
-        # cards shrink to fit the window: every level stays on screen
-        width = max(120, min(CARD[0], (self.size[0] - 40 - (columns - 1) * GAP) // columns))
-        height = max(84, min(CARD[1], (self.size[1] - top - 50 - (rows - 1) * GAP) // rows))
+        # cards shrink, and rows grow longer, until every level is on screen
+        for columns in range(min(COLUMNS, max(1, count)), max(COLUMNS, count) + 1):
+            rows = max(1, -(-count // columns))
+            width = min(CARD[0], (self.size[0] - 40 - (columns - 1) * GAP) // columns)
+            height = min(CARD[1], (self.size[1] - top - 50 - (rows - 1) * GAP) // rows)
+            if height >= MIN_CARD_HEIGHT or width < 2 * MIN_CARD_HEIGHT:
+                break
         left = (self.size[0] - (columns * width + (columns - 1) * GAP)) // 2
         return [
             pygame.Rect(left + (i % columns) * (width + GAP), top + (i // columns) * (height + GAP), width, height)
@@ -100,10 +103,12 @@ class LevelSelectScene(Scene):
         ui.panel(surface, rect, fill, 245, ui.ACCENT if index == self.selected else ui.INK)
         if index == self.selected:
             pygame.draw.rect(surface, ui.ACCENT, rect.inflate(8, 8), 4, border_radius=16)
-        ui.text(surface, assets, str(index + 1), (rect.left + 16, rect.top + 10), 56, ui.INK if unlocked else ui.MUTED,
-                bold=True)
+        small = rect.height < CARD[1]
+        ui.text(surface, assets, str(index + 1), (rect.left + 12, rect.top + 8), 34 if small else 56,
+                ui.INK if unlocked else ui.MUTED, bold=True)
         name = entry.level.name if entry.level is not None else entry.id
-        ui.text(surface, assets, name[:22], (rect.left + 16, rect.top + 68), 26, ui.INK if unlocked else ui.MUTED)
+        if not small:
+            ui.text(surface, assets, name[:22], (rect.left + 16, rect.top + 68), 26, ui.INK if unlocked else ui.MUTED)
         if entry.level is None:
             status, colour = "broken file", ui.BAD
         elif not unlocked:
@@ -116,7 +121,8 @@ class LevelSelectScene(Scene):
             surface.blit(flag, flag.get_rect(topright=(rect.right - 14, rect.top + 12)))
         else:
             status, colour = "not solved yet", ui.INK
-        ui.text(surface, assets, status, (rect.left + 16, rect.bottom - 14), 24, colour, anchor="bottomleft")
+        ui.text(surface, assets, status, (rect.left + 14, rect.bottom - 10), 20 if small else 24, colour,
+                anchor="bottomleft")
 
     @staticmethod
     def draw_lock(surface, rect) -> None:
