@@ -2,13 +2,19 @@
 
 Modules, each with one job:
 
-- :mod:`.camera`: world (pixels, y up) to screen (pixels, y down) and back;
-- :mod:`.assets`: images, sounds and fonts from ``assets/``, with clear errors;
+- :mod:`.play`: ``python -m game play``, the window and the first scene;
+- :mod:`.application`: the running game (assets, levels, progress, scene stack,
+  window events) and :meth:`App.frame`, one frame of it;
 - :mod:`.loop`: the fixed-timestep clock (ticks at the world's step, the
-  fraction for interpolated drawing);
-- :mod:`.scenes`: the scene stack and the game's scenes;
-- :mod:`.render`: drawing of ropes, strokes, bodies and text (never changes
-  simulation state);
+  fraction for interpolated drawing) and the 60 fps window loop;
+- :mod:`.scenes`: the scene contract, the stack and the game's scenes (title,
+  level select, play, pause, help, won/lost);
+- :mod:`.controls`: keyboard and confirmed strokes to per-tick world input;
+- :mod:`.stroke`: the stroke being drawn and its fit preview;
+- :mod:`.camera`: world (pixels, y up) to screen (pixels, y down) and back;
+- :mod:`.render`: drawing of ropes, strokes, level pieces and text (reads
+  state, never changes it);
+- :mod:`.assets`: images, sounds and fonts from ``assets/``, with clear errors;
 - :mod:`.progress`: solved levels and best times in the user's data folder;
-- :mod:`.play`: ``python -m game play``.
+- :mod:`.make_assets`, :mod:`.screenshots`: scripts that write ``assets/``.
 """
