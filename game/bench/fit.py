@@ -13,7 +13,9 @@ variants, and Hershey font glyphs), both methods fit the same points:
   segmentation, reconstruction and, for ours, refinement), the median over
   strokes of per-stroke medians.
 
-Then the speed goal: a 300-point stroke at N = 18, median of many fits.
+Then the speed goal: a 300-point stroke at N = 18, median of many fits, in
+wall time and in processor time (the machine is shared; the load average is
+printed with it).
 Prints Markdown tables on stdout, progress on stderr, and writes
 ``fit_error_time.png`` into ``--out``.
 """
@@ -21,6 +23,7 @@ Prints Markdown tables on stdout, progress on stderr, and writes
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -45,6 +48,29 @@ def frechet_error(curve, points: np.ndarray) -> float:
 
 def _time(function, repeat: int) -> float:
     return report.median_time(function, repeat=repeat)
+
+
+def median_cpu_time(function, repeat: int) -> float:
+    """Median processor time of one call (s): what the fit costs, whatever else the machine runs.
+
+    Wall time on a shared 2-core machine includes the time the process waits
+    for a core; the process clock does not, so both are reported.
+    """
+    function()
+    times = []
+    for _ in range(repeat):
+        start = time.process_time()
+        function()
+        times.append(time.process_time() - start)
+    return statistics.median(times)
+
+
+def load_average() -> str:
+    """The 1-minute load average, for the record (``n/a`` where the OS has none)."""
+    try:
+        return f"{os.getloadavg()[0]:.2f}"
+    except (AttributeError, OSError):
+        return "n/a"
 
 
 def speed_stroke(count: int = 300) -> np.ndarray:
@@ -103,10 +129,13 @@ def main(argv: list[str]) -> int:
     for _ in report.progress([0], "speed goal"):
         ours_ms = 1e3 * report.median_time(lambda: fit_arcs(points, 18), repeat=speed_repeat)
         paper_ms = 1e3 * report.median_time(lambda: paper_fit(points, 18), repeat=speed_repeat)
-    print(f"\nSpeed goal: {len(points)}-point stroke, N = 18, median of {speed_repeat} fits.\n")
+        ours_cpu = 1e3 * median_cpu_time(lambda: fit_arcs(points, 18), speed_repeat)
+        paper_cpu = 1e3 * median_cpu_time(lambda: paper_fit(points, 18), speed_repeat)
+    print(f"\nSpeed goal: {len(points)}-point stroke, N = 18, median of {speed_repeat} fits "
+          f"(load average {load_average()} on {os.cpu_count()} cores).\n")
     report.print_table(
-        ("method", "median ms", "goal ms"),
-        [("ours (refinement included)", ours_ms, 8.0), ("paper (no refinement)", paper_ms, "")],
+        ("method", "median wall ms", "median CPU ms", "goal ms"),
+        [("ours (refinement included)", ours_ms, ours_cpu, 8.0), ("paper (no refinement)", paper_ms, paper_cpu, "")],
     )
     print(f"\ntotal bench time {time.perf_counter() - started:.1f} s")
 
