@@ -52,7 +52,8 @@ def test_test_play_records_the_same_replay_from_the_same_play(make_app, tmp_path
     play_scene = app.scenes.top
     assert isinstance(play_scene, TestPlayScene)
     input_at = recorded.tick_inputs()
-    for tick in range(recorded.ticks):
+    assert play_scene.inputs == [input_at(0)], "the frame that pressed T ran the first tick"
+    for tick in range(1, recorded.ticks):
         play_scene.step_with(input_at(tick))
         if app.scenes.top is not play_scene:
             break
