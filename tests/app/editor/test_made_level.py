@@ -75,3 +75,29 @@ def test_the_editor_shows_whether_the_solution_replay_still_matches(make_app, tm
     assert d.scene.replay_state() == "stale"
     d.ctrl(pygame.K_z)
     assert d.scene.replay_state() == "matches"
+
+
+def plan_of(replay):
+    """(direction, walk, let-go) of a make_level replay, read back from its input entries."""
+    entries = [(tick, value) for tick, value in replay.inputs]
+    walking = [(tick, value) for tick, value in entries if value.held]
+    (start, first), = walking
+    stop = next(tick for tick, value in entries if tick > start and not value.held)
+    presses = [tick for tick, value in entries if "action" in value.pressed]
+    return next(iter(first.held)), stop - start, presses[1] - presses[0] - 1
+
+
+def test_test_play_by_key_and_mouse_events_wins_and_records_the_solution(make_app, tmp_path):
+    from game.app.editor.make_level import draw_rope, play_plan
+
+    recorded = load_replay(REPLAY)
+    copy = tmp_path / LEVEL_FILE
+    copy.write_text(LEVEL.read_text())
+    out = tmp_path / "by_events.json"
+    app = make_app(False, levels=[])
+    d = Driver(app, app.reset(EditorScene(app, copy, load_level(copy), replay_path=out)))
+    play_scene = draw_rope(d)
+    assert play_plan(d, play_scene, *plan_of(recorded)) is not None
+    again = load_replay(out)
+    assert again.outcome == "won" and again.ticks == recorded.ticks
+    assert [c.hash for c in again.checkpoints] == [c.hash for c in recorded.checkpoints]
