@@ -43,7 +43,7 @@ DP_SAMPLES = 120
 #: Targets along the stroke for the refinement.
 TARGETS = 160
 #: Samples of the fitted curve and of the stroke for counting self-crossings.
-LOOP_SAMPLES = 120
+LOOP_SAMPLES = 100
 #: Every how many targets are used to rank the starting curves.
 RANKING_STRIDE = 4
 #: Shortest arc, as a fraction of the mean arc length L / N: shorter arcs add
