@@ -122,6 +122,7 @@ class EditorScene(Scene):
         self.restore: Level | None = autosave.pending(self.path)
         self.status = ("", ui.INK)
         self.confirm_hash: str | None = None
+        self.confirm_leave: int | None = None
         self.autosaved = self.history.revision
         self.replay_saved: Path | None = None
         self.replay = self._existing_replay()
@@ -422,9 +423,11 @@ class EditorScene(Scene):
             self.leave()
 
     def leave(self) -> None:
-        """Close the editor (its autosave keeps unsaved edits)."""
-        if self.history.dirty:
-            self.say("unsaved changes are kept in the autosave")
+        """Close the editor; with unsaved edits only on a second Esc in a row (the autosave keeps them)."""
+        if self.history.dirty and self.confirm_leave != self.history.revision:
+            self.confirm_leave = self.history.revision
+            self.say("unsaved changes: Ctrl+S saves, Esc again leaves (the autosave keeps them)", ui.BAD)
+            return
         if len(self.app.scenes) > 1:
             self.app.scenes.pop()
         else:

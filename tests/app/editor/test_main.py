@@ -57,6 +57,21 @@ def test_open_editor_pushes_over_the_menus_and_esc_comes_back(make_app, tmp_path
     assert isinstance(app.scenes.top, TitleScene) and app.running
 
 
+def test_leaving_with_unsaved_edits_asks_for_a_second_esc(make_app, tmp_path):
+    app = make_app(False, levels=[])
+    app.reset(TitleScene(app))
+    scene = open_editor(app, str(tmp_path / "fresh.json"))
+    esc = pygame.event.Event(pygame.KEYDOWN, key=pygame.K_ESCAPE, mod=0, unicode="")
+    app.frame([pygame.event.Event(pygame.KEYDOWN, key=pygame.K_a, mod=0, unicode="a"),
+               pygame.event.Event(pygame.MOUSEBUTTONDOWN, pos=(500, 300), button=1),
+               pygame.event.Event(pygame.MOUSEBUTTONUP, pos=(500, 300), button=1)], 1 / 60)
+    assert scene.history.dirty
+    app.frame([esc], 1 / 60)
+    assert app.scenes.top is scene and "Esc again" in scene.status[0]
+    app.frame([esc], 1 / 60)
+    assert isinstance(app.scenes.top, TitleScene)
+
+
 def test_open_editor_on_a_broken_file_notifies(make_app, tmp_path):
     app = make_app(False, levels=[])
     app.reset(TitleScene(app))
