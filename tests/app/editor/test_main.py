@@ -65,7 +65,9 @@ def test_leaving_with_unsaved_edits_asks_for_a_second_esc(make_app, tmp_path):
     app.frame([pygame.event.Event(pygame.KEYDOWN, key=pygame.K_a, mod=0, unicode="a"),
                pygame.event.Event(pygame.MOUSEBUTTONDOWN, pos=(500, 300), button=1),
                pygame.event.Event(pygame.MOUSEBUTTONUP, pos=(500, 300), button=1)], 1 / 60)
-    assert scene.history.dirty
+    assert scene.history.dirty and scene.selection
+    app.frame([esc], 1 / 60)
+    assert app.scenes.top is scene and not scene.selection, "the first Esc drops the selection"
     app.frame([esc], 1 / 60)
     assert app.scenes.top is scene and "Esc again" in scene.status[0]
     app.frame([esc], 1 / 60)
