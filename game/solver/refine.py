@@ -68,14 +68,21 @@ class RefineResult:
     iterations: int
 
 
+def _half_turn(turn: np.ndarray):
+    """``(sinc(turn / 2), e^{i turn / 2})`` with ``sinc(x) = sin(x) / x``, exact at and near 0."""
+    half = 0.5 * turn
+    safe = np.where(half == 0.0, 1e-300, half)
+    return np.sin(safe) / safe, np.exp(1j * half)
+
+
 def _chords(u: np.ndarray, turn: np.ndarray, start: np.ndarray) -> np.ndarray:
     """Chord ``u sinc(turn/2) e^{i turn/2} start`` of arcs of length u turning by ``turn``.
 
-    The same as ``u phi1(i turn) start``, but through numpy's sinc, which is
-    exact at and near zero and much cheaper than the series in :mod:`special`.
+    The same as ``u phi1(i turn) start``, without the series of :mod:`special`
+    (``sin(x)/x`` has no cancellation near 0).
     """
-    half = 0.5 * turn
-    return u * np.sinc(half / np.pi) * start * np.exp(1j * half)
+    sinc, rotation = _half_turn(turn)
+    return u * sinc * start * rotation
 
 
 _SERIES_TERMS = 11
@@ -128,9 +135,9 @@ class _Shape:
         """Points (complex), unit tangents (complex) and curvatures at offsets ``u`` in ``element``."""
         k = self.kappa[element]
         start = self.unit[element]
-        turn = k * u
-        point = self.gates[element] + _chords(u, turn, start)
-        return point, start * np.exp(1j * turn), k
+        sinc, rotation = _half_turn(k * u)
+        half_way = start * rotation
+        return self.gates[element] + u * sinc * half_way, half_way * rotation, k
 
 
 def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int):
