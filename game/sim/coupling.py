@@ -68,11 +68,10 @@ class ClampMotion:
     @property
     def still(self) -> bool:
         """No velocity and no acceleration: a rope on it may sleep."""
+        v, a = self.velocity, self.acceleration
         return (
-            not np.any(self.velocity)
-            and self.angular_velocity == 0.0
-            and not np.any(self.acceleration)
-            and self.angular_acceleration == 0.0
+            v[0] == 0.0 and v[1] == 0.0 and a[0] == 0.0 and a[1] == 0.0
+            and self.angular_velocity == 0.0 and self.angular_acceleration == 0.0
         )
 
 
@@ -121,6 +120,10 @@ class AnchorPoint:
     @property
     def dynamic(self) -> bool:
         return self.body.body_type == pymunk.Body.DYNAMIC
+
+    @property
+    def static(self) -> bool:
+        return self.body.body_type == pymunk.Body.STATIC
 
     def apply_reaction(self, force, torque: float) -> None:
         """Apply the rope's pull on the clamp (force px*mass/s^2 at the clamp, torque) to a dynamic body."""

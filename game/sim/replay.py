@@ -309,6 +309,20 @@ class Recorder:
         )
 
 
+def rerecord(replay: Replay, level: Level) -> Replay:
+    """The same input recorded again on this machine and code (fresh hashes and states).
+
+    For when the simulation changed on purpose: the new replay may end
+    differently, which the caller must check.
+    """
+    check_level(replay, level)
+    recorder = Recorder(World(level, seed=replay.seed), replay.level_file, every=replay.checkpoint_every)
+    input_at = replay.tick_inputs()
+    for tick in range(replay.ticks):
+        recorder.step(input_at(tick))
+    return recorder.finish()
+
+
 # ---------------------------------------------------------------- playing
 @dataclass(frozen=True)
 class Verification:

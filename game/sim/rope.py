@@ -95,6 +95,7 @@ class Rope:
         self.snapped = False
         self._coupling = None
         self._clamp: Clamp | None = None
+        self._implicit: tuple[np.ndarray, np.ndarray] | None = None
         self._reaction: tuple[np.ndarray, float] | None = None
 
     # ------------------------------------------------------------- reading
@@ -123,7 +124,13 @@ class Rope:
 
     def _tip(self):
         if self._coupling is None:
-            self._coupling = tip_coupling(self.model, self.state, self._clamp_now())
+            coupling = tip_coupling(self.model, self.state, self._clamp_now())
+            if self._implicit is not None:
+                # The step was implicit: an impulse at its end moves the rope
+                # as the step's own matrix says (see _implicit_mobility).
+                mobility, inverse_mass = self._implicit
+                coupling = TipCoupling(coupling.position, coupling.velocity, inverse_mass[None], mobility[None])
+            self._coupling = coupling
         return self._coupling
 
     def tip_position(self) -> np.ndarray:
@@ -133,7 +140,7 @@ class Rope:
         return self._tip().velocity[0]
 
     def tip_inverse_mass(self) -> np.ndarray:
-        """``W = J(L) M^-1 J(L)^T`` (2, 2)."""
+        """The tip's inverse effective mass (2, 2): ``J A^-1 J^T`` after an implicit step, else ``J M^-1 J^T``."""
         return self._tip().inverse_mass[0]
 
     # ------------------------------------------------------------- writing
@@ -163,6 +170,7 @@ class Rope:
         """Put the rope in another state (curvatures (N,), rates (N,) default zero), awake."""
         curvatures = np.asarray(curvatures, dtype=float).reshape(1, -1)
         rates = np.zeros_like(curvatures) if rates is None else np.asarray(rates, dtype=float).reshape(1, -1)
+        self._implicit = None
         self._set(RopeState(curvatures, rates))
 
     def apply_clamp_reaction(self) -> None:
@@ -184,6 +192,33 @@ class Rope:
             self._reaction = (force[0], float(torque[0]))
 
 
+def _implicit_mobility(result, h: float, rows: list[int]) -> dict[int, tuple[np.ndarray, np.ndarray]]:
+    """``A^-1 J^T`` (N, 2) and ``J A^-1 J^T`` (2, 2) of held ropes, ``A = M + h C + h^2 H`` the step's matrix.
+
+    A body holding the tip is a load the implicit step did not see. Its
+    impulse, applied after the step, should move the rope as the step would
+    have had the load been in it: through ``A``, not ``M``. With ``M`` alone a
+    light, stiff rope tip (``h^2 H`` much larger than ``M``) would answer every
+    correction with a large spurious velocity that the next projection then
+    destroys, draining energy from the motion (a bungee that creeps instead of
+    bouncing).
+    """
+    if not rows or result is None or getattr(result, "assembled", None) is None:
+        return {}
+    parts = result.assembled[2]
+    if parts.stiffness is None:
+        return {}
+    index = np.array(rows)
+    matrix = parts.mass[index] + h * parts.damping[index] + (h * h) * parts.stiffness[index]
+    jacobian = parts.tip_jacobian[index]
+    try:
+        mobility = np.linalg.solve(matrix, np.swapaxes(jacobian, 1, 2))
+    except np.linalg.LinAlgError:
+        return {}
+    inverse_mass = jacobian @ mobility
+    return {row: (mobility[k], inverse_mass[k]) for k, row in enumerate(rows)}
+
+
 def _healthy(state: RopeState, lengths: np.ndarray) -> np.ndarray:
     turn_rate = np.abs(state.rates * lengths)
     finite = np.all(np.isfinite(state.curvatures), axis=1) & np.all(np.isfinite(turn_rate), axis=1)
@@ -193,27 +228,31 @@ def _healthy(state: RopeState, lengths: np.ndarray) -> np.ndarray:
 def _integrate(model: RopeModel, state: RopeState, h: float, path, forces, depth: int = 0):
     """One solver step; where it fails (raises, NaN, absurd rates), two half steps, down to quarter steps.
 
-    Returns the new state and which ropes (B,) it is good for.
+    Returns the new state, which ropes (B,) it is good for, and the solver's
+    step result when one whole step did it (else None).
     """
     try:
         with np.errstate(all="ignore"):
-            new = _INTEGRATOR.step(model, state, h, path, forces).state
+            result = _INTEGRATOR.step(model, state, h, path, forces)
+        new = result.state
         ok = _healthy(new, model.lengths)
     except (np.linalg.LinAlgError, FloatingPointError, ValueError):
-        new, ok = state, np.zeros(model.n_ropes, dtype=bool)
+        result, new, ok = None, state, np.zeros(model.n_ropes, dtype=bool)
     if np.all(ok) or depth >= MAX_SPLITS:
-        return new, ok
+        return new, ok, (result if depth == 0 else None)
     half = 0.5 * h
-    middle, ok_first = _integrate(model, state, half, path, forces, depth + 1)
+    middle, ok_first, _ = _integrate(model, state, half, path, forces, depth + 1)
     later = path if isinstance(path, Clamp) else (lambda dt: path(half + dt))
-    end, ok_second = _integrate(model, middle, half, later, forces, depth + 1)
-    return end, ok_first & ok_second
+    end, ok_second, _ = _integrate(model, middle, half, later, forces, depth + 1)
+    return end, ok_first & ok_second, None
 
 
 def step_ropes(ropes: Sequence[Rope], h: float) -> None:
     """Advance the awake ropes by ``h`` seconds, batched by N, clamps read from their bodies."""
     groups: dict[int, list[tuple[Rope, ClampMotion]]] = defaultdict(list)
     for rope in ropes:
+        if rope.asleep and rope.clamp.static and not rope.held and not np.any(rope.tip_force):
+            continue  # a static clamp never moves: a sleeping rope on it costs nothing
         motion = rope.clamp.motion(h)
         if rope.asleep and motion.still and not rope.held and not np.any(rope.tip_force):
             rope.motion, rope._clamp = motion, None
@@ -262,10 +301,12 @@ def _step_group(members: list[tuple[Rope, ClampMotion]], h: float) -> None:
         return Clamp(*((1.0 - w) * getattr(start, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
 
     forces = np.array([rope.tip_force for rope in ropes])
-    result, ok = _integrate(model, state, h, clamp_path, forces if np.any(forces) else None)
+    new_state, ok, result = _integrate(model, state, h, clamp_path, forces if np.any(forces) else None)
+    implicit = _implicit_mobility(result, h, [i for i, rope in enumerate(ropes) if rope.held and ok[i]])
     for index, (rope, motion) in enumerate(members):
+        rope._implicit = implicit.get(index)
         if ok[index]:
-            own = RopeState(result.curvatures[index : index + 1], result.rates[index : index + 1])
+            own = RopeState(new_state.curvatures[index : index + 1], new_state.rates[index : index + 1])
         else:
             # The solver could not follow this rope even in quarter steps:
             # it springs back to its rest shape and lets go of whatever it held.

@@ -3,8 +3,9 @@
 Steps: the stroke must start within :data:`SNAP_RADIUS` of an anchor, and its
 first point snaps onto it; for an anchor with a clamp angle the stroke must
 leave along it (within :data:`MAX_CLAMP_DEVIATION`), a short lead-in along the
-clamp direction is fitted with it and the fitted curve is turned about the
-anchor so that it starts exactly at the clamp angle. The stroke is fitted with
+clamp direction is fitted with it, and the fitted curve's first arc is bent so
+that the curve starts exactly at the clamp angle (the later arcs keep their
+tangents). The stroke is fitted with
 the chosen number of arcs (the level's default unless the player chose one,
 always within the level's range) by :func:`game.solver.fit_arcs`, checked
 against the level's longest rope, and turned into a stable rope by
@@ -21,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from game.solver import SolverInputError
+from game.solver.curve import ArcCurve
 
 from .input import Stroke
 from .level import Level
@@ -126,9 +128,13 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand) -> MadeRope:
         curve = fit_arcs(points, n_arcs)
         curve = curve.transformed(offset=anchor_point - curve.origin)
         if clamp_angle is not None:
-            turn = clamp_angle - curve.theta0
-            turned = curve.transformed(angle=turn)
-            curve = turned.transformed(offset=anchor_point - turned.origin)
+            # Start exactly at the clamp angle by bending the first arc only:
+            # every later gate keeps its tangent, and the rest of the curve
+            # moves by no more than the first arc's shift.
+            miss = (curve.theta0 - clamp_angle + math.pi) % (2.0 * math.pi) - math.pi
+            curvatures = curve.curvatures.copy()
+            curvatures[0] += miss / curve.lengths[0]
+            curve = ArcCurve(anchor_point, clamp_angle, curvatures, curve.lengths)
         if level.rope.max_length is not None and curve.total_length > level.rope.max_length:
             raise RopeRefused(
                 f"the rope is too long ({curve.total_length:.0f} px; at most {level.rope.max_length:.0f})"

@@ -13,7 +13,9 @@ replayed from scratch through :class:`game.sim.replay.Recorder`, and only a
 replay that really wins is written (``tests/replays/<level>.replay.json``).
 
 ``--straight`` searches straight ropes only and reports whether any wins (the
-loop levels must report none).
+loop levels must report none). ``--rerecord`` records every replay here again
+from its own input (after a deliberate change of the simulation) and keeps
+only those that still win.
 """
 
 from __future__ import annotations
@@ -27,12 +29,12 @@ import time
 
 from game.sim.input import Stroke, TickInput
 from game.sim.level import load_level
-from game.sim.replay import Recorder, save_replay
+from game.sim.replay import Recorder, find_level, load_replay, rerecord, save_replay
 from game.sim.strokes import looped_stroke
 from game.sim.world import World
 
 HERE = pathlib.Path(__file__).resolve().parent
-WALKS = (0, 20, 40, 60, 90)
+WALKS = (40, 0, 20, 60, 90)
 LET_GO_AFTER = range(4, 120, 3)
 HORIZON = 420
 
@@ -42,12 +44,14 @@ def strokes(level, world, straight: bool):
     n_default = level.default_arcs
     for index, anchor in enumerate(level.anchors):
         start = anchor.position
-        yield index, looped_stroke(start, hand, 0, 0.0, n_arcs=max(level.min_arcs, min(4, level.max_arcs)))
+        # a fixed clamp is left along its arrow
+        lead = {} if anchor.angle is None else {"lead": 40.0, "lead_angle": anchor.angle}
+        yield index, looped_stroke(start, hand, 0, 0.0, n_arcs=max(level.min_arcs, min(4, level.max_arcs)), **lead)
         if straight:
             continue
-        for loops, radius, side in itertools.product((1, 2, 3), (30.0, 45.0, 60.0), (1.0, -1.0)):
+        for loops, radius, side in itertools.product((2, 1, 3), (40.0, 30.0, 55.0), (1.0, -1.0)):
             n_arcs = min(level.max_arcs, max(level.min_arcs, n_default, 5 * loops + 2))
-            yield index, looped_stroke(start, hand, loops, radius, n_arcs=n_arcs, side=side)
+            yield index, looped_stroke(start, hand, loops, radius, n_arcs=n_arcs, side=side, **lead)
 
 
 def plans():
@@ -121,7 +125,24 @@ def _record(level, path: pathlib.Path, plan, let_go: int):
     return replay if replay.outcome == "won" else None
 
 
+def rerecord_all() -> int:
+    failures = 0
+    # only the world's own level solutions (other replays here belong to their makers)
+    for path in sorted(HERE.glob("0*.replay.json")):
+        old = load_replay(path)
+        new = rerecord(old, find_level(old))
+        if new.outcome == old.outcome:
+            save_replay(new, path)
+            print(f"{path.name}: {new.outcome} in {new.ticks} ticks, re-recorded")
+        else:
+            failures += 1
+            print(f"{path.name}: now {new.outcome}, recorded {old.outcome}; left as it was")
+    return 1 if failures else 0
+
+
 def main(argv: list[str]) -> int:
+    if argv == ["--rerecord"]:
+        return rerecord_all()
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("level", type=pathlib.Path)
     parser.add_argument("--straight", action="store_true", help="straight ropes only; report whether any wins")
