@@ -7,9 +7,9 @@ targets ``q_j`` spread evenly along the stroke:
 - parameters ``x = (theta0, kappa_0..kappa_{N-1}, log l_0..log l_{N-1})``; the
   origin stays at the stroke's first point, N never changes, G1 holds by
   construction (the curve *is* its curvatures and lengths), and the log keeps
-  every length positive whatever the step; each step is projected so that no
-  arc turns by more than ``MAX_TURNING`` (short of a full circle), so no arc
-  can overlap itself;
+  every length positive whatever the step; each step is projected on two
+  bounds: no arc shorter than ``min_length`` and none turning by more than
+  ``MAX_TURNING`` (short of a full circle), so no arc can overlap itself;
 - residuals: the signed normal distance ``n_j . (C(sigma_j) - q_j)`` from each
   target to its foot point ``sigma_j`` on the curve, plus the tip against the
   stroke's last point (weighted, both components). By the envelope theorem
@@ -26,6 +26,9 @@ targets ``q_j`` spread evenly along the stroke:
   plus a shift (``d l_i``) of everything after gate ``i+1``; see
   :func:`jacobian`. It is checked against finite differences in the tests.
 
+Levenberg-Marquardt with Marquardt's diagonal scaling and a trust region in
+natural units (``MAX_STEP``); it stops after two accepted steps in a row that
+each improve the rms distance by less than ``tol`` times the stroke's length.
 All work is O(T N) numpy per iteration on (T, N) arrays.
 """
 
@@ -45,6 +48,9 @@ MAX_TURNING = 1.9 * math.pi
 TIP_WEIGHT = 2.0
 #: Largest change of theta0, of any arc's turning (at fixed length) or of any log length per step.
 MAX_STEP = 0.5
+#: Levenberg-Marquardt damping: start, factor after a rejected step, after an accepted one.
+#: Gentle factors measured better than aggressive ones (0.1 / 4) on sparse strokes,
+#: whose cost valleys are long and curved.
 DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
 #: Newton steps on the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
