@@ -31,7 +31,7 @@ from . import autosave, geometry as geo, validation
 from .layout import BOTTOM, HANDLE, LEFT, RIGHT, ROW, TOOL_LABELS, TOP
 from .fields import Field, level_fields, selection_fields
 from .model import (
-    ANCHOR, BLOCK, CHARACTER_REF, GOAL_REF, Delete, History, Move, Ref, Rotate, Scale, SetAnchorAngle,
+    ANCHOR, BLOCK, CHARACTER_REF, Delete, History, Move, Ref, Rotate, Scale, SetAnchorAngle,
 )
 from .testplay import TestPlayScene
 from .tools import ANGLE_STEP, TOOLS, Tools

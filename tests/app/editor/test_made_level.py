@@ -2,7 +2,6 @@
 passes the editor's checks, and its solution replay (recorded by the editor's test-play) verifies."""
 
 import pygame
-import pytest
 
 from game.sim.level import default_levels_dir, list_levels, load_level
 from game.sim.replay import find_level, load_replay, play

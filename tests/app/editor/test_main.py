@@ -1,7 +1,6 @@
 """``python -m game edit``: argument handling, one-line errors, and the menu hook ``open_editor``."""
 
 import pygame
-import pytest
 
 from game.sim.level import default_levels_dir
 from game.app.editor import main as editor_main, open_editor

@@ -12,7 +12,7 @@ from game.sim import atomic_io
 from game.sim.level import load_level
 from game.app.editor import autosave
 from game.app.editor.driver import Driver
-from game.app.editor.model import ANCHOR, BLOCK, CHARACTER_REF, GOAL_REF, Ref
+from game.app.editor.model import BLOCK, CHARACTER_REF, Ref
 from game.app.editor.scene import EditorScene, new_level, resolve_save_path
 from game.app.editor.testplay import TestPlayScene
 

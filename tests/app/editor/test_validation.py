@@ -9,7 +9,7 @@ from hypothesis import example, given, settings, strategies as st
 from game.sim.input import Stroke
 from game.sim.level import Anchor, Block
 from game.sim.rope_maker import GRAB_RADIUS, RopeRefused, make_rope
-from game.app.editor.model import ANCHOR, BLOCK, CHARACTER_REF, GOAL_REF, AddAnchor, AddBlock, Ref, SetSetting
+from game.app.editor.model import ANCHOR, BLOCK, CHARACTER_REF, AddAnchor, AddBlock, Ref, SetSetting
 from game.app.editor.scene import new_level
 from game.app.editor.validation import convex_overlap, hand_start, problems, reachable_anchors
 
