@@ -11,6 +11,14 @@ HANDLE = 6
 
 TOOL_LABELS = {"select": ("Select", "V"), "box": ("Box", "B"), "polygon": ("Polygon", "P"),
                "anchor": ("Anchor", "A"), "character": ("Climber", "C"), "goal": ("Goal", "O")}
+TOOL_HINTS = {
+    "select": "click to select, Shift+click to add, drag to move; drag empty space to select a box",
+    "box": "drag a rectangle for a box (a click drops a default box)",
+    "polygon": "click corners; Enter, a right click or the first corner closes the shape",
+    "anchor": "click to place an anchor; select it and drag its handle to clamp the rope's angle",
+    "character": "click where the climber starts (stand it on a block)",
+    "goal": "drag the goal zone (a click centres a default zone)",
+}
 KEY_HELP = (
     ("Ctrl+Z/Y", "undo / redo"), ("Ctrl+S", "save"), ("Ctrl+Sh+S", "save as"), ("Del", "delete"),
     ("G", "grid"), ("T", "test-play"), ("Q / E", "rotate 15"), ("[ / ]", "scale"), ("F", "free clamp"),

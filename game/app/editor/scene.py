@@ -28,7 +28,7 @@ from ..camera import Camera
 from ..render import ui
 from ..scenes.base import Scene
 from . import autosave, geometry as geo, validation
-from .layout import BOTTOM, HANDLE, LEFT, RIGHT, ROW, TOOL_LABELS, TOP
+from .layout import BOTTOM, HANDLE, LEFT, RIGHT, ROW, TOOL_HINTS, TOOL_LABELS, TOP
 from .fields import Field, level_fields, selection_fields
 from .model import (
     ANCHOR, BLOCK, CHARACTER_REF, Delete, History, Move, Ref, Rotate, Scale, SetAnchorAngle,
@@ -403,7 +403,7 @@ class EditorScene(Scene):
 
     def choose(self, tool: str) -> None:
         self.tools.choose(tool)
-        self.say(f"{TOOL_LABELS[tool][0]} tool")
+        self.say(f"{TOOL_LABELS[tool][0]} tool: {TOOL_HINTS[tool]}")
 
     def toggle_clamp(self) -> None:
         anchors = [r for r in self.selection if r.kind == ANCHOR]

@@ -52,7 +52,6 @@ def take(out: Path) -> Path:
         for corner in ((180, 300), (300, 280)):
             d.click(corner)
         d.frame([motion_event(d.screen((260, 400)), (0, 0, 0))])
-        d.scene.say("Polygon tool: click corners, Enter or a right click closes the shape")
         d.frame()
         out.parent.mkdir(parents=True, exist_ok=True)
         pygame.image.save(screen, str(out))
