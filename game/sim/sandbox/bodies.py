@@ -31,8 +31,8 @@ KINDS = ("head", "box", "pendulum", "track")
 #: neck spring: natural frequency (Hz) and damping ratio of the head on its neck
 NECK_FREQUENCY = 2.5
 NECK_DAMPING_RATIO = 0.6
-#: the head motion played by the neck: amplitude (px) and duration (s)
-HEAD_MOTION = (float(__import__("os").environ.get("AMP", 40)), float(__import__("os").environ.get("DUR", 3)))
+#: the head motion played by the neck: amplitude (px), duration (s) and tilt (rad)
+HEAD_MOTION = (20.0, 3.0, 0.08)
 FRICTION = 0.7
 
 

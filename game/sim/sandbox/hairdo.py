@@ -41,8 +41,8 @@ def hair_stroke(centre, radius: float, root_angle: float, length: float, droop: 
     return start + np.vstack((np.zeros(2), np.cumsum(steps[:-1], axis=0)))
 
 
-def hair_strokes(centre, radius: float, count: int, *, spread=(0.9, math.pi - 0.9), length=(110.0, 170.0),
-                 lean: float = float(__import__("os").environ.get("LEAN", 0.6)), seed: int = 0) -> list[np.ndarray]:
+def hair_strokes(centre, radius: float, count: int, *, spread=(0.9, math.pi - 0.9), length=(100.0, 140.0),
+                 lean: float = 0.0, seed: int = 0) -> list[np.ndarray]:
     """``count`` strokes rooted over the upper scalp (root angles within ``spread`` rad)."""
     rng = np.random.default_rng(seed)
     roots = np.linspace(spread[0], spread[1], count) + rng.uniform(-0.02, 0.02, count)

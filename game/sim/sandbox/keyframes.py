@@ -107,10 +107,9 @@ def figure_eight(width: float, height: float, period: float, tilt: float = 0.0, 
     return Motion(rows, loop=True)
 
 
-def head_turn(amplitude: float, duration: float) -> Motion:
-    """A one-shot head motion: swing left and right by ``amplitude`` px with a small tilt, then stop."""
+def head_turn(amplitude: float, duration: float, tilt: float = 0.0) -> Motion:
+    """A one-shot head motion: swing left and right by ``amplitude`` px, tilting by ``tilt`` rad, then stop."""
     d, a = duration, amplitude
-    tilt = 0.25
     rows = [
         (0.0, 0.0, 0.0, 0.0),
         (0.2 * d, -a, 0.1 * a, tilt),

@@ -32,6 +32,8 @@ MIN_LENGTH = 12.0
 RHO_S = 0.002
 #: stroke points closer than this (px) to the previous kept one are repeats
 MIN_SPACING = 0.5
+#: stiffness floor, as a fraction of the upright column's buckling stiffness (see :func:`stiffness_for`)
+FLOOR_FRACTION = 0.25
 
 ARC_RANGE = (1, 30)
 MARGIN_RANGE = (0.05, 5.0)
@@ -52,14 +54,15 @@ class StrandSettings:
         Arcs of the fitted curve (8 to 10 in the paper's animations).
     margin : float
         Stiffness over the exact stability threshold (the paper's game: 1.5);
-        below 1 the drawn rest is an unstable equilibrium.
+        below 1 the drawn rest is an unstable equilibrium (see
+        :func:`stiffness_for` for the floor under the threshold).
     damping : float
         Internal friction gamma (s): damping matrix ``gamma EI diag(l)``.
     """
 
     n_arcs: int = 10
     margin: float = 1.5
-    damping: float = 0.02
+    damping: float = 0.2
 
     def __post_init__(self) -> None:
         if isinstance(self.n_arcs, bool) or not isinstance(self.n_arcs, (int, np.integer)):
@@ -140,12 +143,27 @@ def _clean(points: np.ndarray) -> np.ndarray:
     return np.array(kept, dtype=float)
 
 
+def stiffness_for(curve: ArcCurve, margin: float, gravity) -> float:
+    """``EI = margin * max(exact threshold, FLOOR_FRACTION * upright-column stiffness)``.
+
+    The floor matters for strands leaving their body nearly sideways: their
+    exact threshold can be tiny, and a rod just above it holds its shape only
+    through an enormous natural curl whose basin no motion stays in.
+    """
+    from game.solver import rest_rod
+    from game.solver.stability import default_stiffness_floor
+
+    probe = rest_rod(curve, RHO_S, gravity, margin=1.0)
+    floor = default_stiffness_floor(curve.total_length, RHO_S * math.hypot(*gravity), 0.0)
+    return margin * max(probe.ei_min_exact, FLOOR_FRACTION * floor)
+
+
 def rest_of(curve: ArcCurve, settings: StrandSettings, gravity) -> object:
-    """The stable rod for ``curve`` with the strand's margin."""
+    """The rod resting in ``curve`` with the strand's stiffness (:func:`stiffness_for`)."""
     from game.solver import rest_rod
 
     try:
-        return rest_rod(curve, RHO_S, gravity, margin=settings.margin)
+        return rest_rod(curve, RHO_S, gravity, ei=stiffness_for(curve, settings.margin, gravity))
     except SolverInputError as error:
         raise StrandRefused(f"cannot make a strand: {error}") from None
 
