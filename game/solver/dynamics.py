@@ -454,6 +454,7 @@ def assemble(
     tip_force: np.ndarray | None = None,
     *,
     stiffness: bool = True,
+    gyroscopic: bool = True,
 ) -> Assembly:
     """Mass matrix, forces and (optionally) the stiffness of B ropes at one state.
 
@@ -467,6 +468,8 @@ def assemble(
         to the potential energy (its work is the caller's).
     stiffness : bool
         Also build ``H`` (needed by implicit steps, not by explicit evaluations).
+    gyroscopic : bool
+        Also build ``df/dq'`` of the centripetal force (zeros when False, or at rest).
     """
     q, v = state.curvatures, state.rates
     lengths = model.lengths
@@ -524,7 +527,7 @@ def assemble(
     # sigma = sigma_e + eps S(x), S = k0 I0 + k1 I1 + k2 I2 with
     # (k0, k1, k2) = (c0^2 l, 2 c0 c1 l^2, c1^2 l^3)
     c0 = w0[:, None] + np.cumsum(lengths * v, axis=1) - lengths * v
-    gyroscopic = np.zeros_like(mass)
+    matrix_g = np.zeros_like(mass)
     if np.any(c0) or np.any(v):
         geometry = (lengths, l3, eps, gate, g_eps, d, f)
         k = np.stack((c0 * c0 * lengths, 2.0 * c0 * v * l2, v * v * l3))
@@ -532,8 +535,13 @@ def assemble(
         force += rho_s[:, None] * centripetal
         sum_sigma = sigma_e.sum(axis=1)
         moment_sigma = rho_x_sigma_e.sum(axis=1)
-        # its derivative in the rates (linear in k): dk/dv_j is (2 c0 l, 2 c1 l^2, 0) l_j
+    else:
+        sum_sigma = np.zeros(q.shape[0], dtype=complex)
+        moment_sigma = np.zeros(q.shape[0])
+    if gyroscopic and (np.any(c0) or np.any(v)):
+        # the derivative in the rates (linear in k): dk/dv_j is (2 c0 l, 2 c1 l^2, 0) l_j
         # on the elements beyond j and (0, 2 c0 l^2, 2 c1 l^3) on element j
+        geometry = (lengths, l3, eps, gate, g_eps, d, f)
         beyond_j = np.where(_upper(model.n_arcs)[None], lengths[:, :, None], 0.0)  # (B, j, e)
         dk = np.zeros((3, *beyond_j.shape))
         dk[0] = beyond_j * (2.0 * c0 * lengths)[:, None, :]
@@ -541,10 +549,7 @@ def assemble(
         dk[1][:, index, index] += 2.0 * c0 * l2
         dk[2][:, index, index] = 2.0 * v * l3
         wide = tuple(part[:, None] for part in geometry[:-1]) + (f[:, None],)
-        gyroscopic = rho_s[:, None, None] * np.swapaxes(_swept_force(dk, wide)[0], 1, 2)
-    else:
-        sum_sigma = np.zeros(q.shape[0], dtype=complex)
-        moment_sigma = np.zeros(q.shape[0])
+        matrix_g = rho_s[:, None, None] * np.swapaxes(_swept_force(dk, wide)[0], 1, 2)
 
     damping = np.zeros_like(mass)
     damping[:, index, index] = model.damping[:, None] * ei_l
@@ -570,7 +575,7 @@ def assemble(
         mass=mass,
         force=force,
         damping=damping,
-        gyroscopic=gyroscopic,
+        gyroscopic=matrix_g,
         stiffness=hessian,
         tip_jacobian=np.stack((tip_jac.real, tip_jac.imag), axis=1),
         tip_offset=_pairs(tip),

@@ -107,12 +107,14 @@ def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     (symplectic Euler on ``x'' = lambda x``: ``dE = -h^2 lambda (lambda x^2 + v1^2) / 2``).
     So negative eigenvalues of ``H x = lambda M x`` are set to zero, in the
     M-orthogonal modes where the 1-D argument holds mode by mode. The
-    Cholesky test costs one factorization; only ropes that fail it pay the
-    eigendecomposition.
+    Cholesky test costs one factorization; only when it fails are the
+    failing ropes found (:func:`positive_definite`) and decomposed.
     """
-    falling = ~positive_definite(stiffness)
-    if not np.any(falling):
+    try:
+        np.linalg.cholesky(stiffness)
         return stiffness
+    except np.linalg.LinAlgError:
+        falling = ~positive_definite(stiffness)
     which = np.flatnonzero(falling)
     lower = np.linalg.cholesky(mass[which])
     half = np.linalg.solve(lower, stiffness[which])
@@ -142,11 +144,31 @@ def positive_definite(matrices: np.ndarray) -> np.ndarray:
     return ok
 
 
+SPIN_LIMIT = 0.02
+"""rad per step: below this bound on ``h |theta'|`` the centripetal force's
+rate derivative changes a step by less than it costs to build, and is left out."""
+
+
+def _spinning(model: RopeModel, state: RopeState, clamp: Clamp, h: float) -> bool:
+    """Whether any rope turns fast enough in one step for the gyroscopic matrix to matter."""
+    bound = np.abs(clamp.angular_velocity) + np.sum(np.abs(state.rates * model.lengths), axis=1)
+    return bool(h * np.max(bound) > SPIN_LIMIT)
+
+
 class LinearlyImplicitEuler(Integrator):
     """First order, one linear solve per step, stable for stiff ropes at game steps.
 
     Parameters
     ----------
+    rotation_limit : float
+        Largest turn (rad) of any element in one step: a step that would turn
+        one further is redone as two half steps (recursively, at most
+        ``max_halvings`` times). The linearization is only as good as the
+        step is small against the motion; a soft rope whipped by a shaken
+        clamp spins at thousands of rad/s, and at game steps its centripetal
+        terms would otherwise run away. Calm ropes never trigger it.
+    max_halvings : int
+        Depth limit of the halving (``2^max_halvings`` substeps at most).
     energy_guard : bool
         Where a rope's clamp is still and no external tip force acts, the step
         never raises its mechanical energy: the linear solve dissipates on
@@ -162,19 +184,51 @@ class LinearlyImplicitEuler(Integrator):
     name = "implicit-euler"
     order = 1
 
-    def __init__(self, energy_guard: bool = True):
+    def __init__(self, energy_guard: bool = True, rotation_limit: float = 0.5, max_halvings: int = 6):
+        if not rotation_limit > 0.0 or max_halvings < 0:
+            raise SolverInputError("implicit-euler needs rotation_limit > 0 and max_halvings >= 0")
         self.energy_guard = bool(energy_guard)
+        self.rotation_limit = float(rotation_limit)
+        self.max_halvings = int(max_halvings)
         self._cache: tuple | None = None
 
-    def _assembled(self, model, state, clamp, tip_force):
+    def _assembled(self, model, state, clamp, tip_force, spinning):
         cache = self._cache
-        if cache is not None and cache[0] is model and cache[1] is state and cache[2] is clamp and cache[3] is tip_force:
+        if (
+            cache is not None
+            and cache[0] is model
+            and cache[1] is state
+            and cache[2] is clamp
+            and cache[3] is tip_force
+            and cache[5] >= spinning
+        ):
             return cache[4]
-        return assemble(model, state, clamp, tip_force)
+        return assemble(model, state, clamp, tip_force, gyroscopic=spinning)
 
     def step(self, model, state, h, clamp, tip_force=None):
+        return self._adaptive(model, state, h, clamp, tip_force, self.max_halvings)
+
+    def _adaptive(self, model, state, h, clamp, tip_force, halvings):
+        result = self._single(model, state, h, clamp, tip_force)
+        moved = h * np.max(np.abs(result.state.rates * model.lengths))
+        if halvings == 0 or moved <= self.rotation_limit:
+            return result
+        first = self._adaptive(model, state, 0.5 * h, clamp, tip_force, halvings - 1)
+        second = self._adaptive(
+            model, first.state, 0.5 * h, lambda dt: clamp_at(clamp, 0.5 * h + dt), tip_force, halvings - 1
+        )
+        return StepResult(
+            second.state,
+            (second.state.rates - state.rates) / h,
+            result.iterations + first.iterations + second.iterations,
+            second.converged,
+            second.assembled,
+        )
+
+    def _single(self, model, state, h, clamp, tip_force):
         end = clamp_at(clamp, h)
-        parts = self._assembled(model, state, end, tip_force)
+        spinning = _spinning(model, state, end, h)
+        parts = self._assembled(model, state, end, tip_force, spinning)
         self._cache = None
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
@@ -196,7 +250,8 @@ class LinearlyImplicitEuler(Integrator):
         # round-off of an energy is a few ulps of its largest term; a gain
         # below this is noise, not the integrator
         slack = 1e-13 * np.abs(budget)
-        parts = assemble(model, new, clamp, tip_force)
+        spinning = _spinning(model, new, clamp, h)
+        parts = assemble(model, new, clamp, tip_force, gyroscopic=spinning)
         potential = potential_energy(model, new, clamp, parts)
         kinetic = kinetic_energy(model, new, clamp, parts)
         gaining = guarded & (potential + kinetic > budget + slack)
@@ -210,8 +265,9 @@ class LinearlyImplicitEuler(Integrator):
             if np.any(stuck):
                 curvatures, rates = self._shorten(model, old, new, clamp, budget + slack, stuck)
             new = RopeState(curvatures, rates)
-            parts = assemble(model, new, clamp, tip_force)
-        self._cache = (model, new, clamp, tip_force, parts)
+            spinning = _spinning(model, new, clamp, h)
+            parts = assemble(model, new, clamp, tip_force, gyroscopic=spinning)
+        self._cache = (model, new, clamp, tip_force, parts, spinning)
         return new
 
     def _shorten(self, model, old, new, clamp, limit, stuck):

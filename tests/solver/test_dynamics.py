@@ -120,6 +120,21 @@ def test_stiffness_is_the_rods_hessian_and_minus_the_force_jacobian():
     assert abs(shift - other) < 1e-12 * abs(rod.energy(q))
 
 
+def test_gyroscopic_matrix_is_the_rate_derivative_of_the_force():
+    p, c, q, v = _case(8, 5, 0.9, damping=0.0, drag=0.0)
+    model, clamp = _model(p), _clamp(c)
+    parts = assemble(model, RopeState(q[None], v[None]), clamp)
+    step = 1e-6
+    columns = []
+    for e in np.eye(5):
+        plus = assemble(model, RopeState(q[None], (v + step * e)[None]), clamp, stiffness=False).force[0]
+        minus = assemble(model, RopeState(q[None], (v - step * e)[None]), clamp, stiffness=False).force[0]
+        columns.append((plus - minus) / (2 * step))
+    fd = np.array(columns).T
+    assert np.abs(parts.gyroscopic[0] - fd).max() < 1e-7 * np.abs(fd).max()
+    assert np.abs(fd).max() > 1e-3
+
+
 def test_rest_is_an_equilibrium_to_round_off():
     curve = ArcCurve([10.0, 5.0], 1.4, [0.02, -0.05, 0.03, 0.04, -0.01], [20.0, 15.0, 25.0, 10.0, 30.0])
     rod = rest_rod(curve, 0.01, [0.0, -981.0])
