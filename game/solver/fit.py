@@ -46,6 +46,8 @@ TARGETS = 160
 LOOP_SAMPLES = 100
 #: Every how many targets are used to rank the starting curves.
 RANKING_STRIDE = 4
+#: A first start this close to the stroke (fraction of its length, rms) is refined without ranking others.
+GOOD_START = 0.005
 #: Shortest arc, as a fraction of the mean arc length L / N: shorter arcs add
 #: nothing a player can see, slow the refinement down, and stiffen the rope
 #: (the stability threshold grows as the shortest element shrinks).
@@ -144,8 +146,8 @@ def count_self_crossings(points: np.ndarray) -> int:
     return int(np.count_nonzero(straddle & straddle.T)) // 2
 
 
-def _candidates(origin, s, smooth, angles, gates, min_length, targets) -> list[ArcCurve]:
-    """Four starts for the refinement, best first by distance to the targets.
+def _candidates(origin, s, smooth, angles, gates, min_length, targets):
+    """Starts for the refinement, best first by distance to the targets (a generator).
 
     For the gates of the segmentation and for evenly spaced gates, two
     curves each: the floating-tangents reconstruction (gates matched in the
@@ -153,12 +155,23 @@ def _candidates(origin, s, smooth, angles, gates, min_length, targets) -> list[A
     turnings (``kappa_k = Delta_k / l_k``), which never distorts the lengths
     when a piece is badly matched by one arc, as happens at small N. Ranking
     costs one projection of every ``RANKING_STRIDE``-th target per candidate.
+    The first, floating tangents on the segmentation's gates, is the best in
+    three cases out of four: when it is already within ``GOOD_START`` of the
+    stroke's length it is yielded before the others are even built.
     """
-    even = np.round(np.linspace(0, len(s) - 1, len(gates))).astype(np.intp)
-    candidates = _starts(origin, s, smooth, angles, gates, min_length) + _starts(
-        origin, s, smooth, angles, even, min_length)
     coarse = targets[::RANKING_STRIDE]
-    return sorted(candidates, key=lambda curve: target_rms(curve, coarse))
+    floating, intrinsic = _starts(origin, s, smooth, angles, gates, min_length)
+    first = target_rms(floating, coarse)
+    length = float(s[-1])
+    if first <= GOOD_START * length:
+        yield floating
+    even = np.round(np.linspace(0, len(s) - 1, len(gates))).astype(np.intp)
+    others = [intrinsic, *_starts(origin, s, smooth, angles, even, min_length)]
+    ranked = sorted([(first, 0, floating)] + [(target_rms(c, coarse), k + 1, c) for k, c in enumerate(others)],
+                    key=lambda item: item[:2])
+    for _, _, curve in ranked:
+        if curve is not floating or first > GOOD_START * length:
+            yield curve
 
 
 def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
@@ -192,7 +205,8 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
     targets = resample_polyline(raw, TARGETS)
     starts = _candidates(raw[0], s, smooth, angles, gates, min_length, targets)
     if not refined:
-        return FitResult(starts[0], starts[0], gates, math.nan, 0)
+        first = next(starts)
+        return FitResult(first, first, gates, math.nan, 0)
     stroke_loops = count_self_crossings(resample_polyline(raw, LOOP_SAMPLES))
     fits = []
     for start in starts:
