@@ -119,6 +119,7 @@ class _Group:
         self.curvatures = np.zeros((0, n_arcs))
         self.rates = np.zeros((0, n_arcs))
         self.asleep = np.zeros(0, dtype=bool)
+        self.reaction = np.zeros((0, 3))
         self.model: RopeModel | None = None
         self._sub: tuple[bytes, RopeModel] | None = None
 
@@ -186,6 +187,7 @@ class StrandBank:
         group.curvatures = np.vstack((group.curvatures, rest))
         group.rates = np.vstack((group.rates, np.zeros(n)))
         group.asleep = np.append(group.asleep, False)
+        group.reaction = np.vstack((group.reaction, np.zeros(3)))
         group.rebuild()
         self.where[strand.id] = (n, len(group.ids) - 1)
 
@@ -197,7 +199,7 @@ class StrandBank:
         group = self.groups[n]
         keep = np.arange(len(group.ids)) != row
         del group.ids[row], group.rods[row], group.damping[row]
-        for name in ("body", "local_point", "local_angle", "curvatures", "rates", "asleep"):
+        for name in ("body", "local_point", "local_angle", "curvatures", "rates", "asleep", "reaction"):
             setattr(group, name, getattr(group, name)[keep])
         if not group.ids:
             del self.groups[n]
@@ -255,7 +257,7 @@ class StrandBank:
             new = self._guarded(group, index, result.state)
             group.curvatures[index] = new.curvatures
             group.rates[index] = new.rates
-            self._react(group, model, new, clamp, result.accelerations, index, motion, reactions)
+            group.reaction[index] = self._react(group, model, new, clamp, result.accelerations, index, motion)
             # theta' is piecewise linear in s with the values cumsum(l q') at the element
             # ends, so L max|cumsum(l q')| bounds every point's speed relative to the clamp
             reach_l = model.lengths.sum(axis=1)
@@ -266,6 +268,9 @@ class StrandBank:
                 rows = index[quiet]
                 group.asleep[rows] = True
                 group.rates[rows] = 0.0
+        for group in self.groups.values():
+            # a sleeping strand still weighs on its body: its last reaction stands
+            np.add.at(reactions, group.body, group.reaction)
         self.reactions = reactions
 
     def _guarded(self, group: _Group, index: np.ndarray, state: RopeState) -> RopeState:
@@ -283,18 +288,19 @@ class StrandBank:
         return RopeState(curvatures, rates)
 
     @staticmethod
-    def _react(group, model, state, clamp, accelerations, index, motion, reactions) -> None:
+    def _react(group, model, state, clamp, accelerations, index, motion) -> np.ndarray:
+        """(b, 3) what the strands at ``index`` exert on their bodies: force at the centre of gravity, torque."""
         b = group.body[index]
         on_dynamic = motion.dynamic[b]
         if not np.any(on_dynamic):
-            return
+            return np.zeros((len(index), 3))
         force, torque = clamp_reaction(model, state, clamp, accelerations)
         # the body receives -F at the clamp and -T
         r = clamp.position - motion.centre[b]
         moment = -torque - (r[:, 0] * force[:, 1] - r[:, 1] * force[:, 0])
         rows = np.stack((-force[:, 0], -force[:, 1], moment), axis=1)
         rows[~on_dynamic] = 0.0
-        np.add.at(reactions, b, rows)
+        return rows
 
     def wake(self, strand_id: int | None = None) -> None:
         """Wake one strand, or all."""
@@ -317,6 +323,7 @@ class StrandBank:
             index = np.arange(len(group.ids))
             clamp = group.clamp(still, index)
             rest = RopeState(np.stack([rod.curve.curvatures for rod in group.rods]), np.zeros_like(group.rates))
-            self._react(group, group.model, rest, clamp, np.zeros_like(group.rates), index, still, loads)
+            rows = self._react(group, group.model, rest, clamp, np.zeros_like(group.rates), index, still)
+            np.add.at(loads, group.body, rows * motion.dynamic[group.body][:, None])
         return loads
 
