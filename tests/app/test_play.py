@@ -27,7 +27,9 @@ def test_there_are_levels_to_play():
     assert len(ENTRIES) >= 1, "levels/ holds no playable level"
 
 
-def play(app, index=0):
+def play(app, entry=None):
+    """The play scene of ``entry`` (default: the first level), found by id in the app's own level list."""
+    index = 0 if entry is None else app.level_ids.index(entry.id)
     return app.reset(PlayScene(app, index))
 
 
@@ -62,11 +64,10 @@ SAME_STATE = ENTRIES[:1] + [e for e in ENTRIES[1:] if any(a.motion for a in e.le
 
 @pytest.mark.parametrize("entry", SAME_STATE, ids=lambda e: e.id)
 def test_headless_and_drawn_runs_of_the_same_events_reach_the_same_state(make_app, entry):
-    index = ENTRIES.index(entry)
     runs = []
     for drawn in (False, True):
         app = make_app(drawn)
-        scene = play(app, index)
+        scene = play(app, entry)
         runs.append(run_frames(app, scene, scripted_events(scene)))
         assert scene.world.tick == len(runs[-1])
     for tick, (a, b) in enumerate(zip(*runs)):
@@ -202,7 +203,7 @@ def finite_state(scene):
 @pytest.mark.parametrize("entry", ENTRIES, ids=lambda e: e.id)
 def test_monkey_never_raises_and_never_makes_nan(make_app, entry):
     app = make_app(False)
-    scene = play(app, ENTRIES.index(entry))
+    scene = play(app, entry)
     monkey = Monkey(scene, seed=sum(map(ord, entry.id)))
     kinds = set()
     original = scene.on_event
