@@ -268,7 +268,7 @@ def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
     return float(np.sqrt(np.mean(r[:-2] ** 2)))
 
 
-def refine(curve: ArcCurve, targets: np.ndarray, *, min_length: float = 0.0, max_iter: int = 30,
+def refine(curve: ArcCurve, targets: np.ndarray, *, min_length: float = 0.0, max_iter: int = 20,
            tol: float = 3e-6) -> RefineResult:
     """Fit all of ``curve``'s parameters to the targets, keeping its origin and N.
 
