@@ -133,14 +133,14 @@ def positive_definite(matrices: np.ndarray) -> np.ndarray:
     one failing matrix does not stop the others (numpy's raises for all).
     """
     work = np.array(matrices, dtype=float)
-    n = work.shape[-1]
     ok = np.ones(work.shape[0], dtype=bool)
-    for k in range(n):
-        pivot = work[:, k, k]
-        ok &= pivot > 0.0
-        root = np.sqrt(np.where(ok, pivot, 1.0))
-        column = work[:, k + 1 :, k] / root[:, None]
-        work[:, k + 1 :, k + 1 :] -= column[:, :, None] * column[:, None, :]
+    # failed matrices keep being eliminated (with a unit pivot) and may overflow: harmless
+    with np.errstate(over="ignore", invalid="ignore"):
+        for k in range(work.shape[-1]):
+            pivot = work[:, k, k]
+            ok &= pivot > 0.0
+            column = work[:, k + 1 :, k] / np.sqrt(np.where(ok, pivot, 1.0))[:, None]
+            work[:, k + 1 :, k + 1 :] -= column[:, :, None] * column[:, None, :]
     return ok
 
 

@@ -1,0 +1,249 @@
+"""``python -m game.bench dynamics``: work-precision of the integrators, cost per
+rope-step alone and batched, beside a pymunk chain rope.
+
+Ropes are game ropes: 300 px, an S-shaped stroke standing up from its clamp,
+gravity (0, -900) px/s^2, rhoS = 5e-4, EI = 1.5 x the exact threshold
+(``rest_rod``'s default).
+
+Tables:
+
+- work-precision: the rope pulled sideways (start curvatures 5 % off the
+  rest, at rest), undamped, clamp fixed; the error at t = 1 s is the largest
+  element angle ``max |l_i (kappa_i - kappa_ref,i)|`` (rad) against a
+  reference run of the implicit midpoint at 1/8000 s (its own error is about
+  1e-6 of the coarsest errors here); time per step is the median wall time
+  of a step over the run;
+- cost per rope-step: wall and CPU time (CPU time is blind to other
+  processes sharing the cores) of one step of the stable integrator at
+  1/60 s for N = 10, 30, 50 alone, 200 ropes of N = 10 batched
+  (:class:`~game.solver.batch.RopeBatch`, all awake; then all asleep), the
+  implicit midpoint for N = 10, and a pymunk chain of 30 bodies with pivot
+  joints and damped rotary springs stepped at the same 1/60 s; the ratio
+  column divides by the pymunk chain's time, measured in the same run.
+
+``--stress`` adds the survival table of both integrators on the clamp shaken
+at 5 Hz with amplitude L/5 (slow: minutes). The plot ``dynamics.png`` in
+``--out`` shows error against time per step.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import time
+
+import numpy as np
+
+from game.bench import report
+from game.solver.batch import RopeBatch
+from game.solver.curve import ArcCurve
+from game.solver.dynamics import Clamp, RopeModel, RopeState, energy
+from game.solver.integrators import INTEGRATORS
+from game.solver.statics import rest_rod
+
+GRAVITY = (0.0, -900.0)
+RHO_S = 5e-4
+LENGTH = 300.0
+GOALS_US = {"alone N=10": 60.0, "batched 200 x N=10": 15.0}
+
+
+def game_rod(n: int, *, factor: float | None = None, shift: float = 0.0):
+    """An S-shaped rope standing up, ``n`` arcs, stiffness ``factor`` x threshold (default 1.5)."""
+    arc = (np.arange(n) + 0.5) / n
+    curve = ArcCurve([shift, 0.0], 1.2, 2.5 / LENGTH * np.sin(2.0 * math.pi * arc), np.full(n, LENGTH / n))
+    rod = rest_rod(curve, RHO_S, GRAVITY)
+    if factor is not None:
+        rod = rest_rod(curve, RHO_S, GRAVITY, ei=factor * rod.ei_min_exact)
+    return rod
+
+
+def _trajectory(name: str, model, state, clamp, h: float, duration: float):
+    stepper = INTEGRATORS[name]()
+    steps = int(round(duration / h))
+    times = []
+    for _ in range(steps):
+        start = time.perf_counter()
+        state = stepper.step(model, state, h, clamp).state
+        times.append(time.perf_counter() - start)
+    return state, float(np.median(times))
+
+
+def work_precision(quick: bool):
+    rod = game_rod(10)
+    model, clamp = RopeModel.from_rods([rod]), Clamp.of_rods([rod])
+    rest = RopeState.at_rest([rod])
+    start = RopeState(rest.curvatures * 1.05, np.zeros_like(rest.curvatures))
+    reference, _ = _trajectory("midpoint", model, start, clamp, 1.0 / (2000.0 if quick else 8000.0), 1.0)
+    steps = [30, 60, 120] if quick else [30, 60, 120, 240, 480, 960]
+    rows, points = [], {}
+    for name in report.progress(sorted(INTEGRATORS), "work-precision"):
+        for rate in steps:
+            final, per_step = _trajectory(name, model, start, clamp, 1.0 / rate, 1.0)
+            error = float(np.max(np.abs((final.curvatures - reference.curvatures) * model.lengths)))
+            drift = float(energy(model, final, clamp)[0] - energy(model, start, clamp)[0])
+            excess = float(energy(model, start, clamp)[0] - energy(model, rest, clamp)[0])
+            rows.append([name, f"1/{rate}", error, per_step * 1e6, drift / excess])
+            points.setdefault(name, []).append((per_step, error))
+    report.print_table(["integrator", "h (s)", "error at 1 s (rad)", "time/step (us)", "energy change / energy put in"], rows)
+    return points
+
+
+def _cost(function, repeat: int) -> tuple[float, float]:
+    wall = report.median_time(function, repeat=repeat)
+    function()
+    cpu = []
+    for _ in range(repeat):
+        start = time.thread_time()
+        function()
+        cpu.append(time.thread_time() - start)
+    return wall, float(np.median(cpu))
+
+
+def _single(name: str, n: int):
+    rod = game_rod(n)
+    model, clamp = RopeModel.from_rods([rod]), Clamp.of_rods([rod])
+    rest = RopeState.at_rest([rod])
+    box = {"state": RopeState(rest.curvatures * 1.05, rest.rates)}
+    stepper = INTEGRATORS[name]()
+
+    def step():
+        box["state"] = stepper.step(model, box["state"], 1.0 / 60.0, clamp).state
+
+    return step
+
+
+def _batched(count: int, asleep: bool):
+    rods = [game_rod(10, shift=5.0 * k) for k in range(count)]
+    batch = RopeBatch(rods, sleep=asleep, sleep_steps=1)
+    if not asleep:
+        for k, rod in enumerate(rods):
+            batch.set_state(k, rod.curve.curvatures * 1.05)
+    else:
+        batch.step(1.0 / 60.0)
+        batch.step(1.0 / 60.0)
+        assert not np.any(batch.awake)
+    return lambda: batch.step(1.0 / 60.0)
+
+
+def _pymunk_chain(bodies: int = 30):
+    import pymunk
+
+    space = pymunk.Space()
+    space.gravity = GRAVITY
+    segment = LENGTH / bodies
+    mass = RHO_S * segment
+    previous = space.static_body
+    anchor = (0.0, 0.0)
+    for k in range(bodies):
+        body = pymunk.Body(mass, pymunk.moment_for_segment(mass, (0, 0), (segment, 0), 1.0))
+        body.position = (math.cos(1.2) * segment * (k + 0.5), math.sin(1.2) * segment * (k + 0.5))
+        body.angle = 1.2
+        space.add(body, pymunk.PivotJoint(previous, body, anchor))
+        space.add(pymunk.DampedRotarySpring(previous, body, 0.0 if k else 1.2, 5e3, 0.0))
+        previous = body
+        anchor = (body.position.x + math.cos(1.2) * segment / 2, body.position.y + math.sin(1.2) * segment / 2)
+    return lambda: space.step(1.0 / 60.0)
+
+
+def cost_table(quick: bool):
+    repeat = 20 if quick else 200
+    chain_wall, chain_cpu = _cost(_pymunk_chain(), repeat)
+    cases = [
+        ("implicit-euler, N=10 alone", _single("implicit-euler", 10), 1, "alone N=10"),
+        ("implicit-euler, N=30 alone", _single("implicit-euler", 30), 1, None),
+        ("implicit-euler, N=50 alone", _single("implicit-euler", 50), 1, None),
+        ("midpoint, N=10 alone", _single("midpoint", 10), 1, None),
+        ("implicit-euler, 200 x N=10 batched", _batched(200, False), 200, "batched 200 x N=10"),
+        ("200 x N=10 batched, all asleep", _batched(200, True), 200, None),
+    ]
+    rows = []
+    for label, function, ropes, goal in report.progress(cases, "cost"):
+        wall, cpu = _cost(function, max(5, repeat // (10 if ropes > 1 else 1)))
+        per_wall, per_cpu = wall / ropes * 1e6, cpu / ropes * 1e6
+        rows.append([label, per_wall, per_cpu, GOALS_US.get(goal, "-"), per_wall / (chain_wall * 1e6)])
+    rows.append(["pymunk chain, 30 bodies, pivots + rotary springs", chain_wall * 1e6, chain_cpu * 1e6, "-", 1.0])
+    report.print_table(["case (h = 1/60 s)", "wall us / rope-step", "CPU us / rope-step", "goal (us)", "ratio to pymunk"], rows)
+
+
+def stress_table(quick: bool):
+    """Survival of both integrators on a clamp shaken at 5 Hz, amplitude L/5, for 10 s."""
+    factors = (1.01, 10.0, 1e4)
+    sizes = (1, 10) if quick else (1, 5, 20, 50)
+    rates = (30, 240) if quick else (30, 60, 240, 1000)
+    rows = []
+    for name in sorted(INTEGRATORS):
+        for n in report.progress(sizes, f"stress {name}"):
+            rods = [game_rod(n, factor=f) for f in factors]
+            model = RopeModel.from_rods(rods)
+            for rate in rates:
+                h = 1.0 / rate
+                verdict, seconds = _shake(name, model, RopeState.at_rest(rods), h, 2.0 if quick else 10.0)
+                rows.append([name, n, f"1/{rate}", *verdict, seconds])
+    report.print_table(["integrator", "N", "h (s)", *[f"EI {f:g} x min" for f in factors], "wall s"], rows)
+
+
+def _shake(name, model, state, h, duration):
+    stepper = INTEGRATORS[name]()
+    w, amplitude = 2.0 * math.pi * 5.0, LENGTH / 5.0
+    count = model.n_ropes
+
+    def clamp_at(t):
+        x, v, a = amplitude * math.sin(w * t), amplitude * w * math.cos(w * t), -amplitude * w * w * math.sin(w * t)
+        return Clamp(
+            np.tile([x, 0.0], (count, 1)), np.full(count, 0.0), np.tile([v, 0.0], (count, 1)), np.zeros(count),
+            np.tile([a, 0.0], (count, 1)), np.zeros(count),
+        )
+
+    alive = np.ones(count, dtype=bool)
+    start = time.perf_counter()
+    for k in range(int(round(duration / h))):
+        t = k * h
+        result = stepper.step(model, state, h, lambda dt, t=t: clamp_at(t + dt))
+        state = result.state
+        finite = np.all(np.isfinite(state.curvatures), axis=1) & np.all(np.isfinite(state.rates), axis=1)
+        # an element turning more than 100 rad (16 loops) is a blow-up, not a rope
+        alive &= finite & (np.max(np.abs(np.nan_to_num(state.curvatures, nan=1e300) * model.lengths), axis=1) < 100.0)
+        alive &= np.asarray(result.converged, dtype=bool)
+        if not np.any(alive):
+            break
+        if time.perf_counter() - start > 120.0:
+            return ["timeout"] * count, time.perf_counter() - start
+        if not np.all(alive):
+            state = RopeState(np.where(alive[:, None], state.curvatures, 0.0), np.where(alive[:, None], state.rates, 0.0))
+    return ["ok" if a else "fails" for a in alive], time.perf_counter() - start
+
+
+def plot(points, out_dir: str) -> None:
+    plt = report.pyplot()
+    if plt is None:
+        return
+    figure, axes = plt.subplots(figsize=(6, 4.5))
+    for name, pairs in points.items():
+        times, errors = zip(*pairs)
+        axes.loglog(np.array(times) * 1e6, errors, "o-", label=f"{name} (order {INTEGRATORS[name].order})")
+    axes.set_xlabel("time per step (us)")
+    axes.set_ylabel("error at t = 1 s (rad)")
+    axes.set_title("work-precision, N = 10 game rope, h = 1/30 .. 1/960 s")
+    axes.grid(True, which="both", alpha=0.3)
+    axes.legend()
+    path = report.plot_path(out_dir, "dynamics.png")
+    figure.tight_layout()
+    figure.savefig(path, dpi=120)
+    print(f"\nplot: {path}")
+
+
+def main(argv: list[str]) -> int:
+    parser = argparse.ArgumentParser(prog="python -m game.bench dynamics", description=__doc__.splitlines()[0])
+    parser.add_argument("--out", default=report.DEFAULT_OUT, help="folder for the plot")
+    parser.add_argument("--quick", action="store_true", help="smoke test: fewer steps and repeats")
+    parser.add_argument("--stress", action="store_true", help="also the shaken-clamp survival table (slow)")
+    args = parser.parse_args(argv)
+    print("## work-precision (N = 10, undamped, fixed clamp)\n")
+    points = work_precision(args.quick)
+    print("\n## cost per rope-step\n")
+    cost_table(args.quick)
+    if args.stress:
+        print("\n## stress: clamp shaken at 5 Hz, amplitude L/5\n")
+        stress_table(args.quick)
+    plot(points, args.out)
+    return 0
