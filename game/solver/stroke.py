@@ -19,11 +19,12 @@ smoothing spline:
   (mirroring would force the end curvature to zero).
 - Uneven sampling and repeated samples do not bias it: it regresses on the
   polyline's arclength measure (the even resampling), not on sample counts.
-- The bandwidth can vary along the stroke: it is the larger of a noise floor
-  in pixels (integer rounding and hand jitter) and a fraction of the local raw
-  spacing, so a sparse fast stroke is rounded over its corners while a dense
-  slow one keeps its detail. A global smoothing spline would need one penalty
-  for both, and a banded solver numpy does not provide.
+- The bandwidth can vary along the stroke: it is the largest of a noise floor
+  in pixels (integer rounding), a multiple of the jitter estimated from the
+  raw points' third differences, and a fraction of the local raw spacing, so
+  a sparse fast stroke is rounded over its corners while a dense slow one
+  keeps its detail. A global smoothing spline would need one penalty for
+  both, and a banded solver numpy does not provide.
 - It is one batched 4 x 4 solve per sample, all vectorized: well under a
   millisecond for a few hundred samples.
 
@@ -158,7 +159,7 @@ def resample_polyline(points: np.ndarray, count: int) -> np.ndarray:
     return np.stack([np.interp(t, s, points[:, k]) for k in range(2)], axis=-1)
 
 
-def _local_bandwidth(raw: np.ndarray, s_raw: np.ndarray, s: np.ndarray, floor: float) -> np.ndarray:
+def _local_bandwidth(s_raw: np.ndarray, s: np.ndarray, floor: float) -> np.ndarray:
     """Bandwidth at each fine sample: the noise floor or a fraction of the local raw spacing."""
     spacing = np.diff(s_raw)
     # the wider of a segment and its neighbours, so h does not jump inside a window
@@ -254,7 +255,7 @@ def prepare_stroke(points, *, noise_px: float = NOISE_FLOOR_PX, samples: int | N
     xy = np.stack([np.interp(s, s_raw, raw[:, k]) for k in range(2)], axis=-1)
     floor = max(noise_px, 2.0 * ds)
     noise_h = min(NOISE_SIGMAS * _noise_sigma(raw), NOISE_CAP * floor)
-    h = np.maximum(_local_bandwidth(raw, s_raw, s, floor), noise_h)
+    h = np.maximum(_local_bandwidth(s_raw, s, floor), noise_h)
     # very sparse strokes (two points far apart) would ask for huge windows: cap them
     h = np.minimum(h, MAX_HALF_WINDOW * ds / WINDOW_SIGMAS)
     position, d1, d2 = _local_cubic(s, xy, h, ds)
