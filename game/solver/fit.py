@@ -114,7 +114,7 @@ def check_arcs(n_arcs, prepared: PreparedStroke) -> int:
     if n > capacity:
         raise SolverInputError(
             f"{n} arcs is more than this stroke can carry: at most {capacity} for its "
-            f"length of {prepared.raw_length:.4g} (one arc per {MIN_ARC_LENGTH:g})"
+            f"length of {prepared.raw_length:.4g} px (one arc per {MIN_ARC_LENGTH:g} px)"
         )
     return n
 
@@ -185,7 +185,8 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
         Number of arcs N, ``1 <= N <= max_arcs(points)``.
     refined : bool
         Run the refinement against the whole stroke (default). Without it the
-        result is the floating-tangents reconstruction from the segmentation.
+        result is the best starting curve (see :func:`_candidates`), usually
+        the floating-tangents reconstruction on the segmentation's gates.
 
     Returns
     -------
