@@ -1,11 +1,11 @@
 """A stroke on or near a body's outline becomes a strand clamped to that body.
 
 The stroke must start within :data:`SNAP_RADIUS` of a body's outline (inside or
-outside). The clamp point is the nearest outline point; the stroke points
-still inside the body are dropped and the clamp point put first; the curve of
-exactly ``n_arcs`` arcs from :func:`game.solver.fit_arcs` is moved onto the
-clamp point, keeping its fitted starting tangent (the stroke's starting
-tangent, smoothed), which becomes the clamp angle in the body's frame. The
+outside). The clamp point is the outline point nearest to the stroke's start;
+the stroke points still inside the body are dropped and the rest is
+translated onto the clamp point, so the curve of exactly ``n_arcs`` arcs from
+:func:`game.solver.fit_arcs` starts there at the stroke's starting tangent
+(smoothed by the fit), which becomes the clamp angle in the body's frame. The
 stable rod comes from :func:`game.solver.rest_rod` with the strand's
 stiffness margin over the exact threshold: at rest, and with the body at the
 pose it had when the strand was drawn, the strand lies exactly on its curve.
@@ -180,7 +180,10 @@ def fit_strand(stroke: np.ndarray, settings: StrandSettings) -> ArcCurve:
 
 
 def prepare_stroke(points, clamp_point, inside) -> np.ndarray:
-    """The stroke from the clamp point on: points still inside the body dropped.
+    """The stroke moved onto the clamp point: points still inside the body dropped.
+
+    The stroke is translated (not bent) so that its first point outside the
+    body lands on ``clamp_point``: its starting tangent is kept as drawn.
 
     Parameters
     ----------
@@ -193,8 +196,7 @@ def prepare_stroke(points, clamp_point, inside) -> np.ndarray:
     if not outside:
         raise StrandRefused("the stroke never leaves the body")
     rest = p[outside[0]:]
-    rest = rest[np.linalg.norm(rest - clamp_point, axis=1) > MIN_SPACING]
-    stroke = _clean(np.vstack((np.asarray(clamp_point, dtype=float)[None], rest)))
+    stroke = _clean(rest - rest[0] + np.asarray(clamp_point, dtype=float))
     if len(stroke) < 3 or float(np.sum(np.linalg.norm(np.diff(stroke, axis=0), axis=1))) < MIN_LENGTH:
         raise StrandRefused("the strand is too short")
     return stroke
