@@ -137,3 +137,36 @@ def test_arc_moment_matches_the_series_module():
 
     turn = np.concatenate((np.linspace(-7, 7, 201), [1e-12, -1e-7, 0.4999, 0.5, 0.5001]))
     assert np.allclose(refine_module._moment(turn), psi(1j * turn, 1), rtol=1e-14, atol=1e-15)
+
+
+def _crossings_by_loops(points):
+    def side(o, a, b):
+        return (a[0] - o[0]) * (b[1] - o[1]) - (a[1] - o[1]) * (b[0] - o[0])
+
+    count = 0
+    for i in range(len(points) - 1):
+        for j in range(i + 2, len(points) - 1):
+            a, b, c, d = points[i], points[i + 1], points[j], points[j + 1]
+            if side(a, b, c) * side(a, b, d) < 0 and side(c, d, a) * side(c, d, b) < 0:
+                count += 1
+    return count
+
+
+@pytest.mark.parametrize("seed", range(5))
+def test_self_crossing_count_matches_the_pairwise_definition(seed):
+    from game.solver.fit import count_self_crossings
+
+    points = np.random.default_rng(seed).normal(size=(25, 2))
+    assert count_self_crossings(points) == _crossings_by_loops(points)
+    t = np.linspace(-0.1, 0.6, 200)  # through the centre twice, never at a sample
+    figure_eight = np.stack((np.sin(2 * math.pi * t), np.sin(4 * math.pi * t)), axis=-1)
+    assert count_self_crossings(figure_eight) == 1
+
+
+def test_a_prepared_stroke_fits_exactly_like_its_raw_points():
+    from game.solver.stroke import prepare_stroke
+
+    points = np.round(KNOWN["five arcs"].sample(150))
+    prepared = prepare_stroke(points)
+    for n in (3, 9):
+        assert fit_stroke(prepared, n).curve == fit_stroke(points, n).curve
