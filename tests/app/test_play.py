@@ -2,6 +2,7 @@
 
 import math
 import os
+import pathlib
 
 import numpy as np
 import pygame
@@ -17,6 +18,7 @@ from game.app.screenshots import loop_stroke, mouse_events
 from .conftest import FRAME, click, key, motion, wheel
 
 ENTRIES = [e for e in load_entries() if e.level is not None]
+REPLAYS = pathlib.Path(__file__).resolve().parents[1] / "replays"
 #: frames per level of the monkey run. The issue asks for 5000 (SPRINGLINE_MONKEY_FRAMES=5000); the
 #: default run does 1000, because a tick with a held rope costs the world 3-4 ms of CPU here, so
 #: 5000 frames at all nine levels take about three minutes
@@ -214,3 +216,24 @@ def test_monkey_never_raises_and_never_makes_nan(make_app, entry):
             pytest.fail(f"the monkey left the level at frame {frame}")
         assert finite_state(scene), f"non-finite state at frame {frame}"
     assert "rope_made" in kinds, f"the monkey made no rope: {kinds}"
+
+
+def test_winning_level_one_saves_the_best_time_and_offers_the_next_level(make_app):
+    from game.sim.replay import load_replay
+
+    from game.app.scenes.result import ResultScene
+
+    app = make_app(False)
+    scene = play(app)
+    replays = [load_replay(p) for p in sorted(REPLAYS.glob("*.json"))]
+    replay = next(r for r in replays if r.level_file == scene.entry.path.name)
+    input_at = replay.tick_inputs()
+    for tick in range(replay.ticks):
+        scene.step_with(input_at(tick))
+    assert replay.outcome == "won" and scene.world.outcome == "won"
+    assert isinstance(app.scenes.top, ResultScene) and app.scenes.top.won
+    saved = __import__("game.app.progress", fromlist=["load"]).load(app.progress_path).progress
+    assert saved.best_ticks == {scene.entry.id: app.scenes.top.ticks}
+    assert 0 < app.scenes.top.ticks <= replay.ticks
+    app.frame([key(pygame.K_n)], FRAME)
+    assert isinstance(app.scenes.top, PlayScene) and app.scenes.top.index == 1

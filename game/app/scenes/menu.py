@@ -18,11 +18,15 @@ class MenuItem:
 
 
 class Menu:
-    """Buttons centred on ``center``; Up/Down/Enter, the mouse, or each item's hot key."""
+    """Buttons centred on ``center``; Up/Down/Enter, the mouse, or each item's hot key.
+
+    ``assets``, when given, plays the click sound on every choice.
+    """
 
     WIDTH, HEIGHT, GAP = 300, 56, 14
 
-    def __init__(self, items: list[MenuItem]) -> None:
+    def __init__(self, items: list[MenuItem], assets=None) -> None:
+        self.assets = assets
         self.items = items
         self.selected = 0
         self.center = (640, 400)
@@ -47,11 +51,11 @@ class Menu:
                 self.selected = (self.selected + 1) % len(self.items)
                 return True
             if event.key in (pygame.K_RETURN, pygame.K_KP_ENTER):
-                self.items[self.selected].action()
+                self.choose(self.items[self.selected])
                 return True
             for item in self.items:
                 if item.key is not None and event.key == item.key:
-                    item.action()
+                    self.choose(item)
                     return True
         elif event.type == pygame.MOUSEMOTION:
             for index, rect in enumerate(self.rects()):
@@ -61,9 +65,14 @@ class Menu:
             for index, rect in enumerate(self.rects()):
                 if rect.collidepoint(event.pos):
                     self.selected = index
-                    self.items[index].action()
+                    self.choose(self.items[index])
                     return True
         return False
+
+    def choose(self, item: MenuItem) -> None:
+        if self.assets is not None:
+            self.assets.play("click")
+        item.action()
 
     def draw(self, surface, assets) -> None:
         for index, (item, rect) in enumerate(zip(self.items, self.rects())):

@@ -23,7 +23,7 @@ class PauseScene(Scene):
             MenuItem("Help", self.help, pygame.K_h),
             MenuItem("Levels", self.levels, pygame.K_l),
             MenuItem("Title", self.title, pygame.K_q),
-        ])
+        ], app.assets)
 
     def resize(self, size) -> None:
         self.menu.center = (size[0] // 2, size[1] // 2 + 30)

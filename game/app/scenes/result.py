@@ -27,7 +27,7 @@ class ResultScene(Scene):
         if won and self.next_index() is not None:
             items.append(MenuItem("Next level", self.next_level, pygame.K_n))
         items += [MenuItem("Retry", self.retry, pygame.K_r), MenuItem("Levels", self.levels, pygame.K_l)]
-        self.menu = Menu(items)
+        self.menu = Menu(items, app.assets)
 
     def next_index(self) -> int | None:
         for index in range(self.play.index + 1, len(self.app.levels)):

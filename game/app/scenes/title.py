@@ -26,7 +26,7 @@ class TitleScene(Scene):
             MenuItem("Levels", self.levels, pygame.K_l),
             MenuItem("Help", self.help, pygame.K_h),
             MenuItem("Quit", app.quit, pygame.K_q),
-        ])
+        ], app.assets)
 
     def play(self) -> None:
         from .play import PlayScene
