@@ -190,7 +190,7 @@ class World:
             events += phase_events
         h = TICK / SUBSTEPS
         walk = tick_input.walk if self.rules.grip else 0
-        self._snapped: list[int] = []
+        self._snapped = []
         for _ in range(SUBSTEPS):
             self._substep(h, walk)
         events += [

@@ -76,13 +76,24 @@ def _copy(world: World) -> World:
     return copy.deepcopy(world, {id(world.level): world.level})
 
 
-def search(path: pathlib.Path, straight: bool, budget: float):
+class BudgetExceeded(RuntimeError):
+    """The search ran out of time before trying every candidate."""
+
+
+def search(path: pathlib.Path, straight: bool, budget: float, *, let_go_after=LET_GO_AFTER):
+    """The first winning replay and its candidate, or None when no candidate wins.
+
+    Raises
+    ------
+    BudgetExceeded
+        When ``budget`` seconds pass before every candidate was tried.
+    """
     level = load_level(path)
     started = time.time()
     probe = World(level)
     for (anchor, stroke), (walk, direction) in itertools.product(list(strokes(level, probe, straight)), list(plans())):
         if time.time() - started > budget:
-            return None
+            raise BudgetExceeded(f"{path.name}: search budget of {budget:.0f} s spent")
         world = World(level)
         event = world.step(inputs_for(stroke, walk, direction, -1, -1)(0))[0]
         if event.kind != "rope_made":
@@ -94,7 +105,7 @@ def search(path: pathlib.Path, straight: bool, budget: float):
             continue
         world.step(TickInput(pressed=frozenset({"action"})))
         tick = release + 1
-        for after in LET_GO_AFTER:
+        for after in let_go_after:
             while tick < release + after:
                 world.step()
                 tick += 1
@@ -148,7 +159,11 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--straight", action="store_true", help="straight ropes only; report whether any wins")
     parser.add_argument("--budget", type=float, default=900.0, help="seconds of search at most")
     args = parser.parse_args(argv)
-    found = search(args.level, args.straight, args.budget)
+    try:
+        found = search(args.level, args.straight, args.budget)
+    except BudgetExceeded as error:
+        print(error)
+        return 1
     if found is None:
         print(f"{args.level.name}: no winning input found" + (" with a straight rope" if args.straight else ""))
         return 1

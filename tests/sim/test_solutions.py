@@ -57,17 +57,24 @@ def test_every_level_has_a_solution_replay():
 
 
 def _play_here(path):
+    """This process's result, and the largest tip-to-hand distance (px) while a rope was held."""
     if path.name not in _HERE:
         replay = load_replay(path)
-        _HERE[path.name] = play(replay, find_level(replay))
+        gaps = [0.0]
+
+        def watch(world):
+            gaps.extend(link.error() for link in world.links.values())
+
+        _HERE[path.name] = (play(replay, find_level(replay), on_tick=watch), max(gaps))
     return _HERE[path.name]
 
 
 @pytest.mark.parametrize("path", REPLAYS, ids=[p.name for p in REPLAYS])
 def test_solution_wins_and_verifies(path, other_process):
     assert load_replay(path).outcome == "won"
-    result = _play_here(path)
+    result, gap = _play_here(path)
     assert result.ok and result.outcome == "won", result.reason
+    assert gap < 1.0, f"the rope's tip left the hand by {gap:.2f} px"
 
 
 def test_another_process_ends_in_the_same_states(other_process):
@@ -77,10 +84,29 @@ def test_another_process_ends_in_the_same_states(other_process):
     assert [pathlib.Path(line["file"]).name for line in lines] == [p.name for p in REPLAYS]
     for path, line in zip(REPLAYS, lines):
         assert line["ok"] and line["outcome"] == "won"
-        assert line["hash"] == _play_here(path).state_hash
+        assert line["hash"] == _play_here(path)[0].state_hash
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", LOOP_LEVELS)
 def test_a_straight_rope_cannot_win_a_loop_level(name):
-    assert search(ROOT / "levels" / name, straight=True, budget=600.0) is None
+    # every walk and direction of the search, letting go every 6 ticks for 1.5 s
+    assert search(ROOT / "levels" / name, straight=True, budget=1800.0, let_go_after=range(4, 94, 6)) is None
+
+
+def test_a_replay_travels_rounding_differences_stay_within_tolerance():
+    # Another processor rounds differently: stand in for it by nudging the
+    # state by a few ulps early on. Hashes then differ, the states do not.
+    path = ROOT / "tests" / "replays" / "01_first_swing.replay.json"
+    replay = load_replay(path)
+
+    def nudge(world):
+        if world.tick == 3:
+            for rope in world.ropes.values():
+                rope.reset(rope.curvatures * (1.0 + 1e-13), rope.rates)
+            x, y = world.character.position
+            world.character.position = (x + 1e-9, y)
+
+    result = play(replay, find_level(replay), on_tick=nudge)
+    assert not result.exact and result.first_hash_mismatch is not None
+    assert result.ok and result.outcome == "won", result.reason
