@@ -41,7 +41,7 @@ def hair_stroke(centre, radius: float, root_angle: float, length: float, droop: 
     return start + np.vstack((np.zeros(2), np.cumsum(steps[:-1], axis=0)))
 
 
-def hair_strokes(centre, radius: float, count: int, *, spread=(0.9, math.pi - 0.9), length=(100.0, 140.0),
+def hair_strokes(centre, radius: float, count: int, *, spread=(0.9, math.pi - 0.9), length=(130.0, 180.0),
                  lean: float = 0.0, seed: int = 0) -> list[np.ndarray]:
     """``count`` strokes rooted over the upper scalp (root angles within ``spread`` rad)."""
     rng = np.random.default_rng(seed)

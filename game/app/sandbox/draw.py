@@ -1,0 +1,129 @@
+"""Drawing the sandbox: never changes it; every strand group is mapped to the screen in one array operation.
+
+Strands are tapered strips (:func:`game.app.render.strip.draw_strip`); on the
+head they are hair, thin and dark, elsewhere ropes, thicker. A strand whose
+bounding box misses the screen is not drawn at all.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pygame
+
+from game.sim.sandbox.sandbox import FLOOR_Y
+
+from ..camera import Camera
+from ..render import ui
+from ..render.strip import draw_dashed, draw_strip
+
+HAIR = (70, 44, 30)
+HAIR_WIDTH = (3.2, 0.9)
+ROPE = (52, 36, 40)
+ROPE_WIDTH = (7.0, 2.5)
+SELECTED = ui.ACCENT
+GHOST = (255, 255, 255)
+SKIN = (250, 206, 170)
+SKIN_SHADE = (226, 170, 136)
+BOX = ((120, 170, 220), (240, 170, 90), (150, 200, 120))
+TRACK = (170, 120, 200)
+METAL = (90, 90, 110)
+FLOOR = (96, 150, 80)
+#: points per arc drawn (3 per arc keeps 10-arc strands smooth on screen)
+PER_ARC = 3
+
+
+def visible(points: np.ndarray, size, pad: float = 8.0) -> np.ndarray:
+    """(B,) bool: strands (B, k, 2) in screen px whose bounding box meets the screen."""
+    low, high = points.min(axis=1), points.max(axis=1)
+    w, h = size
+    return (high[:, 0] >= -pad) & (low[:, 0] <= w + pad) & (high[:, 1] >= -pad) & (low[:, 1] <= h + pad)
+
+
+def draw_strands(surface, camera: Camera, sandbox, *, ghosts: bool = False, selected: int | None = None) -> int:
+    """Every strand (and its rest ghost); returns how many were drawn."""
+    size = surface.get_size()
+    scale = camera.scale
+    heads = {i for i, b in enumerate(sandbox.bodies) if b.spec.kind == "head"}
+    drawn = 0
+    if ghosts:
+        for view in sandbox.strand_views(PER_ARC, rest=True):
+            screen = camera.to_screen(view.points)
+            for k in np.flatnonzero(visible(screen, size)):
+                draw_dashed(surface, GHOST, screen[k], max(1, int(round(1.5 * scale))), 2)
+    for view in sandbox.strand_views(PER_ARC):
+        screen = camera.to_screen(view.points)
+        for k in np.flatnonzero(visible(screen, size)):
+            hair = int(view.bodies[k]) in heads
+            width = HAIR_WIDTH if hair else ROPE_WIDTH
+            colour = SELECTED if view.ids[k] == selected else (HAIR if hair else ROPE)
+            draw_strip(surface, colour, screen[k], width[0] * scale, width[1] * scale)
+            drawn += 1
+    return drawn
+
+
+def _polygon(shape, body) -> list[tuple[float, float]]:
+    return [tuple(body.local_to_world(v)) for v in shape.get_vertices()]
+
+
+def draw_floor(surface, camera: Camera) -> None:
+    w, h = surface.get_size()
+    top = camera.point((0.0, FLOOR_Y))[1]
+    pygame.draw.rect(surface, FLOOR, pygame.Rect(0, top, w, max(0, h - top)))
+    pygame.draw.line(surface, ui.INK, (0, top), (w, top), 3)
+
+
+def draw_bodies(surface, camera: Camera, sandbox, time: float) -> None:
+    """Heads (with faces), boxes, pendulums (rod and pivot), tracks (their path)."""
+    scale = camera.scale
+    boxes = 0
+    for built in sandbox.bodies:
+        spec, body = built.spec, built.body
+        if spec.kind == "head":
+            draw_head(surface, camera, body, spec.radius)
+        elif spec.kind in ("box", "track"):
+            if spec.kind == "track" and spec.motion is not None:
+                times = np.linspace(0.0, spec.motion.duration, 64)
+                path = np.array([spec.motion.offset(t)[:2] for t in times]) + spec.position
+                draw_dashed(surface, TRACK, camera.to_screen(path), max(1, int(2 * scale)), 2)
+            colour = TRACK if spec.kind == "track" else BOX[boxes % len(BOX)]
+            boxes += spec.kind == "box"
+            points = camera.to_screen(np.array(_polygon(built.shapes[0], body))).tolist()
+            pygame.draw.polygon(surface, colour, points)
+            pygame.draw.polygon(surface, ui.INK, points, max(2, int(3 * scale)))
+        elif spec.kind == "pendulum":
+            pivot = camera.point(spec.pivot)
+            bob = camera.point((body.position.x, body.position.y))
+            pygame.draw.line(surface, METAL, pivot, bob, max(2, int(4 * scale)))
+            pygame.draw.circle(surface, ui.INK, pivot, max(4, int(7 * scale)))
+            radius = int(camera.length(spec.radius))
+            pygame.draw.circle(surface, (230, 90, 90), bob, radius)
+            pygame.draw.circle(surface, ui.INK, bob, radius, max(2, int(3 * scale)))
+
+
+def draw_head(surface, camera: Camera, body, radius: float) -> None:
+    """A round head with a face that turns with the body."""
+    centre = np.array((body.position.x, body.position.y))
+    angle = body.angle
+    c, s = math.cos(angle), math.sin(angle)
+
+    def at(dx, dy):
+        return camera.point(centre + (c * dx - s * dy, s * dx + c * dy))
+
+    r = int(camera.length(radius))
+    line = max(2, int(3 * camera.scale))
+    pygame.draw.circle(surface, SKIN_SHADE, at(radius * 0.06, -radius * 0.06), r)
+    pygame.draw.circle(surface, SKIN, at(0, 0), int(r * 0.96))
+    pygame.draw.circle(surface, ui.INK, at(0, 0), r, line)
+    for side in (-1, 1):
+        eye = at(side * radius * 0.34, radius * 0.05)
+        pygame.draw.circle(surface, (255, 255, 255), eye, int(r * 0.15))
+        pygame.draw.circle(surface, ui.INK, eye, int(r * 0.15), max(1, line - 1))
+        pygame.draw.circle(surface, ui.INK, at(side * radius * 0.34 + radius * 0.03, radius * 0.02), int(r * 0.07))
+        pygame.draw.circle(surface, (245, 160, 150), at(side * radius * 0.52, -radius * 0.25), int(r * 0.11))
+    mouth = [at(radius * 0.28 * math.cos(t), -radius * 0.28 - radius * 0.16 * math.sin(t))
+             for t in np.linspace(0.25, math.pi - 0.25, 12)]
+    pygame.draw.lines(surface, ui.INK, False, mouth, line)
+    nose = [at(-radius * 0.04, radius * -0.02), at(radius * 0.06, -radius * 0.14), at(-radius * 0.05, -radius * 0.15)]
+    pygame.draw.lines(surface, SKIN_SHADE, False, nose, line)
