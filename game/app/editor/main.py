@@ -23,7 +23,17 @@ from game.sim.level import Level, LevelError, default_levels_dir, load_level  # 
 from ..application import WINDOW_SIZE, App, load_entries  # noqa: E402
 from ..assets import AssetError, Assets  # noqa: E402
 from ..loop import run  # noqa: E402
-from ..play import _size  # noqa: E402
+
+
+def window_size(text: str) -> tuple[int, int]:
+    """``WxH`` (at least 640x400: the tool bar and panel need room)."""
+    try:
+        width, height = (int(v) for v in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must look like 1280x720, not {text!r}") from None
+    if width < 640 or height < 400:
+        raise argparse.ArgumentTypeError("the editor window must be at least 640x400")
+    return width, height
 
 
 def find_level_path(name: str) -> Path:
@@ -58,7 +68,7 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("level", nargs="?", default=None, help="level file or name in levels/ (default: a new level)")
     parser.add_argument("--replay", type=Path, default=None,
                         help="where test-play solutions are saved (default tests/replays/<level>.replay.json)")
-    parser.add_argument("--size", type=_size, default=WINDOW_SIZE, help="window size, e.g. 1280x720")
+    parser.add_argument("--size", type=window_size, default=WINDOW_SIZE, help="window size, e.g. 1280x720")
     return parser.parse_args(argv)
 
 

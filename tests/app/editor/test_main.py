@@ -81,3 +81,15 @@ def test_open_editor_on_a_broken_file_notifies(make_app, tmp_path):
     assert open_editor(app, str(broken)) is None
     assert isinstance(app.scenes.top, TitleScene)
     assert any("not valid JSON" in text for text, _ in app._toasts)
+
+
+def test_window_size_argument(capsys):
+    assert editor_main.parse(["--size", "1600x900"]).size == (1600, 900)
+    for bad in ("big", "300x200"):
+        try:
+            editor_main.parse(["--size", bad])
+        except SystemExit as stop:
+            assert stop.code == 2
+        else:
+            raise AssertionError(f"--size {bad} was accepted")
+    assert "at least 640x400" in capsys.readouterr().err
