@@ -1,6 +1,7 @@
 """``python -m game edit``: argument handling, one-line errors, and the menu hook ``open_editor``."""
 
 import pygame
+import pytest
 
 from game.sim.level import default_levels_dir
 from game.app.editor import main as editor_main, open_editor
@@ -86,10 +87,7 @@ def test_open_editor_on_a_broken_file_notifies(make_app, tmp_path):
 def test_window_size_argument(capsys):
     assert editor_main.parse(["--size", "1600x900"]).size == (1600, 900)
     for bad in ("big", "300x200"):
-        try:
+        with pytest.raises(SystemExit) as stop:
             editor_main.parse(["--size", bad])
-        except SystemExit as stop:
-            assert stop.code == 2
-        else:
-            raise AssertionError(f"--size {bad} was accepted")
+        assert stop.value.code == 2
     assert "at least 640x400" in capsys.readouterr().err
