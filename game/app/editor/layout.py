@@ -20,7 +20,7 @@ TOOL_HINTS = {
     "goal": "drag the goal zone (a click centres a default zone)",
 }
 KEY_HELP = (
-    ("Ctrl+Z/Y", "undo / redo"), ("Ctrl+S", "save"), ("Ctrl+Sh+S", "save as"), ("Del", "delete"),
+    ("Ctrl+Z/Y", "undo / redo"), ("Ctrl+S", "save"), ("Ctrl+D", "duplicate"), ("Ctrl+Sh+S", "save as"), ("Del", "delete"),
     ("G", "grid"), ("T", "test-play"), ("Q / E", "rotate 15"), ("[ / ]", "scale"), ("F", "free clamp"),
     ("Arrows", "nudge"), ("Wheel", "zoom"), ("Mid drag", "pan"), ("Home", "fit view"),
 )

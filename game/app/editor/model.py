@@ -176,6 +176,37 @@ class Delete(Command):
 
 
 @dataclass(frozen=True)
+class Duplicate(Command):
+    """Copies of the selected blocks and anchors, shifted by ``offset`` (px), appended after the others."""
+
+    refs: tuple[Ref, ...]
+    offset: Point
+
+    @property
+    def label(self) -> str:
+        return f"duplicated {_count(r for r in self.refs if r.kind in (BLOCK, ANCHOR))}"
+
+    def change(self, level: Level) -> Level:
+        blocks = [Ref(BLOCK, i) for i in sorted(r.index for r in set(self.refs) if r.kind == BLOCK)]
+        anchors = [Ref(ANCHOR, i) for i in sorted(r.index for r in set(self.refs) if r.kind == ANCHOR)]
+        if not blocks and not anchors:
+            raise ValueError("only blocks and anchors can be duplicated")
+        copies = _map_points(level, blocks + anchors, lambda p: _shift(p, self.offset))
+        return replace(
+            level,
+            blocks=level.blocks + tuple(copies.blocks[r.index] for r in blocks),
+            anchors=level.anchors + tuple(copies.anchors[r.index] for r in anchors),
+        )
+
+    def new_refs(self, level: Level) -> tuple[Ref, ...]:
+        """The copies, in ``level`` after this command."""
+        n_blocks = sum(1 for r in set(self.refs) if r.kind == BLOCK)
+        n_anchors = sum(1 for r in set(self.refs) if r.kind == ANCHOR)
+        return tuple(Ref(BLOCK, i) for i in range(len(level.blocks) - n_blocks, len(level.blocks))) + tuple(
+            Ref(ANCHOR, i) for i in range(len(level.anchors) - n_anchors, len(level.anchors)))
+
+
+@dataclass(frozen=True)
 class Move(Command):
     """Move several things together by ``delta`` (px)."""
 

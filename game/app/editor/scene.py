@@ -31,7 +31,7 @@ from . import autosave, geometry as geo, validation
 from .layout import BOTTOM, HANDLE, LEFT, RIGHT, ROW, TOOL_HINTS, TOOL_LABELS, TOP
 from .fields import Field, level_fields, selection_fields
 from .model import (
-    ANCHOR, BLOCK, CHARACTER_REF, Delete, History, Move, Ref, Rotate, Scale, SetAnchorAngle,
+    ANCHOR, BLOCK, CHARACTER_REF, Delete, Duplicate, History, Move, Ref, Rotate, Scale, SetAnchorAngle,
 )
 from .testplay import TestPlayScene
 from .tools import ANGLE_STEP, TOOLS, Tools
@@ -358,6 +358,10 @@ class EditorScene(Scene):
                 self.redo()
             elif key == pygame.K_s:
                 self.save_as_prompt() if shift or self.path is None else self.save()
+            elif key == pygame.K_d and self.selection:
+                offset = self.tools.grid if self.tools.snapping else 10.0
+                command = Duplicate(self.selection, (offset, -offset))
+                self.commit(command, command.new_refs)
             elif key == pygame.K_a:
                 level = self.level
                 self.selection = geo.refs_in_rect(level, (-math.inf, -math.inf), (math.inf, math.inf))

@@ -8,7 +8,7 @@ from hypothesis import example, given, settings, strategies as st
 from game.sim.level import Anchor, Block, Level, LevelError
 from game.app.editor import geometry as geo
 from game.app.editor.model import (
-    ANCHOR, BLOCK, CHARACTER_REF, GOAL_REF, AddAnchor, AddBlock, Delete, History, Move, PlaceCharacter, Ref,
+    ANCHOR, BLOCK, CHARACTER_REF, GOAL_REF, AddAnchor, AddBlock, Delete, Duplicate, History, Move, PlaceCharacter, Ref,
     Rotate, Scale, SetAnchorAngle, SetBox, SetGoal, SetPolygon, SetSetting,
 )
 from game.app.editor.scene import new_level
@@ -71,6 +71,17 @@ def test_scale_grows_sizes_and_spreads_points_about_the_pivot():
     assert scaled.goal.max[0] - scaled.goal.min[0] == pytest.approx(280.0)
     with pytest.raises(ValueError):
         Scale((Ref(BLOCK, 0),), 0.0, (0.0, 0.0)).apply(level)
+
+
+def test_duplicate_appends_shifted_copies_of_blocks_and_anchors_only():
+    level = built()
+    command = Duplicate((Ref(BLOCK, 1), Ref(ANCHOR, 0), CHARACTER_REF), (20.0, -20.0))
+    after = command.apply(level)
+    assert after.blocks[:2] == level.blocks and after.blocks[2].points == tuple((x + 20, y - 20) for x, y in TRIANGLE)
+    assert after.anchors[1].position == (660.0, 480.0) and after.character == level.character
+    assert command.new_refs(after) == (Ref(BLOCK, 2), Ref(ANCHOR, 1))
+    with pytest.raises(ValueError):
+        Duplicate((GOAL_REF,), (1.0, 1.0)).apply(level)
 
 
 def test_delete_removes_blocks_and_anchors_but_never_the_character_or_goal():

@@ -270,6 +270,18 @@ def test_multi_selection_moves_together_and_deletes(editor):
     assert len(d.scene.level.blocks) == 1 and d.scene.level.character == after.character
 
 
+def test_ctrl_d_duplicates_the_selection_and_selects_the_copy(editor):
+    d = editor()
+    build(d)
+    d.click((250, 220))
+    d.ctrl(pygame.K_d)
+    level = d.scene.level
+    assert len(level.blocks) == 4 and d.scene.selection == (Ref(BLOCK, 3),)
+    assert level.blocks[3].center == (270.0, 200.0) and level.blocks[3].size == level.blocks[0].size
+    d.ctrl(pygame.K_z)
+    assert len(d.scene.level.blocks) == 3
+
+
 def test_shift_click_adds_and_removes(editor):
     d = editor()
     build(d)
