@@ -140,6 +140,7 @@ COMMANDS = st.one_of(
     st.builds(lambda f: Scale((Ref(BLOCK, 0),), f, (0.0, 0.0)), st.floats(0.5, 2.0)),
     st.builds(lambda i: Delete((Ref(ANCHOR, i),)), st.integers(0, 3)),
     st.builds(lambda m: SetSetting("margin", m), st.floats(0.5, 3.0)),
+    st.builds(lambda i: Duplicate((Ref(BLOCK, i), Ref(ANCHOR, 0)), (20.0, -20.0)), st.integers(0, 3)),
 )
 
 
