@@ -1,12 +1,13 @@
 """``python -m game replay FILE --headless [--exact] [--levels DIR]``.
 
 Plays a replay without a window and prints one JSON line
-``{"outcome": "won" | "lost" | "unfinished", "ticks": N, "state_hash": "...", ...}``
-with, in addition, ``ok``, ``exact``, ``first_mismatch`` (the first tick whose
-hash differs, or null) and ``reason``. Exits 0 when every checkpoint matches
-(exactly with ``--exact``, else exactly or within the stated tolerance) and the
-outcome is the recorded one, 1 when not, 2 when the replay or its level cannot
-be used (one line on standard error).
+``{"outcome": "won" | "lost" | "unfinished", "ticks": N, "state_hash": "...", "exact": bool}``;
+when a checkpoint hash differed it adds ``first_mismatch`` (that tick), and
+when the replay fails ``failed_at`` (the first tick beyond tolerance, or the
+last tick when only the outcome differs) and ``reason``. Exits 0 when every
+checkpoint hash matches, or (without ``--exact``) every differing checkpoint is
+within the stated tolerance, and the outcome is the recorded one; 1 when not;
+2 when the replay or its level cannot be used (one line on standard error).
 """
 
 from __future__ import annotations
@@ -37,15 +38,11 @@ def main(argv: list[str] | None = None) -> int:
     except (ReplayError, LevelError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
-    line = {
-        "outcome": result.outcome,
-        "ticks": result.ticks,
-        "state_hash": result.state_hash,
-        "ok": result.ok,
-        "exact": result.exact,
-        "first_mismatch": result.first_hash_mismatch if args.exact else result.first_failure,
-        "first_hash_mismatch": result.first_hash_mismatch,
-        "reason": result.reason,
-    }
+    line = {"outcome": result.outcome, "ticks": result.ticks, "state_hash": result.state_hash, "exact": result.exact}
+    if result.first_hash_mismatch is not None:
+        line["first_mismatch"] = result.first_hash_mismatch
+    if not result.ok:
+        line["failed_at"] = result.first_failure
+        line["reason"] = result.reason
     print(json.dumps(line))
     return 0 if result.ok else 1

@@ -291,7 +291,8 @@ def _step_group(members: list[tuple[Rope, ClampMotion]], h: float) -> None:
         )
     # The integrator wants the clamp over the step: it moves from where the
     # body was (the rope's last motion) to where pymunk has put it.
-    start = _clamps([rope.motion for rope in ropes])
+    # (a lone rope's clamps are reused: building a validated Clamp is not free)
+    start = ropes[0]._clamp_now() if len(ropes) == 1 else _clamps([rope.motion for rope in ropes])
     end = _clamps([motion for _, motion in members])
 
     def clamp_path(dt: float) -> Clamp:
@@ -313,6 +314,8 @@ def _step_group(members: list[tuple[Rope, ClampMotion]], h: float) -> None:
             own = RopeState.at_rest([rope.rod])
             rope.snapped = True
         rope._after_step(own, motion, h)
+        if len(ropes) == 1:
+            rope._clamp = end
         calm = motion.still and not rope.held
         calm = calm and float(np.max(np.abs(rope.rates))) * rope.rod.curve.total_length < SLEEP_RATE
         rope.calm_substeps = rope.calm_substeps + 1 if calm else 0

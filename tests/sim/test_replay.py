@@ -142,14 +142,15 @@ def test_command_line_verifies_and_refuses(tmp_path):
     run = _cli(str(good), "--headless", "--exact", "--levels", str(tmp_path))
     assert run.returncode == 0, run.stderr
     line = json.loads(run.stdout)
-    assert set(line) >= {"outcome", "ticks", "state_hash"} and line["ticks"] == 150
+    assert set(line) == {"outcome", "ticks", "state_hash", "exact"} and line["ticks"] == 150 and line["exact"]
 
     data = json.loads(good.read_text())
     data["checkpoints"][1]["hash"] = "f" * 64
     bad = tmp_path / "bad.json"
     bad.write_text(json.dumps(data))
     run = _cli(str(bad), "--headless", "--exact", "--levels", str(tmp_path))
-    assert run.returncode == 1 and json.loads(run.stdout)["first_mismatch"] == data["checkpoints"][1]["tick"]
+    line = json.loads(run.stdout)
+    assert run.returncode == 1 and line["first_mismatch"] == line["failed_at"] == data["checkpoints"][1]["tick"]
 
     save_level(make_level(name="Changed"), tmp_path / "test.json")
     run = _cli(str(good), "--headless", "--levels", str(tmp_path))
