@@ -127,10 +127,18 @@ def take(out: Path, levels_dir: Path | None = None) -> list[Path]:
 
 def fly(app, scene) -> bool:
     """Replay level 1's solution into the play scene until the climber is in the air; True when caught."""
-    from game.sim.replay import load_replay
+    from game.sim.replay import ReplayError, load_replay
 
     folder = Path(__file__).resolve().parents[2] / "tests" / "replays"
-    replays = [r for r in map(load_replay, sorted(folder.glob("*.json"))) if r.level_file == scene.entry.path.name]
+    replays = []
+    for path in sorted(folder.glob("*.json")):
+        try:
+            replay = load_replay(path)
+        except ReplayError as error:
+            print(f"replay skipped: {error}", file=sys.stderr)
+            continue
+        if replay.level_file == scene.entry.path.name:
+            replays.append(replay)
     if not replays:
         print(f"flight.png skipped: no replay of {scene.entry.path.name} in tests/replays/", file=sys.stderr)
         return False

@@ -8,6 +8,7 @@ bounding box misses the screen is not drawn at all.
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 import pygame
@@ -41,6 +42,20 @@ def visible(points: np.ndarray, size, pad: float = 8.0) -> np.ndarray:
     return (high[:, 0] >= -pad) & (low[:, 0] <= w + pad) & (high[:, 1] >= -pad) & (low[:, 1] <= h + pad)
 
 
+def strip_polygons(points: np.ndarray, width_start: float, width_end: float) -> np.ndarray:
+    """Outlines (B, 2k, 2) of B tapered strips along centre lines (B, k, 2), all at once.
+
+    The same strip as :func:`game.app.render.strip.strip_outline`, batched:
+    left edge forward, right edge back.
+    """
+    tangent = np.gradient(points, axis=1)
+    norm = np.hypot(tangent[..., 0], tangent[..., 1])
+    norm[norm == 0.0] = 1.0
+    normal = np.stack((-tangent[..., 1], tangent[..., 0]), axis=-1) / norm[..., None]
+    half = np.linspace(width_start, width_end, points.shape[1])[None, :, None] / 2.0
+    return np.concatenate((points + half * normal, (points - half * normal)[:, ::-1]), axis=1)
+
+
 def draw_strands(surface, camera: Camera, sandbox, *, ghosts: bool = False, selected: int | None = None) -> int:
     """Every strand (and its rest ghost); returns how many were drawn."""
     size = surface.get_size()
@@ -54,13 +69,24 @@ def draw_strands(surface, camera: Camera, sandbox, *, ghosts: bool = False, sele
                 draw_dashed(surface, GHOST, screen[k], max(1, int(round(1.5 * scale))), 2)
     for view in sandbox.strand_views(PER_ARC):
         screen = camera.to_screen(view.points)
-        for k in np.flatnonzero(visible(screen, size)):
-            hair = int(view.bodies[k]) in heads
-            width = HAIR_WIDTH if hair else ROPE_WIDTH
-            colour = SELECTED if view.ids[k] == selected else (HAIR if hair else ROPE)
-            draw_strip(surface, colour, screen[k], width[0] * scale, width[1] * scale)
-            drawn += 1
+        shown = visible(screen, size)
+        hair = np.isin(view.bodies, list(heads))
+        # hair: one polygon per strand (a thin strand seldom crosses itself);
+        # ropes: chunked strips, whose loops stay filled
+        outlines = strip_polygons(screen, HAIR_WIDTH[0] * scale, HAIR_WIDTH[1] * scale)
+        for k in np.flatnonzero(shown):
+            colour = SELECTED if view.ids[k] == selected else (HAIR if hair[k] else ROPE)
+            if hair[k]:
+                pygame.draw.polygon(surface, colour, outlines[k].tolist())
+            else:
+                draw_strip(surface, colour, screen[k], ROPE_WIDTH[0] * scale, ROPE_WIDTH[1] * scale)
+        drawn += int(np.count_nonzero(shown))
     return drawn
+
+
+@lru_cache(maxsize=16)
+def _track_path(motion) -> np.ndarray:
+    return motion.path()[:, :2]
 
 
 def _polygon(shape, body) -> list[tuple[float, float]]:
@@ -84,8 +110,7 @@ def draw_bodies(surface, camera: Camera, sandbox, time: float) -> None:
             draw_head(surface, camera, body, spec.radius)
         elif spec.kind in ("box", "track"):
             if spec.kind == "track" and spec.motion is not None:
-                times = np.linspace(0.0, spec.motion.duration, 64)
-                path = np.array([spec.motion.offset(t)[:2] for t in times]) + spec.position
+                path = _track_path(spec.motion) + spec.position
                 draw_dashed(surface, TRACK, camera.to_screen(path), max(1, int(2 * scale)), 2)
             colour = TRACK if spec.kind == "track" else BOX[boxes % len(BOX)]
             boxes += spec.kind == "box"
