@@ -99,7 +99,7 @@ def main(argv: list[str]) -> int:
     rows, summary = [], []
     started = time.perf_counter()
     for n in arc_counts:
-        ours_err, paper_err, ours_t, paper_t = [], [], [], []
+        ours_err, paper_err, ours_t, paper_t, ours_cpu_t = [], [], [], [], []
         ours_loops = paper_loops = 0
         for stroke, loops in zip(report.progress(strokes, f"N = {n}"), stroke_loops):
             ours = fit_arcs(stroke.points, n)
@@ -109,19 +109,22 @@ def main(argv: list[str]) -> int:
             ours_loops += count_self_crossings(ours.sample(SAMPLES)) > loops
             paper_loops += count_self_crossings(paper.sample(SAMPLES)) > loops
             ours_t.append(_time(lambda: fit_arcs(stroke.points, n), repeat))
+            ours_cpu_t.append(median_cpu_time(lambda: fit_arcs(stroke.points, n), repeat))
             paper_t.append(_time(lambda: paper_fit(stroke.points, n), repeat))
         mean_ours, mean_paper = float(np.mean(ours_err)), float(np.mean(paper_err))
         summary.append((n, mean_ours, mean_paper, statistics.median(ours_t), statistics.median(paper_t)))
         rows.append((n, mean_ours, mean_paper, f"{100.0 * (1.0 - mean_ours / mean_paper):.0f}%",
                      float(np.max(ours_err)), float(np.max(paper_err)),
-                     1e3 * statistics.median(ours_t), 1e3 * statistics.median(paper_t),
+                     1e3 * statistics.median(ours_t), 1e3 * statistics.median(ours_cpu_t),
+                     1e3 * statistics.median(paper_t),
                      f"{ours_loops}/{len(strokes)}", f"{paper_loops}/{len(strokes)}"))
 
     print(f"Fit of {len(strokes)} strokes (seed {args.seed}); Frechet error in px, "
-          f"{SAMPLES} samples each side; time of one whole fit from raw points.\n")
+          f"{SAMPLES} samples each side; time of one whole fit from raw points "
+          f"(wall, and processor time for ours; load average {load_average()}).\n")
     report.print_table(
         ("N", "ours mean px", "paper mean px", "ours below paper", "ours max px", "paper max px",
-         "ours median ms", "paper median ms", "ours added loops", "paper added loops"),
+         "ours median ms", "ours CPU ms", "paper median ms", "ours added loops", "paper added loops"),
         rows,
     )
 
