@@ -56,6 +56,8 @@ class MouseDrag:
 
     def drive(self, fraction: float, h: float) -> None:
         """Velocity of the mouse body for a substep of ``h`` s ending at ``fraction`` of the tick."""
+        if self.joint is None:
+            return
         goal = self._start + fraction * (self._target - self._start)
         self.mouse.velocity = tuple((goal - np.array((self.mouse.position.x, self.mouse.position.y))) / h)
 

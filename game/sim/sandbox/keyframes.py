@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, Sequence
 
 import numpy as np
@@ -55,6 +56,7 @@ class Motion:
         """Time of the last keyframe (s): the period of a looping motion."""
         return float(self.keys[-1, 0])
 
+    @cached_property
     def _tangents(self) -> np.ndarray:
         t, values = self.keys[:, 0], self.keys[:, 1:]
         tangents = np.zeros_like(values)
@@ -83,11 +85,15 @@ class Motion:
         i = min(int(np.searchsorted(t, time, side="right")) - 1, len(t) - 2)
         span = t[i + 1] - t[i]
         u = (time - t[i]) / span
-        tangents = self._tangents()
+        tangents = self._tangents
         h00, h10 = 2 * u**3 - 3 * u**2 + 1, u**3 - 2 * u**2 + u
         h01, h11 = -2 * u**3 + 3 * u**2, u**3 - u**2
         values = self.keys[:, 1:]
         return h00 * values[i] + h10 * span * tangents[i] + h01 * values[i + 1] + h11 * span * tangents[i + 1]
+
+    def path(self, samples: int = 64) -> np.ndarray:
+        """``samples`` offsets (samples, 3) evenly over one period (for drawing)."""
+        return np.array([self.offset(t) for t in np.linspace(0.0, self.duration, samples)])
 
     def to_list(self) -> list[list[float]]:
         return [[float(v) for v in row] for row in self.keys]

@@ -110,9 +110,11 @@ class Sandbox:
         self.tick = 0
         self.time = 0.0
         self.messages: list[str] = []
-        self.motion = BodyMotion.read([b.body for b in self.bodies], None, TICK)
-        self._neck_loads = np.zeros((len(self.bodies), 3))
         self._scale = np.ones(len(self.bodies))
+        # a head is animated: its neck carries it and its hair (one-way, as in
+        # the paper's animations); boxes and pendulums feel their strands
+        self._two_way = np.array([b.neck is None for b in self.bodies], dtype=bool)
+        self.motion = BodyMotion.read([b.body for b in self.bodies], None, TICK, self._two_way)
 
     # -------------------------------------------------------------- strands
     def clamp_target(self, point) -> tuple[int, np.ndarray] | None:
@@ -149,18 +151,18 @@ class Sandbox:
         self.strands[strand.id] = strand
         self.next_id = max(self.next_id, strand.id + 1)
         self.bank.add(strand, curvatures)
-        self._update_neck_loads()
+        self._update_coupling()
 
     def delete_strand(self, strand_id: int) -> None:
         self.strands.pop(strand_id, None)
         self.bank.remove(strand_id)
-        self._update_neck_loads()
+        self._update_coupling()
 
     def clear(self) -> None:
         """Remove every strand."""
         self.strands.clear()
         self.bank.clear()
-        self._update_neck_loads()
+        self._update_coupling()
 
     def set_settings(self, strand_id: int, settings: StrandSettings) -> Strand:
         """New settings for a strand: refit (arcs), new rod (margin), new damping; the strand wakes."""
@@ -170,14 +172,8 @@ class Sandbox:
         self._insert(strand, self.bank.curvatures(strand_id) if same_n else None)
         return strand
 
-    def _update_neck_loads(self) -> None:
-        # The neck carries the hair's weight: a head with its hair at rest
-        # sits exactly at home, so the hair rests exactly in its drawn shape.
-        count = len(self.bodies)
+    def _update_coupling(self) -> None:
         self._scale = self._coupling_scale()
-        loads = self.bank.static_load(self.motion) if len(self.bank) else np.zeros((count, 3))
-        necks = np.array([b.neck is not None for b in self.bodies], dtype=bool)
-        self._neck_loads = np.where(necks[:, None], -loads * self._scale[:, None], 0.0)
 
     def _coupling_scale(self) -> np.ndarray:
         """Per body, the fraction of the strands' reaction it receives (see :data:`COUPLING_LIMIT`)."""
@@ -239,7 +235,7 @@ class Sandbox:
             self._apply_loads(loads)
             self.space.step(h)
             self.time += h
-        self.motion = BodyMotion.read([b.body for b in self.bodies], self.motion, TICK)
+        self.motion = BodyMotion.read([b.body for b in self.bodies], self.motion, TICK, self._two_way)
         if len(self.bank):
             self.bank.step(self.motion, TICK)
         self.tick += 1
@@ -247,8 +243,9 @@ class Sandbox:
         return messages
 
     def _apply_loads(self, reactions) -> None:
-        total = self._neck_loads if reactions is None else reactions * self._scale[:, None] + self._neck_loads
-        for built, (fx, fy, torque) in zip(self.bodies, total):
+        if reactions is None:
+            return
+        for built, (fx, fy, torque) in zip(self.bodies, reactions * self._scale[:, None]):
             body = built.body
             if body.body_type != pymunk.Body.DYNAMIC or (fx == 0.0 and fy == 0.0 and torque == 0.0):
                 continue

@@ -11,9 +11,10 @@ stable at the game's 1/60 s. The world's per-rope coupling
 at a time; a head of hair has hundreds of strands on one body, so here the
 clamps are read per body and spread over the strands in bulk.
 
-Two-way coupling: the clamp reactions of the awake strands on dynamic bodies
+Two-way coupling: the clamp reactions of the awake strands on two-way bodies
 (:func:`game.solver.dynamics.clamp_reaction`) are summed per body into one
-force at the body's centre of gravity and one torque, applied over the next tick.
+force at the body's centre of gravity and one torque, applied over the next
+tick; a sleeping strand keeps weighing on its body with its last reaction.
 
 Sleeping: a strand whose body is still (:data:`STILL_SPEED`) and whose shape
 moves and accelerates slower than :data:`SLEEP_SPEED` and
@@ -61,7 +62,7 @@ class BodyMotion:
     angular_velocity : (K,) rad/s
     acceleration : (K, 2) px/s^2
     angular_acceleration : (K,) rad/s^2
-    dynamic : (K,) bool, bodies that receive the strands' reactions
+    dynamic : (K,) bool, bodies that receive the strands' reactions (two-way)
     """
 
     position: np.ndarray
@@ -74,8 +75,11 @@ class BodyMotion:
     dynamic: np.ndarray
 
     @classmethod
-    def read(cls, bodies, previous: "BodyMotion | None", h: float) -> "BodyMotion":
-        """Read pymunk ``bodies``; accelerations are the velocity change since ``previous`` over ``h``."""
+    def read(cls, bodies, previous: "BodyMotion | None", h: float, two_way=None) -> "BodyMotion":
+        """Read pymunk ``bodies``; accelerations are the velocity change since ``previous`` over ``h``.
+
+        ``two_way`` (K,) bool marks the bodies that receive reactions (default: the dynamic ones).
+        """
         import pymunk
 
         k = len(bodies)
@@ -86,6 +90,8 @@ class BodyMotion:
             v = body.velocity
             rows[i] = (p.x, p.y, body.angle, c.x, c.y, v.x, v.y, body.angular_velocity)
             dynamic[i] = body.body_type == pymunk.Body.DYNAMIC
+        if two_way is not None:
+            dynamic &= np.asarray(two_way, dtype=bool)
         velocity, omega = rows[:, 5:7], rows[:, 7]
         if previous is None or previous.velocity.shape != velocity.shape:
             acceleration, alpha = np.zeros((k, 2)), np.zeros(k)
@@ -309,21 +315,3 @@ class StrandBank:
                 group.asleep[:] = False
             elif strand_id in self.where and self.where[strand_id][0] == n:
                 group.asleep[self.where[strand_id][1]] = False
-
-    def static_load(self, motion: BodyMotion) -> np.ndarray:
-        """(K, 3) what the strands at rest in their drawn shapes exert on each body (force at centre, torque).
-
-        The head's neck carries this load, so that a head with hair rests exactly at home.
-        """
-        loads = np.zeros((len(motion.angle), 3))
-        still = BodyMotion(motion.position, motion.angle, motion.centre, np.zeros_like(motion.velocity),
-                           np.zeros_like(motion.angular_velocity), np.zeros_like(motion.acceleration),
-                           np.zeros_like(motion.angular_acceleration), np.ones_like(motion.dynamic))
-        for group in self.groups.values():
-            index = np.arange(len(group.ids))
-            clamp = group.clamp(still, index)
-            rest = RopeState(np.stack([rod.curve.curvatures for rod in group.rods]), np.zeros_like(group.rates))
-            rows = self._react(group, group.model, rest, clamp, np.zeros_like(group.rates), index, still)
-            np.add.at(loads, group.body, rows * motion.dynamic[group.body][:, None])
-        return loads
-
