@@ -116,3 +116,12 @@ def test_main_refuses_a_bad_scene_in_one_line(tmp_path, capsys, display):
     assert err.startswith("error:") and "not supported" in err and "\n" not in err
     with pytest.raises(SystemExit):
         sandbox_main.main(["--size", "10x10"])
+
+
+def test_the_benchmark_smoke_run_prints_its_table(capsys, display):
+    from game.bench import sandbox as bench
+
+    assert bench.main(["--quick"]) == 0
+    out = capsys.readouterr().out
+    assert "| strands | head" in out and "moving" in out
+    assert bench.main(["--frames", "0"]) == 2
