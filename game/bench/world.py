@@ -9,7 +9,7 @@ Cases (each a level built here, stepped headless):
 - ``20 ropes, moving``: 20 ropes on anchors shaken kinematically (all awake);
 - ``20 ropes, resting``: the same ropes on still anchors (they may sleep).
 
-Columns: ticks per second (one tick = 1/60 s of game time, 8 substeps), the
+Columns: ticks per second (one tick = 1/60 s of game time, 4 substeps), the
 median time of a tick, the share of it spent in the solver's rope steps, and
 the rope-steps taken per tick (ropes x substeps; sleeping ropes take none).
 """

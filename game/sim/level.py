@@ -7,7 +7,7 @@ Units and frame (a project decision, shared by every ``game.sim`` module)
   counter-clockwise from ``+x``. Masses are in an arbitrary mass unit
   ("kg"); the rope's lineic mass ``rho_s`` is mass per pixel.
 - The world advances at a fixed step of 1/60 s (one *tick*), split into
-  :data:`SUBSTEPS` equal substeps of 1/480 s; pymunk and every rope advance
+  :data:`SUBSTEPS` equal substeps of 1/240 s; pymunk and every rope advance
   together on each substep. pymunk runs single-threaded.
 - The app layer draws through a camera transform (y flips there); nothing here
   knows about the screen.
@@ -51,7 +51,7 @@ from .atomic_io import write_text_atomic
 
 FORMAT_NAME = "springline-level"
 FORMAT_VERSION = (1, 0)
-SUBSTEPS = 8
+SUBSTEPS = 4
 TICK = 1.0 / 60.0
 
 _EMPTY = types.MappingProxyType({})

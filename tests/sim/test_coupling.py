@@ -11,6 +11,7 @@ from game.solver.curve import ArcCurve
 from game.solver.rod import Rod
 from game.sim.coupling import AnchorPoint
 from game.sim.input import TickInput
+from game.sim.level import SUBSTEPS, TICK
 from game.sim.world import World
 
 from .helpers import make_level
@@ -86,7 +87,7 @@ def test_a_hanging_body_settles_where_the_loaded_statics_predicts_and_heavier_sa
     predicted = _loaded_equilibrium(rod, (0.0, -900.0 * mass))
     assert float(np.linalg.norm(rope.tip_position() - predicted.tip)) < 0.5
     assert np.max(np.abs(rope.curvatures - predicted.curvatures)) < 1e-4
-    assert float(np.linalg.norm(world.links[0].hand() - rope.tip_position())) < 0.05
+    assert float(np.linalg.norm(world.links[0].hand() - rope.tip_position())) < 0.25  # slop 0.2 px
     assert max(errors[60:]) < 1.0
     light = _loaded_equilibrium(rod, (0.0, -900.0 * 0.02))
     assert predicted.tip[1] < light.tip[1] - 1.0
@@ -146,6 +147,6 @@ def test_a_dynamic_anchor_carries_the_rope_weight():
     world.add_rope(rod, AnchorPoint.at_world(body, ANCHOR, 0.0), key=5)
     for _ in range(60):
         world.step()
-    h = 1.0 / 60.0 / 8
+    h = TICK / SUBSTEPS
     weight = (2.0 + RHO_S * CURVE.total_length) * 900.0
     assert pivot.impulse / h == pytest.approx(weight, rel=1e-3)

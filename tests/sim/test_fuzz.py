@@ -76,7 +76,7 @@ def _finite(world):
     return all(np.all(np.isfinite(r.curvatures)) and np.all(np.isfinite(r.rates)) for r in world.ropes.values())
 
 
-@settings(max_examples=2, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=4, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(events)
 @example([(0, ("stroke", Stroke(_LOOP, 4))), (10, ("hold", frozenset({"right"}))), (60, ("hold", frozenset())),
           (70, ("press", "action")), (100, ("press", "action")), (400, ("press", "retry")),
