@@ -205,6 +205,9 @@ def _implicit_mobility(result, h: float, rows: list[int]) -> dict[int, tuple[np.
     """
     if not rows or result is None or getattr(result, "assembled", None) is None:
         return {}
+    if result.iterations != 1:
+        # the solver halved the step: its last assembly belongs to a shorter step than h
+        return {}
     parts = result.assembled[2]
     if parts.stiffness is None:
         return {}
