@@ -7,9 +7,13 @@ effective mass, impulses at the tip, position shifts of the tip, the clamp
 reaction.
 
 :func:`step_ropes` advances every awake rope of the world in one solver call
-per group of equal N (the solver batches ropes of one N). A rope sleeps, and
-costs nothing, while its clamp is still, nothing holds its tip and the solver
-finds it at rest; anything that touches it wakes it.
+per group of equal N (the solver batches ropes of one N). A rope falls asleep
+when its clamp is still, nothing holds or pulls its tip and its rates stay
+below :data:`SLEEP_RATE` for :data:`SLEEP_SUBSTEPS` substeps; asleep it is not
+stepped (on a static body its clamp is not even read), and any impulse, state
+change or clamp motion wakes it. A solver step that fails is retried in halves
+and quarters; a rope it still cannot follow is put back at rest in its drawn
+shape and flagged :attr:`Rope.snapped`.
 """
 
 from __future__ import annotations
