@@ -108,7 +108,25 @@ def test_off_screen_strands_are_not_drawn(make_app, tmp_path, display):
     assert visible(points, (1280, 720)).tolist() == [False, True]
 
 
-def test_main_refuses_a_bad_scene_in_one_line(tmp_path, capsys, display):
+def test_main_opens_the_sandbox_and_returns_0(tmp_path, display, monkeypatch):
+    monkeypatch.setenv("SPRINGLINE_DATA_DIR", str(tmp_path))
+    monkeypatch.setattr(pygame.display, "set_mode", lambda *a, **k: display)
+    monkeypatch.setattr(pygame, "quit", lambda: None)
+    seen = []
+
+    def one_frame(app):
+        app.frame([key(pygame.K_h)], FRAME)
+        seen.append(app.scenes.top)
+
+    monkeypatch.setattr(sandbox_main, "run", one_frame)
+    scene_path = tmp_path / "mine.json"
+    assert sandbox_main.main(["--scene", str(scene_path)]) == 0
+    assert isinstance(seen[0], SandboxScene) and seen[0].path == scene_path
+    assert len(seen[0].sandbox.strands) > 0
+
+
+def test_main_refuses_a_bad_scene_in_one_line(tmp_path, capsys, display, monkeypatch):
+    monkeypatch.setattr(pygame.display, "set_mode", lambda *a, **k: display)
     bad = tmp_path / "bad.json"
     bad.write_text('{"format": "springline-sandbox", "version": [9, 0]}')
     assert sandbox_main.main(["--scene", str(bad)]) == 2
