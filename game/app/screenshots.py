@@ -105,6 +105,7 @@ def take(out: Path, levels_dir: Path | None = None) -> list[Path]:
         app.push(LevelSelectScene(app))
         app.frame([], FRAME)
         save("levels.png")
+        app.progress.best_ticks.clear()
 
         scene = app.reset(PlayScene(app, 0))
         app.frame([], FRAME)
