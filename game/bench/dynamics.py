@@ -7,12 +7,12 @@ gravity (0, -900) px/s^2, rhoS = 5e-4, EI = 1.5 x the exact threshold
 
 Tables:
 
-- work-precision: the rope pulled sideways (start curvatures 5 % off the
-  rest, at rest), undamped, clamp fixed; the error at t = 1 s is the largest
-  element angle ``max |l_i (kappa_i - kappa_ref,i)|`` (rad) against a
-  reference run of the implicit midpoint at 1/8000 s (its own error is about
-  1e-6 of the coarsest errors here); time per step is the median wall time
-  of a step over the run;
+- work-precision: the rope pulled sideways by a third of its weight at the
+  tip (its equilibrium under that load), let go at rest, undamped, clamp
+  fixed; the errors at t = 1 s are the tip's distance (px) and the largest
+  element angle ``max |l_i (kappa_i - kappa_ref,i)|`` (rad) from a reference
+  run of the implicit midpoint at 1/8000 s; time per step is the mean CPU
+  time of a step over the run (CPU, not wall: the machine is shared);
 - cost per rope-step: wall and CPU time (CPU time is blind to other
   processes sharing the cores) of one step of the stable integrator at
   1/60 s for N = 10, 30, 50 alone, 200 ropes of N = 10 batched
@@ -37,14 +37,16 @@ import numpy as np
 from game.bench import report
 from game.solver.batch import RopeBatch
 from game.solver.curve import ArcCurve
-from game.solver.dynamics import Clamp, RopeModel, RopeState, energy
+from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy
 from game.solver.integrators import INTEGRATORS
+from game.solver.rod import Rod
 from game.solver.statics import rest_rod
 
 GRAVITY = (0.0, -900.0)
 RHO_S = 5e-4
 LENGTH = 300.0
 GOALS_US = {"alone N=10": 60.0, "batched 200 x N=10": 15.0}
+CELL_SECONDS = 90.0  # wall-time cap of one stress cell
 
 
 def game_rod(n: int, *, factor: float | None = None, shift: float = 0.0):
@@ -62,17 +64,31 @@ def _trajectory(name: str, model, state, clamp, h: float, duration: float):
     steps = int(round(duration / h))
     times = []
     for _ in range(steps):
-        start = time.perf_counter()
+        start = time.thread_time()
         state = stepper.step(model, state, h, clamp).state
-        times.append(time.perf_counter() - start)
-    return state, float(np.median(times))
+        times.append(time.thread_time() - start)
+    return state, float(np.mean(times))
+
+
+def pulled_shape(rod, force) -> np.ndarray:
+    """The rod's equilibrium with a constant force at its tip (Newton on the energy)."""
+    loaded = Rod(rod.curve, rod.ei, rod.rho_s, rod.gravity, rod.natural_curvatures, tip_force=force)
+    kappa = np.array(rod.curve.curvatures)
+    for _ in range(50):
+        step = np.linalg.solve(loaded.hessian(kappa), loaded.gradient(kappa))
+        kappa = kappa - step
+        if np.max(np.abs(step * rod.curve.lengths)) < 1e-13:
+            break
+    return kappa
 
 
 def work_precision(quick: bool):
     rod = game_rod(10)
     model, clamp = RopeModel.from_rods([rod]), Clamp.of_rods([rod])
     rest = RopeState.at_rest([rod])
-    start = RopeState(rest.curvatures * 1.05, np.zeros_like(rest.curvatures))
+    # pulled sideways by a third of its weight, then let go: smooth, low modes
+    weight = RHO_S * abs(GRAVITY[1]) * LENGTH
+    start = RopeState(pulled_shape(rod, [weight / 3.0, 0.0])[None], np.zeros_like(rest.curvatures))
     reference, _ = _trajectory("midpoint", model, start, clamp, 1.0 / (2000.0 if quick else 8000.0), 1.0)
     steps = [30, 60, 120] if quick else [30, 60, 120, 240, 480, 960]
     rows, points = [], {}
@@ -80,12 +96,23 @@ def work_precision(quick: bool):
         for rate in steps:
             final, per_step = _trajectory(name, model, start, clamp, 1.0 / rate, 1.0)
             error = float(np.max(np.abs((final.curvatures - reference.curvatures) * model.lengths)))
+            tip_error = float(np.linalg.norm(_tip(model, final, clamp) - _tip(model, reference, clamp)))
             drift = float(energy(model, final, clamp)[0] - energy(model, start, clamp)[0])
             excess = float(energy(model, start, clamp)[0] - energy(model, rest, clamp)[0])
-            rows.append([name, f"1/{rate}", error, per_step * 1e6, drift / excess])
-            points.setdefault(name, []).append((per_step, error))
-    report.print_table(["integrator", "h (s)", "error at 1 s (rad)", "time/step (us)", "energy change / energy put in"], rows)
+            rows.append([name, f"1/{rate}", tip_error, error, per_step * 1e6, drift / excess])
+            points.setdefault(name, []).append((per_step, tip_error))
+    report.print_table(
+        ["integrator", "h (s)", "tip error at 1 s (px)", "angle error (rad)", "CPU us/step", "energy change / energy put in"],
+        rows,
+    )
+    top = np.sqrt(np.max(np.linalg.eigvals(np.linalg.solve(assemble(model, rest, clamp).mass[0], assemble(model, rest, clamp).stiffness[0])).real))
+    print(f"\nfastest mode of this rope: {top:.0f} rad/s (omega h = {top / 30:.1f} at 1/30 s, {top / 960:.2f} at 1/960 s);"
+          " the angle error is the phase of those modes, the tip error that of the slow ones.")
     return points
+
+
+def _tip(model, state, clamp) -> np.ndarray:
+    return clamp.position[0] + assemble(model, state, clamp, stiffness=False).tip_offset[0]
 
 
 def _cost(function, repeat: int) -> tuple[float, float]:
@@ -168,7 +195,7 @@ def cost_table(quick: bool):
 def stress_table(quick: bool):
     """Survival of both integrators on a clamp shaken at 5 Hz, amplitude L/5, for 10 s."""
     factors = (1.01, 10.0, 1e4)
-    sizes = (1, 10) if quick else (1, 5, 20, 50)
+    sizes = (1, 10) if quick else (1, 10, 50)
     rates = (30, 240) if quick else (30, 60, 240, 1000)
     rows = []
     for name in sorted(INTEGRATORS):
@@ -190,7 +217,7 @@ def _shake(name, model, state, h, duration):
     def clamp_at(t):
         x, v, a = amplitude * math.sin(w * t), amplitude * w * math.cos(w * t), -amplitude * w * w * math.sin(w * t)
         return Clamp(
-            np.tile([x, 0.0], (count, 1)), np.full(count, 0.0), np.tile([v, 0.0], (count, 1)), np.zeros(count),
+            np.tile([x, 0.0], (count, 1)), np.full(count, 1.2), np.tile([v, 0.0], (count, 1)), np.zeros(count),
             np.tile([a, 0.0], (count, 1)), np.zeros(count),
         )
 
@@ -203,11 +230,11 @@ def _shake(name, model, state, h, duration):
         finite = np.all(np.isfinite(state.curvatures), axis=1) & np.all(np.isfinite(state.rates), axis=1)
         # an element turning more than 100 rad (16 loops) is a blow-up, not a rope
         alive &= finite & (np.max(np.abs(np.nan_to_num(state.curvatures, nan=1e300) * model.lengths), axis=1) < 100.0)
-        alive &= np.asarray(result.converged, dtype=bool)
+        alive &= np.asarray(result.converged, dtype=bool)  # a midpoint iteration that ran out counts as a failure
         if not np.any(alive):
             break
-        if time.perf_counter() - start > 120.0:
-            return ["timeout"] * count, time.perf_counter() - start
+        if time.perf_counter() - start > CELL_SECONDS:
+            return [f"ok to {t:.1f} s" if a else "fails" for a in alive], time.perf_counter() - start
         if not np.all(alive):
             state = RopeState(np.where(alive[:, None], state.curvatures, 0.0), np.where(alive[:, None], state.rates, 0.0))
     return ["ok" if a else "fails" for a in alive], time.perf_counter() - start
@@ -221,8 +248,8 @@ def plot(points, out_dir: str) -> None:
     for name, pairs in points.items():
         times, errors = zip(*pairs)
         axes.loglog(np.array(times) * 1e6, errors, "o-", label=f"{name} (order {INTEGRATORS[name].order})")
-    axes.set_xlabel("time per step (us)")
-    axes.set_ylabel("error at t = 1 s (rad)")
+    axes.set_xlabel("CPU time per step (us)")
+    axes.set_ylabel("tip error at t = 1 s (px)")
     axes.set_title("work-precision, N = 10 game rope, h = 1/30 .. 1/960 s")
     axes.grid(True, which="both", alpha=0.3)
     axes.legend()
