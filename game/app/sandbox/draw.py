@@ -100,7 +100,7 @@ def draw_floor(surface, camera: Camera) -> None:
     pygame.draw.line(surface, ui.INK, (0, top), (w, top), 3)
 
 
-def draw_bodies(surface, camera: Camera, sandbox, time: float) -> None:
+def draw_bodies(surface, camera: Camera, sandbox) -> None:
     """Heads (with faces), boxes, pendulums (rod and pivot), tracks (their path)."""
     scale = camera.scale
     boxes = 0

@@ -16,7 +16,6 @@ import numpy as np
 import pygame
 
 from game.sim.atomic_io import AtomicWriteError
-from game.sim.level import TICK
 from game.sim.sandbox.hairdo import hair_strokes
 from game.sim.sandbox.sandbox import BOUNDS, Sandbox, SandboxInput
 from game.sim.sandbox.scene_file import SceneFileError, load_scene, save_scene
@@ -207,7 +206,7 @@ class SandboxScene(Scene):
         self.app.backdrop.draw(surface)
         draw_floor(surface, self.camera)
         self.drawn = draw_strands(surface, self.camera, self.sandbox, ghosts=self.ghosts, selected=self.selected)
-        draw_bodies(surface, self.camera, self.sandbox, self.sandbox.tick * TICK)
+        draw_bodies(surface, self.camera, self.sandbox)
         if len(self.stroke) >= 2:
             points = self.camera.to_screen(np.asarray(self.stroke)).tolist()
             pygame.draw.lines(surface, ui.INK, False, points, 6)

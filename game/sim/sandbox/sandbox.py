@@ -66,7 +66,7 @@ NO_INPUT = SandboxInput()
 
 @dataclass(frozen=True)
 class StrandView:
-    """Drawable strands of one N: ids, body indices, current and rest centre lines, sleeping flags."""
+    """Drawable strands of one N: ids, body indices, centre lines (B, k, 2) and sleeping flags."""
 
     ids: tuple[int, ...]
     bodies: np.ndarray

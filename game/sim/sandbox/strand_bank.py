@@ -235,10 +235,6 @@ class StrandBank:
     def awake_count(self) -> int:
         return int(sum(np.count_nonzero(~g.asleep) for g in self.groups.values()))
 
-    def clamps(self, motion: BodyMotion) -> dict[int, tuple[list[int], Clamp]]:
-        """Per N: the strand ids and their clamps now."""
-        return {n: (g.ids, g.clamp(motion, np.arange(len(g.ids)))) for n, g in self.groups.items()}
-
     # ------------------------------------------------------------- stepping
     def step(self, motion: BodyMotion, h: float) -> None:
         """Advance every awake strand by ``h`` s, clamps at ``motion`` (the bodies at the end of the step)."""
@@ -307,11 +303,3 @@ class StrandBank:
         rows = np.stack((-force[:, 0], -force[:, 1], moment), axis=1)
         rows[~on_dynamic] = 0.0
         return rows
-
-    def wake(self, strand_id: int | None = None) -> None:
-        """Wake one strand, or all."""
-        for n, group in self.groups.items():
-            if strand_id is None:
-                group.asleep[:] = False
-            elif strand_id in self.where and self.where[strand_id][0] == n:
-                group.asleep[self.where[strand_id][1]] = False
