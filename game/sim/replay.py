@@ -214,10 +214,6 @@ def replay_from_dict(data: Any) -> Replay:
         game_version=str(data.get("game", "unknown")),
         numpy_version=str(data.get("numpy", "unknown")),
     )
-    if replay.fixed_step != TICK or replay.substeps != SUBSTEPS:
-        raise ReplayError(
-            f"replay uses a step of {replay.fixed_step:.6g} s x {replay.substeps}; this game steps {TICK:.6g} s x {SUBSTEPS}"
-        )
     if replay.ticks < 0 or any(c.tick > replay.ticks for c in replay.checkpoints):
         raise ReplayError("replay checkpoints lie beyond its last tick")
     return replay
@@ -312,8 +308,8 @@ class Recorder:
 def rerecord(replay: Replay, level: Level) -> Replay:
     """The same input recorded again on this machine and code (fresh hashes and states).
 
-    For when the simulation changed on purpose: the new replay may end
-    differently, which the caller must check.
+    For when the simulation changed on purpose (the substep count included):
+    the new replay may end differently, which the caller must check.
     """
     check_level(replay, level)
     recorder = Recorder(World(level, seed=replay.seed), replay.level_file, every=replay.checkpoint_every)
@@ -378,6 +374,14 @@ def state_departure(recorded: dict, state: dict) -> str:
     return ""
 
 
+def check_step(replay: Replay) -> None:
+    """Refuse a replay recorded with another fixed step or substep count."""
+    if replay.fixed_step != TICK or replay.substeps != SUBSTEPS:
+        raise ReplayError(
+            f"replay uses a step of {replay.fixed_step:.6g} s x {replay.substeps}; this game steps {TICK:.6g} s x {SUBSTEPS}"
+        )
+
+
 def check_level(replay: Replay, level: Level) -> None:
     """Refuse a replay recorded against another version of the level."""
     if level.content_hash != replay.level_hash:
@@ -400,6 +404,7 @@ def play(replay: Replay, level: Level, *, exact: bool = False, on_tick: Callable
 
     ``on_tick`` (tests only) is called with the world after each tick.
     """
+    check_step(replay)
     check_level(replay, level)
     world = World(level, seed=replay.seed)
     input_at = replay.tick_inputs()

@@ -23,14 +23,13 @@ from __future__ import annotations
 import argparse
 import copy
 import itertools
-import json
 import pathlib
 import sys
 import time
 
 from game.sim.input import Stroke, TickInput
-from game.sim.level import SUBSTEPS, load_level
-from game.sim.replay import Recorder, find_level, replay_from_dict, rerecord, save_replay
+from game.sim.level import load_level
+from game.sim.replay import Recorder, find_level, load_replay, rerecord, save_replay
 from game.sim.strokes import looped_stroke
 from game.sim.world import World
 
@@ -141,10 +140,7 @@ def rerecord_all() -> int:
     failures = 0
     # only the world's own level solutions (other replays here belong to their makers)
     for path in sorted(HERE.glob("0*.replay.json")):
-        # the input is what is kept; a changed substep count is what re-recording is for
-        data = json.loads(path.read_text(encoding="utf-8"))
-        data["substeps"] = SUBSTEPS
-        old = replay_from_dict(data)
+        old = load_replay(path)
         new = rerecord(old, find_level(old))
         if new.outcome == old.outcome:
             save_replay(new, path)

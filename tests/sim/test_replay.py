@@ -105,7 +105,6 @@ def test_changed_outcome_fails():
         (lambda d: d.pop("inputs"), "replay is missing inputs"),
         (lambda d: d["inputs"][0].update(held=["jump"]), "unknown key 'jump'"),
         (lambda d: d["inputs"][1].update(tick=0), "tick must increase"),
-        (lambda d: d.update(fixed_step=0.01), "replay uses a step of 0.01 s"),
         (lambda d: d["checkpoints"][0].pop("state"), "replay is missing checkpoints[0].state"),
         (lambda d: d.update(outcome="draw"), "outcome must be won, lost or unfinished"),
         (lambda d: d["inputs"][0].update(strokes=[{"points": [[0, "a"]]}]), "stroke points must be numbers"),
@@ -117,6 +116,16 @@ def test_bad_replays_get_one_line_errors(mutate, message):
     with pytest.raises(ReplayError) as error:
         replay_from_dict(data)
     assert message in str(error.value) and "\n" not in str(error.value)
+
+
+def test_a_replay_of_another_step_loads_but_is_refused_when_played():
+    level = make_level()
+    data = _walk_and_jump(level, ticks=30).to_dict()
+    data["substeps"] = 8 if data["substeps"] != 8 else 4
+    replay = replay_from_dict(data)
+    with pytest.raises(ReplayError, match=r"replay uses a step of 0.0166667 s x \d; this game steps") as error:
+        play(replay, level)
+    assert "\n" not in str(error.value)
 
 
 def test_truncated_replay_file(tmp_path):
