@@ -6,7 +6,9 @@ with the dummy video driver: per frame, the update (one tick: pymunk
 substeps and one batched strand step) and the draw (bodies, every strand as
 a tapered strip). The goal: 100 strands within a 16 ms frame. A last row
 shows the same 100 strands once the head has stopped and the hair sleeps.
-Median times over the measured frames, in ms.
+Median times over the measured frames, in ms: wall time (the goal's), and
+the process's processor time per frame, which other programs on a shared
+machine disturb less.
 """
 
 from __future__ import annotations
@@ -61,9 +63,10 @@ def measure(count: int, frames: int, moving: bool = True) -> dict:
             sandbox.step(NO_INPUT)
             if sandbox.bank.awake_count == 0:
                 break
-    updates, draws, awake = [], [], []
+    updates, draws, cpus, awake = [], [], [], []
     for frame in report.progress(range(frames + 10), f"{count} strands"):
         tick_input = SandboxInput(play_motion=moving and frame % period == 0)
+        cpu = time.process_time()
         start = time.perf_counter()
         sandbox.step(tick_input)
         middle = time.perf_counter()
@@ -72,11 +75,13 @@ def measure(count: int, frames: int, moving: bool = True) -> dict:
         if frame >= 10:
             updates.append(middle - start)
             draws.append(end - middle)
+            cpus.append(time.process_time() - cpu)
             awake.append(sandbox.bank.stepped)
     update, draw = 1e3 * float(np.median(updates)), 1e3 * float(np.median(draws))
     frame_ms = 1e3 * float(np.median(np.add(updates, draws)))
     return {"strands": count, "head": "moving" if moving else "still", "awake": int(np.median(awake)),
-            "update_ms": update, "draw_ms": draw, "frame_ms": frame_ms, "within": frame_ms <= GOAL_MS}
+            "update_ms": update, "draw_ms": draw, "frame_ms": frame_ms, "cpu_ms": 1e3 * float(np.median(cpus)),
+            "within": frame_ms <= GOAL_MS}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -93,7 +98,8 @@ def main(argv: list[str] | None = None) -> int:
     frames = 20 if args.quick else args.frames
     for count, moving in plan:
         r = measure(count, frames, moving)
-        rows.append((r["strands"], r["head"], r["awake"], r["update_ms"], r["draw_ms"], r["frame_ms"],
+        rows.append((r["strands"], r["head"], r["awake"], r["update_ms"], r["draw_ms"], r["frame_ms"], r["cpu_ms"],
                      "yes" if r["within"] else "no"))
-    report.print_table(("strands", "head", "awake", "update ms", "draw ms", "frame ms", f"<= {GOAL_MS:.0f} ms"), rows)
+    report.print_table(("strands", "head", "awake", "update ms", "draw ms", "frame ms", "frame cpu ms",
+                        f"<= {GOAL_MS:.0f} ms"), rows)
     return 0
