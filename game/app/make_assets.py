@@ -59,9 +59,9 @@ def _s(*values: float):
 
 
 def character() -> pygame.Surface:
-    """A round orange climber with big eyes and two hands, 64x72 (feet at the bottom)."""
+    """A round orange climber with big eyes and two hands, 64x72 (feet at the bottom; no shadow:
+    the game draws one only while the climber stands)."""
     surface = _canvas(64, 72)
-    pygame.draw.ellipse(surface, (0, 0, 0, 60), _s(12, 64, 40, 8))
     pygame.draw.ellipse(surface, INK, _s(18, 54, 12, 14))
     pygame.draw.ellipse(surface, INK, _s(34, 54, 12, 14))
     pygame.draw.ellipse(surface, INK, _s(6, 8, 52, 54))

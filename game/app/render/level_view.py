@@ -21,6 +21,7 @@ GOAL_FILL = (255, 212, 72, 70)
 GOAL_EDGE = (230, 170, 40)
 GRASS = (110, 196, 92)
 GRASS_DARK = (70, 150, 70)
+SHADOW = (60, 80, 60)
 
 
 class LevelLayer:
@@ -116,12 +117,17 @@ def draw_anchor(surface, assets, camera: Camera, position) -> None:
     surface.blit(image, image.get_rect(center=camera.point(position)))
 
 
-def draw_character(surface, assets, camera: Camera, centre, size, facing: int) -> None:
-    """The climber: its sprite over the box ``size`` (world w, h) centred at ``centre``, feet on the box's bottom."""
+def draw_character(surface, assets, camera: Camera, centre, size, facing: int, standing: bool = True) -> None:
+    """The climber: its sprite over the box ``size`` (world w, h) centred at ``centre``, feet on the box's
+    bottom, with a shadow under the feet while ``standing``."""
     height = camera.length(size[1] * 1.3)
     width = height * 64.0 / 72.0
     image = assets.image("character", (int(width), int(height)))
     if facing < 0:
         image = pygame.transform.flip(image, True, False)
     bottom = camera.point((centre[0], centre[1] - size[1] / 2.0))
+    if standing:
+        shadow = pygame.Rect(0, 0, int(width * 0.62), max(2, int(height * 0.1)))
+        shadow.center = bottom
+        pygame.draw.ellipse(surface, SHADOW, shadow)
     surface.blit(image, image.get_rect(midbottom=(bottom[0], bottom[1] + int(height * 4 / 72))))

@@ -103,7 +103,8 @@ def draw_view(surface, assets, camera: Camera, level, view: View, *, ghosts: boo
         draw_anchor(surface, assets, camera, position)
         if anchor.angle is not None:
             draw_clamp_arrow(surface, camera, position, anchor.angle)
-    draw_character(surface, assets, camera, view.character, level.character.size, view.facing)
+    draw_character(surface, assets, camera, view.character, level.character.size, view.facing,
+                   view.phase == "standing")
 
 
 def draw_clamp_arrow(surface, camera: Camera, position, angle: float) -> None:
