@@ -202,8 +202,8 @@ class LinearlyImplicitEuler(Integrator):
             and cache[3] is tip_force
             and cache[5] >= spinning
         ):
-            return cache[4]
-        return assemble(model, state, clamp, tip_force, gyroscopic=spinning)
+            return cache[4], cache[6]
+        return assemble(model, state, clamp, tip_force, gyroscopic=spinning), None
 
     def step(self, model, state, h, clamp, tip_force=None):
         return self._adaptive(model, state, h, clamp, tip_force, self.max_halvings)
@@ -228,7 +228,7 @@ class LinearlyImplicitEuler(Integrator):
     def _single(self, model, state, h, clamp, tip_force):
         end = clamp_at(clamp, h)
         spinning = _spinning(model, state, end, h)
-        parts = self._assembled(model, state, end, tip_force, spinning)
+        parts, known_energy = self._assembled(model, state, end, tip_force, spinning)
         self._cache = None
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
@@ -242,11 +242,11 @@ class LinearlyImplicitEuler(Integrator):
             if tip_force is not None:
                 guarded &= ~np.any(np.asarray(tip_force) != 0.0, axis=1)
             if np.any(guarded):
-                new = self._guard(model, state, parts, new, end, tip_force, guarded, h)
+                new = self._guard(model, state, parts, known_energy, new, end, tip_force, guarded, h)
         return StepResult(new, (new.rates - v) / h, 1, np.ones(model.n_ropes, dtype=bool), (state, end, parts))
 
-    def _guard(self, model, old, old_parts, new, clamp, tip_force, guarded, h):
-        budget = energy(model, old, clamp, old_parts)
+    def _guard(self, model, old, old_parts, old_energy, new, clamp, tip_force, guarded, h):
+        budget = energy(model, old, clamp, old_parts) if old_energy is None else old_energy
         # round-off of an energy is a few ulps of its largest term; a gain
         # below this is noise, not the integrator
         slack = 1e-13 * np.abs(budget)
@@ -254,7 +254,8 @@ class LinearlyImplicitEuler(Integrator):
         parts = assemble(model, new, clamp, tip_force, gyroscopic=spinning)
         potential = potential_energy(model, new, clamp, parts)
         kinetic = kinetic_energy(model, new, clamp, parts)
-        gaining = guarded & (potential + kinetic > budget + slack)
+        total = potential + kinetic
+        gaining = guarded & (total > budget + slack)
         if np.any(gaining):
             room = np.clip(budget - potential, 0.0, None)
             scale = np.where(gaining, np.sqrt(room / np.maximum(kinetic, np.finfo(float).tiny)), 1.0)
@@ -267,7 +268,8 @@ class LinearlyImplicitEuler(Integrator):
             new = RopeState(curvatures, rates)
             spinning = _spinning(model, new, clamp, h)
             parts = assemble(model, new, clamp, tip_force, gyroscopic=spinning)
-        self._cache = (model, new, clamp, tip_force, parts, spinning)
+            total = energy(model, new, clamp, parts)
+        self._cache = (model, new, clamp, tip_force, parts, spinning, total)
         return new
 
     def _shorten(self, model, old, new, clamp, limit, stuck):

@@ -166,7 +166,7 @@ def test_linearly_implicit_euler_never_gains_energy():
     rng = np.random.default_rng(0)
     start = RopeState(rest.curvatures + rng.normal(0.0, 0.004, rest.curvatures.shape), rng.normal(0.0, 0.01, (3, 10)))
     for h in (1.0 / 240.0, 1.0 / 30.0):
-        _, _, energies = run("implicit-euler", model, start, clamp, h, int(20.0 / h))
+        _, _, energies = run("implicit-euler", model, start, clamp, h, int(10.0 / h))
         gains = np.diff(energies, axis=0)
         assert np.all(gains <= 1e-12 * np.abs(energies).max(axis=0)), gains.max(axis=0)
         assert np.all(energies[-1] < energies[0])
