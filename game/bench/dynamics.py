@@ -19,7 +19,7 @@ Tables:
   (:class:`~game.solver.batch.RopeBatch`, all awake; then all asleep), the
   implicit midpoint for N = 10, and a pymunk chain of 30 bodies with pivot
   joints and damped rotary springs stepped at the same 1/60 s; the ratio
-  column divides by the pymunk chain's time, measured in the same run.
+  column divides CPU times by the pymunk chain's, measured in the same run.
 
 ``--stress`` adds the survival table of both integrators on the clamp shaken
 at 5 Hz with amplitude L/5 (slow: minutes). The plot ``dynamics.png`` in
@@ -100,7 +100,7 @@ def work_precision(quick: bool):
             drift = float(energy(model, final, clamp)[0] - energy(model, start, clamp)[0])
             excess = float(energy(model, start, clamp)[0] - energy(model, rest, clamp)[0])
             rows.append([name, f"1/{rate}", tip_error, error, per_step * 1e6, drift / excess])
-            points.setdefault(name, []).append((per_step, tip_error))
+            points.setdefault(name, []).append((per_step, tip_error, rate))
     report.print_table(
         ["integrator", "h (s)", "tip error at 1 s (px)", "angle error (rad)", "CPU us/step", "energy change / energy put in"],
         rows,
@@ -187,9 +187,9 @@ def cost_table(quick: bool):
     for label, function, ropes, goal in report.progress(cases, "cost"):
         wall, cpu = _cost(function, max(5, repeat // (10 if ropes > 1 else 1)))
         per_wall, per_cpu = wall / ropes * 1e6, cpu / ropes * 1e6
-        rows.append([label, per_wall, per_cpu, GOALS_US.get(goal, "-"), per_wall / (chain_wall * 1e6)])
+        rows.append([label, per_wall, per_cpu, GOALS_US.get(goal, "-"), per_cpu / (chain_cpu * 1e6)])
     rows.append(["pymunk chain, 30 bodies, pivots + rotary springs", chain_wall * 1e6, chain_cpu * 1e6, "-", 1.0])
-    report.print_table(["case (h = 1/60 s)", "wall us / rope-step", "CPU us / rope-step", "goal (us)", "ratio to pymunk"], rows)
+    report.print_table(["case (h = 1/60 s)", "wall us / rope-step", "CPU us / rope-step", "goal (us)", "CPU ratio to pymunk"], rows)
 
 
 def stress_table(quick: bool):
@@ -244,15 +244,21 @@ def plot(points, out_dir: str) -> None:
     plt = report.pyplot()
     if plt is None:
         return
-    figure, axes = plt.subplots(figsize=(6, 4.5))
-    for name, pairs in points.items():
-        times, errors = zip(*pairs)
-        axes.loglog(np.array(times) * 1e6, errors, "o-", label=f"{name} (order {INTEGRATORS[name].order})")
-    axes.set_xlabel("CPU time per step (us)")
-    axes.set_ylabel("tip error at t = 1 s (px)")
-    axes.set_title("work-precision, N = 10 game rope, h = 1/30 .. 1/960 s")
-    axes.grid(True, which="both", alpha=0.3)
-    axes.legend()
+    figure, (left, right) = plt.subplots(1, 2, figsize=(11, 4.5), sharey=True)
+    for name, rows in points.items():
+        per_step, errors, rates = (np.array(column) for column in zip(*rows))
+        label = f"{name} (order {INTEGRATORS[name].order})"
+        left.loglog(per_step * 1e6, errors, "o-", label=label)
+        right.loglog(per_step * rates * 1e3, errors, "o-", label=label)
+        for x, y, rate in zip(per_step * rates * 1e3, errors, rates):
+            right.annotate(f"1/{rate:.0f}", (x, y), textcoords="offset points", xytext=(4, 4), fontsize=7)
+    left.set_xlabel("CPU time per step (us)")
+    right.set_xlabel("CPU time to simulate 1 s (ms)")
+    left.set_ylabel("tip error at t = 1 s (px)")
+    figure.suptitle("work-precision, N = 10 game rope (300 px), h = 1/30 .. 1/960 s")
+    for axes in (left, right):
+        axes.grid(True, which="both", alpha=0.3)
+        axes.legend()
     path = report.plot_path(out_dir, "dynamics.png")
     figure.tight_layout()
     figure.savefig(path, dpi=120)
