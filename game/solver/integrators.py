@@ -316,7 +316,8 @@ class ImplicitMidpoint(Integrator):
         # the iteration converges geometrically (ratio ~1e-3 at game steps), so
         # stopping at a change below the tolerance leaves an error far below it
         while iterations < self.max_iterations:
-            parts = assemble(model, RopeState(q0 + 0.5 * h * vm, vm), middle, tip_force)
+            at = RopeState(q0 + 0.5 * h * vm, vm)
+            parts = assemble(model, at, middle, tip_force, gyroscopic=_spinning(model, at, middle, h))
             residual = (parts.mass @ (vm - v0)[:, :, None]) - 0.5 * h * parts.force[:, :, None]
             matrix = parts.mass + (0.5 * h) * (parts.damping - parts.gyroscopic) + (0.25 * h * h) * parts.stiffness
             delta = -np.linalg.solve(matrix, residual)[:, :, 0]
@@ -326,7 +327,6 @@ class ImplicitMidpoint(Integrator):
             if np.all(converged):
                 break
         rates = 2.0 * vm - v0
-        at = RopeState(q0 + 0.5 * h * (vm - delta), vm - delta)
         return StepResult(RopeState(q0 + h * vm, rates), (rates - v0) / h, iterations, converged, (at, middle, parts))
 
 
