@@ -150,6 +150,24 @@ def _need(data: dict, key: str, kind, where: str = "") -> Any:
     return value
 
 
+def _numbers(values: Any, size: int | None = None) -> bool:
+    return (
+        isinstance(values, list)
+        and (size is None or len(values) == size)
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in values)
+    )
+
+
+def _check_state(state: dict, where: str) -> None:
+    bodies, ropes = state.get("bodies"), state.get("ropes")
+    if not isinstance(state.get("phase"), str):
+        raise ReplayError(f"replay {where}.phase must be text")
+    if not isinstance(bodies, list) or not all(_numbers(body, 6) for body in bodies):
+        raise ReplayError(f"replay {where}.bodies must list [x, y, angle, vx, vy, w] per body")
+    if not isinstance(ropes, dict) or not all(_numbers(k) for k in ropes.values()):
+        raise ReplayError(f"replay {where}.ropes must map anchors to lists of curvatures")
+
+
 def replay_from_dict(data: Any) -> Replay:
     """Validate a parsed replay; raises :class:`ReplayError` naming the first problem."""
     if not isinstance(data, dict) or data.get("format") != FORMAT_NAME:
@@ -169,7 +187,10 @@ def replay_from_dict(data: Any) -> Replay:
             raise ReplayError(f"replay {where}tick must increase")
         previous = tick
         strokes = []
-        for j, raw in enumerate(entry.get("strokes", [])):
+        raw_strokes = entry.get("strokes", [])
+        if not isinstance(raw_strokes, list):
+            raise ReplayError(f"replay {where}strokes must be a list")
+        for j, raw in enumerate(raw_strokes):
             if not isinstance(raw, dict) or not isinstance(raw.get("points"), list):
                 raise ReplayError(f"replay {where}strokes[{j}] must hold a list of points")
             try:
@@ -192,8 +213,7 @@ def replay_from_dict(data: Any) -> Replay:
         if not isinstance(raw, dict):
             raise ReplayError(f"replay checkpoints[{i}] must be an object")
         state = _need(raw, "state", dict, where)
-        if not isinstance(state.get("bodies"), list) or not isinstance(state.get("ropes"), dict):
-            raise ReplayError(f"replay {where}state must hold bodies and ropes")
+        _check_state(state, f"{where}state")
         checkpoints.append(Checkpoint(_need(raw, "tick", int, where), _need(raw, "hash", str, where), state))
     outcome = _need(data, "outcome", str)
     if outcome not in ("won", "lost", "unfinished"):
@@ -214,8 +234,11 @@ def replay_from_dict(data: Any) -> Replay:
         game_version=str(data.get("game", "unknown")),
         numpy_version=str(data.get("numpy", "unknown")),
     )
-    if replay.ticks < 0 or any(c.tick > replay.ticks for c in replay.checkpoints):
+    ticks = [c.tick for c in replay.checkpoints]
+    if replay.ticks < 0 or any(t > replay.ticks for t in ticks):
         raise ReplayError("replay checkpoints lie beyond its last tick")
+    if ticks != sorted(set(ticks)) or (ticks and ticks[-1] != replay.ticks):
+        raise ReplayError("replay checkpoints must increase and end at its last tick")
     return replay
 
 

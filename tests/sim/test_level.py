@@ -1,9 +1,12 @@
 """Level model and format: round trips, one-line errors, newer minor versions, atomic saves."""
 
+import copy
 import json
 import os
 
 import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from game.sim.atomic_io import AtomicWriteError
 from game.sim.level import Level, LevelError, level_from_dict, level_problems, list_levels, load_level, save_level
@@ -187,3 +190,42 @@ def test_read_only_target_as_the_system_reports_it_keeps_old_file(tmp_path, monk
     with pytest.raises(AtomicWriteError, match="cannot save .*level.json: the file or its folder is read-only"):
         save_level(make_level(name="New"), path)
     assert path.read_bytes() == before
+
+
+json_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-10**6, 10**6) | st.floats(allow_nan=False) | st.text(max_size=5),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
+    max_leaves=8,
+)
+
+
+def _paths(data, prefix=()):
+    yield prefix
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield from _paths(value, prefix + (key,))
+    elif isinstance(data, list):
+        for index, value in enumerate(data):
+            yield from _paths(value, prefix + (index,))
+
+
+ALL_PATHS = [p for p in _paths(level_dict()) if p]
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.sampled_from(ALL_PATHS), json_values)
+@example(("character", "size"), [0, 1])
+@example(("blocks", 1, "points"), [[0, 0], [1, 1]])
+@example(("anchors", 0, "motion"), {"amplitude": [1, 1], "period": 0})
+def test_any_corrupted_value_gives_a_level_error_or_a_valid_level(path, value):
+    data = copy.deepcopy(level_dict())
+    target = data
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = value
+    try:
+        level = level_from_dict(data)
+    except LevelError as error:
+        assert "\n" not in str(error) and str(error)
+        return
+    assert level_from_dict(level.to_dict()) == level

@@ -1,10 +1,13 @@
 """Replay format, recorder and player: exact on one machine, toleranced across machines, refusals in one line."""
 
+import copy
 import json
 import subprocess
 import sys
 
 import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
 
 from game.sim.input import TickInput
 from game.sim.level import save_level
@@ -106,7 +109,10 @@ def test_changed_outcome_fails():
         (lambda d: d["inputs"][0].update(held=["jump"]), "unknown key 'jump'"),
         (lambda d: d["inputs"][1].update(tick=0), "tick must increase"),
         (lambda d: d["checkpoints"][0].pop("state"), "replay is missing checkpoints[0].state"),
+        (lambda d: d["checkpoints"][0]["state"]["bodies"][0].pop(), "bodies must list [x, y, angle, vx, vy, w]"),
+        (lambda d: d["checkpoints"][0]["state"].update(ropes={"0": ["x"]}), "ropes must map anchors to lists"),
         (lambda d: d.update(outcome="draw"), "outcome must be won, lost or unfinished"),
+        (lambda d: d.update(ticks=10**6), "checkpoints must increase and end at its last tick"),
         (lambda d: d["inputs"][0].update(strokes=[{"points": [[0, "a"]]}]), "stroke points must be numbers"),
     ],
 )
@@ -165,3 +171,44 @@ def test_command_line_verifies_and_refuses(tmp_path):
     run = _cli(str(good), "--headless", "--levels", str(tmp_path))
     assert run.returncode == 2 and run.stdout == ""
     assert run.stderr.count("\n") == 1 and "has changed" in run.stderr
+
+
+_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-10**6, 10**6) | st.floats(allow_nan=False) | st.text(max_size=5),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
+    max_leaves=8,
+)
+_REPLAY = _walk_and_jump(make_level(), ticks=45).to_dict()
+
+
+def _paths(data, prefix=()):
+    yield prefix
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield from _paths(value, prefix + (key,))
+    elif isinstance(data, list):
+        for index, value in enumerate(data[:3]):
+            yield from _paths(value, prefix + (index,))
+
+
+@settings(max_examples=150, deadline=None)
+@given(st.sampled_from([p for p in _paths(_REPLAY) if p]), _values)
+@example(("inputs", 0, "held"), "left")
+@example(("inputs", 1, "strokes"), None)
+@example(("checkpoints", 0, "state", "bodies"), [[1, 2]])
+def test_any_corrupted_value_gives_a_replay_error_or_a_replay(path, value):
+    data = copy.deepcopy(_REPLAY)
+    target = data
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = value
+    try:
+        replay = replay_from_dict(data)
+    except ReplayError as error:
+        assert "\n" not in str(error) and str(error)
+        return
+    # what parses also plays: a ReplayError (another step) or a verdict, never a crash
+    try:
+        play(replay, make_level())
+    except ReplayError as error:
+        assert "\n" not in str(error)
