@@ -4,9 +4,11 @@ One :meth:`World.step` is one tick of :data:`~game.sim.level.TICK` = 1/60 s:
 the tick's input is applied (strokes become ropes, keys move the phase
 machine of :mod:`game.sim.rules`), then :data:`~game.sim.level.SUBSTEPS`
 substeps of 1/240 s each advance, in this order, the kinematic anchors, the
-character's feet, the clamp reactions onto dynamic anchors, the pymunk space,
-every awake rope (one batched solver call), and the tip constraints; last, the
-rules look for a win or a loss. Nothing reads the clock or a global random
+character's feet, the tip-constraint forces found so far (onto the character
+here, onto the ropes inside their step), the clamp reactions onto dynamic
+anchors, the pymunk space, every awake rope (one batched solver call per arc
+count), and the tip impulses with their position correction; last, the rules
+look for a win or a loss. Nothing reads the clock or a global random
 source: the same level and inputs give the same state bit for bit (pymunk
 single-threaded, fixed step). The only generator is :attr:`World.rng`, seeded
 at construction and part of the state hash.
