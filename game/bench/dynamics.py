@@ -47,6 +47,7 @@ RHO_S = 5e-4
 LENGTH = 300.0
 GOALS_US = {"alone N=10": 60.0, "batched 200 x N=10": 15.0}
 CELL_SECONDS = 90.0  # wall-time cap of one stress cell
+COIL = 100.0  # rad: an element wound into 16 loops is reported (finite, but no longer a rope)
 
 
 def game_rod(n: int, *, factor: float | None = None, shift: float = 0.0):
@@ -221,23 +222,28 @@ def _shake(name, model, state, h, duration):
             np.tile([a, 0.0], (count, 1)), np.zeros(count),
         )
 
-    alive = np.ones(count, dtype=bool)
+    verdict = np.array(["ok"] * count, dtype=object)
     start = time.perf_counter()
     for k in range(int(round(duration / h))):
         t = k * h
         result = stepper.step(model, state, h, lambda dt, t=t: clamp_at(t + dt))
         state = result.state
+        alive = verdict == "ok"
         finite = np.all(np.isfinite(state.curvatures), axis=1) & np.all(np.isfinite(state.rates), axis=1)
-        # an element turning more than 100 rad (16 loops) is a blow-up, not a rope
-        alive &= finite & (np.max(np.abs(np.nan_to_num(state.curvatures, nan=1e300) * model.lengths), axis=1) < 100.0)
-        alive &= np.asarray(result.converged, dtype=bool)  # a midpoint iteration that ran out counts as a failure
+        turn = np.max(np.abs(np.where(np.isfinite(state.curvatures), state.curvatures, 0.0) * model.lengths), axis=1)
+        # a midpoint iteration that ran out of iterations is a failure too
+        verdict[alive & ~np.asarray(result.converged, dtype=bool)] = f"no convergence at {t:.2f} s"
+        verdict[alive & (turn > COIL)] = f"coiled > {COIL:g} rad at {t:.2f} s"
+        verdict[alive & ~finite] = f"NaN at {t:.2f} s"
+        alive = verdict == "ok"
         if not np.any(alive):
             break
         if time.perf_counter() - start > CELL_SECONDS:
-            return [f"ok to {t:.1f} s" if a else "fails" for a in alive], time.perf_counter() - start
+            verdict[alive] = f"ok to {t:.1f} s"
+            break
         if not np.all(alive):
             state = RopeState(np.where(alive[:, None], state.curvatures, 0.0), np.where(alive[:, None], state.rates, 0.0))
-    return ["ok" if a else "fails" for a in alive], time.perf_counter() - start
+    return list(verdict), time.perf_counter() - start
 
 
 def plot(points, out_dir: str) -> None:
