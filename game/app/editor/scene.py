@@ -93,7 +93,7 @@ class EditorScene(Scene):
         The level's file (None: not saved yet; Ctrl+S asks for a name). A path
         that does not exist yet starts a new level saved there.
     level : Level or None
-        The level to edit (None: loaded from ``path``, or :func:`new_level`).
+        The level to edit (None: :func:`new_level`; :func:`.main.load_for_editing` reads files).
     replay_path : Path or None
         Where test-play solutions go (default :func:`default_replay_path`).
     """
@@ -552,8 +552,8 @@ class EditorScene(Scene):
             self.save_as_prompt()
             return False
         found = self.problems()
-        if found and not force and self.confirm_hash != self.level.content_hash:
-            self.confirm_hash = self.level.content_hash
+        if found and not force and self.confirm_hash != self.history.content_hash:
+            self.confirm_hash = self.history.content_hash
             more = f" (+{len(found) - 1} more)" if len(found) > 1 else ""
             self.say(f"check: {found[0].message}{more}; Ctrl+S again saves anyway", ui.BAD)
             return False
@@ -572,9 +572,7 @@ class EditorScene(Scene):
         return True
 
     def save_as_prompt(self) -> None:
-        self.prompt = str(self.path) if self.path is not None else "levels/"
-        if self.path is None:
-            self.prompt = ""
+        self.prompt = str(self.path) if self.path is not None else ""
         self.say("save as: type a path or a name for levels/, Enter saves, Esc cancels")
 
     def prompt_key(self, key: int, text: str) -> None:
