@@ -545,14 +545,14 @@ class EditorScene(Scene):
         return pygame.Rect(10, y, LEFT - 20, 30), pygame.Rect(10, y + 36, LEFT - 20, 30)
 
     # ---------------------------------------------------------------- save
-    def save(self, path: Path | None = None, *, force: bool = False) -> bool:
+    def save(self, path: Path | None = None) -> bool:
         """Save to ``path`` (default: the level's file). Problems found ask for a second save first."""
         path = Path(path) if path is not None else self.path
         if path is None:
             self.save_as_prompt()
             return False
         found = self.problems()
-        if found and not force and self.confirm_hash != self.history.content_hash:
+        if found and self.confirm_hash != self.history.content_hash:
             self.confirm_hash = self.history.content_hash
             more = f" (+{len(found) - 1} more)" if len(found) > 1 else ""
             self.say(f"check: {found[0].message}{more}; Ctrl+S again saves anyway", ui.BAD)
