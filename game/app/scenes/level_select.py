@@ -6,6 +6,7 @@ import pygame
 
 from game.sim.level import TICK
 
+from ..application import load_entries
 from ..render import ui
 from .base import Scene
 
@@ -16,12 +17,14 @@ MIN_CARD_HEIGHT = 60
 
 
 class LevelSelectScene(Scene):
-    """Arrows or the mouse choose, Enter or a click plays, Esc goes back."""
+    """Arrows or the mouse choose, Enter or a click plays, E edits, N makes a new level, Esc goes back."""
 
     def __init__(self, app) -> None:
         super().__init__(app)
         self.selected = 0
         self.size = app.size
+        #: the levels folder to reload when the editor returns (False: not editing)
+        self.editing_folder = False
 
     def resize(self, size) -> None:
         self.size = size
@@ -57,6 +60,21 @@ class LevelSelectScene(Scene):
             self.app.assets.play("fail")
             self.app.notify(entry.problem or "locked: solve the level before it first")
 
+    def edit(self, path) -> None:
+        """Open the level editor on ``path`` (None: a new level)."""
+        from ..editor import open_editor
+
+        if open_editor(self.app, path) is not None:
+            levels = self.app.levels
+            self.editing_folder = levels[0].path.parent if levels else None
+
+    def resume(self) -> None:
+        # back from the editor, which may have saved new or changed levels
+        if self.editing_folder is not False:
+            self.app.levels = load_entries(self.editing_folder)
+            self.selected = min(self.selected, max(0, len(self.app.levels) - 1))
+            self.editing_folder = False
+
     def process_event(self, event) -> None:
         count = len(self.app.levels)
         if event.type == pygame.KEYDOWN:
@@ -72,6 +90,10 @@ class LevelSelectScene(Scene):
                 self.selected = max(0, self.selected - COLUMNS)
             elif count and event.key in (pygame.K_RETURN, pygame.K_KP_ENTER, pygame.K_SPACE):
                 self.open(self.selected)
+            elif event.key == pygame.K_e:
+                self.edit(self.app.levels[self.selected].path if count else None)
+            elif event.key == pygame.K_n:
+                self.edit(None)
         elif event.type == pygame.MOUSEMOTION:
             for index, rect in enumerate(self.card_rects()):
                 if rect.collidepoint(event.pos):
@@ -92,7 +114,7 @@ class LevelSelectScene(Scene):
         for index, (entry, rect) in enumerate(zip(self.app.levels, self.card_rects())):
             self.draw_card(surface, index, entry, rect)
         solved = sum(self.app.progress.solved(i) for i in self.app.level_ids)
-        ui.text(surface, assets, f"{solved} of {len(self.app.levels)} solved     Enter play     Esc back",
+        ui.text(surface, assets, f"{solved} of {len(self.app.levels)} solved     Enter play     E edit     N new level     Esc back",
                 (width // 2, height - 16), 24, anchor="midbottom")
 
     def draw_card(self, surface, index, entry, rect) -> None:
