@@ -9,6 +9,9 @@ and each stage loads only when used:
 - :func:`rest_rod`, :func:`rest_rods` (``statics``): the stable rod that
   rests in a curve (one, or many batched); :func:`rho_s_limits`: the dual
   form (stable masses for a given stiffness); :class:`Rod` (``rod``);
+- :class:`RopeModel`, :class:`RopeState`, :class:`Clamp` (``dynamics``),
+  :func:`integrator` (``integrators``), :class:`RopeBatch` (``batch``): the
+  rope's motion, one rope or many batched;
 - :class:`SolverInputError` (``errors``): bad input, with a one-line message.
 """
 
@@ -17,7 +20,12 @@ from importlib import import_module
 _EXPORTS = {
     "ArcCurve": ".curve",
     "SolverInputError": ".errors",
+    "Clamp": ".dynamics",
     "Rod": ".rod",
+    "RopeBatch": ".batch",
+    "RopeModel": ".dynamics",
+    "RopeState": ".dynamics",
+    "integrator": ".integrators",
     "fit_arcs": ".fit",
     "suggest_min_arcs": ".fit",
     "rest_rod": ".statics",
