@@ -37,7 +37,7 @@ import numpy as np
 from .errors import SolverInputError
 from .kinematics import gauss_unit, nodes_needed
 from .rod import load_hessian
-from .special import psi
+from .special import psi_moments
 
 SERIES_TURN_LIMIT = math.pi
 """Largest element turn ``|kappa l|`` (rad) evaluated by the series of :func:`element_integrals`."""
@@ -119,7 +119,7 @@ def element_integrals(turn: np.ndarray) -> np.ndarray:
     bounded by ``2^p / p!``: one real matmul of the powers of ``Y`` with a
     constant table, losing at most two digits for ``|Y| <= pi``. Larger turns
     (more than half a loop in one element) integrate the closed forms of
-    :func:`~game.solver.special.psi` by Gauss-Legendre quadrature instead.
+    :func:`~game.solver.special.psi_moments` by Gauss-Legendre quadrature instead.
     """
     turn = np.asarray(turn, dtype=float)
     largest = float(np.max(np.abs(turn)))
@@ -136,9 +136,10 @@ def element_integrals(turn: np.ndarray) -> np.ndarray:
 def _quadrature_integrals(turn: np.ndarray) -> np.ndarray:
     x, w = gauss_unit(nodes_needed(2.0 * turn, np.ones_like(turn)))
     z = 1j * turn[..., None] * x
-    partial = [x ** (k + 1) * psi(z, k) for k in range(3)]
-    one = 1j * turn[..., None]
-    ends = [psi(one, k)[..., 0] for k in range(3)]
+    moments = psi_moments(z)
+    partial = [x ** (k + 1) * moments[..., k] for k in range(3)]
+    at_one = psi_moments(1j * turn)
+    ends = [at_one[..., k] for k in range(3)]
     ends.append((x**3 * np.exp(z)) @ w)
     means = [partial[k] @ w for k in range(3)]
     products = [(np.conj(partial[a]) * partial[b]) @ w for a, b in _PAIRS]

@@ -17,14 +17,35 @@ _SERIES_RADIUS = 1.0
 _SERIES_TERMS = 20
 
 
+def _coefficient_table() -> np.ndarray:
+    """(terms, 3) constant table ``1 / (n! (n + k + 1))`` of the series of ``psi_k``."""
+    n = np.arange(_SERIES_TERMS)
+    factorials = np.cumprod(np.maximum(n, 1)).astype(float)
+    table = 1.0 / (factorials[:, None] * (n[:, None] + np.arange(3) + 1.0))
+    table.setflags(write=False)
+    return table
+
+
+_COEFFICIENTS = _coefficient_table()
+
+
+def _powers(z: np.ndarray) -> np.ndarray:
+    """``z^0 .. z^(terms - 1)`` (..., terms), by one running product."""
+    powers = np.empty((*z.shape, _SERIES_TERMS), dtype=complex)
+    powers[..., 0] = 1.0
+    powers[..., 1:] = z[..., None]
+    return np.cumprod(powers, axis=-1, out=powers)
+
+
 def _taylor(z: np.ndarray, k: int) -> np.ndarray:
     """``sum_n z^n / (n! (n + k + 1))``, the series of ``psi_k``."""
-    total = np.zeros_like(z)
-    term = np.ones_like(z)
-    for n in range(_SERIES_TERMS):
-        total = total + term / (n + k + 1)
-        term = term * z / (n + 1)
-    return total
+    return _powers(z) @ _COEFFICIENTS[:, k]
+
+
+def _split(z: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Where the series applies, and ``z`` zeroed there or set to 1 elsewhere (no division by 0)."""
+    small = np.abs(z) < _SERIES_RADIUS
+    return small, np.where(small, z, 0.0), np.where(small, 1.0, z)
 
 
 def psi(z: np.ndarray, k: int) -> np.ndarray:
@@ -41,15 +62,35 @@ def psi(z: np.ndarray, k: int) -> np.ndarray:
     ``phi1``: ``int_0^u exp(i kappa v) dv = u psi_0(i kappa u)``.
     """
     z = np.asarray(z, dtype=complex)
-    small = np.abs(z) < _SERIES_RADIUS
-    zs = np.where(small, z, 0.0)
-    zl = np.where(small, 1.0, z)
+    small, zs, zl = _split(z)
     ez = np.exp(zl)
     # psi_k = (e^z - k psi_{k-1}) / z, stable for |z| >= 1 and k <= 2
     big = (ez - 1.0) / zl
     for j in range(1, k + 1):
         big = (ez - j * big) / zl
     return np.where(small, _taylor(zs, k), big)
+
+
+def psi_moments(z: np.ndarray) -> np.ndarray:
+    """``psi_0, psi_1, psi_2`` of ``z`` at once, (..., 3): one exponential, one series.
+
+    Parameters
+    ----------
+    z : complex ndarray, any shape
+
+    Returns
+    -------
+    complex ndarray, shape ``z.shape + (3,)``, last axis ``k``; the values of
+    :func:`psi` to round-off.
+    """
+    z = np.asarray(z, dtype=complex)
+    small, zs, zl = _split(z)
+    ez = np.exp(zl)
+    big = np.empty((*z.shape, 3), dtype=complex)
+    big[..., 0] = (ez - 1.0) / zl
+    big[..., 1] = (ez - big[..., 0]) / zl
+    big[..., 2] = (ez - 2.0 * big[..., 1]) / zl
+    return np.where(small[..., None], _powers(zs) @ _COEFFICIENTS, big)
 
 
 def phi1(z: np.ndarray) -> np.ndarray:

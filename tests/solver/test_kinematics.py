@@ -11,6 +11,7 @@ from scipy.integrate import quad
 
 from game.solver.curve import ArcCurve
 from game.solver.kinematics import node_frame, nodes_needed, swept_centripetal
+from game.solver.special import psi, psi_moments
 
 LOOPY = (np.array([0.4, -2.0, 0.0, 9.0, 1e-9]), np.array([1.0, 0.5, 2.0, 1.2, 0.8]))  # 9*1.2 > 2 pi
 
@@ -142,3 +143,19 @@ def test_batched_frame_equals_single_frames():
         single = node_frame(origins[b : b + 1], angles[b : b + 1], curvatures[b : b + 1], lengths[b : b + 1], nodes=9)
         assert np.array_equal(batch.jacobian[b], single.jacobian[0])
         assert np.array_equal(batch.position[b], single.position[0])
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.floats(-6.0, 6.0), st.floats(-6.0, 6.0))
+@example(0.0, 0.0)
+@example(0.999, 0.0)
+@example(0.0, -1.0)
+def test_psi_moments_match_quadrature_on_both_sides_of_the_series_radius(re, im):
+    z = complex(re, im)
+    moments = psi_moments(np.array([z]))[0]
+    for k in range(3):
+        real = quad(lambda x: x**k * (np.exp(z * x)).real, 0.0, 1.0, epsabs=1e-15, epsrel=1e-14)[0]
+        imag = quad(lambda x: x**k * (np.exp(z * x)).imag, 0.0, 1.0, epsabs=1e-15, epsrel=1e-14)[0]
+        scale = max(1.0, abs(np.exp(z)))
+        assert abs(moments[k] - complex(real, imag)) <= 1e-13 * scale
+        assert moments[k] == pytest.approx(psi(np.array([z]), k)[0], rel=1e-14, abs=1e-15)
