@@ -153,9 +153,11 @@ def test_batched_frame_equals_single_frames():
 def test_psi_moments_match_quadrature_on_both_sides_of_the_series_radius(re, im):
     z = complex(re, im)
     moments = psi_moments(np.array([z]))[0]
+    # 40-point Gauss-Legendre is exact to round-off for exp of |z| <= 9 on [0, 1]
+    nodes, weights = np.polynomial.legendre.leggauss(40)
+    x, w = 0.5 * (nodes + 1.0), 0.5 * weights
+    scale = max(1.0, abs(np.exp(z)))
     for k in range(3):
-        real = quad(lambda x: x**k * (np.exp(z * x)).real, 0.0, 1.0, epsabs=1e-15, epsrel=1e-14)[0]
-        imag = quad(lambda x: x**k * (np.exp(z * x)).imag, 0.0, 1.0, epsabs=1e-15, epsrel=1e-14)[0]
-        scale = max(1.0, abs(np.exp(z)))
-        assert abs(moments[k] - complex(real, imag)) <= 1e-13 * scale
+        reference = np.sum(w * x**k * np.exp(z * x))
+        assert abs(moments[k] - reference) <= 1e-13 * scale
         assert moments[k] == pytest.approx(psi(np.array([z]), k)[0], rel=1e-14, abs=1e-15)
