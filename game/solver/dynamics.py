@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from functools import lru_cache
+from functools import cached_property, lru_cache
 from typing import Any, Callable, Sequence, Union
 
 import numpy as np
@@ -242,8 +242,101 @@ class RopeModel:
         """The sub-model of the ropes at ``index`` (integer array)."""
         return RopeModel(*(getattr(self, name)[index] for name in _MODEL_FIELDS))
 
+    @cached_property
+    def constants(self) -> "ModelConstants":
+        """The per-model arrays every assembly uses, built once (:class:`ModelConstants`)."""
+        return ModelConstants.of(self)
+
 
 _MODEL_FIELDS = ("lengths", "ei", "rho_s", "gravity", "natural_curvatures", "tip_load", "damping", "drag")
+
+
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class ModelConstants:
+    """Arrays that depend on a :class:`RopeModel` alone, read-only (B ropes, N elements).
+
+    Built once per model (``RopeModel.constants``) so that an assembly, whose
+    cost for a single rope is the count of numpy calls, does not rebuild them.
+
+    Attributes
+    ----------
+    l2, l3, l5, two_l2 : (B, N) powers of the element lengths (and ``2 l^2``)
+    beyond_lengths : (B, N) ``sum_{e > i} l_e``
+    reach : (N, B) ``sum_{e >= i} l_e``, transposed as the stiffness wants it
+    length_powers : (B, N, 4) ``l^k``, k = 0..3
+    lengths_column : (B, N, 1) the lengths as a column
+    ei_l : (B, N) ``EI l``
+    damping_column : (B, 1) gamma
+    friction : (B, N, N) ``gamma EI diag(l)``
+    drag : bool, any rope has air drag
+    drag_ratio : (B, 1, 1) ``nu / rhoS``
+    rho_s_matrix : (B, 1, 1) rhoS
+    gravity : (B,) complex gravity
+    upper : (N, N) bool, strictly upper triangle
+    index : (N,) int, 0 .. N-1
+    beyond_j : (B, N, N) ``l_j`` where ``e > j`` (row j, column e), else 0
+    zero_matrix : (B, N, N) zeros
+    """
+
+    l2: np.ndarray
+    l3: np.ndarray
+    l5: np.ndarray
+    two_l2: np.ndarray
+    beyond_lengths: np.ndarray
+    reach: np.ndarray
+    length_powers: np.ndarray
+    lengths_column: np.ndarray
+    ei_l: np.ndarray
+    damping_column: np.ndarray
+    friction: np.ndarray
+    drag: bool
+    drag_ratio: np.ndarray
+    rho_s_matrix: np.ndarray
+    gravity: np.ndarray
+    upper: np.ndarray
+    index: np.ndarray
+    beyond_j: np.ndarray
+    zero_matrix: np.ndarray
+
+    @classmethod
+    def of(cls, model: RopeModel) -> "ModelConstants":
+        """The constants of ``model``."""
+        lengths = model.lengths
+        n = model.n_arcs
+        l2 = lengths * lengths
+        l3 = l2 * lengths
+        beyond_lengths = _beyond(lengths)
+        ei_l = model.ei[:, None] * lengths
+        index = np.arange(n)
+        friction = np.zeros((model.n_ropes, n, n))
+        friction[:, index, index] = model.damping[:, None] * ei_l
+        upper = np.triu(np.ones((n, n), dtype=bool), k=1)
+        return cls(
+            l2=_frozen(l2),
+            l3=_frozen(l3),
+            l5=_frozen(l3 * l2),
+            two_l2=_frozen(2.0 * l2),
+            beyond_lengths=_frozen(beyond_lengths),
+            reach=_frozen((beyond_lengths + lengths).T),
+            length_powers=_frozen(lengths[:, :, None] ** np.arange(4)),
+            lengths_column=_frozen(lengths[:, :, None].copy()),
+            ei_l=_frozen(ei_l),
+            damping_column=_frozen(model.damping[:, None].copy()),
+            friction=_frozen(friction),
+            drag=bool(np.any(model.drag)),
+            drag_ratio=_frozen((model.drag / model.rho_s)[:, None, None]),
+            rho_s_matrix=_frozen(model.rho_s[:, None, None].copy()),
+            gravity=_frozen(model.gravity[:, 0] + 1j * model.gravity[:, 1]),
+            upper=_frozen(upper),
+            index=_frozen(index),
+            beyond_j=_frozen(np.where(upper[None], lengths[:, :, None], 0.0)),
+            zero_matrix=_frozen(np.zeros((model.n_ropes, n, n))),
+        )
 
 
 @dataclass(frozen=True, eq=False)
@@ -369,12 +462,26 @@ def _pairs(values: np.ndarray) -> np.ndarray:
     return np.stack((values.real, values.imag), axis=-1)
 
 
+def _as_complex(pairs: np.ndarray) -> np.ndarray:
+    """(..., 2) float as (...) complex, a view when contiguous."""
+    return np.ascontiguousarray(pairs).view(complex)[..., 0]
+
+
+def _as_pairs(values: np.ndarray) -> np.ndarray:
+    """(...) complex as (..., 2) float, a view when contiguous."""
+    values = np.ascontiguousarray(values)
+    return values.view(float).reshape(*values.shape, 2)
+
+
+def _diagonal(matrices: np.ndarray) -> np.ndarray:
+    """Writable view (B, N) of the diagonals of contiguous (B, N, N) matrices."""
+    n = matrices.shape[-1]
+    return matrices.reshape(matrices.shape[0], n * n)[:, :: n + 1]
+
+
 def _beyond(per_element: np.ndarray) -> np.ndarray:
     """``sum_{e > i}`` along the last axis."""
     return per_element.sum(axis=-1, keepdims=True) - np.cumsum(per_element, axis=-1)
-
-
-_POWERS = np.arange(4)
 
 
 def _swept_force(k: np.ndarray, geometry: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -406,14 +513,31 @@ def _swept_force(k: np.ndarray, geometry: tuple) -> tuple[np.ndarray, np.ndarray
     return force, sigma_e, rho_x_sigma_e
 
 
-@lru_cache(maxsize=None)
-def _upper(n: int) -> np.ndarray:
-    mask = np.triu(np.ones((n, n), dtype=bool), k=1)
-    mask.setflags(write=False)
-    return mask
-
-
 # --------------------------------------------------------------- assembly
+def _chain(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray) -> tuple:
+    """Element integrals and the chain of elements from the clamp, for B ropes.
+
+    Returns ``f`` (B, N, 12) of :func:`element_integrals`, the element start
+    directions ``eps`` (B, N) and ``eps l``, ``eps l^2``, the gates ``r_e - r0``
+    (B, N), the tip ``r(L) - r0`` (B,), ``d`` (B, N) (``J_i = i l_i rho - d_i``
+    beyond element i) and the tip Jacobian ``J(L)`` (B, N), all complex.
+    """
+    lengths = model.lengths
+    turn = curvatures * lengths
+    start = angle[:, None] + np.cumsum(turn, axis=1) - turn
+    f = element_integrals(turn)
+    eps = np.exp(1j * start)
+    eps_l = eps * lengths
+    eps_l2 = eps * model.constants.l2
+    chord = eps_l * f[:, :, 0]
+    gate_next = np.cumsum(chord, axis=1)  # r_{e+1} - r0
+    gate = gate_next - chord  # r_e - r0
+    tip = gate_next[:, -1]
+    d = 1j * (lengths * gate_next - eps_l2 * f[:, :, 1])
+    tip_jac = 1j * lengths * tip[:, None] - d
+    return f, eps, eps_l, eps_l2, gate, tip, d, tip_jac
+
+
 @dataclass(frozen=True, eq=False)
 class Assembly:
     """Everything one step needs at one configuration of B ropes.
@@ -475,61 +599,56 @@ def assemble(
     q, v = state.curvatures, state.rates
     lengths = model.lengths
     rho_s = model.rho_s
-    index = np.arange(model.n_arcs)
+    const = model.constants
+    l2, l3 = const.l2, const.l3
+    gamma = const.beyond_lengths
 
-    turn = q * lengths
-    start = clamp.angle[:, None] + np.cumsum(turn, axis=1) - turn
-    f = element_integrals(turn)
-    eps = np.exp(1j * start)
-    l2 = lengths * lengths
-    l3 = l2 * lengths
-    chord = eps * lengths * f[:, :, 0]
-    gate_next = np.cumsum(chord, axis=1)  # r_{e+1} - r0
-    gate = gate_next - chord  # r_e - r0
-    tip = gate_next[:, -1]
-    d = 1j * (lengths * gate_next - eps * l2 * f[:, :, 1])
-    tip_jac = 1j * lengths * tip[:, None] - d
+    f, eps, eps_l, eps_l2, gate, tip, d, tip_jac = _chain(model, q, clamp.angle)
+    _, _, _, _, f4, f5, _, f7, f8, _, f10, _ = np.moveaxis(f, -1, 0)
 
     # integrals over each element of rho = r - r0 = gate + eps l I0(x) and of
     # the own Jacobian column o = i eps l^2 I1(x) (du = l dx)
     g_eps = np.conj(gate) * eps
-    sum_rho_e = lengths * gate + eps * l2 * f[:, :, 4]
-    sum_rho2_e = lengths * (gate.real**2 + gate.imag**2) + 2.0 * l2 * (g_eps * f[:, :, 4]).real + l3 * f[:, :, 7].real
-    sum_own_e = 1j * eps * l3 * f[:, :, 5]
-    sum_own2_e = l3 * l2 * f[:, :, 10].real
-    cross_e = l3 * ((g_eps * f[:, :, 5]).real + lengths * f[:, :, 8].real)
+    sum_rho_e = lengths * gate + eps_l2 * f4
+    sum_rho2_e = lengths * (gate.real**2 + gate.imag**2) + const.two_l2 * (g_eps * f4).real + l3 * f7.real
+    sum_own_e = 1j * eps * l3 * f5
+    cross_e = l3 * ((g_eps * f5).real + lengths * f8.real)
     alpha = _beyond(sum_rho2_e)
     beta = 1j * _beyond(sum_rho_e)
-    gamma = _beyond(lengths)
     red = beta.real * d.real + beta.imag * d.imag
     swing = lengths * alpha - red + cross_e
     mean_jac = gamma * d - lengths * beta - sum_own_e
-    left = np.concatenate((lengths[:, :, None], d.real[:, :, None], d.imag[:, :, None]), axis=2)
-    right = np.concatenate((swing[:, None], mean_jac.real[:, None], mean_jac.imag[:, None]), axis=1)
-    upper = np.where(_upper(model.n_arcs), left @ right, 0.0)
-    mass = upper + np.swapaxes(upper, 1, 2)
-    mass[:, index, index] = lengths * (lengths * alpha - 2.0 * red) + gamma * (d.real**2 + d.imag**2) + sum_own2_e
-    mass *= rho_s[:, None, None]
+    # M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j)) above the diagonal, mirrored below
+    left = np.concatenate((const.lengths_column, _as_pairs(d)), axis=2)
+    right = np.concatenate((swing[:, :, None], _as_pairs(mean_jac)), axis=2)
+    full = left @ np.swapaxes(right, 1, 2)
+    mass = np.where(const.upper, full, np.swapaxes(full, 1, 2))
+    _diagonal(mass)[...] = (
+        lengths * (lengths * alpha - 2.0 * red) + gamma * (d.real**2 + d.imag**2) + const.l5 * f10.real
+    )
+    mass *= const.rho_s_matrix
 
-    r0_vel = clamp.velocity[:, 0] + 1j * clamp.velocity[:, 1]
-    g_eff = (model.gravity[:, 0] - clamp.acceleration[:, 0]) + 1j * (model.gravity[:, 1] - clamp.acceleration[:, 1])
+    r0_vel = _as_complex(clamp.velocity)
+    g_eff = const.gravity - _as_complex(clamp.acceleration)
     loads = model.tip_load if tip_force is None else model.tip_load + tip_force
+    loads_conj = np.conj(_as_complex(loads))
     w0, a0 = clamp.angular_velocity, clamp.angular_acceleration
 
-    ei_l = model.ei[:, None] * lengths
+    ei_l = const.ei_l
     force = (
-        tip_jac.real * loads[:, 0:1]
-        + tip_jac.imag * loads[:, 1:2]
-        - rho_s[:, None] * (mean_jac.real * g_eff.real[:, None] + mean_jac.imag * g_eff.imag[:, None] + a0[:, None] * swing)
-        - ei_l * (q - model.natural_curvatures + model.damping[:, None] * v)
+        (tip_jac * loads_conj[:, None]).real
+        - rho_s[:, None] * ((mean_jac * np.conj(g_eff)[:, None]).real + a0[:, None] * swing)
+        - ei_l * (q - model.natural_curvatures + const.damping_column * v)
     )
 
     # centripetal: theta' = c0 + c1 u inside element e, so that inside it
     # sigma = sigma_e + eps S(x), S = k0 I0 + k1 I1 + k2 I2 with
-    # (k0, k1, k2) = (c0^2 l, 2 c0 c1 l^2, c1^2 l^3)
-    c0 = w0[:, None] + np.cumsum(lengths * v, axis=1) - lengths * v
-    matrix_g = np.zeros_like(mass)
-    if np.any(c0) or np.any(v):
+    # (k0, k1, k2) = (c0^2 l, 2 c0 c1 l^2, c1^2 l^3); c0 is w0 everywhere when v = 0
+    moving = bool(v.any() or w0.any())
+    matrix_g = const.zero_matrix
+    if moving:
+        lv = lengths * v
+        c0 = w0[:, None] + np.cumsum(lv, axis=1) - lv
         geometry = (lengths, l3, eps, gate, g_eps, d, f)
         k = np.stack((c0 * c0 * lengths, 2.0 * c0 * v * l2, v * v * l3))
         centripetal, sigma_e, rho_x_sigma_e = _swept_force(k, geometry)
@@ -539,11 +658,11 @@ def assemble(
     else:
         sum_sigma = np.zeros(q.shape[0], dtype=complex)
         moment_sigma = np.zeros(q.shape[0])
-    if gyroscopic and (np.any(c0) or np.any(v)):
+    if gyroscopic and moving:
         # the derivative in the rates (linear in k): dk/dv_j is (2 c0 l, 2 c1 l^2, 0) l_j
         # on the elements beyond j and (0, 2 c0 l^2, 2 c1 l^3) on element j
-        geometry = (lengths, l3, eps, gate, g_eps, d, f)
-        beyond_j = np.where(_upper(model.n_arcs)[None], lengths[:, :, None], 0.0)  # (B, j, e)
+        index = const.index
+        beyond_j = const.beyond_j  # (B, j, e)
         dk = np.zeros((3, *beyond_j.shape))
         dk[0] = beyond_j * (2.0 * c0 * lengths)[:, None, :]
         dk[1] = beyond_j * (2.0 * v * l2)[:, None, :]
@@ -552,25 +671,22 @@ def assemble(
         wide = tuple(part[:, None] for part in geometry[:-1]) + (f[:, None],)
         matrix_g = rho_s[:, None, None] * np.swapaxes(_swept_force(dk, wide)[0], 1, 2)
 
-    damping = np.zeros_like(mass)
-    damping[:, index, index] = model.damping[:, None] * ei_l
-    nu = model.drag
-    if np.any(nu):
-        drag_matrix = (nu / rho_s)[:, None, None] * mass
-        damping += drag_matrix
-        clamp_drag = w0[:, None] * swing - (mean_jac.real * r0_vel.real[:, None] + mean_jac.imag * r0_vel.imag[:, None])
+    damping = const.friction
+    if const.drag:
+        nu = model.drag
+        drag_matrix = const.drag_ratio * mass
+        damping = damping + drag_matrix
+        clamp_drag = w0[:, None] * swing - (mean_jac * np.conj(r0_vel)[:, None]).real
         force -= nu[:, None] * clamp_drag + (drag_matrix @ v[:, :, None])[:, :, 0]
 
     hessian = None
     if stiffness:
         # tangent moments tau_k = int_e u^k t du = eps l^(k+1) I_k(1), k = 0..3
-        tau = (eps * lengths)[:, :, None] * f[:, :, :4] * (lengths[:, :, None] ** _POWERS)
-        tau = tau.T
-        reach = (gamma + lengths).T
+        tau = (eps_l[:, :, None] * f[:, :, :4] * const.length_powers).T
         weight = rho_s * np.conj(g_eff)
-        moments = weight * (reach * tau[:3] - tau[1:]) + (loads[:, 0] - 1j * loads[:, 1]) * tau[:3]
+        moments = weight * (const.reach * tau[:3] - tau[1:]) + loads_conj * tau[:3]
         hessian = load_hessian(np.swapaxes(moments, 1, 2), lengths)
-        hessian[:, index, index] += ei_l
+        _diagonal(hessian)[...] += ei_l
 
     return Assembly(
         mass=mass,
@@ -578,7 +694,7 @@ def assemble(
         damping=damping,
         gyroscopic=matrix_g,
         stiffness=hessian,
-        tip_jacobian=np.stack((tip_jac.real, tip_jac.imag), axis=1),
+        tip_jacobian=np.swapaxes(_as_pairs(tip_jac), 1, 2),
         tip_offset=_pairs(tip),
         sum_rho=sum_rho_e.sum(axis=1),
         sum_rho2=sum_rho2_e.sum(axis=1),
@@ -659,17 +775,59 @@ class TipCoupling:
     mobility: np.ndarray
 
 
-def tip_coupling(model: RopeModel, state: RopeState, clamp: Clamp) -> TipCoupling:
-    """Tip position, velocity, inverse effective mass and mobility of B ropes."""
-    parts = assemble(model, state, clamp, stiffness=False)
+@dataclass(frozen=True, eq=False)
+class TipMotion:
+    """Where the tips of B ropes are and how they move: kinematics alone, no mass matrix.
+
+    Attributes
+    ----------
+    position : (B, 2) world position of the tip (unit)
+    velocity : (B, 2) its velocity (unit / s), clamp motion included
+    jacobian : (B, 2, N) ``dr(L)/dq``
+    """
+
+    position: np.ndarray
+    velocity: np.ndarray
+    jacobian: np.ndarray
+
+
+def _tip_motion(state: RopeState, clamp: Clamp, jacobian: np.ndarray, offset: np.ndarray) -> TipMotion:
+    rel = np.einsum("bkn,bn->bk", jacobian, state.rates)
+    velocity = _pairs(_complex(clamp.velocity) + clamp.angular_velocity * 1j * _complex(offset)) + rel
+    return TipMotion(clamp.position + offset, velocity, jacobian)
+
+
+def tip_motion(model: RopeModel, state: RopeState, clamp: Clamp) -> TipMotion:
+    """Tip position, velocity and Jacobian of B ropes, without assembling the dynamics.
+
+    About a tenth of an assembly for one rope: what a caller needs that
+    already holds the tip's mobility (for instance that of the implicit step
+    it just made), bit-identical to the same fields of :func:`tip_coupling`.
+    """
+    _, _, _, _, _, tip, _, tip_jac = _chain(model, state.curvatures, clamp.angle)
+    return _tip_motion(state, clamp, np.swapaxes(_as_pairs(tip_jac), 1, 2), _pairs(tip))
+
+
+def tip_coupling(model: RopeModel, state: RopeState, clamp: Clamp, parts: Assembly | None = None) -> TipCoupling:
+    """Tip position, velocity, inverse effective mass and mobility of B ropes.
+
+    Parameters
+    ----------
+    parts : Assembly, optional
+        The assembly at exactly this ``state`` and ``clamp`` (any ``tip_force``,
+        with or without stiffness), when the caller has it: then nothing is
+        assembled again and only the (B, N, N) solve for the mobility is made.
+        ``StepResult.end_assembly`` of an integrator step is such an assembly
+        for the step's returned state and end clamp.
+    """
+    if parts is None:
+        parts = assemble(model, state, clamp, stiffness=False, gyroscopic=False)
     jac = parts.tip_jacobian
     mobility = np.linalg.solve(parts.mass, np.swapaxes(jac, 1, 2))
-    offset = _complex(parts.tip_offset)
-    rel = np.einsum("bkn,bn->bk", jac, state.rates)
-    velocity = _pairs(_complex(clamp.velocity) + clamp.angular_velocity * 1j * offset) + rel
+    motion = _tip_motion(state, clamp, jac, parts.tip_offset)
     return TipCoupling(
-        position=clamp.position + parts.tip_offset,
-        velocity=velocity,
+        position=motion.position,
+        velocity=motion.velocity,
         inverse_mass=jac @ mobility,
         mobility=mobility,
     )

@@ -29,6 +29,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .dynamics import (
+    Assembly,
     Clamp,
     ClampPath,
     RopeModel,
@@ -55,6 +56,13 @@ class StepResult:
     converged : (B,) bool, False where an iterative solve ran out of iterations
     assembled : (RopeState, Clamp, Assembly), the configuration the step
         linearized about, for a clamp reaction without another assembly
+    end_assembly : Assembly or None
+        The assembly at the returned ``state`` and the clamp at the step's
+        end (with stiffness), when the step built it anyway (the energy guard
+        of :class:`LinearlyImplicitEuler` on a still clamp without tip force),
+        else None. Pass it to :func:`~game.solver.dynamics.tip_coupling` as
+        ``parts`` for the tip's inverse mass without another assembly; the
+        next step of the same integrator reuses it too.
     """
 
     state: RopeState
@@ -62,6 +70,7 @@ class StepResult:
     iterations: int
     converged: np.ndarray
     assembled: tuple
+    end_assembly: Assembly | None = None
 
 
 class Integrator:
@@ -223,6 +232,7 @@ class LinearlyImplicitEuler(Integrator):
             result.iterations + first.iterations + second.iterations,
             second.converged,
             second.assembled,
+            second.end_assembly,
         )
 
     def _single(self, model, state, h, clamp, tip_force):
@@ -243,7 +253,9 @@ class LinearlyImplicitEuler(Integrator):
                 guarded &= ~np.any(np.asarray(tip_force) != 0.0, axis=1)
             if np.any(guarded):
                 new = self._guard(model, state, parts, known_energy, new, end, tip_force, guarded, h)
-        return StepResult(new, (new.rates - v) / h, 1, np.ones(model.n_ropes, dtype=bool), (state, end, parts))
+        end_parts = self._cache[4] if self._cache is not None else None
+        converged = np.ones(model.n_ropes, dtype=bool)
+        return StepResult(new, (new.rates - v) / h, 1, converged, (state, end, parts), end_parts)
 
     def _guard(self, model, old, old_parts, old_energy, new, clamp, tip_force, guarded, h):
         budget = energy(model, old, clamp, old_parts) if old_energy is None else old_energy

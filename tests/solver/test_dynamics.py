@@ -23,6 +23,7 @@ from game.solver.dynamics import (
     kinetic_energy,
     potential_energy,
     tip_coupling,
+    tip_motion,
 )
 from game.solver.errors import SolverInputError
 from game.solver.kinematics import gauss_unit
@@ -179,6 +180,29 @@ def test_tip_coupling_is_consistent_with_the_mass_matrix():
     work = impulse[0] @ (new.velocity[0] + coupling.velocity[0]) / 2
     gain = kinetic_energy(model, after, clamp)[0] - kinetic_energy(model, state, clamp)[0]
     assert np.isclose(gain, work, rtol=1e-11)
+
+
+@pytest.mark.parametrize("turn", [0.7, 2.0 * SERIES_TURN_LIMIT])
+def test_tip_motion_and_a_given_assembly_give_the_coupling_bit_for_bit(turn):
+    p, c, q, v = _case(8, 5, turn)
+    model, clamp, state = _model(p), _clamp(c), RopeState(q[None], v[None])
+    coupling = tip_coupling(model, state, clamp)
+    motion = tip_motion(model, state, clamp)
+    parts = assemble(model, state, clamp, np.array([[1.5, -2.0]]))
+    given_parts = tip_coupling(model, state, clamp, parts)
+    assert np.array_equal(motion.position, coupling.position)
+    assert np.array_equal(motion.velocity, coupling.velocity)
+    assert np.array_equal(motion.jacobian, parts.tip_jacobian)
+    for name in ("position", "velocity", "inverse_mass", "mobility"):
+        assert np.array_equal(getattr(given_parts, name), getattr(coupling, name)), name
+    # and the tip Jacobian is the derivative of the tip position
+    step = 1e-7
+    for i in range(q.size):
+        bump = np.zeros_like(q)
+        bump[i] = step
+        ahead = tip_motion(model, RopeState((q + bump)[None], v[None]), clamp).position
+        behind = tip_motion(model, RopeState((q - bump)[None], v[None]), clamp).position
+        assert np.allclose((ahead - behind)[0] / (2 * step), motion.jacobian[0, :, i], rtol=1e-6, atol=1e-6)
 
 
 @pytest.mark.parametrize("seed", [0, 1, 2])

@@ -8,7 +8,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from game.solver.curve import ArcCurve
-from game.solver.dynamics import Clamp, RopeModel, RopeState, energy
+from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy, tip_coupling
 from game.solver.errors import SolverInputError
 from game.solver.integrators import INTEGRATORS, ImplicitMidpoint, LinearlyImplicitEuler, integrator
 from game.solver.statics import rest_rod
@@ -180,3 +180,21 @@ def test_integrators_by_name():
         integrator("rk4")
     with pytest.raises(SolverInputError):
         ImplicitMidpoint(tolerance=0.0)
+
+
+def test_end_assembly_is_the_assembly_at_the_returned_state_when_the_guard_built_it():
+    rod = game_rope(6)
+    model, clamp = RopeModel.from_rods([rod]), Clamp.of_rods([rod])
+    state = RopeState(RopeState.at_rest([rod]).curvatures * 1.1, np.zeros((1, 6)))
+    stepper = LinearlyImplicitEuler()
+    result = stepper.step(model, state, 1.0 / 60.0, clamp)
+    fresh = assemble(model, result.state, clamp)
+    assert result.end_assembly is not None
+    for name in ("mass", "force", "stiffness", "tip_jacobian", "tip_offset"):
+        assert np.array_equal(getattr(result.end_assembly, name), getattr(fresh, name)), name
+    coupling = tip_coupling(model, result.state, clamp, result.end_assembly)
+    assert np.array_equal(coupling.inverse_mass, tip_coupling(model, result.state, clamp).inverse_mass)
+    # with an external tip force the guard is off: nothing was assembled at the end
+    pulled = stepper.step(model, state, 1.0 / 60.0, clamp, np.array([[0.5, 0.0]]))
+    assert pulled.end_assembly is None
+    assert ImplicitMidpoint().step(model, state, 1.0 / 60.0, clamp).end_assembly is None
