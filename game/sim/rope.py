@@ -34,6 +34,7 @@ from game.solver.dynamics import (
     clamp_reaction,
     energy,
     tip_coupling,
+    tip_motion,
 )
 from game.solver.integrators import LinearlyImplicitEuler
 
@@ -128,12 +129,15 @@ class Rope:
 
     def _tip(self):
         if self._coupling is None:
-            coupling = tip_coupling(self.model, self.state, self._clamp_now())
             if self._implicit is not None:
                 # The step was implicit: an impulse at its end moves the rope
-                # as the step's own matrix says (see _implicit_mobility).
+                # as the step's own matrix says (see _implicit_mobility); only
+                # the tip's kinematics are left to compute.
                 mobility, inverse_mass = self._implicit
-                coupling = TipCoupling(coupling.position, coupling.velocity, inverse_mass[None], mobility[None])
+                motion = tip_motion(self.model, self.state, self._clamp_now())
+                coupling = TipCoupling(motion.position, motion.velocity, inverse_mass[None], mobility[None])
+            else:
+                coupling = tip_coupling(self.model, self.state, self._clamp_now())
             self._coupling = coupling
         return self._coupling
 
