@@ -76,6 +76,11 @@ def _series_coefficients(p: int) -> list[float]:
 
 
 @lru_cache(maxsize=None)
+def _series_terms_cached(turn: float) -> int:
+    return _series_terms(turn)
+
+
+@lru_cache(maxsize=None)
 def _series_table(terms: int) -> np.ndarray:
     """Coefficients (terms / 2, 2 * columns) of the even powers ``Y^(2m)``.
 
@@ -125,7 +130,8 @@ def element_integrals(turn: np.ndarray) -> np.ndarray:
     largest = float(np.max(np.abs(turn)))
     if largest > SERIES_TURN_LIMIT:
         return _quadrature_integrals(turn)
-    terms = _series_terms(largest)
+    # terms for the largest turn rounded up to 1/64 rad: a few cached counts
+    terms = _series_terms_cached(math.ceil(largest * 64.0) / 64.0)
     rows = turn.reshape(-1, 1)
     even = (rows * rows) ** np.arange(terms // 2)
     values = (even @ _series_table(terms)).reshape(rows.shape[0], -1, 2)
@@ -267,8 +273,8 @@ class ModelConstants:
     ----------
     l2, l3, l5, two_l2 : (B, N) powers of the element lengths (and ``2 l^2``)
     beyond_lengths : (B, N) ``sum_{e > i} l_e``
-    reach : (N, B) ``sum_{e >= i} l_e``, transposed as the stiffness wants it
-    length_powers : (B, N, 4) ``l^k``, k = 0..3
+    reach : (N, B) complex ``sum_{e >= i} l_e``, transposed as the stiffness wants it
+    length_powers : (B, N, 4) complex ``l^k``, k = 0..3
     lengths_column : (B, N, 1) the lengths as a column
     ei_l : (B, N) ``EI l``
     damping_column : (B, 1) gamma
@@ -281,6 +287,8 @@ class ModelConstants:
     index : (N,) int, 0 .. N-1
     beyond_j : (B, N, N) ``l_j`` where ``e > j`` (row j, column e), else 0
     zero_matrix : (B, N, N) zeros
+    complex_lengths, complex_l2, complex_beyond_lengths : (B, N) the same, complex
+    i_lengths, i_l3 : (B, N) ``i l``, ``i l^3``
     """
 
     l2: np.ndarray
@@ -302,6 +310,11 @@ class ModelConstants:
     index: np.ndarray
     beyond_j: np.ndarray
     zero_matrix: np.ndarray
+    complex_lengths: np.ndarray
+    complex_l2: np.ndarray
+    complex_beyond_lengths: np.ndarray
+    i_lengths: np.ndarray
+    i_l3: np.ndarray
 
     @classmethod
     def of(cls, model: RopeModel) -> "ModelConstants":
@@ -322,8 +335,8 @@ class ModelConstants:
             l5=_frozen(l3 * l2),
             two_l2=_frozen(2.0 * l2),
             beyond_lengths=_frozen(beyond_lengths),
-            reach=_frozen((beyond_lengths + lengths).T),
-            length_powers=_frozen(lengths[:, :, None] ** np.arange(4)),
+            reach=_frozen((beyond_lengths + lengths).T + 0j),
+            length_powers=_frozen(lengths[:, :, None] ** np.arange(4) + 0j),
             lengths_column=_frozen(lengths[:, :, None].copy()),
             ei_l=_frozen(ei_l),
             damping_column=_frozen(model.damping[:, None].copy()),
@@ -336,6 +349,11 @@ class ModelConstants:
             index=_frozen(index),
             beyond_j=_frozen(np.where(upper[None], lengths[:, :, None], 0.0)),
             zero_matrix=_frozen(np.zeros((model.n_ropes, n, n))),
+            complex_lengths=_frozen(lengths + 0j),
+            complex_l2=_frozen(l2 + 0j),
+            complex_beyond_lengths=_frozen(beyond_lengths + 0j),
+            i_lengths=_frozen(1j * lengths),
+            i_l3=_frozen(1j * l3),
         )
 
 
@@ -415,7 +433,7 @@ class Clamp:
 
     def advanced(self, dt: float) -> "Clamp":
         """The clamps ``dt`` seconds later, at constant acceleration."""
-        if np.all(self.still):
+        if self.still.all():
             return self
         return Clamp._trusted(
             self.position + dt * self.velocity + 0.5 * dt * dt * self.acceleration,
@@ -426,16 +444,19 @@ class Clamp:
             self.angular_acceleration,
         )
 
-    @property
+    @cached_property
     def still(self) -> np.ndarray:
-        """(B,) bool: velocity and acceleration of the clamp are exactly zero."""
+        """(B,) bool, read-only: velocity and acceleration of the clamp are exactly zero.
+
+        Computed once per Clamp (a clamp's arrays are not to be changed in place).
+        """
         moving = (
-            np.any(self.velocity != 0.0, axis=1)
-            | np.any(self.acceleration != 0.0, axis=1)
+            (self.velocity != 0.0).any(axis=1)
+            | (self.acceleration != 0.0).any(axis=1)
             | (self.angular_velocity != 0.0)
             | (self.angular_acceleration != 0.0)
         )
-        return ~moving
+        return _frozen(~moving)
 
     def take(self, index: np.ndarray) -> "Clamp":
         """The clamps at ``index``."""
@@ -480,8 +501,19 @@ def _diagonal(matrices: np.ndarray) -> np.ndarray:
 
 
 def _beyond(per_element: np.ndarray) -> np.ndarray:
-    """``sum_{e > i}`` along the last axis."""
-    return per_element.sum(axis=-1, keepdims=True) - np.cumsum(per_element, axis=-1)
+    """``sum_{e > i}`` along the last axis (exactly 0 on the last element)."""
+    running = per_element.cumsum(axis=-1)
+    return running[..., -1:] - running
+
+
+# columns of element_integrals (12 = conj of column 8) that S = k0 I0 + k1 I1 + k2 I2
+# needs: per k, I_k(1), J_k, int conj(I0) I_k dx and int conj(I1) I_k dx
+_SWEPT_COLUMNS = np.array([[0, 4, 7, 12], [1, 5, 8, 10], [2, 6, 9, 11]])
+
+
+def _swept_table(f: np.ndarray) -> np.ndarray:
+    """(..., N, 3, 4) complex: row k of an element maps ``k_k`` to the four moments of ``S``."""
+    return np.concatenate((f, np.conj(f[..., 8:9])), axis=-1)[..., _SWEPT_COLUMNS]
 
 
 def _swept_force(k: np.ndarray, geometry: tuple) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -489,27 +521,24 @@ def _swept_force(k: np.ndarray, geometry: tuple) -> tuple[np.ndarray, np.ndarray
 
     ``k`` (3, ..., N) are the coefficients of ``S = k0 I0 + k1 I1 + k2 I2`` per
     element (the last axis); extra leading axes (a derivative index) broadcast
-    against the geometry. Returns the force ``int J^T sigma ds`` (..., N) and
-    the per-element ``int sigma du`` and ``int rho x sigma du``.
+    against the geometry ``(lengths, lengths + 0j, l3, eps, rho_mean, g_eps, d, own, table)``
+    (``rho_mean = gate + eps l J0`` the mean of ``rho`` over the element,
+    ``own = conj(i eps J1)``, ``table`` of :func:`_swept_table`). Returns the
+    force ``int J^T sigma ds`` (..., N) and the per-element ``int sigma du``
+    and ``int rho x sigma du``.
     """
-    lengths, l3, eps, gate, g_eps, d, f = geometry
-    k0, k1, k2 = k
-    increment = eps * (k0 * f[..., 0] + k1 * f[..., 1] + k2 * f[..., 2])
-    sigma_start = np.cumsum(increment, axis=-1) - increment
-    mean_s = k0 * f[..., 4] + k1 * f[..., 5] + k2 * f[..., 6]
-    sigma_e = lengths * (sigma_start + eps * mean_s)
-    # int conj(I0) S dx and int conj(I1) S dx
-    with_0 = k0 * f[..., 7] + k1 * f[..., 8] + k2 * f[..., 9]
-    with_1 = k0 * np.conj(f[..., 8]) + k1 * f[..., 10] + k2 * f[..., 11]
-    rho_x_sigma_e = lengths * (
-        (np.conj(gate) * sigma_start).imag
-        + (g_eps * mean_s).imag
-        + lengths * (np.conj(eps * f[..., 4]) * sigma_start).imag
-        + lengths * with_0.imag
-    )
-    own_sigma_e = l3 * ((np.conj(1j * eps * f[..., 5]) * sigma_start).real + with_1.imag)
+    lengths, complex_lengths, l3, eps, rho_mean, g_eps, d, own, table = geometry
+    # S(1), int S dx, int conj(I0) S dx, int conj(I1) S dx: one small matmul per element
+    axes = tuple(range(1, k.ndim))
+    moments = (k.transpose(*axes, 0)[..., None, :] @ table)[..., 0, :]
+    end_s, mean_s, with_0, with_1 = moments.transpose(k.ndim - 1, *range(k.ndim - 1))
+    increment = eps * end_s
+    sigma_start = increment.cumsum(axis=-1) - increment
+    sigma_e = complex_lengths * (sigma_start + eps * mean_s)
+    rho_x_sigma_e = lengths * ((np.conj(rho_mean) * sigma_start + g_eps * mean_s).imag + lengths * with_0.imag)
+    own_sigma_e = l3 * ((own * sigma_start).real + with_1.imag)
     beyond_sigma = _beyond(sigma_e)
-    force = lengths * _beyond(rho_x_sigma_e) - (d.real * beyond_sigma.real + d.imag * beyond_sigma.imag) + own_sigma_e
+    force = lengths * _beyond(rho_x_sigma_e) - (np.conj(d) * beyond_sigma).real + own_sigma_e
     return force, sigma_e, rho_x_sigma_e
 
 
@@ -523,18 +552,20 @@ def _chain(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray) -> tuple
     beyond element i) and the tip Jacobian ``J(L)`` (B, N), all complex.
     """
     lengths = model.lengths
+    const = model.constants
     turn = curvatures * lengths
-    start = angle[:, None] + np.cumsum(turn, axis=1) - turn
+    start = angle[:, None] + turn.cumsum(axis=1) - turn
     f = element_integrals(turn)
     eps = np.exp(1j * start)
-    eps_l = eps * lengths
-    eps_l2 = eps * model.constants.l2
+    # complex copies of the lengths: a complex-by-real product costs a cast
+    eps_l = eps * const.complex_lengths
+    eps_l2 = eps * const.complex_l2
     chord = eps_l * f[:, :, 0]
-    gate_next = np.cumsum(chord, axis=1)  # r_{e+1} - r0
+    gate_next = chord.cumsum(axis=1)  # r_{e+1} - r0
     gate = gate_next - chord  # r_e - r0
     tip = gate_next[:, -1]
-    d = 1j * (lengths * gate_next - eps_l2 * f[:, :, 1])
-    tip_jac = 1j * lengths * tip[:, None] - d
+    d = 1j * (const.complex_lengths * gate_next - eps_l2 * f[:, :, 1])
+    tip_jac = const.i_lengths * tip[:, None] - d
     return f, eps, eps_l, eps_l2, gate, tip, d, tip_jac
 
 
@@ -604,20 +635,21 @@ def assemble(
     gamma = const.beyond_lengths
 
     f, eps, eps_l, eps_l2, gate, tip, d, tip_jac = _chain(model, q, clamp.angle)
-    _, _, _, _, f4, f5, _, f7, f8, _, f10, _ = np.moveaxis(f, -1, 0)
+    _, _, _, _, f4, f5, _, f7, f8, _, f10, _ = f.transpose(2, 0, 1)
+    lengths_c = const.complex_lengths
 
     # integrals over each element of rho = r - r0 = gate + eps l I0(x) and of
     # the own Jacobian column o = i eps l^2 I1(x) (du = l dx)
     g_eps = np.conj(gate) * eps
-    sum_rho_e = lengths * gate + eps_l2 * f4
+    sum_rho_e = lengths_c * gate + eps_l2 * f4
     sum_rho2_e = lengths * (gate.real**2 + gate.imag**2) + const.two_l2 * (g_eps * f4).real + l3 * f7.real
-    sum_own_e = 1j * eps * l3 * f5
+    sum_own_e = eps * const.i_l3 * f5
     cross_e = l3 * ((g_eps * f5).real + lengths * f8.real)
     alpha = _beyond(sum_rho2_e)
     beta = 1j * _beyond(sum_rho_e)
     red = beta.real * d.real + beta.imag * d.imag
     swing = lengths * alpha - red + cross_e
-    mean_jac = gamma * d - lengths * beta - sum_own_e
+    mean_jac = const.complex_beyond_lengths * d - lengths_c * beta - sum_own_e
     # M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j)) above the diagonal, mirrored below
     left = np.concatenate((const.lengths_column, _as_pairs(d)), axis=2)
     right = np.concatenate((swing[:, :, None], _as_pairs(mean_jac)), axis=2)
@@ -648,8 +680,9 @@ def assemble(
     matrix_g = const.zero_matrix
     if moving:
         lv = lengths * v
-        c0 = w0[:, None] + np.cumsum(lv, axis=1) - lv
-        geometry = (lengths, l3, eps, gate, g_eps, d, f)
+        c0 = w0[:, None] + lv.cumsum(axis=1) - lv
+        own = np.conj(1j * eps * f5)
+        geometry = (lengths, lengths_c, l3, eps, gate + eps_l * f4, g_eps, d, own, _swept_table(f))
         k = np.stack((c0 * c0 * lengths, 2.0 * c0 * v * l2, v * v * l3))
         centripetal, sigma_e, rho_x_sigma_e = _swept_force(k, geometry)
         force += rho_s[:, None] * centripetal
@@ -668,7 +701,7 @@ def assemble(
         dk[1] = beyond_j * (2.0 * v * l2)[:, None, :]
         dk[1][:, index, index] += 2.0 * c0 * l2
         dk[2][:, index, index] = 2.0 * v * l3
-        wide = tuple(part[:, None] for part in geometry[:-1]) + (f[:, None],)
+        wide = tuple(part[:, None] for part in geometry)
         matrix_g = rho_s[:, None, None] * np.swapaxes(_swept_force(dk, wide)[0], 1, 2)
 
     damping = const.friction
@@ -695,7 +728,7 @@ def assemble(
         gyroscopic=matrix_g,
         stiffness=hessian,
         tip_jacobian=np.swapaxes(_as_pairs(tip_jac), 1, 2),
-        tip_offset=_pairs(tip),
+        tip_offset=_as_pairs(tip),
         sum_rho=sum_rho_e.sum(axis=1),
         sum_rho2=sum_rho2_e.sum(axis=1),
         mean_jacobian=mean_jac,
