@@ -139,17 +139,28 @@ def element_integrals(turn: np.ndarray) -> np.ndarray:
     return values.view(complex).reshape(*turn.shape, ELEMENT_COLUMNS)
 
 
+@lru_cache(maxsize=None)
+def _quadrature_rule(nodes: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Gauss-Legendre nodes x, weights w and ``x^(k+1)`` (Q, 3) for k = 0..2, read-only."""
+    x, w = gauss_unit(nodes)
+    powers = x[:, None] ** np.arange(1, 4)
+    powers.setflags(write=False)
+    return x, w, powers
+
+
+# the (a, b) of _PAIRS as index arrays into the last axis of the partial moments
+_PAIR_LEFT = np.array([a for a, _ in _PAIRS])
+_PAIR_RIGHT = np.array([b for _, b in _PAIRS])
+
+
 def _quadrature_integrals(turn: np.ndarray) -> np.ndarray:
-    x, w = gauss_unit(nodes_needed(2.0 * turn, np.ones_like(turn)))
+    x, w, powers = _quadrature_rule(nodes_needed(2.0 * turn, 1.0))
     z = 1j * turn[..., None] * x
-    moments = psi_moments(z)
-    partial = [x ** (k + 1) * moments[..., k] for k in range(3)]
-    at_one = psi_moments(1j * turn)
-    ends = [at_one[..., k] for k in range(3)]
-    ends.append((x**3 * np.exp(z)) @ w)
-    means = [partial[k] @ w for k in range(3)]
-    products = [(np.conj(partial[a]) * partial[b]) @ w for a, b in _PAIRS]
-    return np.stack(ends + means + products, axis=-1)
+    partial = psi_moments(z) * powers  # I_k(x) at the nodes, (B, N, Q, 3)
+    third = (powers[:, 2] * np.exp(z)) @ w  # I_3(1)
+    means = np.swapaxes(partial, -1, -2) @ w
+    products = np.swapaxes(np.conj(partial[..., _PAIR_LEFT]) * partial[..., _PAIR_RIGHT], -1, -2) @ w
+    return np.concatenate((psi_moments(1j * turn), third[..., None], means, products), axis=-1)
 
 
 # ------------------------------------------------------------- value types
@@ -158,11 +169,12 @@ def _batch(values: Any, shape: tuple[int, ...], name: str) -> np.ndarray:
         array = np.array(values, dtype=float)
     except (TypeError, ValueError):
         raise SolverInputError(f"{name} must be numbers") from None
-    try:
-        array = np.broadcast_to(array, shape).copy()
-    except ValueError:
-        raise SolverInputError(f"{name} must have shape {shape}, not {array.shape}") from None
-    if not np.all(np.isfinite(array)):
+    if array.shape != shape:
+        try:
+            array = np.broadcast_to(array, shape).copy()
+        except ValueError:
+            raise SolverInputError(f"{name} must have shape {shape}, not {array.shape}") from None
+    if not np.isfinite(array).all():
         raise SolverInputError(f"{name} must be finite numbers")
     array.setflags(write=False)
     return array
@@ -289,6 +301,8 @@ class ModelConstants:
     zero_matrix : (B, N, N) zeros
     complex_lengths, complex_l2, complex_beyond_lengths : (B, N) the same, complex
     i_lengths, i_l3 : (B, N) ``i l``, ``i l^3``
+    total_length : (B,) L
+    tip_load_conj : (B,) complex conjugate of the constant tip load
     """
 
     l2: np.ndarray
@@ -315,6 +329,8 @@ class ModelConstants:
     complex_beyond_lengths: np.ndarray
     i_lengths: np.ndarray
     i_l3: np.ndarray
+    total_length: np.ndarray
+    tip_load_conj: np.ndarray
 
     @classmethod
     def of(cls, model: RopeModel) -> "ModelConstants":
@@ -354,6 +370,8 @@ class ModelConstants:
             complex_beyond_lengths=_frozen(beyond_lengths + 0j),
             i_lengths=_frozen(1j * lengths),
             i_l3=_frozen(1j * l3),
+            total_length=_frozen(lengths.sum(axis=1)),
+            tip_load_conj=_frozen(model.tip_load[:, 0] - 1j * model.tip_load[:, 1]),
         )
 
 
@@ -762,11 +780,12 @@ def potential_energy(model: RopeModel, state: RopeState, clamp: Clamp, parts: As
     """Elastic, gravity and tip-load potential energy (B,) (force x unit)."""
     if parts is None:
         parts = assemble(model, state, clamp, stiffness=False)
-    r0 = _complex(clamp.position)
-    total_length = model.lengths.sum(axis=1)
-    elastic = 0.5 * model.ei * np.sum(model.lengths * (state.curvatures - model.natural_curvatures) ** 2, axis=1)
-    gravity = -model.rho_s * np.real(np.conj(_complex(model.gravity)) * (total_length * r0 + parts.sum_rho))
-    tip = -np.real(np.conj(_complex(model.tip_load)) * (r0 + _complex(parts.tip_offset)))
+    const = model.constants
+    r0 = _as_complex(clamp.position)
+    bend = state.curvatures - model.natural_curvatures
+    elastic = 0.5 * model.ei * (model.lengths * bend * bend).sum(axis=1)
+    gravity = -model.rho_s * (np.conj(const.gravity) * (const.total_length * r0 + parts.sum_rho)).real
+    tip = -(const.tip_load_conj * (r0 + _as_complex(parts.tip_offset))).real
     return elastic + gravity + tip
 
 
@@ -775,9 +794,12 @@ def kinetic_energy(model: RopeModel, state: RopeState, clamp: Clamp, parts: Asse
     if parts is None:
         parts = assemble(model, state, clamp, stiffness=False)
     v = state.rates
+    relative = 0.5 * np.einsum("bi,bij,bj->b", v, parts.mass, v)
+    if clamp.still.all():
+        # the clamp's terms are products with its zero velocities
+        return relative
     r0_vel = _complex(clamp.velocity)
     w0 = clamp.angular_velocity
-    relative = 0.5 * np.einsum("bi,bij,bj->b", v, parts.mass, v)
     z = parts.mean_jacobian
     cross = np.sum((-(z.real * r0_vel.real[:, None] + z.imag * r0_vel.imag[:, None]) + w0[:, None] * parts.swing) * v, axis=1)
     frame = 0.5 * (
