@@ -160,8 +160,8 @@ rate derivative changes a step by less than it costs to build, and is left out."
 
 def _spinning(model: RopeModel, state: RopeState, clamp: Clamp, h: float) -> bool:
     """Whether any rope turns fast enough in one step for the gyroscopic matrix to matter."""
-    bound = np.abs(clamp.angular_velocity) + np.sum(np.abs(state.rates * model.lengths), axis=1)
-    return bool(h * np.max(bound) > SPIN_LIMIT)
+    bound = np.abs(clamp.angular_velocity) + np.abs(state.rates * model.lengths).sum(axis=1)
+    return bool(h * bound.max() > SPIN_LIMIT)
 
 
 class LinearlyImplicitEuler(Integrator):
