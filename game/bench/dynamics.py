@@ -37,7 +37,7 @@ import numpy as np
 from game.bench import report
 from game.solver.batch import RopeBatch
 from game.solver.curve import ArcCurve
-from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy
+from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy, tip_motion
 from game.solver.integrators import INTEGRATORS
 from game.solver.rod import Rod
 from game.solver.statics import rest_rod
@@ -113,7 +113,7 @@ def work_precision(quick: bool):
 
 
 def _tip(model, state, clamp) -> np.ndarray:
-    return clamp.position[0] + assemble(model, state, clamp, stiffness=False).tip_offset[0]
+    return tip_motion(model, state, clamp).position[0]
 
 
 def _cost(function, repeat: int) -> tuple[float, float]:
