@@ -561,10 +561,12 @@ def _swept_force(k: np.ndarray, geometry: tuple) -> tuple[np.ndarray, np.ndarray
 
 
 # --------------------------------------------------------------- assembly
-def _chain(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray) -> tuple:
+def _chain(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray, ends_only: bool = False) -> tuple:
     """Element integrals and the chain of elements from the clamp, for B ropes.
 
-    Returns ``f`` (B, N, 12) of :func:`element_integrals`, the element start
+    Returns ``f`` (B, N, 12) of :func:`element_integrals` (with ``ends_only``,
+    only its first three columns ``I_k(1)``, the same values: the closed forms
+    instead of the quadrature beyond the series' turns), the element start
     directions ``eps`` (B, N) and ``eps l``, ``eps l^2``, the gates ``r_e - r0``
     (B, N), the tip ``r(L) - r0`` (B,), ``d`` (B, N) (``J_i = i l_i rho - d_i``
     beyond element i) and the tip Jacobian ``J(L)`` (B, N), all complex.
@@ -573,7 +575,10 @@ def _chain(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray) -> tuple
     const = model.constants
     turn = curvatures * lengths
     start = angle[:, None] + turn.cumsum(axis=1) - turn
-    f = element_integrals(turn)
+    if ends_only and float(np.abs(turn).max()) > SERIES_TURN_LIMIT:
+        f = psi_moments(1j * turn)  # what _quadrature_integrals puts in these columns
+    else:
+        f = element_integrals(turn)
     eps = np.exp(1j * start)
     # complex copies of the lengths: a complex-by-real product costs a cast
     eps_l = eps * const.complex_lengths
@@ -855,11 +860,12 @@ def _tip_motion(state: RopeState, clamp: Clamp, jacobian: np.ndarray, offset: np
 def tip_motion(model: RopeModel, state: RopeState, clamp: Clamp) -> TipMotion:
     """Tip position, velocity and Jacobian of B ropes, without assembling the dynamics.
 
-    About a tenth of an assembly for one rope: what a caller needs that
+    A fraction of an assembly (only the chords and first moments of the
+    elements, no quadrature for strongly bent ones): what a caller needs that
     already holds the tip's mobility (for instance that of the implicit step
     it just made), bit-identical to the same fields of :func:`tip_coupling`.
     """
-    _, _, _, _, _, tip, _, tip_jac = _chain(model, state.curvatures, clamp.angle)
+    _, _, _, _, _, tip, _, tip_jac = _chain(model, state.curvatures, clamp.angle, ends_only=True)
     return _tip_motion(state, clamp, np.swapaxes(_as_pairs(tip_jac), 1, 2), _pairs(tip))
 
 
