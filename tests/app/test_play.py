@@ -19,10 +19,9 @@ from .conftest import FRAME, click, key, motion, wheel
 
 ENTRIES = [e for e in load_entries() if e.level is not None]
 REPLAYS = pathlib.Path(__file__).resolve().parents[1] / "replays"
-#: frames per level of the monkey run. The issue asks for 5000 (SPRINGLINE_MONKEY_FRAMES=5000); the
-#: default run does 1000, because a tick with a held rope costs the world 3-4 ms of CPU here, so
-#: 5000 frames at all nine levels take about three minutes
-MONKEY_FRAMES = int(os.environ.get("SPRINGLINE_MONKEY_FRAMES", 1000))
+#: frames per level of the monkey run: the issue's 5000 under CI (CI=true), 1000 in a developer's
+#: quick loop (5000 frames at every level take a few minutes); SPRINGLINE_MONKEY_FRAMES overrides both
+MONKEY_FRAMES = int(os.environ.get("SPRINGLINE_MONKEY_FRAMES", 5000 if os.environ.get("CI") == "true" else 1000))
 
 
 def test_there_are_levels_to_play():
