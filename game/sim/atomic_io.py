@@ -49,6 +49,9 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> None:
             handle.write(data)
             handle.flush()
             os.fsync(handle.fileno())
+        # mkstemp makes the file private (0600); a saved file keeps the old file's
+        # mode, or gets what a plain open() would give it
+        os.chmod(temp_path, _mode_for(path))
         os.replace(temp_path, path)
         temp_path = None
         _fsync_folder(folder)
@@ -60,6 +63,16 @@ def write_text_atomic(path: str | os.PathLike, text: str) -> None:
                 os.unlink(temp_path)
             except OSError:
                 pass
+
+
+def _mode_for(path: str) -> int:
+    """Permission bits for ``path``: the existing file's, else 0666 less the umask."""
+    try:
+        return os.stat(path).st_mode & 0o777
+    except OSError:
+        umask = os.umask(0)
+        os.umask(umask)
+        return 0o666 & ~umask
 
 
 def _fsync_folder(folder: str) -> None:
