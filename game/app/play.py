@@ -8,33 +8,12 @@ starts (missing assets, no levels, no display) print one line and exit 2.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 
-os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-
-import pygame  # noqa: E402
-
-from .application import WINDOW_SIZE, App, load_entries  # noqa: E402
-from .assets import ASSET_DIR, AssetError, Assets  # noqa: E402
-from .loop import run  # noqa: E402
-
-
-def _size(text: str) -> tuple[int, int]:
-    try:
-        width, height = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"size must look like 1280x720, not {text!r}") from None
-    if width < 320 or height < 240:
-        raise argparse.ArgumentTypeError("the window must be at least 320x240")
-    return width, height
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """Argument errors are one line (``error: ...``, exit 2), like every other error of the game."""
-
-    def error(self, message: str):  # noqa: D401 - argparse hook
-        self.exit(2, f"error: {self.prog}: {message}\n")
+from .application import WINDOW_SIZE, App, load_entries
+from .assets import Assets
+from .launch import OneLineParser, launch, window_size
+from .loop import run
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
@@ -42,15 +21,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--level", type=int, default=None, help="start on level N (1 = first); default: the first")
     parser.add_argument("--title", action="store_true", help="start on the title screen instead of a level")
     parser.add_argument("--fullscreen", action="store_true", help="start fullscreen (F11 toggles)")
-    parser.add_argument("--size", type=_size, default=WINDOW_SIZE, help="window size, e.g. 1280x720")
+    parser.add_argument("--size", type=window_size(), default=WINDOW_SIZE, help="window size, e.g. 1280x720")
     parser.add_argument("--mute", action="store_true", help="no sound")
     return parser.parse_args(argv)
-
-
-def open_window(size, fullscreen: bool) -> pygame.Surface:
-    pygame.display.set_caption("Springline")
-    flags = pygame.FULLSCREEN if fullscreen else pygame.RESIZABLE
-    return pygame.display.set_mode((0, 0) if fullscreen else size, flags)
 
 
 def build_app(args: argparse.Namespace, screen) -> App:
@@ -79,28 +52,5 @@ def build_app(args: argparse.Namespace, screen) -> App:
 def main(argv: list[str] | None = None) -> int:
     """Open the game window and play; returns the exit status."""
     args = parse(list(sys.argv[1:] if argv is None else argv))
-    try:
-        pygame.display.init()
-        pygame.font.init()
-        screen = open_window(args.size, args.fullscreen)
-    except pygame.error as error:
-        print(f"error: cannot open a window ({error})", file=sys.stderr)
-        return 2
-    try:
-        icon = pygame.image.load(str(ASSET_DIR / "icon.png"))
-        pygame.display.set_icon(icon)
-        app = build_app(args, screen)
-    except (pygame.error, FileNotFoundError):
-        print("error: assets are missing; run `python -m game.app.make_assets`", file=sys.stderr)
-        return 2
-    except AssetError as error:
-        print(f"error: {error}", file=sys.stderr)
-        return 2
-    except SystemExit as stop:
-        print(stop, file=sys.stderr)
-        return 2
-    try:
-        run(app)
-    finally:
-        pygame.quit()
-    return 0
+    return launch(lambda screen: build_app(args, screen), size=args.size, fullscreen=args.fullscreen,
+                  caption="Springline", loop=run)

@@ -10,30 +10,18 @@ assets) print one line and exit 2.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
-os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+from game.sim.level import Level, LevelError, default_levels_dir, load_level
 
-import pygame  # noqa: E402
+from ..application import WINDOW_SIZE, App, load_entries
+from ..assets import Assets
+from ..launch import OneLineParser, launch, window_size
+from ..loop import run
 
-from game.sim.level import Level, LevelError, default_levels_dir, load_level  # noqa: E402
-
-from ..application import WINDOW_SIZE, App, load_entries  # noqa: E402
-from ..assets import AssetError, Assets  # noqa: E402
-from ..loop import run  # noqa: E402
-
-
-def window_size(text: str) -> tuple[int, int]:
-    """``WxH`` (at least 640x400: the tool bar and panel need room)."""
-    try:
-        width, height = (int(v) for v in text.lower().split("x"))
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"size must look like 1280x720, not {text!r}") from None
-    if width < 640 or height < 400:
-        raise argparse.ArgumentTypeError("the editor window must be at least 640x400")
-    return width, height
+#: the tool bar and the property panel need at least this window (px)
+MIN_WINDOW = (640, 400)
 
 
 def find_level_path(name: str) -> Path:
@@ -64,11 +52,11 @@ def load_for_editing(name) -> tuple[Path | None, Level | None]:
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(prog="python -m game edit", description="Springline's level editor.")
+    parser = OneLineParser(prog="python -m game edit", description="Springline's level editor.")
     parser.add_argument("level", nargs="?", default=None, help="level file or name in levels/ (default: a new level)")
     parser.add_argument("--replay", type=Path, default=None,
                         help="where test-play solutions are saved (default tests/replays/<level>.replay.json)")
-    parser.add_argument("--size", type=window_size, default=WINDOW_SIZE, help="window size, e.g. 1280x720")
+    parser.add_argument("--size", type=window_size(MIN_WINDOW), default=WINDOW_SIZE, help="window size, e.g. 1280x720")
     return parser.parse_args(argv)
 
 
@@ -91,24 +79,5 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
-    try:
-        pygame.display.init()
-        pygame.font.init()
-        pygame.display.set_caption("Springline editor")
-        screen = pygame.display.set_mode(args.size, pygame.RESIZABLE)
-    except pygame.error as error:
-        print(f"error: cannot open a window ({error})", file=sys.stderr)
-        return 2
-    try:
-        app = build_app(args, screen, path, level)
-    except (pygame.error, FileNotFoundError):
-        print("error: assets are missing; run `python -m game.app.make_assets`", file=sys.stderr)
-        return 2
-    except AssetError as error:
-        print(f"error: {error}", file=sys.stderr)
-        return 2
-    try:
-        run(app)
-    finally:
-        pygame.quit()
-    return 0
+    return launch(lambda screen: build_app(args, screen, path, level), size=args.size, fullscreen=False,
+                  caption="Springline editor", loop=run)

@@ -9,24 +9,19 @@ can meet before the sandbox opens print one line and exit 2.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 
-os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-
-import pygame  # noqa: E402
-
-from ..application import App  # noqa: E402
-from ..assets import AssetError, Assets  # noqa: E402
-from ..loop import run  # noqa: E402
-from ..play import _size  # noqa: E402
+from ..application import App
+from ..assets import Assets
+from ..launch import OneLineParser, launch, window_size
+from ..loop import run
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
-    parser = argparse.ArgumentParser(prog="python -m game sandbox", description="Springline sandbox: strands on anything.")
+    parser = OneLineParser(prog="python -m game sandbox", description="Springline sandbox: strands on anything.")
     parser.add_argument("--scene", type=Path, default=None, help="scene file to load and save (JSON)")
-    parser.add_argument("--size", type=_size, default=(1280, 720), help="window size, e.g. 1280x720")
+    parser.add_argument("--size", type=window_size(), default=(1280, 720), help="window size, e.g. 1280x720")
     parser.add_argument("--fullscreen", action="store_true", help="start fullscreen (F11 toggles)")
     return parser.parse_args(argv)
 
@@ -57,25 +52,5 @@ def main(argv: list[str] | None = None) -> int:
     from game.sim.sandbox.scene_file import SceneFileError
 
     args = parse(list(sys.argv[1:] if argv is None else argv))
-    try:
-        pygame.display.init()
-        pygame.font.init()
-        pygame.display.set_caption("Springline sandbox")
-        flags = pygame.FULLSCREEN if args.fullscreen else pygame.RESIZABLE
-        screen = pygame.display.set_mode((0, 0) if args.fullscreen else args.size, flags)
-    except pygame.error as error:
-        print(f"error: cannot open a window ({error})", file=sys.stderr)
-        return 2
-    try:
-        app = build(args, screen)
-    except (pygame.error, FileNotFoundError):
-        print("error: assets are missing; run `python -m game.app.make_assets`", file=sys.stderr)
-        return 2
-    except (AssetError, SceneFileError) as error:
-        print(f"error: {error}", file=sys.stderr)
-        return 2
-    try:
-        run(app)
-    finally:
-        pygame.quit()
-    return 0
+    return launch(lambda screen: build(args, screen), size=args.size, fullscreen=args.fullscreen,
+                  caption="Springline sandbox", loop=run, expected=(SceneFileError,))

@@ -1,0 +1,88 @@
+"""What every windowed command shares: one-line argument errors, the window, the run.
+
+``python -m game play``, ``edit`` and ``sandbox`` each parse their own
+arguments with :class:`OneLineParser`, then hand :func:`launch` a function
+that builds their :class:`~game.app.application.App` on the opened window.
+Errors a player can meet before the window shows anything (no display,
+missing or broken assets, a bad file named on the command line) print one
+line ``error: ...`` and give exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from typing import Callable
+
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+
+import pygame  # noqa: E402
+
+from .assets import ASSET_DIR, AssetError  # noqa: E402
+
+
+class OneLineParser(argparse.ArgumentParser):
+    """Argument errors are one line (``error: ...``, exit 2), like every other error of the game."""
+
+    def error(self, message: str):  # noqa: D401 - argparse hook
+        self.exit(2, f"error: {self.prog}: {message}\n")
+
+
+def window_size(minimum: tuple[int, int] = (320, 240)) -> Callable[[str], tuple[int, int]]:
+    """An argparse type for ``WxH`` window sizes of at least ``minimum`` pixels."""
+
+    def parse(text: str) -> tuple[int, int]:
+        try:
+            width, height = (int(v) for v in text.lower().split("x"))
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"size must look like 1280x720, not {text!r}") from None
+        if width < minimum[0] or height < minimum[1]:
+            raise argparse.ArgumentTypeError(f"the window must be at least {minimum[0]}x{minimum[1]}")
+        return width, height
+
+    return parse
+
+
+def launch(build, *, size, fullscreen: bool, caption: str, loop, expected: tuple = ()) -> int:
+    """Open the window, build the App on it and run ``loop(app)``; returns the exit status.
+
+    Parameters
+    ----------
+    build : callable ``(screen) -> App``
+        May raise :class:`AssetError`, one of ``expected`` or ``SystemExit("error: ...")``.
+    size : (int, int)
+        Window size (px) unless ``fullscreen``.
+    caption : str
+        Window title.
+    loop : callable ``(app) -> None``
+        The frame loop (:func:`game.app.loop.run`; tests pass a short one).
+    expected : tuple of exception types
+        Errors of ``build`` whose message is already one line for the player.
+    """
+    try:
+        pygame.display.init()
+        pygame.font.init()
+        pygame.display.set_caption(caption)
+        flags = pygame.FULLSCREEN if fullscreen else pygame.RESIZABLE
+        screen = pygame.display.set_mode((0, 0) if fullscreen else size, flags)
+    except pygame.error as error:
+        print(f"error: cannot open a window ({error})", file=sys.stderr)
+        return 2
+    try:
+        pygame.display.set_icon(pygame.image.load(str(ASSET_DIR / "icon.png")))
+        app = build(screen)
+    except (pygame.error, FileNotFoundError):
+        print("error: assets are missing; run `python -m game.app.make_assets`", file=sys.stderr)
+        return 2
+    except (AssetError, *expected) as error:
+        print(f"error: {error}", file=sys.stderr)
+        return 2
+    except SystemExit as stop:
+        print(stop, file=sys.stderr)
+        return 2
+    try:
+        loop(app)
+    finally:
+        pygame.quit()
+    return 0
