@@ -18,3 +18,8 @@ Modules, each with one job:
 - :mod:`.progress`: solved levels and best times in the user's data folder;
 - :mod:`.make_assets`, :mod:`.screenshots`: scripts that write ``assets/``.
 """
+
+import os
+
+# set before any module of the package imports pygame: no banner on the player's terminal
+os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")

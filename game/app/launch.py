@@ -11,15 +11,12 @@ line ``error: ...`` and give exit status 2.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from typing import Callable
 
-os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
+import pygame
 
-import pygame  # noqa: E402
-
-from .assets import ASSET_DIR, AssetError  # noqa: E402
+from .assets import ASSET_DIR, AssetError
 
 
 class OneLineParser(argparse.ArgumentParser):

@@ -19,8 +19,6 @@ from pathlib import Path
 import numpy as np
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
-os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-
 import pygame  # noqa: E402
 
 from .assets import ASSET_DIR, IMAGES, SOUNDS  # noqa: E402

@@ -16,8 +16,6 @@ from pathlib import Path
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
-os.environ.setdefault("PYGAME_HIDE_SUPPORT_PROMPT", "1")
-
 import pygame  # noqa: E402
 
 from game.sim.level import LevelError, default_levels_dir, load_level  # noqa: E402
