@@ -265,10 +265,7 @@ def plot(points, out_dir: str) -> None:
     for axes in (left, right):
         axes.grid(True, which="both", alpha=0.3)
         axes.legend()
-    path = report.plot_path(out_dir, "dynamics.png")
-    figure.tight_layout()
-    figure.savefig(path, dpi=120)
-    print(f"\nplot: {path}")
+    report.save_figure(figure, out_dir, "dynamics.png")
 
 
 def main(argv: list[str]) -> int:

@@ -159,8 +159,5 @@ def main(argv: list[str]) -> int:
         right.set_ylabel("median time per fit (ms)")
         right.legend()
         right.grid(True, alpha=0.3)
-        figure.tight_layout()
-        path = report.plot_path(args.out, "fit_error_time.png")
-        figure.savefig(path, dpi=110)
-        print(f"plot: {path}")
+        report.save_figure(figure, args.out, "fit_error_time.png", dpi=110)
     return 0

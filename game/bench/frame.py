@@ -186,9 +186,6 @@ def main(argv: list[str]) -> int:
         axis.set_xlabel("frame time, update + draw (ms)")
         axis.set_ylabel("fraction of frames")
         axis.legend()
-        figure.tight_layout()
-        path = report.plot_path(args.out, "frame.png")
-        figure.savefig(path, dpi=120)
-        print(f"plot: {path}")
+        report.save_figure(figure, args.out, "frame.png")
     pygame.quit()
     return 0

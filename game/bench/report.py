@@ -61,10 +61,14 @@ def median_time(function: Callable[[], object], *, repeat: int = 30, min_time: f
     return times[len(times) // 2]
 
 
-def plot_path(out_dir: str, name: str) -> str:
-    """``out_dir/name``, creating the folder."""
+def save_figure(figure, out_dir: str, name: str, *, dpi: int = 120) -> str:
+    """Lay out ``figure``, write it to ``out_dir/name`` (creating the folder), say where; return the path."""
     os.makedirs(out_dir, exist_ok=True)
-    return os.path.join(out_dir, name)
+    path = os.path.join(out_dir, name)
+    figure.tight_layout()
+    figure.savefig(path, dpi=dpi)
+    print(f"plot: {path}", flush=True)
+    return path
 
 
 def pyplot():

@@ -105,9 +105,7 @@ def plot(out_dir: str, times: list[tuple], ratios: list[float]) -> str | None:
     right.hist(ratios, bins=40)
     right.set_xlabel("ei_min_exact / ei_min_paper")
     right.set_ylabel("curves")
-    figure.tight_layout()
-    path = report.plot_path(out_dir, "statics.png")
-    figure.savefig(path, dpi=110)
+    path = report.save_figure(figure, out_dir, "statics.png", dpi=110)
     plt.close(figure)
     return path
 
@@ -130,7 +128,5 @@ def main(argv: list[str]) -> int:
     report.print_table(
         ["N", "curves", "stable for every EI (%)", "median exact/paper", "10th pct", "min", "max"], ratio_rows
     )
-    path = plot(args.out, times, ratios)
-    if path:
-        print(f"\nplot: {path}")
+    plot(args.out, times, ratios)
     return 0

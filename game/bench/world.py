@@ -144,8 +144,5 @@ def main(argv: list[str]) -> int:
         axis.set_xscale("log")
         axis.set_xlabel("ticks per second")
         axis.legend()
-        figure.tight_layout()
-        path = report.plot_path(args.out, "world.png")
-        figure.savefig(path, dpi=120)
-        print(f"plot: {path}")
+        report.save_figure(figure, args.out, "world.png")
     return 0

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import sys
 import tempfile
 from pathlib import Path
 
@@ -109,10 +108,7 @@ def main(argv: list[str] | None = None) -> int:
         axes.set_xlabel("blocks in the level")
         axes.set_ylabel("median time (ms)")
         axes.legend(fontsize=8)
-        figure.tight_layout()
-        path = report.plot_path(args.out, "editor_bench.png")
-        figure.savefig(path, dpi=120)
-        print(path, file=sys.stderr)
+        report.save_figure(figure, args.out, "editor_bench.png")
     return 0
 
 
