@@ -1,5 +1,7 @@
 """Small levels built in code for the world's tests."""
 
+import copy
+
 from game.sim.level import level_from_dict
 
 
@@ -29,3 +31,13 @@ def level_dict(**changes) -> dict:
 
 def make_level(**changes):
     return level_from_dict(level_dict(**changes))
+
+
+def corrupted(data: dict, path: tuple, value) -> dict:
+    """A deep copy of ``data`` with the item at ``path`` (keys and indices) replaced by ``value``."""
+    data = copy.deepcopy(data)
+    target = data
+    for key in path[:-1]:
+        target = target[key]
+    target[path[-1]] = value
+    return data

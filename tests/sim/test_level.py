@@ -1,6 +1,5 @@
 """Level model and format: round trips, one-line errors, newer minor versions, atomic saves."""
 
-import copy
 import json
 import os
 
@@ -11,7 +10,7 @@ from hypothesis import strategies as st
 from game.sim.atomic_io import AtomicWriteError
 from game.sim.level import Level, LevelError, level_from_dict, level_problems, list_levels, load_level, save_level
 
-from .helpers import level_dict, make_level
+from .helpers import corrupted, level_dict, make_level
 
 
 def test_round_trip_through_a_file_is_identical(tmp_path):
@@ -218,11 +217,7 @@ ALL_PATHS = [p for p in _paths(level_dict()) if p]
 @example(("blocks", 1, "points"), [[0, 0], [1, 1]])
 @example(("anchors", 0, "motion"), {"amplitude": [1, 1], "period": 0})
 def test_any_corrupted_value_gives_a_level_error_or_a_valid_level(path, value):
-    data = copy.deepcopy(level_dict())
-    target = data
-    for key in path[:-1]:
-        target = target[key]
-    target[path[-1]] = value
+    data = corrupted(level_dict(), path, value)
     try:
         level = level_from_dict(data)
     except LevelError as error:

@@ -1,6 +1,5 @@
 """Replay format, recorder and player: exact on one machine, toleranced across machines, refusals in one line."""
 
-import copy
 import json
 import subprocess
 import sys
@@ -23,7 +22,7 @@ from game.sim.replay import (
 )
 from game.sim.world import World
 
-from .helpers import make_level
+from .helpers import corrupted, make_level
 
 
 def _walk_and_jump(level, ticks=150):
@@ -197,11 +196,7 @@ def _paths(data, prefix=()):
 @example(("inputs", 1, "strokes"), None)
 @example(("checkpoints", 0, "state", "bodies"), [[1, 2]])
 def test_any_corrupted_value_gives_a_replay_error_or_a_replay(path, value):
-    data = copy.deepcopy(_REPLAY)
-    target = data
-    for key in path[:-1]:
-        target = target[key]
-    target[path[-1]] = value
+    data = corrupted(_REPLAY, path, value)
     try:
         replay = replay_from_dict(data)
     except ReplayError as error:
