@@ -291,6 +291,16 @@ def _group_model(ropes: list[Rope]) -> RopeModel:
     return model
 
 
+def _same_still_clamp(start: Clamp, end: Clamp) -> bool:
+    """Both clamps still and at the same place and angle (then one of them serves the whole step)."""
+    return bool(
+        start.still.all()
+        and end.still.all()
+        and np.array_equal(start.position, end.position)
+        and np.array_equal(start.angle, end.angle)
+    )
+
+
 def _step_group(members: list[tuple[Rope, ClampMotion]], h: float) -> None:
     ropes = [rope for rope, _ in members]
     model = _group_model(ropes)
@@ -305,19 +315,26 @@ def _step_group(members: list[tuple[Rope, ClampMotion]], h: float) -> None:
     # (a lone rope's clamps are reused: building a validated Clamp is not free)
     start = ropes[0]._clamp_now() if len(ropes) == 1 else _clamps([rope.motion for rope in ropes])
     end = _clamps([motion for _, motion in members])
+    if _same_still_clamp(start, end):
+        # a clamp that has not moved: the same object over and over, so that the
+        # solver's remembered shapes and energies of the last substep are found again
+        clamp_path = end = start
+    else:
 
-    def clamp_path(dt: float) -> Clamp:
-        if dt == h:
-            return end
-        w = dt / h
-        return Clamp(*((1.0 - w) * getattr(start, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
+        def clamp_path(dt: float) -> Clamp:
+            if dt == h:
+                return end
+            w = dt / h
+            return Clamp._trusted(*((1.0 - w) * getattr(start, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
 
     forces = np.array([rope.tip_force for rope in ropes])
     new_state, ok, result = _integrate(model, state, h, clamp_path, forces if np.any(forces) else None)
     implicit = _implicit_mobility(result, h, [i for i, rope in enumerate(ropes) if rope.held and ok[i]])
     for index, (rope, motion) in enumerate(members):
         rope._implicit = implicit.get(index)
-        if ok[index]:
+        if ok[index] and len(ropes) == 1:
+            own = new_state
+        elif ok[index]:
             own = RopeState(new_state.curvatures[index : index + 1], new_state.rates[index : index + 1])
         else:
             # The solver could not follow this rope even in quarter steps:

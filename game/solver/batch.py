@@ -277,7 +277,7 @@ class RopeBatch:
         for group, positions, slots in self._by_group(indices):
             ropes = indices[positions]
             sub, state, clamp = group.model.take(slots), group.state.take(slots), self._clamp_of(ropes)
-            parts = assemble(sub, state, clamp, stiffness=False)
+            parts = assemble(sub, state, clamp, stiffness=False, gyroscopic=False)
             jac = parts.tip_jacobian
             mobility = np.linalg.solve(parts.mass, np.swapaxes(jac, 1, 2))
             group.mobility[slots], group.mobility_valid[slots] = mobility, True

@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import small_linalg
 from .dynamics import (
     Assembly,
     Clamp,
@@ -56,21 +57,13 @@ class StepResult:
     converged : (B,) bool, False where an iterative solve ran out of iterations
     assembled : (RopeState, Clamp, Assembly), the configuration the step
         linearized about, for a clamp reaction without another assembly
-    end_assembly : Assembly or None
-        The assembly at the returned ``state`` and the clamp at the step's
-        end (with stiffness), when the step built it anyway (the energy guard
-        of :class:`LinearlyImplicitEuler` on a still clamp without tip force),
-        else None. Pass it to :func:`~game.solver.dynamics.tip_coupling` as
-        ``parts`` for the tip's inverse mass without another assembly; the
-        next step of the same integrator reuses it too.
     """
 
     state: RopeState
     accelerations: np.ndarray
     iterations: int
     converged: np.ndarray
-    assembled: tuple
-    end_assembly: Assembly | None = None
+    assembled: tuple[RopeState, Clamp, Assembly]
 
 
 class Integrator:
@@ -103,10 +96,6 @@ class Integrator:
         return f"{type(self).__name__}()"
 
 
-def _solve(matrix: np.ndarray, rhs: np.ndarray) -> np.ndarray:
-    return np.linalg.solve(matrix, rhs[..., None])[..., 0]
-
-
 def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     """The stiffness with its unstable modes (negative curvature) removed, (B, N, N).
 
@@ -115,15 +104,14 @@ def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     stable rest) that gains energy, while treating it explicitly loses some
     (symplectic Euler on ``x'' = lambda x``: ``dE = -h^2 lambda (lambda x^2 + v1^2) / 2``).
     So negative eigenvalues of ``H x = lambda M x`` are set to zero, in the
-    M-orthogonal modes where the 1-D argument holds mode by mode. The
-    Cholesky test costs one factorization; only when it fails are the
-    failing ropes found (:func:`positive_definite`) and decomposed.
+    M-orthogonal modes where the 1-D argument holds mode by mode. One batched
+    Cholesky factorization finds the ropes whose H is not positive definite
+    (its factor is NaN); only those are decomposed. Call under
+    ``numpy.errstate(invalid="ignore")`` (see :mod:`game.solver.small_linalg`).
     """
-    try:
-        np.linalg.cholesky(stiffness)
+    falling = np.isnan(small_linalg.cholesky(stiffness)[:, -1, -1])
+    if not falling.any():
         return stiffness
-    except np.linalg.LinAlgError:
-        falling = ~positive_definite(stiffness)
     which = np.flatnonzero(falling)
     lower = np.linalg.cholesky(mass[which])
     half = np.linalg.solve(lower, stiffness[which])
@@ -133,24 +121,6 @@ def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     fixed = stiffness.copy()
     fixed[which] = (back * np.maximum(values, 0.0)[:, None, :]) @ np.swapaxes(back, 1, 2)
     return fixed
-
-
-def positive_definite(matrices: np.ndarray) -> np.ndarray:
-    """(B,) bool: which symmetric (B, N, N) matrices are positive definite.
-
-    A Cholesky factorization run across the batch, column by column, so that
-    one failing matrix does not stop the others (numpy's raises for all).
-    """
-    work = np.array(matrices, dtype=float)
-    ok = np.ones(work.shape[0], dtype=bool)
-    # failed matrices keep being eliminated (with a unit pivot) and may overflow: harmless
-    with np.errstate(over="ignore", invalid="ignore"):
-        for k in range(work.shape[-1]):
-            pivot = work[:, k, k]
-            ok &= pivot > 0.0
-            column = work[:, k + 1 :, k] / np.sqrt(np.where(ok, pivot, 1.0))[:, None]
-            work[:, k + 1 :, k + 1 :] -= column[:, :, None] * column[:, None, :]
-    return ok
 
 
 SPIN_LIMIT = 0.02
@@ -199,23 +169,12 @@ class LinearlyImplicitEuler(Integrator):
         self.energy_guard = bool(energy_guard)
         self.rotation_limit = float(rotation_limit)
         self.max_halvings = int(max_halvings)
-        self._cache: tuple | None = None
-
-    def _assembled(self, model, state, clamp, tip_force, spinning):
-        cache = self._cache
-        if (
-            cache is not None
-            and cache[0] is model
-            and cache[1] is state
-            and cache[2] is clamp
-            and cache[3] is tip_force
-            and cache[5] >= spinning
-        ):
-            return cache[4], cache[6]
-        return assemble(model, state, clamp, tip_force, gyroscopic=spinning), None
+        # (model, state, clamp, energy) of the last guarded step's result, by identity
+        self._known: tuple | None = None
 
     def step(self, model, state, h, clamp, tip_force=None):
-        return self._adaptive(model, state, h, clamp, tip_force, self.max_halvings)
+        with np.errstate(invalid="ignore"):
+            return self._adaptive(model, state, h, clamp, tip_force, self.max_halvings)
 
     def _adaptive(self, model, state, h, clamp, tip_force, halvings):
         result = self._single(model, state, h, clamp, tip_force)
@@ -232,57 +191,56 @@ class LinearlyImplicitEuler(Integrator):
             result.iterations + first.iterations + second.iterations,
             second.converged,
             second.assembled,
-            second.end_assembly,
         )
 
     def _single(self, model, state, h, clamp, tip_force):
         end = clamp_at(clamp, h)
         spinning = _spinning(model, state, end, h)
-        parts, known_energy = self._assembled(model, state, end, tip_force, spinning)
-        self._cache = None
+        parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
-        hv = (stiffness @ v[:, :, None])[:, :, 0]
-        matrix = parts.mass + h * (parts.damping - parts.gyroscopic) + (h * h) * stiffness
-        dv = _solve(matrix, h * (parts.force - h * hv))
-        rates = v + dv
+        matrix = parts.mass + h * parts.damping
+        if parts.gyroscopic is not None:
+            matrix -= h * parts.gyroscopic
+        matrix += (h * h) * stiffness
+        rhs = parts.force - h * (stiffness @ v[:, :, None])[:, :, 0]
+        rates = v + small_linalg.solve(matrix, h * rhs)
         new = RopeState(state.curvatures + h * rates, rates)
         if self.energy_guard:
             guarded = end.still & (isinstance(clamp, Clamp) or np.all(clamp_at(clamp, 0.0).still))
             if tip_force is not None:
                 guarded &= ~np.any(np.asarray(tip_force) != 0.0, axis=1)
             if np.any(guarded):
-                new = self._guard(model, state, parts, known_energy, new, end, tip_force, guarded, h)
-        end_parts = self._cache[4] if self._cache is not None else None
+                new = self._guard(model, state, new, end, guarded)
         converged = np.ones(model.n_ropes, dtype=bool)
-        return StepResult(new, (new.rates - v) / h, 1, converged, (state, end, parts), end_parts)
+        return StepResult(new, (new.rates - v) / h, 1, converged, (state, end, parts))
 
-    def _guard(self, model, old, old_parts, old_energy, new, clamp, tip_force, guarded, h):
-        budget = energy(model, old, clamp, old_parts) if old_energy is None else old_energy
+    def _guard(self, model, old, new, clamp, guarded):
+        known = self._known
+        if known is not None and known[0] is model and known[1] is old and known[2] is clamp:
+            budget = known[3]
+        else:
+            budget = energy(model, old, clamp)
         # round-off of an energy is a few ulps of its largest term; a gain
         # below this is noise, not the integrator
         slack = 1e-13 * np.abs(budget)
-        spinning = _spinning(model, new, clamp, h)
-        parts = assemble(model, new, clamp, tip_force, gyroscopic=spinning)
-        potential = potential_energy(model, new, clamp, parts)
-        kinetic = kinetic_energy(model, new, clamp, parts)
-        total = potential + kinetic
-        gaining = guarded & (total > budget + slack)
-        if np.any(gaining):
-            room = np.clip(budget - potential, 0.0, None)
-            scale = np.where(gaining, np.sqrt(room / np.maximum(kinetic, np.finfo(float).tiny)), 1.0)
-            scale = np.minimum(scale, 1.0)
-            rates = new.rates * scale[:, None]
-            curvatures = new.curvatures
-            stuck = gaining & (potential > budget + slack)
-            if np.any(stuck):
-                curvatures, rates = self._shorten(model, old, new, clamp, budget + slack, stuck)
-            new = RopeState(curvatures, rates)
-            spinning = _spinning(model, new, clamp, h)
-            parts = assemble(model, new, clamp, tip_force, gyroscopic=spinning)
-            total = energy(model, new, clamp, parts)
-        self._cache = (model, new, clamp, tip_force, parts, spinning, total)
-        return new
+        potential = potential_energy(model, new, clamp)
+        kinetic = kinetic_energy(model, new, clamp)
+        gaining = guarded & (potential + kinetic > budget + slack)
+        if not np.any(gaining):
+            self._known = (model, new, clamp, potential + kinetic)
+            return new
+        room = np.clip(budget - potential, 0.0, None)
+        scale = np.where(gaining, np.sqrt(room / np.maximum(kinetic, np.finfo(float).tiny)), 1.0)
+        scale = np.minimum(scale, 1.0)
+        rates = new.rates * scale[:, None]
+        curvatures = new.curvatures
+        stuck = gaining & (potential > budget + slack)
+        if np.any(stuck):
+            curvatures, rates = self._shorten(model, old, new, clamp, budget + slack, stuck)
+        guarded_state = RopeState(curvatures, rates)
+        self._known = (model, guarded_state, clamp, energy(model, guarded_state, clamp))
+        return guarded_state
 
     def _shorten(self, model, old, new, clamp, limit, stuck):
         """Bisection on the fraction of the step for the ropes whose new shape exceeds the budget."""
@@ -331,7 +289,9 @@ class ImplicitMidpoint(Integrator):
             at = RopeState(q0 + 0.5 * h * vm, vm)
             parts = assemble(model, at, middle, tip_force, gyroscopic=_spinning(model, at, middle, h))
             residual = (parts.mass @ (vm - v0)[:, :, None]) - 0.5 * h * parts.force[:, :, None]
-            matrix = parts.mass + (0.5 * h) * (parts.damping - parts.gyroscopic) + (0.25 * h * h) * parts.stiffness
+            matrix = parts.mass + (0.5 * h) * parts.damping + (0.25 * h * h) * parts.stiffness
+            if parts.gyroscopic is not None:
+                matrix -= (0.5 * h) * parts.gyroscopic
             delta = -np.linalg.solve(matrix, residual)[:, :, 0]
             vm = vm + delta
             iterations += 1

@@ -15,7 +15,7 @@ from game.app.scenes.play import PlayScene
 from game.app.scenes.result import ResultScene
 from game.app.screenshots import loop_stroke, mouse_events
 
-from .conftest import FRAME, click, key, motion, wheel
+from .conftest import FRAME, click, key, wheel
 
 ENTRIES = [e for e in load_entries() if e.level is not None]
 REPLAYS = pathlib.Path(__file__).resolve().parents[1] / "replays"

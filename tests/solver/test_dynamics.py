@@ -10,7 +10,6 @@ from hypothesis import strategies as st
 
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import (
-    SERIES_TURN_LIMIT,
     Clamp,
     RopeModel,
     RopeState,
@@ -18,13 +17,13 @@ from game.solver.dynamics import (
     apply_tip_impulse,
     assemble,
     clamp_reaction,
-    element_integrals,
     energy,
     kinetic_energy,
     potential_energy,
     tip_coupling,
     tip_motion,
 )
+from game.solver.element_integrals import SERIES_TURN_LIMIT, element_integrals
 from game.solver.errors import SolverInputError
 from game.solver.kinematics import gauss_unit
 from game.solver.special import psi
@@ -83,13 +82,13 @@ def test_mass_force_and_energy_match_the_independent_assembly(n, spread, seed):
     assert np.linalg.eigvalsh(parts.mass[0])[0] > 0
 
 
-@pytest.mark.parametrize("limit", [1e-12, 0.5, 2.0, SERIES_TURN_LIMIT, 7.0, 20.0])
+@pytest.mark.parametrize("limit", [1e-12, 0.5, 2.0, SERIES_TURN_LIMIT, 7.0, 20.0, 60.0])
 def test_element_integrals_match_brute_force_quadrature(limit):
-    """Series (|Y| <= pi) and quadrature path against 60-node nested Gauss sums."""
+    """Series (|Y| <= pi) and halvings (beyond) against nested Gauss sums (60 nodes, 160 for the largest turns)."""
     rng = np.random.default_rng(int(limit * 7))
     turn = rng.uniform(-limit, limit, (3, 4))
     got = element_integrals(turn)
-    x, w = gauss_unit(60)
+    x, w = gauss_unit(60 if limit < 30 else 160)
     z = 1j * turn[..., None] * x
     partial = [x ** (k + 1) * psi(z, k) for k in range(3)]
     ends = [(w * x**k * np.exp(1j * turn[..., None] * x)).sum(axis=-1) for k in range(4)]
@@ -183,18 +182,15 @@ def test_tip_coupling_is_consistent_with_the_mass_matrix():
 
 
 @pytest.mark.parametrize("turn", [0.7, 2.0 * SERIES_TURN_LIMIT])
-def test_tip_motion_and_a_given_assembly_give_the_coupling_bit_for_bit(turn):
+def test_tip_motion_gives_the_couplings_kinematics_bit_for_bit(turn):
     p, c, q, v = _case(8, 5, turn)
     model, clamp, state = _model(p), _clamp(c), RopeState(q[None], v[None])
     coupling = tip_coupling(model, state, clamp)
     motion = tip_motion(model, state, clamp)
     parts = assemble(model, state, clamp, np.array([[1.5, -2.0]]))
-    given_parts = tip_coupling(model, state, clamp, parts)
     assert np.array_equal(motion.position, coupling.position)
     assert np.array_equal(motion.velocity, coupling.velocity)
     assert np.array_equal(motion.jacobian, parts.tip_jacobian)
-    for name in ("position", "velocity", "inverse_mass", "mobility"):
-        assert np.array_equal(getattr(given_parts, name), getattr(coupling, name)), name
     # and the tip Jacobian is the derivative of the tip position
     step = 1e-7
     for i in range(q.size):

@@ -8,7 +8,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from game.solver.curve import ArcCurve
-from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy, tip_coupling
+from game.solver import geometry as geometry_module
+from game.solver.dynamics import Clamp, RopeModel, RopeState, energy, tip_coupling
 from game.solver.errors import SolverInputError
 from game.solver.integrators import INTEGRATORS, ImplicitMidpoint, LinearlyImplicitEuler, integrator
 from game.solver.statics import rest_rod
@@ -182,19 +183,23 @@ def test_integrators_by_name():
         ImplicitMidpoint(tolerance=0.0)
 
 
-def test_end_assembly_is_the_assembly_at_the_returned_state_when_the_guard_built_it():
+def test_a_guarded_step_leaves_the_geometry_of_its_new_state_remembered_and_exact():
     rod = game_rope(6)
     model, clamp = RopeModel.from_rods([rod]), Clamp.of_rods([rod])
     state = RopeState(RopeState.at_rest([rod]).curvatures * 1.1, np.zeros((1, 6)))
-    stepper = LinearlyImplicitEuler()
-    result = stepper.step(model, state, 1.0 / 60.0, clamp)
-    fresh = assemble(model, result.state, clamp)
-    assert result.end_assembly is not None
-    for name in ("mass", "force", "stiffness", "tip_jacobian", "tip_offset"):
-        assert np.array_equal(getattr(result.end_assembly, name), getattr(fresh, name)), name
-    coupling = tip_coupling(model, result.state, clamp, result.end_assembly)
-    assert np.array_equal(coupling.inverse_mass, tip_coupling(model, result.state, clamp).inverse_mass)
-    # with an external tip force the guard is off: nothing was assembled at the end
-    pulled = stepper.step(model, state, 1.0 / 60.0, clamp, np.array([[0.5, 0.0]]))
-    assert pulled.end_assembly is None
-    assert ImplicitMidpoint().step(model, state, 1.0 / 60.0, clamp).end_assembly is None
+    result = LinearlyImplicitEuler().step(model, state, 1.0 / 60.0, clamp)
+    key = (id(model), result.state.curvatures.tobytes(), clamp.angle.tobytes())
+    remembered = geometry_module._MEMORY[key]
+    # the same bytes in another array find it; a fresh build gives the same values
+    assert geometry_module.geometry(model, result.state.curvatures.copy(), clamp.angle.copy()) is remembered
+    fresh = geometry_module._build(model, result.state.curvatures, clamp.angle)
+    for name in ("mass", "tip_jacobian", "tip", "swing", "mean_jacobian", "columns"):
+        assert np.array_equal(getattr(remembered, name), getattr(fresh, name)), name
+        assert not getattr(remembered, name).flags.writeable, name
+    # another model with the same shape arrays is not confused with it
+    other = RopeModel.from_rods([rod], damping=0.5)
+    assert geometry_module.geometry(other, result.state.curvatures, clamp.angle).model is other
+    assert np.array_equal(
+        tip_coupling(model, result.state, clamp).inverse_mass,
+        tip_coupling(other, result.state, clamp).inverse_mass,
+    )

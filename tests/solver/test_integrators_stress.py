@@ -17,7 +17,8 @@ import pytest
 
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, energy
-from game.solver.integrators import LinearlyImplicitEuler, positive_definite, stable_stiffness
+from game.solver import small_linalg
+from game.solver.integrators import LinearlyImplicitEuler, stable_stiffness
 from game.solver.statics import rest_rod
 
 LENGTH = 300.0
@@ -97,13 +98,27 @@ def test_stable_integrator_survives_a_shaken_clamp(n, h):
     assert np.all(energies[-1] <= energies[0])
 
 
-def test_positive_definite_flags_each_matrix_of_a_batch():
+@pytest.mark.parametrize("public", [False, True])
+def test_batched_cholesky_flags_each_matrix_and_solve_each_system(public):
+    """Both paths of small_linalg (LAPACK's gufuncs, numpy.linalg) agree with numpy.linalg, matrix by matrix."""
     rng = np.random.default_rng(3)
     base = rng.normal(size=(400, 5, 5))
     matrices = base @ np.swapaxes(base, 1, 2) + rng.normal(0.0, 2.0, (400, 1, 1)) * np.eye(5)
     want = np.linalg.eigvalsh(matrices)[:, 0] > 0
     assert 0.2 < want.mean() < 0.8
-    assert np.array_equal(positive_definite(matrices), want)
+    with np.errstate(invalid="ignore"):
+        factors = small_linalg.cholesky(matrices, public=public)
+    assert np.array_equal(~np.isnan(factors[:, -1, -1]), want)
+    assert np.array_equal(np.isnan(factors).all(axis=(1, 2)), ~want)
+    assert np.array_equal(factors[want], np.linalg.cholesky(matrices[want]))
+    rhs = rng.normal(size=(400, 5))
+    singular = matrices.copy()
+    singular[7] = 0.0
+    with np.errstate(invalid="ignore"):
+        solutions = small_linalg.solve(singular, rhs, public=public)
+    assert np.isnan(solutions[7]).all()
+    keep = np.arange(400) != 7
+    assert np.array_equal(solutions[keep], np.linalg.solve(matrices[keep], rhs[keep][..., None])[..., 0])
 
 
 def test_stable_stiffness_clips_only_the_falling_modes():
@@ -112,7 +127,8 @@ def test_stable_stiffness_clips_only_the_falling_modes():
     stiffness = base @ np.swapaxes(base, 1, 2) + rng.normal(0.0, 2.0, (50, 1, 1)) * np.eye(4)
     half = rng.normal(size=(50, 4, 4))
     mass = half @ np.swapaxes(half, 1, 2) + np.eye(4)
-    fixed = stable_stiffness(stiffness, mass)
+    with np.errstate(invalid="ignore"):  # stable_stiffness's contract (small_linalg)
+        fixed = stable_stiffness(stiffness, mass)
     good = np.linalg.eigvalsh(stiffness)[:, 0] > 0
     assert np.array_equal(fixed[good], stiffness[good])
     for k in np.flatnonzero(~good):

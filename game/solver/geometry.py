@@ -1,0 +1,225 @@
+"""What the dynamics needs from the shape of B ropes alone: the chain of elements and the mass matrix.
+
+The shape is the curvatures ``q`` and the clamp angle ``theta0``; the clamp's
+position only translates the rope, and the rates and clamp motion enter the
+forces (:mod:`game.solver.dynamics`), not this. Positions are complex
+numbers relative to the clamp point, ``rho = r - r0``.
+
+Beyond its own element a Jacobian column is affine in the position,
+``J_i(s) = i l_i rho(s) - d_i``, and inside it it is
+``o(s) = i exp(i theta_i) int_0^u v exp(i kappa_i v) dv``. So the mass matrix
+``M = rhoS int J^T J ds`` reduces to per-element integrals (of ``rho``,
+``|rho|^2``, ``o``, ``|o|^2``, ``rho x o``: the columns of
+:func:`~game.solver.element_integrals.element_columns`) and suffix sums over
+the elements beyond: ``M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j))`` for
+``i < j`` with ``P_j = int rho x J_j ds`` and ``-Z_j = int J_j ds``, built in
+O(N^2) without quadrature nodes.
+
+:func:`geometry` remembers its last results (keyed by the model object and
+the exact bytes of ``q`` and ``theta0``): a step that checks its energy at
+the new shape builds the geometry the next step, the tip coupling and the
+energy read again, once.
+"""
+
+from __future__ import annotations
+
+from collections import OrderedDict
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+
+from .element_integrals import element_columns
+from .rope_model import RopeModel
+
+MEMORY = 16
+"""Geometries :func:`geometry` keeps (most recently used first out last)."""
+
+# columns of the centripetal table: per k, I_k(1), J_k, int conj(I0) I_k dx and
+# int conj(I1) I_k dx; column 12 is conj(L_01) = int conj(I1) I0 dx
+_SWEPT_COLUMNS = np.array([[0, 4, 7, 12], [1, 5, 8, 10], [2, 6, 9, 11]])
+
+
+@dataclass(frozen=True, eq=False)
+class Geometry:
+    """The shape of B ropes of N elements and everything the dynamics derives from it alone.
+
+    Arrays are read-only. Complex values are positions or directions in the
+    plane (``x + i y``), relative to the clamp point.
+
+    Attributes
+    ----------
+    model : RopeModel
+    curvatures : (B, N) q (1/unit)
+    angle : (B,) theta0 (rad)
+    columns : (12, B, N) complex element integrals (element_columns of ``q l``)
+    eps : (B, N) complex direction at the start of each element
+    tau : (4, B, N) complex tangent moments ``int_e u^k t du``, k = 0..3 (``tau[0]`` the chord)
+    gate : (B, N) complex start of each element ``r_e - r0``
+    tip : (B,) complex ``r(L) - r0``
+    d : (B, N) complex, ``J_i = i l_i rho - d_i`` beyond element i
+    tip_jacobian : (B, N) complex ``J(L) = dr(L)/dq``
+    mass : (B, N, N) M, symmetric positive definite (mass unit^2 ... per 1/unit^2)
+    swing : (B, N) ``P = int rho x J ds`` (``rho x J = Im(conj(rho) J)``)
+    mean_jacobian : (B, N) complex ``Z = -int J ds``
+    sum_rho_elements : (B, N) complex ``int_e rho du``
+    sum_rho2_elements : (B, N) ``int_e |rho|^2 du``
+    """
+
+    model: RopeModel
+    curvatures: np.ndarray
+    angle: np.ndarray
+    columns: np.ndarray
+    eps: np.ndarray
+    tau: np.ndarray
+    gate: np.ndarray
+    tip: np.ndarray
+    d: np.ndarray
+    tip_jacobian: np.ndarray
+    mass: np.ndarray
+    swing: np.ndarray
+    mean_jacobian: np.ndarray
+    sum_rho_elements: np.ndarray
+    sum_rho2_elements: np.ndarray
+
+    @cached_property
+    def sum_rho(self) -> np.ndarray:
+        """(B,) complex ``int rho ds``."""
+        return self.sum_rho_elements.sum(axis=1)
+
+    @cached_property
+    def sum_rho2(self) -> np.ndarray:
+        """(B,) ``int |rho|^2 ds``."""
+        return self.sum_rho2_elements.sum(axis=1)
+
+    @cached_property
+    def tip_jacobian_pairs(self) -> np.ndarray:
+        """(B, 2, N) ``J(L)`` as x and y rows."""
+        return _frozen(np.stack((self.tip_jacobian.real, self.tip_jacobian.imag), axis=1))
+
+    @cached_property
+    def tip_pairs(self) -> np.ndarray:
+        """(B, 2) ``r(L) - r0``."""
+        return _frozen(np.stack((self.tip.real, self.tip.imag), axis=1))
+
+    @cached_property
+    def swept(self) -> tuple[np.ndarray, ...]:
+        """What the centripetal force needs (:func:`game.solver.dynamics._centripetal`).
+
+        ``(table, eps, rho_mean_conj, g_eps, own, d_conj)``, each with an axis of
+        length 1 inserted before the elements (for fields of several rows):
+        ``table`` (3, 4, B, 1, N) maps the coefficients ``k`` of
+        ``S = k0 I0 + k1 I1 + k2 I2`` to ``S(1)``, ``int S dx``,
+        ``int conj(I0) S dx``, ``int conj(I1) S dx``; ``rho_mean_conj`` the
+        conjugate mean of ``rho`` over each element, ``g_eps = conj(gate) eps``,
+        ``own = conj(i eps J1)``.
+        """
+        const = self.model.constants
+        columns = self.columns
+        extended = np.concatenate((columns, np.conj(columns[8:9])))
+        table = extended[_SWEPT_COLUMNS][:, :, :, None, :]
+        eps = self.eps
+        rho_mean_conj = np.conj(self.gate + eps * const.complex_lengths * columns[4])
+        own = np.conj(1j * eps * columns[5])
+        g_eps = np.conj(self.gate) * eps
+        parts = (eps, rho_mean_conj, g_eps, own, np.conj(self.d))
+        return (table,) + tuple(part[:, None, :] for part in parts)
+
+
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array.setflags(write=False)
+    return array
+
+
+_MEMORY: OrderedDict = OrderedDict()
+
+
+def geometry(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray) -> Geometry:
+    """The :class:`Geometry` of B ropes with curvatures ``q`` (B, N) and clamp angles (B,).
+
+    A pure function of its inputs, remembered (:data:`MEMORY` entries) by the
+    model's identity and the bytes of the arrays.
+    """
+    curvatures = np.asarray(curvatures, dtype=float)
+    angle = np.asarray(angle, dtype=float)
+    key = (id(model), curvatures.tobytes(), angle.tobytes())
+    found = _MEMORY.get(key)
+    if found is not None and found.model is model:
+        _MEMORY.move_to_end(key)
+        return found
+    made = _build(model, _frozen(curvatures.copy()), _frozen(angle.copy()))
+    _MEMORY[key] = made
+    if len(_MEMORY) > MEMORY:
+        _MEMORY.popitem(last=False)
+    return made
+
+
+def _build(model: RopeModel, q: np.ndarray, angle: np.ndarray) -> Geometry:
+    const = model.constants
+    lengths, lengths_c = const.lengths, const.complex_lengths
+    turn = q * lengths
+    columns = element_columns(turn)
+    start = turn.cumsum(axis=1)
+    start -= turn
+    start += angle[:, None]
+    eps = np.exp(1j * start)
+    tau = (eps * const.length_powers) * columns[:4]
+    chord = tau[0]
+    gate_next = chord.cumsum(axis=1)  # r_{e+1} - r0
+    gate = gate_next - chord
+    tip = gate_next[:, -1]
+    d = const.i_lengths * gate_next - 1j * tau[1]
+    tip_jac = const.i_lengths * tip[:, None] - d
+
+    # integrals over each element of rho = gate + eps l I0(x) and of the own
+    # Jacobian column o = i eps l^2 I1(x) (du = l dx)
+    gate_conj = np.conj(gate)
+    g_eps = gate_conj * eps
+    eps_l2 = eps * const.complex_l2
+    sum_rho_e = lengths_c * gate + eps_l2 * columns[4]
+    sum_rho2_e = (
+        lengths_c * (gate * gate_conj) + const.two_l2 * (g_eps * columns[4]) + const.complex_l3 * columns[7]
+    ).real
+    own_e = const.i_l3 * eps * columns[5]
+    cross_e = (const.complex_l3 * (g_eps * columns[5] + lengths_c * columns[8])).real
+    alpha = sum_rho2_e @ const.beyond_real
+    beta = 1j * (sum_rho_e @ const.beyond_complex)
+    d_conj = np.conj(d)
+    red = (d_conj * beta).real
+    swing = lengths * alpha - red + cross_e
+    mean_jac = const.complex_beyond_lengths * d - lengths_c * beta - own_e
+
+    # M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j)) above the diagonal, mirrored below;
+    # on the diagonal the own element's terms differ from that product by
+    # l^5 Re L_11 - l cross + Re(conj(d) o)
+    n_ropes, n = q.shape
+    left = np.empty((n_ropes, n, 2), dtype=complex)
+    left[:, :, 0] = lengths_c
+    left[:, :, 1] = d_conj
+    right = np.empty((n_ropes, 2, n), dtype=complex)
+    right[:, 0] = swing
+    right[:, 1] = mean_jac
+    full = (left @ right).real
+    mass = np.where(const.upper, full, full.transpose(0, 2, 1))
+    mass.reshape(n_ropes, n * n)[:, :: n + 1] += const.l5 * columns[10].real - lengths * cross_e + (d_conj * own_e).real
+    mass *= const.rho_s_matrix
+
+    for array in (mass, swing, mean_jac, tip_jac, tip, tau, columns, eps, gate, d):
+        array.setflags(write=False)
+    return Geometry(
+        model=model,
+        curvatures=q,
+        angle=angle,
+        columns=columns,
+        eps=eps,
+        tau=tau,
+        gate=gate,
+        tip=tip,
+        d=d,
+        tip_jacobian=tip_jac,
+        mass=mass,
+        swing=swing,
+        mean_jacobian=mean_jac,
+        sum_rho_elements=sum_rho_e,
+        sum_rho2_elements=sum_rho2_e,
+    )

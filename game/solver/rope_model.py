@@ -1,0 +1,353 @@
+"""The value types of the rope dynamics: model, state, clamp, and the constants of a model.
+
+Everything is batched over B ropes of the same number N of elements.
+Positions are ``(x, y)`` pairs at the interfaces and complex numbers inside
+the solver.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+from typing import Any, Callable, Sequence, Union
+
+import numpy as np
+
+from .errors import SolverInputError
+
+def _batch(values: Any, shape: tuple[int, ...], name: str) -> np.ndarray:
+    try:
+        array = np.array(values, dtype=float)
+    except (TypeError, ValueError):
+        raise SolverInputError(f"{name} must be numbers") from None
+    if array.shape != shape:
+        try:
+            array = np.broadcast_to(array, shape).copy()
+        except ValueError:
+            raise SolverInputError(f"{name} must have shape {shape}, not {array.shape}") from None
+    if not np.isfinite(array).all():
+        raise SolverInputError(f"{name} must be finite numbers")
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class RopeModel:
+    """Physical parameters of B ropes of N elements each (the part that never moves).
+
+    Attributes
+    ----------
+    lengths : (B, N) element lengths (unit), > 0
+    ei : (B,) bending stiffness EI (force x unit^2), > 0
+    rho_s : (B,) lineic mass (mass / unit), > 0
+    gravity : (B, 2) gravity (unit / s^2)
+    natural_curvatures : (B, N) kappa0 (1/unit)
+    tip_load : (B, 2) constant conservative load at the tip (force), part of the energy
+    damping : (B,) internal friction gamma (s): damping matrix ``gamma EI diag(l)``
+    drag : (B,) air drag nu (mass / (unit s)): force ``-nu r'`` per unit length
+    """
+
+    lengths: np.ndarray
+    ei: np.ndarray
+    rho_s: np.ndarray
+    gravity: np.ndarray
+    natural_curvatures: np.ndarray
+    tip_load: np.ndarray
+    damping: np.ndarray
+    drag: np.ndarray
+
+    def __post_init__(self) -> None:
+        lengths = np.atleast_2d(np.array(self.lengths, dtype=float))
+        n_ropes, n_arcs = lengths.shape
+        set_ = object.__setattr__
+        set_(self, "lengths", _batch(lengths, (n_ropes, n_arcs), "lengths"))
+        for name in ("ei", "rho_s", "damping", "drag"):
+            set_(self, name, _batch(getattr(self, name), (n_ropes,), name))
+        for name in ("gravity", "tip_load"):
+            set_(self, name, _batch(getattr(self, name), (n_ropes, 2), name))
+        set_(self, "natural_curvatures", _batch(self.natural_curvatures, (n_ropes, n_arcs), "natural_curvatures"))
+        if np.any(self.lengths <= 0.0) or np.any(self.ei <= 0.0) or np.any(self.rho_s <= 0.0):
+            raise SolverInputError("lengths, ei and rho_s must be > 0")
+        if np.any(self.damping < 0.0) or np.any(self.drag < 0.0):
+            raise SolverInputError("damping and drag must be >= 0")
+
+    @classmethod
+    def from_rods(cls, rods: Sequence[Any], *, damping: Any = 0.0, drag: Any = 0.0) -> "RopeModel":
+        """The model of rods (``game.solver.rod.Rod`` or alike) of the same N.
+
+        Parameters
+        ----------
+        rods : sequence of B rods with ``curve``, ``ei``, ``rho_s``, ``gravity``,
+            ``natural_curvatures``, ``tip_force``
+        damping, drag : float or (B,), see the class attributes
+        """
+        rods = list(rods)
+        if not rods:
+            raise SolverInputError("no rods given")
+        if len({rod.curve.n_arcs for rod in rods}) != 1:
+            raise SolverInputError("a RopeModel holds ropes of one N; use RopeBatch for mixed N")
+        return cls(
+            lengths=np.stack([rod.curve.lengths for rod in rods]),
+            ei=[rod.ei for rod in rods],
+            rho_s=[rod.rho_s for rod in rods],
+            gravity=np.stack([rod.gravity for rod in rods]),
+            natural_curvatures=np.stack([rod.natural_curvatures for rod in rods]),
+            tip_load=np.stack([rod.tip_force for rod in rods]),
+            damping=damping,
+            drag=drag,
+        )
+
+    @property
+    def n_ropes(self) -> int:
+        """B."""
+        return int(self.lengths.shape[0])
+
+    @property
+    def n_arcs(self) -> int:
+        """N."""
+        return int(self.lengths.shape[1])
+
+    def take(self, index: np.ndarray) -> "RopeModel":
+        """The sub-model of the ropes at ``index`` (integer array)."""
+        return RopeModel(*(getattr(self, name)[index] for name in _MODEL_FIELDS))
+
+    @cached_property
+    def constants(self) -> "ModelConstants":
+        """The per-model arrays every assembly uses, built once (:class:`ModelConstants`)."""
+        return ModelConstants.of(self)
+
+
+_MODEL_FIELDS = ("lengths", "ei", "rho_s", "gravity", "natural_curvatures", "tip_load", "damping", "drag")
+
+
+def _frozen(array: np.ndarray) -> np.ndarray:
+    array.setflags(write=False)
+    return array
+
+
+@dataclass(frozen=True, eq=False)
+class ModelConstants:
+    """Arrays that depend on a :class:`RopeModel` alone, read-only (B ropes, N elements).
+
+    Built once per model (``RopeModel.constants``). The assembly of a single
+    rope costs the count of its numpy calls, and a call costs more when it
+    mixes real with complex operands or broadcasts: so the lengths are kept
+    here in every form the assembly multiplies by, complex where it
+    multiplies complex values.
+
+    Attributes
+    ----------
+    lengths, l2, l3, l5 : (B, N) powers of the element lengths
+    complex_lengths, complex_l2, complex_l3, two_l2 : (B, N) complex ``l``, ``l^2``, ``l^3``, ``2 l^2``
+    i_lengths, i_l3 : (B, N) complex ``i l``, ``i l^3``
+    length_powers : (4, B, N) complex ``l^(k+1)``, k = 0..3
+    beyond_lengths : (B, N) ``sum_{e > i} l_e``; ``complex_beyond_lengths`` the same, complex
+    reach : (B, N) complex ``sum_{e >= i} l_e``
+    beyond_real, beyond_complex : (N, N) ``x @ beyond`` is ``sum_{e > i} x_e`` (row e, column i)
+    ei_l : (B, N) ``EI l``
+    damping_column : (B, 1) gamma
+    friction : (B, N, N) ``gamma EI diag(l)``
+    drag : bool, any rope has air drag
+    drag_ratio : (B, 1, 1) ``nu / rhoS``
+    rho_s_column : (B, 1) rhoS; ``rho_s_matrix`` (B, 1, 1)
+    gravity : (B,) complex gravity
+    upper : (N, N) bool, strictly upper triangle
+    beyond_j : (B, N, N) ``l_j`` where ``e > j`` (row j, column e), else 0
+    total_length : (B,) L
+    tip_load_conj : (B,) complex conjugate of the constant tip load
+    """
+
+    lengths: np.ndarray
+    l2: np.ndarray
+    l3: np.ndarray
+    l5: np.ndarray
+    complex_lengths: np.ndarray
+    complex_l2: np.ndarray
+    complex_l3: np.ndarray
+    two_l2: np.ndarray
+    i_lengths: np.ndarray
+    i_l3: np.ndarray
+    length_powers: np.ndarray
+    beyond_lengths: np.ndarray
+    complex_beyond_lengths: np.ndarray
+    reach: np.ndarray
+    beyond_real: np.ndarray
+    beyond_complex: np.ndarray
+    ei_l: np.ndarray
+    damping_column: np.ndarray
+    friction: np.ndarray
+    drag: bool
+    drag_ratio: np.ndarray
+    rho_s_column: np.ndarray
+    rho_s_matrix: np.ndarray
+    gravity: np.ndarray
+    upper: np.ndarray
+    beyond_j: np.ndarray
+    total_length: np.ndarray
+    tip_load_conj: np.ndarray
+
+    @classmethod
+    def of(cls, model: "RopeModel") -> "ModelConstants":
+        """The constants of ``model``."""
+        lengths = model.lengths
+        n = model.n_arcs
+        l2 = lengths * lengths
+        l3 = l2 * lengths
+        running = lengths.cumsum(axis=1)
+        beyond_lengths = running[:, -1:] - running
+        ei_l = model.ei[:, None] * lengths
+        index = np.arange(n)
+        friction = np.zeros((model.n_ropes, n, n))
+        friction[:, index, index] = model.damping[:, None] * ei_l
+        upper = np.triu(np.ones((n, n), dtype=bool), k=1)
+        beyond = upper.T.astype(float)
+        return cls(
+            lengths=_frozen(lengths),
+            l2=_frozen(l2),
+            l3=_frozen(l3),
+            l5=_frozen(l3 * l2),
+            complex_lengths=_frozen(lengths + 0j),
+            complex_l2=_frozen(l2 + 0j),
+            complex_l3=_frozen(l3 + 0j),
+            two_l2=_frozen(2.0 * l2 + 0j),
+            i_lengths=_frozen(1j * lengths),
+            i_l3=_frozen(1j * l3),
+            length_powers=_frozen(lengths[None] ** np.arange(1, 5)[:, None, None] + 0j),
+            beyond_lengths=_frozen(beyond_lengths),
+            complex_beyond_lengths=_frozen(beyond_lengths + 0j),
+            reach=_frozen(beyond_lengths + lengths + 0j),
+            beyond_real=_frozen(beyond),
+            beyond_complex=_frozen(beyond + 0j),
+            ei_l=_frozen(ei_l),
+            damping_column=_frozen(model.damping[:, None].copy()),
+            friction=_frozen(friction),
+            drag=bool(np.any(model.drag)),
+            drag_ratio=_frozen((model.drag / model.rho_s)[:, None, None]),
+            rho_s_column=_frozen(model.rho_s[:, None].copy()),
+            rho_s_matrix=_frozen(model.rho_s[:, None, None].copy()),
+            gravity=_frozen(model.gravity[:, 0] + 1j * model.gravity[:, 1]),
+            upper=_frozen(upper),
+            beyond_j=_frozen(np.where(upper[None], lengths[:, :, None], 0.0)),
+            total_length=_frozen(lengths.sum(axis=1)),
+            tip_load_conj=_frozen(model.tip_load[:, 0] - 1j * model.tip_load[:, 1]),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class RopeState:
+    """Curvatures and their rates of B ropes.
+
+    Attributes
+    ----------
+    curvatures : (B, N) kappa (1/unit)
+    rates : (B, N) d kappa / dt (1/(unit s))
+    """
+
+    curvatures: np.ndarray
+    rates: np.ndarray
+
+    @classmethod
+    def at_rest(cls, rods: Sequence[Any]) -> "RopeState":
+        """Rods in their drawn shape (``rod.curve.curvatures``), at rest."""
+        curvatures = np.stack([np.asarray(rod.curve.curvatures, dtype=float) for rod in rods])
+        return cls(curvatures, np.zeros_like(curvatures))
+
+    def take(self, index: np.ndarray) -> "RopeState":
+        """The states of the ropes at ``index``."""
+        return RopeState(self.curvatures[index], self.rates[index])
+
+
+@dataclass(frozen=True, eq=False)
+class Clamp:
+    """Where B ropes are clamped and how the clamps move, at one instant.
+
+    Attributes
+    ----------
+    position : (B, 2) r0 (unit)
+    angle : (B,) theta0 (rad)
+    velocity : (B, 2) r0' (unit / s)
+    angular_velocity : (B,) theta0' (rad / s)
+    acceleration : (B, 2) r0'' (unit / s^2)
+    angular_acceleration : (B,) theta0'' (rad / s^2)
+    """
+
+    position: np.ndarray
+    angle: np.ndarray
+    velocity: np.ndarray
+    angular_velocity: np.ndarray
+    acceleration: np.ndarray
+    angular_acceleration: np.ndarray
+
+    def __post_init__(self) -> None:
+        position = np.array(self.position, dtype=float).reshape(-1, 2)
+        count = position.shape[0]
+        set_ = object.__setattr__
+        for name in ("position", "velocity", "acceleration"):
+            set_(self, name, _batch(getattr(self, name), (count, 2), f"clamp {name}"))
+        for name in ("angle", "angular_velocity", "angular_acceleration"):
+            set_(self, name, _batch(getattr(self, name), (count,), f"clamp {name}"))
+
+    @classmethod
+    def fixed(cls, position: Any, angle: Any) -> "Clamp":
+        """Clamps at rest at ``position`` (B, 2) and ``angle`` (B,)."""
+        position = np.array(position, dtype=float).reshape(-1, 2)
+        count = position.shape[0]
+        return cls(position, angle, np.zeros((count, 2)), np.zeros(count), np.zeros((count, 2)), np.zeros(count))
+
+    @classmethod
+    def of_rods(cls, rods: Sequence[Any]) -> "Clamp":
+        """The fixed clamps of rods, at their curves' origins and angles."""
+        return cls.fixed(np.stack([rod.curve.origin for rod in rods]), [rod.curve.theta0 for rod in rods])
+
+    @classmethod
+    def _trusted(cls, *values: np.ndarray) -> "Clamp":
+        """A Clamp from arrays already checked (hot paths skip the validation)."""
+        clamp = object.__new__(cls)
+        for name, value in zip(_CLAMP_FIELDS, values):
+            object.__setattr__(clamp, name, value)
+        return clamp
+
+    def advanced(self, dt: float) -> "Clamp":
+        """The clamps ``dt`` seconds later, at constant acceleration."""
+        if self.still.all():
+            return self
+        return Clamp._trusted(
+            self.position + dt * self.velocity + 0.5 * dt * dt * self.acceleration,
+            self.angle + dt * self.angular_velocity + 0.5 * dt * dt * self.angular_acceleration,
+            self.velocity + dt * self.acceleration,
+            self.angular_velocity + dt * self.angular_acceleration,
+            self.acceleration,
+            self.angular_acceleration,
+        )
+
+    @cached_property
+    def still(self) -> np.ndarray:
+        """(B,) bool, read-only: velocity and acceleration of the clamp are exactly zero.
+
+        Computed once per Clamp (a clamp's arrays are not to be changed in place).
+        """
+        moving = (
+            (self.velocity != 0.0).any(axis=1)
+            | (self.acceleration != 0.0).any(axis=1)
+            | (self.angular_velocity != 0.0)
+            | (self.angular_acceleration != 0.0)
+        )
+        return _frozen(~moving)
+
+    def take(self, index: np.ndarray) -> "Clamp":
+        """The clamps at ``index``."""
+        return Clamp._trusted(*(getattr(self, name)[index] for name in _CLAMP_FIELDS))
+
+
+_CLAMP_FIELDS = ("position", "angle", "velocity", "angular_velocity", "acceleration", "angular_acceleration")
+
+ClampPath = Union[Clamp, Callable[[float], Clamp]]
+"""A clamp for a step: a :class:`Clamp` (extrapolated at constant acceleration
+over the step) or a function of the time since the start of the step."""
+
+
+def clamp_at(clamp: ClampPath, dt: float) -> Clamp:
+    """The clamp ``dt`` seconds into a step."""
+    return clamp.advanced(dt) if isinstance(clamp, Clamp) else clamp(dt)
+
+
