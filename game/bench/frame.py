@@ -12,9 +12,11 @@ as a 60 fps frame runs them (one world tick, then drawing):
 
 Columns: median and 99th-percentile frame time (update + draw, wall
 clock), the medians of update (world tick + view capture) and draw alone,
-and the median CPU time of a frame (this thread only: it shows how much of
-the wall time is other processes on a shared machine). Goal for the typical
-case: median <= 4 ms, p99 <= 8 ms.
+and the median and 99th percentile of the CPU time of a frame (this thread
+only: the wall clock also counts the time the process was not running at
+all, which on a shared or virtual machine puts stalls of 10 to 100 ms into
+a few frames of any loop, game or not). Goal for the typical case:
+median <= 4 ms, p99 <= 8 ms.
 """
 
 from __future__ import annotations
@@ -152,6 +154,7 @@ def measure(case: str, frames: int, screen, levels) -> dict:
             "update median ms": 1e3 * float(np.median(update)),
             "draw median ms": 1e3 * float(np.median(draw)),
             "cpu median ms": 1e3 * float(np.median(cpu)),
+            "cpu p99 ms": 1e3 * float(np.percentile(cpu, 99)),
             "_total": total,
         }
 

@@ -36,6 +36,7 @@ from game.solver.dynamics import (
     tip_coupling,
     tip_motion,
 )
+from game.solver import small_linalg
 from game.solver.integrators import LinearlyImplicitEuler
 
 from .coupling import AnchorPoint, ClampMotion
@@ -222,9 +223,9 @@ def _implicit_mobility(result, h: float, rows: list[int]) -> dict[int, tuple[np.
     index = np.array(rows)
     matrix = parts.mass[index] + h * parts.damping[index] + (h * h) * parts.stiffness[index]
     jacobian = parts.tip_jacobian[index]
-    try:
-        mobility = np.linalg.solve(matrix, np.swapaxes(jacobian, 1, 2))
-    except np.linalg.LinAlgError:
+    with np.errstate(invalid="ignore"):
+        mobility = small_linalg.solve_columns(matrix, np.swapaxes(jacobian, 1, 2))
+    if not np.all(np.isfinite(mobility)):
         return {}
     inverse_mass = jacobian @ mobility
     return {row: (mobility[k], inverse_mass[k]) for k, row in enumerate(rows)}

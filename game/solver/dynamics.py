@@ -28,6 +28,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import small_linalg
 from .geometry import Geometry, geometry
 from .rope_model import Clamp, ClampPath, ModelConstants, RopeModel, RopeState, clamp_at
 
@@ -399,7 +400,8 @@ def tip_coupling(model: RopeModel, state: RopeState, clamp: Clamp) -> TipCouplin
     """Tip position, velocity, inverse effective mass and mobility of B ropes."""
     geo = geometry(model, state.curvatures, clamp.angle)
     jac = geo.tip_jacobian_pairs
-    mobility = np.linalg.solve(geo.mass, np.swapaxes(jac, 1, 2))
+    with np.errstate(invalid="ignore"):
+        mobility = small_linalg.solve_columns(geo.mass, np.swapaxes(jac, 1, 2))
     motion = _tip_motion(state, clamp, jac, geo.tip_pairs)
     return TipCoupling(
         position=motion.position,

@@ -24,9 +24,11 @@ try:
 
     _CHOLESKY = _gufuncs.cholesky_lo
     _SOLVE_VECTOR = _gufuncs.solve1
+    _SOLVE_MATRIX = _gufuncs.solve
 except (ImportError, AttributeError):  # a numpy without them: the public functions
     _CHOLESKY = None
     _SOLVE_VECTOR = None
+    _SOLVE_MATRIX = None
 
 
 def _cholesky_public(matrices: np.ndarray) -> np.ndarray:
@@ -43,13 +45,14 @@ def _cholesky_public(matrices: np.ndarray) -> np.ndarray:
 
 
 def _solve_public(matrices: np.ndarray, rhs: np.ndarray) -> np.ndarray:
+    """Solutions (B, N, K) of (B, N, N) systems with (B, N, K) right-hand sides; NaN where singular."""
     try:
-        return np.linalg.solve(matrices, rhs[..., None])[..., 0]
+        return np.linalg.solve(matrices, rhs)
     except np.linalg.LinAlgError:
         solutions = np.full(rhs.shape, np.nan)
-        for index, (matrix, vector) in enumerate(zip(matrices, rhs)):
+        for index, (matrix, columns) in enumerate(zip(matrices, rhs)):
             try:
-                solutions[index] = np.linalg.solve(matrix, vector)
+                solutions[index] = np.linalg.solve(matrix, columns)
             except np.linalg.LinAlgError:
                 pass
         return solutions
@@ -71,5 +74,15 @@ def solve(matrices: np.ndarray, rhs: np.ndarray, *, public: bool = False) -> np.
     ``public`` forces the ``numpy.linalg`` path (for tests).
     """
     if _SOLVE_VECTOR is None or public:
-        return _solve_public(matrices, rhs)
+        return _solve_public(matrices, rhs[..., None])[..., 0]
     return _SOLVE_VECTOR(matrices, rhs)
+
+
+def solve_columns(matrices: np.ndarray, rhs: np.ndarray, *, public: bool = False) -> np.ndarray:
+    """``X`` (B, N, K) with ``A X = R`` for matrices (B, N, N) and right-hand sides (B, N, K); NaN where A is singular.
+
+    ``public`` forces the ``numpy.linalg`` path (for tests).
+    """
+    if _SOLVE_MATRIX is None or public:
+        return _solve_public(matrices, rhs)
+    return _SOLVE_MATRIX(matrices, rhs)

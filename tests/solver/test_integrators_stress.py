@@ -119,6 +119,11 @@ def test_batched_cholesky_flags_each_matrix_and_solve_each_system(public):
     assert np.isnan(solutions[7]).all()
     keep = np.arange(400) != 7
     assert np.array_equal(solutions[keep], np.linalg.solve(matrices[keep], rhs[keep][..., None])[..., 0])
+    columns = rng.normal(size=(400, 5, 2))
+    with np.errstate(invalid="ignore"):
+        both = small_linalg.solve_columns(singular, columns, public=public)
+    assert np.isnan(both[7]).all()
+    assert np.array_equal(both[keep], np.linalg.solve(matrices[keep], columns[keep]))
 
 
 def test_stable_stiffness_clips_only_the_falling_modes():
