@@ -174,7 +174,8 @@ def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
         np.multiply(c0, two_v_l2, out=fields[1])
         np.multiply(v, 0.5 * two_v_l2 * lengths, out=fields[2])
         fields = fields[:, :, None, :]
-    end_s, mean_s, with_0, with_1 = (table * fields[:, None]).sum(axis=0)
+    # three products rather than one (3, 4, B, R, N) temporary: the same sums, in the same order
+    end_s, mean_s, with_0, with_1 = table[0] * fields[0] + table[1] * fields[1] + table[2] * fields[2]
     increment = eps * end_s
     sigma_start = increment.cumsum(axis=-1)
     sigma_start -= increment
