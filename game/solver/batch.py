@@ -27,7 +27,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .dynamics import Clamp, RopeModel, RopeState, assemble, clamp_reaction, energy
+from .dynamics import Clamp, RopeModel, RopeState, clamp_reaction, energy, tip_coupling
 from .errors import SolverInputError
 from .integrators import DEFAULT_INTEGRATOR, INTEGRATORS, Integrator, integrator as make_integrator
 
@@ -277,15 +277,11 @@ class RopeBatch:
         for group, positions, slots in self._by_group(indices):
             ropes = indices[positions]
             sub, state, clamp = group.model.take(slots), group.state.take(slots), self._clamp_of(ropes)
-            parts = assemble(sub, state, clamp, stiffness=False, gyroscopic=False)
-            jac = parts.tip_jacobian
-            mobility = np.linalg.solve(parts.mass, np.swapaxes(jac, 1, 2))
-            group.mobility[slots], group.mobility_valid[slots] = mobility, True
-            offset = parts.tip_offset[:, 0] + 1j * parts.tip_offset[:, 1]
-            frame = clamp.velocity[:, 0] + 1j * clamp.velocity[:, 1] + clamp.angular_velocity * 1j * offset
-            position[positions] = clamp.position + parts.tip_offset
-            velocity[positions] = np.stack((frame.real, frame.imag), axis=1) + np.einsum("bkn,bn->bk", jac, state.rates)
-            inverse[positions] = jac @ mobility
+            coupling = tip_coupling(sub, state, clamp)
+            group.mobility[slots], group.mobility_valid[slots] = coupling.mobility, True
+            position[positions] = coupling.position
+            velocity[positions] = coupling.velocity
+            inverse[positions] = coupling.inverse_mass
         return BatchTip(position, velocity, inverse)
 
     def apply_tip_impulse(self, indices: Any, impulses: Any) -> None:

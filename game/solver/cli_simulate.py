@@ -89,15 +89,15 @@ def run(args: argparse.Namespace) -> dict:
     converged = True
 
     def keep(k: int, state: RopeState) -> None:
-        offset = tip_motion(model, state, clamp).position - clamp.position
-        values = (state.curvatures, offset, energy(model, state, clamp))
+        tip = tip_motion(model, state, clamp).position
+        values = (state.curvatures, tip, energy(model, state, clamp))
         if not all(np.all(np.isfinite(v)) for v in values):
             raise SolverInputError(
                 f"the simulation diverged at t = {k * args.dt:g} s; try a smaller --dt or --integrator implicit-euler"
             )
         times.append(k * args.dt)
         curvatures.append([float(c) for c in state.curvatures[0]])
-        tips.append([float(c) for c in clamp.position[0] + offset[0]])
+        tips.append([float(c) for c in tip[0]])
         energies.append(float(values[2][0]))
 
     keep(0, state)

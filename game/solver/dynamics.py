@@ -30,6 +30,7 @@ import numpy as np
 
 from . import small_linalg
 from .geometry import Geometry, geometry
+from .rod import load_hessian
 from .rope_model import Clamp, ClampPath, ModelConstants, RopeModel, RopeState, clamp_at
 
 __all__ = [
@@ -52,10 +53,6 @@ __all__ = [
     "tip_coupling",
     "tip_motion",
 ]
-
-
-def _complex(pairs: np.ndarray) -> np.ndarray:
-    return pairs[..., 0] + 1j * pairs[..., 1]
 
 
 def _pairs(values: np.ndarray) -> np.ndarray:
@@ -109,26 +106,6 @@ class Assembly:
     def tip_offset(self) -> np.ndarray:
         """(B, 2) ``r(L) - r0``."""
         return self.geometry.tip_pairs
-
-    @property
-    def sum_rho(self) -> np.ndarray:
-        """(B,) complex ``int rho ds``."""
-        return self.geometry.sum_rho
-
-    @property
-    def sum_rho2(self) -> np.ndarray:
-        """(B,) ``int |rho|^2 ds``."""
-        return self.geometry.sum_rho2
-
-    @property
-    def mean_jacobian(self) -> np.ndarray:
-        """(B, N) complex ``Z = -int J ds``."""
-        return self.geometry.mean_jacobian
-
-    @property
-    def swing(self) -> np.ndarray:
-        """(B, N) ``P = int rho x J ds``."""
-        return self.geometry.swing
 
 
 def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.ndarray, rate_derivative: bool):
@@ -267,23 +244,17 @@ def assemble(
 
 
 def _stiffness(geo: Geometry, const: ModelConstants, weight: np.ndarray, loads_conj: np.ndarray) -> np.ndarray:
-    """``EI diag(l)`` plus the Hessian of the load potential (B, N, N) (see :func:`game.solver.rod.load_terms`).
+    """``EI diag(l)`` plus the Hessian of the load potential (B, N, N) (:func:`game.solver.rod.load_hessian`).
 
     With the tangent moments ``tau_k`` and the load per unit length
     ``weight = rhoS conj(g - r0'')`` plus the tip load, the load moments are
-    ``m_k = (weight reach + conj(F)) tau_k - weight tau_{k+1}``; then
-    ``H_ij = l_i Re(l_j b_j + m1_j)`` for ``i < j`` (``b_j = sum_{e > j} m0_e``)
-    and ``H_ii = l_i^2 Re(b_i) + Re(m2_i)``.
+    ``m_k = (weight reach + conj(F)) tau_k - weight tau_{k+1}``.
     """
     tau = geo.tau
-    lengths = const.lengths
     moments = (weight[:, None] * const.reach + loads_conj[:, None]) * tau[:3] - weight[:, None] * tau[1:]
-    beyond = moments[0] @ const.beyond_complex
-    reach = (const.complex_lengths * beyond + moments[1]).real
-    full = lengths[:, :, None] * reach[:, None, :]
-    hessian = np.where(const.upper, full, full.transpose(0, 2, 1))
-    n_ropes, n = lengths.shape
-    hessian.reshape(n_ropes, n * n)[:, :: n + 1] = const.l2 * beyond.real + moments[2].real + const.ei_l
+    hessian = load_hessian(moments, const.lengths)
+    n_ropes, n = const.lengths.shape
+    hessian.reshape(n_ropes, n * n)[:, :: n + 1] += const.ei_l
     return hessian
 
 
@@ -332,7 +303,7 @@ def _kinetic(model: RopeModel, state: RopeState, clamp: Clamp, geo: Geometry) ->
     if clamp.still.all():
         # the clamp's terms are products with its zero velocities
         return relative
-    r0_vel = _complex(clamp.velocity)
+    r0_vel = _as_complex(clamp.velocity)
     w0 = clamp.angular_velocity
     z = geo.mean_jacobian
     cross = np.sum((-(z.real * r0_vel.real[:, None] + z.imag * r0_vel.imag[:, None]) + w0[:, None] * geo.swing) * v, axis=1)
@@ -382,7 +353,7 @@ class TipMotion:
 
 def _tip_motion(state: RopeState, clamp: Clamp, jacobian: np.ndarray, offset: np.ndarray) -> TipMotion:
     rel = np.einsum("bkn,bn->bk", jacobian, state.rates)
-    velocity = _pairs(_complex(clamp.velocity) + clamp.angular_velocity * 1j * _complex(offset)) + rel
+    velocity = _pairs(_as_complex(clamp.velocity) + clamp.angular_velocity * 1j * _as_complex(offset)) + rel
     return TipMotion(clamp.position + offset, velocity, jacobian)
 
 
@@ -443,27 +414,28 @@ def clamp_reaction(
         parts = assemble(model, state, clamp, tip_force, stiffness=False)
     rho_s, nu = model.rho_s, model.drag
     total_length = model.lengths.sum(axis=1)
-    r0_vel, r0_acc = _complex(clamp.velocity), _complex(clamp.acceleration)
+    r0_vel, r0_acc = _as_complex(clamp.velocity), _as_complex(clamp.acceleration)
     w0, a0 = clamp.angular_velocity, clamp.angular_acceleration
-    g = _complex(model.gravity)
-    load = _complex(model.tip_load) if tip_force is None else _complex(model.tip_load + tip_force)
-    z, p = parts.mean_jacobian, parts.swing
+    g = _as_complex(model.gravity)
+    load = _as_complex(model.tip_load) if tip_force is None else _as_complex(model.tip_load + tip_force)
+    geo = parts.geometry
+    z, p = geo.mean_jacobian, geo.swing
     v = state.rates
     accel_integral = (
-        total_length * r0_acc + a0 * 1j * parts.sum_rho - np.sum(z * accelerations, axis=1) - parts.sum_sigma
+        total_length * r0_acc + a0 * 1j * geo.sum_rho - np.sum(z * accelerations, axis=1) - parts.sum_sigma
     )
-    velocity_integral = total_length * r0_vel + w0 * 1j * parts.sum_rho - np.sum(z * v, axis=1)
+    velocity_integral = total_length * r0_vel + w0 * 1j * geo.sum_rho - np.sum(z * v, axis=1)
     force = rho_s * (accel_integral - total_length * g) - load + nu * velocity_integral
-    tip = _complex(parts.tip_offset)
+    tip = geo.tip
     torque = (
         rho_s
         * (
-            np.imag(np.conj(parts.sum_rho) * (r0_acc - g))
-            + a0 * parts.sum_rho2
+            np.imag(np.conj(geo.sum_rho) * (r0_acc - g))
+            + a0 * geo.sum_rho2
             + np.sum(p * accelerations, axis=1)
             - parts.moment_sigma
         )
         - np.imag(np.conj(tip) * load)
-        + nu * (np.imag(np.conj(parts.sum_rho) * r0_vel) + w0 * parts.sum_rho2 + np.sum(p * v, axis=1))
+        + nu * (np.imag(np.conj(geo.sum_rho) * r0_vel) + w0 * geo.sum_rho2 + np.sum(p * v, axis=1))
     )
     return _pairs(force), torque

@@ -1,7 +1,7 @@
 """The integrals over one circular element that the dynamics needs, as functions of its turn.
 
 With ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi`` (an arc of turn ``Y = kappa l``
-traversed up to the fraction x of its length), :func:`element_integrals` gives,
+traversed up to the fraction x of its length), :func:`element_columns` gives,
 per element, the 12 complex numbers
 
 - ``I_k(1)``, ``k = 0..3`` (chord, moments),
@@ -35,7 +35,7 @@ _TRUNCATION = 1e-18
 # (a, b) of the L_ab columns, in order
 PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2))
 COLUMNS = 4 + 3 + len(PAIRS)
-"""Columns of :func:`element_integrals`: ``I_0..I_3(1)``, ``J_0..J_2``, then the ``L_ab`` of :data:`PAIRS`."""
+"""Columns of :func:`element_columns`: ``I_0..I_3(1)``, ``J_0..J_2``, then the ``L_ab`` of :data:`PAIRS`."""
 
 
 def _series_terms(turn: float) -> int:
@@ -128,13 +128,10 @@ def _doubling_tables() -> tuple[np.ndarray, np.ndarray]:
     scale = np.array(
         [2.0 ** -(k + 1) for k in range(4)] + [2.0 ** -(k + 2) for k in range(3)] + [2.0 ** -(a + b + 3) for a, b in PAIRS]
     )
-    same, turned = _frozen((same * scale).T + 0j), _frozen((turned * scale).T + 0j)
+    same, turned = (same * scale).T + 0j, (turned * scale).T + 0j
+    same.setflags(write=False)
+    turned.setflags(write=False)
     return same, turned
-
-
-def _frozen(array: np.ndarray) -> np.ndarray:
-    array.setflags(write=False)
-    return array
 
 
 _SAME, _TURNED = _doubling_tables()
@@ -207,8 +204,3 @@ def element_columns(turn: np.ndarray) -> np.ndarray:
         values[:, which] = _doubled(values[:, which], half_turn)
         reduced[which] = 2.0 * half_turn
     return values.reshape(COLUMNS, *turn.shape)
-
-
-def element_integrals(turn: np.ndarray) -> np.ndarray:
-    """:func:`element_columns` with the columns last: shape ``turn.shape + (12,)``."""
-    return np.moveaxis(element_columns(turn), 0, -1)

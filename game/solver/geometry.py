@@ -30,7 +30,7 @@ from functools import cached_property
 import numpy as np
 
 from .element_integrals import element_columns
-from .rope_model import RopeModel
+from .rope_model import RopeModel, frozen
 
 MEMORY = 16
 """Geometries :func:`geometry` keeps (most recently used first out last)."""
@@ -59,7 +59,7 @@ class Geometry:
     tip : (B,) complex ``r(L) - r0``
     d : (B, N) complex, ``J_i = i l_i rho - d_i`` beyond element i
     tip_jacobian : (B, N) complex ``J(L) = dr(L)/dq``
-    mass : (B, N, N) M, symmetric positive definite (mass unit^2 ... per 1/unit^2)
+    mass : (B, N, N) M, symmetric positive definite (mass x unit^4: J is unit^2 per 1/unit)
     swing : (B, N) ``P = int rho x J ds`` (``rho x J = Im(conj(rho) J)``)
     mean_jacobian : (B, N) complex ``Z = -int J ds``
     sum_rho_elements : (B, N) complex ``int_e rho du``
@@ -95,12 +95,12 @@ class Geometry:
     @cached_property
     def tip_jacobian_pairs(self) -> np.ndarray:
         """(B, 2, N) ``J(L)`` as x and y rows."""
-        return _frozen(np.stack((self.tip_jacobian.real, self.tip_jacobian.imag), axis=1))
+        return frozen(np.stack((self.tip_jacobian.real, self.tip_jacobian.imag), axis=1))
 
     @cached_property
     def tip_pairs(self) -> np.ndarray:
         """(B, 2) ``r(L) - r0``."""
-        return _frozen(np.stack((self.tip.real, self.tip.imag), axis=1))
+        return frozen(np.stack((self.tip.real, self.tip.imag), axis=1))
 
     @cached_property
     def swept(self) -> tuple[np.ndarray, ...]:
@@ -126,11 +126,6 @@ class Geometry:
         return (table,) + tuple(part[:, None, :] for part in parts)
 
 
-def _frozen(array: np.ndarray) -> np.ndarray:
-    array.setflags(write=False)
-    return array
-
-
 _MEMORY: OrderedDict = OrderedDict()
 
 
@@ -147,7 +142,7 @@ def geometry(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray) -> Geo
     if found is not None and found.model is model:
         _MEMORY.move_to_end(key)
         return found
-    made = _build(model, _frozen(curvatures.copy()), _frozen(angle.copy()))
+    made = _build(model, frozen(curvatures.copy()), frozen(angle.copy()))
     _MEMORY[key] = made
     if len(_MEMORY) > MEMORY:
         _MEMORY.popitem(last=False)

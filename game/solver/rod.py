@@ -137,9 +137,11 @@ def _beyond(m0: np.ndarray) -> np.ndarray:
 
 
 @lru_cache(maxsize=64)
-def _pair_index(n: int) -> tuple[np.ndarray, np.ndarray]:
-    ar = np.arange(n)
-    return np.minimum.outer(ar, ar), np.maximum.outer(ar, ar)
+def _upper(n: int) -> np.ndarray:
+    """(n, n) bool, read-only: the strict upper triangle."""
+    upper = np.triu(np.ones((n, n), dtype=bool), k=1)
+    upper.setflags(write=False)
+    return upper
 
 
 def load_terms(moments: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -168,8 +170,9 @@ def load_terms(moments: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np
     beyond = _beyond(m0)
     reach = lengths * beyond + m1
     n = lengths.shape[-1]
-    lo, hi = _pair_index(n)
-    hessian = lengths[..., lo] * reach.real[..., hi]
+    # l_min(i,j) Re(reach_max(i,j)): the outer product above the diagonal, its transpose below
+    full = lengths[..., :, None] * reach.real[..., None, :]
+    hessian = np.where(_upper(n), full, np.swapaxes(full, -1, -2))
     diagonal = hessian.reshape(hessian.shape[:-2] + (n * n,))[..., :: n + 1]
     diagonal[...] = lengths * lengths * beyond.real + m2.real
     return reach.imag, hessian

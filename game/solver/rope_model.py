@@ -120,7 +120,8 @@ class RopeModel:
 _MODEL_FIELDS = ("lengths", "ei", "rho_s", "gravity", "natural_curvatures", "tip_load", "damping", "drag")
 
 
-def _frozen(array: np.ndarray) -> np.ndarray:
+def frozen(array: np.ndarray) -> np.ndarray:
+    """``array``, made read-only."""
     array.setflags(write=False)
     return array
 
@@ -141,7 +142,7 @@ class ModelConstants:
     complex_lengths, complex_l2, complex_l3, two_l2 : (B, N) complex ``l``, ``l^2``, ``l^3``, ``2 l^2``
     i_lengths, i_l3 : (B, N) complex ``i l``, ``i l^3``
     length_powers : (4, B, N) complex ``l^(k+1)``, k = 0..3
-    beyond_lengths : (B, N) ``sum_{e > i} l_e``; ``complex_beyond_lengths`` the same, complex
+    complex_beyond_lengths : (B, N) complex ``sum_{e > i} l_e``
     reach : (B, N) complex ``sum_{e >= i} l_e``
     beyond_real, beyond_complex : (N, N) ``x @ beyond`` is ``sum_{e > i} x_e`` (row e, column i)
     ei_l : (B, N) ``EI l``
@@ -168,7 +169,6 @@ class ModelConstants:
     i_lengths: np.ndarray
     i_l3: np.ndarray
     length_powers: np.ndarray
-    beyond_lengths: np.ndarray
     complex_beyond_lengths: np.ndarray
     reach: np.ndarray
     beyond_real: np.ndarray
@@ -202,34 +202,33 @@ class ModelConstants:
         upper = np.triu(np.ones((n, n), dtype=bool), k=1)
         beyond = upper.T.astype(float)
         return cls(
-            lengths=_frozen(lengths),
-            l2=_frozen(l2),
-            l3=_frozen(l3),
-            l5=_frozen(l3 * l2),
-            complex_lengths=_frozen(lengths + 0j),
-            complex_l2=_frozen(l2 + 0j),
-            complex_l3=_frozen(l3 + 0j),
-            two_l2=_frozen(2.0 * l2 + 0j),
-            i_lengths=_frozen(1j * lengths),
-            i_l3=_frozen(1j * l3),
-            length_powers=_frozen(lengths[None] ** np.arange(1, 5)[:, None, None] + 0j),
-            beyond_lengths=_frozen(beyond_lengths),
-            complex_beyond_lengths=_frozen(beyond_lengths + 0j),
-            reach=_frozen(beyond_lengths + lengths + 0j),
-            beyond_real=_frozen(beyond),
-            beyond_complex=_frozen(beyond + 0j),
-            ei_l=_frozen(ei_l),
-            damping_column=_frozen(model.damping[:, None].copy()),
-            friction=_frozen(friction),
+            lengths=frozen(lengths),
+            l2=frozen(l2),
+            l3=frozen(l3),
+            l5=frozen(l3 * l2),
+            complex_lengths=frozen(lengths + 0j),
+            complex_l2=frozen(l2 + 0j),
+            complex_l3=frozen(l3 + 0j),
+            two_l2=frozen(2.0 * l2 + 0j),
+            i_lengths=frozen(1j * lengths),
+            i_l3=frozen(1j * l3),
+            length_powers=frozen(lengths[None] ** np.arange(1, 5)[:, None, None] + 0j),
+            complex_beyond_lengths=frozen(beyond_lengths + 0j),
+            reach=frozen(beyond_lengths + lengths + 0j),
+            beyond_real=frozen(beyond),
+            beyond_complex=frozen(beyond + 0j),
+            ei_l=frozen(ei_l),
+            damping_column=frozen(model.damping[:, None].copy()),
+            friction=frozen(friction),
             drag=bool(np.any(model.drag)),
-            drag_ratio=_frozen((model.drag / model.rho_s)[:, None, None]),
-            rho_s_column=_frozen(model.rho_s[:, None].copy()),
-            rho_s_matrix=_frozen(model.rho_s[:, None, None].copy()),
-            gravity=_frozen(model.gravity[:, 0] + 1j * model.gravity[:, 1]),
-            upper=_frozen(upper),
-            beyond_j=_frozen(np.where(upper[None], lengths[:, :, None], 0.0)),
-            total_length=_frozen(lengths.sum(axis=1)),
-            tip_load_conj=_frozen(model.tip_load[:, 0] - 1j * model.tip_load[:, 1]),
+            drag_ratio=frozen((model.drag / model.rho_s)[:, None, None]),
+            rho_s_column=frozen(model.rho_s[:, None].copy()),
+            rho_s_matrix=frozen(model.rho_s[:, None, None].copy()),
+            gravity=frozen(model.gravity[:, 0] + 1j * model.gravity[:, 1]),
+            upper=frozen(upper),
+            beyond_j=frozen(np.where(upper[None], lengths[:, :, None], 0.0)),
+            total_length=frozen(lengths.sum(axis=1)),
+            tip_load_conj=frozen(model.tip_load[:, 0] - 1j * model.tip_load[:, 1]),
         )
 
 
@@ -332,7 +331,7 @@ class Clamp:
             | (self.angular_velocity != 0.0)
             | (self.angular_acceleration != 0.0)
         )
-        return _frozen(~moving)
+        return frozen(~moving)
 
     def take(self, index: np.ndarray) -> "Clamp":
         """The clamps at ``index``."""

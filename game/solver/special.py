@@ -71,28 +71,6 @@ def psi(z: np.ndarray, k: int) -> np.ndarray:
     return np.where(small, _taylor(zs, k), big)
 
 
-def psi_moments(z: np.ndarray) -> np.ndarray:
-    """``psi_0, psi_1, psi_2`` of ``z`` at once, (..., 3): one exponential, one series.
-
-    Parameters
-    ----------
-    z : complex ndarray, any shape
-
-    Returns
-    -------
-    complex ndarray, shape ``z.shape + (3,)``, last axis ``k``; the values of
-    :func:`psi` to round-off.
-    """
-    z = np.asarray(z, dtype=complex)
-    small, zs, zl = _split(z)
-    ez = np.exp(zl)
-    big = np.empty((*z.shape, 3), dtype=complex)
-    big[..., 0] = (ez - 1.0) / zl
-    big[..., 1] = (ez - big[..., 0]) / zl
-    big[..., 2] = (ez - 2.0 * big[..., 1]) / zl
-    return np.where(small[..., None], _powers(zs) @ _COEFFICIENTS, big)
-
-
 def phi1(z: np.ndarray) -> np.ndarray:
     """``(exp(z) - 1) / z``, with value 1 at ``z = 0``; the chord factor of an arc."""
     return psi(z, 0)

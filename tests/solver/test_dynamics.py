@@ -23,7 +23,7 @@ from game.solver.dynamics import (
     tip_coupling,
     tip_motion,
 )
-from game.solver.element_integrals import SERIES_TURN_LIMIT, element_integrals
+from game.solver.element_integrals import SERIES_TURN_LIMIT, element_columns
 from game.solver.errors import SolverInputError
 from game.solver.kinematics import gauss_unit
 from game.solver.special import psi
@@ -87,7 +87,7 @@ def test_element_integrals_match_brute_force_quadrature(limit):
     """Series (|Y| <= pi) and halvings (beyond) against nested Gauss sums (60 nodes, 160 for the largest turns)."""
     rng = np.random.default_rng(int(limit * 7))
     turn = rng.uniform(-limit, limit, (3, 4))
-    got = element_integrals(turn)
+    got = np.moveaxis(element_columns(turn), 0, -1)
     x, w = gauss_unit(60 if limit < 30 else 160)
     z = 1j * turn[..., None] * x
     partial = [x ** (k + 1) * psi(z, k) for k in range(3)]

@@ -11,7 +11,7 @@ from scipy.integrate import quad
 
 from game.solver.curve import ArcCurve
 from game.solver.kinematics import node_frame, nodes_needed, swept_centripetal
-from game.solver.special import psi, psi_moments
+from game.solver.special import psi
 
 LOOPY = (np.array([0.4, -2.0, 0.0, 9.0, 1e-9]), np.array([1.0, 0.5, 2.0, 1.2, 0.8]))  # 9*1.2 > 2 pi
 
@@ -150,14 +150,12 @@ def test_batched_frame_equals_single_frames():
 @example(0.0, 0.0)
 @example(0.999, 0.0)
 @example(0.0, -1.0)
-def test_psi_moments_match_quadrature_on_both_sides_of_the_series_radius(re, im):
+def test_psi_matches_quadrature_on_both_sides_of_the_series_radius(re, im):
     z = complex(re, im)
-    moments = psi_moments(np.array([z]))[0]
     # 40-point Gauss-Legendre is exact to round-off for exp of |z| <= 9 on [0, 1]
     nodes, weights = np.polynomial.legendre.leggauss(40)
     x, w = 0.5 * (nodes + 1.0), 0.5 * weights
     scale = max(1.0, abs(np.exp(z)))
     for k in range(3):
         reference = np.sum(w * x**k * np.exp(z * x))
-        assert abs(moments[k] - reference) <= 1e-13 * scale
-        assert moments[k] == pytest.approx(psi(np.array([z]), k)[0], rel=1e-14, abs=1e-15)
+        assert abs(psi(np.array([z]), k)[0] - reference) <= 1e-13 * scale
