@@ -48,6 +48,7 @@ from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
 from .atomic_io import write_text_atomic
+from .json_file import load_json, parse_json
 
 FORMAT_NAME = "springline-level"
 FORMAT_VERSION = (1, 0)
@@ -498,15 +499,7 @@ def level_problems(level: Level) -> list[str]:
 # ------------------------------------------------------------- load/save
 def level_from_json(text: str) -> Level:
     """Parse and validate level JSON text."""
-    try:
-        data = json.loads(text, parse_constant=_reject_constant)
-    except json.JSONDecodeError as error:
-        raise LevelError(f"not valid JSON ({error.msg} at line {error.lineno} column {error.colno})") from None
-    return level_from_dict(data)
-
-
-def _reject_constant(name: str) -> Any:
-    raise LevelError(f"{name} is not a number a level may hold")
+    return level_from_dict(parse_json(text, LevelError))
 
 
 def load_level(path: str | os.PathLike) -> Level:
@@ -517,19 +510,7 @@ def load_level(path: str | os.PathLike) -> Level:
     LevelError
         One line: ``<file>: <problem>``.
     """
-    name = os.path.basename(os.fspath(path))
-    try:
-        text = pathlib.Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise LevelError(f"{name}: no such level file") from None
-    except UnicodeDecodeError:
-        raise LevelError(f"{name}: not a text file") from None
-    except OSError as error:
-        raise LevelError(f"{name}: cannot read ({error.strerror})") from None
-    try:
-        return level_from_json(text)
-    except LevelError as error:
-        raise LevelError(f"{name}: {error}") from None
+    return load_json(path, LevelError, "level", level_from_dict)
 
 
 def save_level(level: Level, path: str | os.PathLike) -> None:

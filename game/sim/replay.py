@@ -42,6 +42,7 @@ import numpy as np
 import pymunk
 
 from .atomic_io import write_text_atomic
+from .json_file import load_json
 from .input import KEYS, InputError, Stroke, TickInput
 from .level import SUBSTEPS, TICK, Level, default_levels_dir, load_level
 from .world import World
@@ -244,27 +245,7 @@ def replay_from_dict(data: Any) -> Replay:
 
 def load_replay(path: str | os.PathLike) -> Replay:
     """Read a replay file; one-line :class:`ReplayError` on any problem."""
-    name = os.path.basename(os.fspath(path))
-    try:
-        text = pathlib.Path(path).read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ReplayError(f"{name}: no such replay file") from None
-    except (OSError, UnicodeDecodeError) as error:
-        raise ReplayError(f"{name}: cannot read ({error})") from None
-    try:
-        data = json.loads(text, parse_constant=_reject_constant)
-    except json.JSONDecodeError as error:
-        raise ReplayError(f"{name}: not valid JSON ({error.msg} at line {error.lineno}); truncated?") from None
-    except ReplayError as error:
-        raise ReplayError(f"{name}: {error}") from None
-    try:
-        return replay_from_dict(data)
-    except ReplayError as error:
-        raise ReplayError(f"{name}: {error}") from None
-
-
-def _reject_constant(name: str) -> Any:
-    raise ReplayError(f"{name} is not a number a replay may hold")
+    return load_json(path, ReplayError, "replay", replay_from_dict)
 
 
 def save_replay(replay: Replay, path: str | os.PathLike) -> None:

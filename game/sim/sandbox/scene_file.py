@@ -25,12 +25,12 @@ from __future__ import annotations
 
 import json
 import math
-from pathlib import Path
 from typing import Any
 
 import numpy as np
 
 from game.sim.atomic_io import write_text_atomic
+from game.sim.json_file import load_json
 from game.solver import SolverInputError
 from game.solver.curve import ArcCurve
 
@@ -205,18 +205,4 @@ def load_scene(path):
     SceneFileError
         For a missing, unreadable, malformed or invalid file.
     """
-    try:
-        text = Path(path).read_text(encoding="utf-8")
-    except OSError as error:
-        raise SceneFileError(f"cannot read {path}: {error.strerror or error}") from None
-    except UnicodeDecodeError:
-        raise SceneFileError(f"{path} is not a text file") from None
-
-    def reject(constant: str):
-        raise SceneFileError(f"{path}: {constant} is not a number")
-
-    try:
-        data = json.loads(text, parse_constant=reject)
-    except json.JSONDecodeError as error:
-        raise SceneFileError(f"{path} is not valid JSON (line {error.lineno}: {error.msg})") from None
-    return scene_from_dict(data)
+    return load_json(path, SceneFileError, "sandbox scene", scene_from_dict)
