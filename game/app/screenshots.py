@@ -126,18 +126,11 @@ def take(out: Path, levels_dir: Path | None = None) -> list[Path]:
 
 def fly(app, scene) -> bool:
     """Replay level 1's solution into the play scene until the climber is in the air; True when caught."""
-    from game.sim.replay import ReplayError, load_replay
+    from game.sim.replay import solution_replays
 
-    folder = Path(__file__).resolve().parents[2] / "tests" / "replays"
-    replays = []
-    for path in sorted(folder.glob("*.json")):
-        try:
-            replay = load_replay(path)
-        except ReplayError as error:
-            print(f"replay skipped: {error}", file=sys.stderr)
-            continue
-        if replay.level_file == scene.entry.path.name:
-            replays.append(replay)
+    replays, problems = solution_replays(scene.entry.path.name)
+    for problem in problems:
+        print(f"replay skipped: {problem}", file=sys.stderr)
     if not replays:
         print(f"flight.png skipped: no replay of {scene.entry.path.name} in tests/replays/", file=sys.stderr)
         return False

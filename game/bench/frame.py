@@ -64,19 +64,15 @@ def _with_anchors(level, count: int):
 
 def _solution_inputs(entry):
     """The tick inputs of the level's solution replay, or None when there is none."""
-    from game.sim.replay import ReplayError, load_replay
+    from game.sim.replay import solution_replays
 
-    folder = Path(__file__).resolve().parents[2] / "tests" / "replays"
-    for path in sorted(folder.glob("*.json")):
-        try:
-            replay = load_replay(path)
-        except ReplayError as error:
-            print(f"replay skipped: {error}", file=sys.stderr)
-            continue
-        if replay.level_file == entry.path.name:
-            at = replay.tick_inputs()
-            return [at(t) for t in range(replay.ticks)]
-    return None
+    replays, problems = solution_replays(entry.path.name)
+    for problem in problems:
+        print(f"replay skipped: {problem}", file=sys.stderr)
+    if not replays:
+        return None
+    at = replays[0].tick_inputs()
+    return [at(t) for t in range(replays[0].ticks)]
 
 
 def _scripted_inputs(scene):

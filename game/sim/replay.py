@@ -248,6 +248,30 @@ def load_replay(path: str | os.PathLike) -> Replay:
     return load_json(path, ReplayError, "replay", replay_from_dict)
 
 
+def default_replays_dir() -> pathlib.Path:
+    """``tests/replays/`` of the checkout, where the levels' solution replays are kept."""
+    return default_levels_dir().parent / "tests" / "replays"
+
+
+def solution_replays(level_file: str, folder: str | os.PathLike | None = None) -> tuple[list[Replay], list[str]]:
+    """The replays of the level file named ``level_file`` in ``folder`` (default :func:`default_replays_dir`).
+
+    Returns the replays, in file-name order, and the one-line errors of the
+    replay files that could not be read (they are skipped).
+    """
+    root = pathlib.Path(folder) if folder is not None else default_replays_dir()
+    found, problems = [], []
+    for path in sorted(root.glob("*.json")):
+        try:
+            replay = load_replay(path)
+        except ReplayError as error:
+            problems.append(str(error))
+            continue
+        if replay.level_file == level_file:
+            found.append(replay)
+    return found, problems
+
+
 def save_replay(replay: Replay, path: str | os.PathLike) -> None:
     """Write ``replay`` atomically."""
     write_text_atomic(path, json.dumps(replay.to_dict(), separators=(",", ":"), allow_nan=False) + "\n")

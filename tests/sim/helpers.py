@@ -2,7 +2,16 @@
 
 import copy
 
+from hypothesis import strategies as st
+
 from game.sim.level import level_from_dict
+
+#: any JSON value (no NaN), small: what a corrupted file may hold in place of a real item
+json_values = st.recursive(
+    st.none() | st.booleans() | st.integers(-10**6, 10**6) | st.floats(allow_nan=False) | st.text(max_size=5),
+    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
+    max_leaves=8,
+)
 
 
 def level_dict(**changes) -> dict:
@@ -41,3 +50,17 @@ def corrupted(data: dict, path: tuple, value) -> dict:
         target = target[key]
     target[path[-1]] = value
     return data
+
+
+def item_paths(data, list_items=None, prefix=()):
+    """Every path (keys and indices) into nested dicts and lists, the root ``()`` first.
+
+    ``list_items`` keeps only the first items of each list (None: all).
+    """
+    yield prefix
+    if isinstance(data, dict):
+        for key, value in data.items():
+            yield from item_paths(value, list_items, prefix + (key,))
+    elif isinstance(data, list):
+        for index, value in enumerate(data[:list_items]):
+            yield from item_paths(value, list_items, prefix + (index,))

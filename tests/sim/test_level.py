@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from game.sim.atomic_io import AtomicWriteError
 from game.sim.level import Level, LevelError, level_from_dict, level_problems, list_levels, load_level, save_level
 
-from .helpers import corrupted, level_dict, make_level
+from .helpers import corrupted, item_paths, json_values, level_dict, make_level
 
 
 def test_round_trip_through_a_file_is_identical(tmp_path):
@@ -191,24 +191,7 @@ def test_read_only_target_as_the_system_reports_it_keeps_old_file(tmp_path, monk
     assert path.read_bytes() == before
 
 
-json_values = st.recursive(
-    st.none() | st.booleans() | st.integers(-10**6, 10**6) | st.floats(allow_nan=False) | st.text(max_size=5),
-    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
-    max_leaves=8,
-)
-
-
-def _paths(data, prefix=()):
-    yield prefix
-    if isinstance(data, dict):
-        for key, value in data.items():
-            yield from _paths(value, prefix + (key,))
-    elif isinstance(data, list):
-        for index, value in enumerate(data):
-            yield from _paths(value, prefix + (index,))
-
-
-ALL_PATHS = [p for p in _paths(level_dict()) if p]
+ALL_PATHS = [p for p in item_paths(level_dict()) if p]
 
 
 @settings(max_examples=150, deadline=None)

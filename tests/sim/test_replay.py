@@ -22,7 +22,7 @@ from game.sim.replay import (
 )
 from game.sim.world import World
 
-from .helpers import corrupted, make_level
+from .helpers import corrupted, item_paths, json_values, make_level
 
 
 def _walk_and_jump(level, ticks=150):
@@ -172,26 +172,11 @@ def test_command_line_verifies_and_refuses(tmp_path):
     assert run.stderr.count("\n") == 1 and "has changed" in run.stderr
 
 
-_values = st.recursive(
-    st.none() | st.booleans() | st.integers(-10**6, 10**6) | st.floats(allow_nan=False) | st.text(max_size=5),
-    lambda inner: st.lists(inner, max_size=4) | st.dictionaries(st.text(max_size=6), inner, max_size=3),
-    max_leaves=8,
-)
 _REPLAY = _walk_and_jump(make_level(), ticks=45).to_dict()
 
 
-def _paths(data, prefix=()):
-    yield prefix
-    if isinstance(data, dict):
-        for key, value in data.items():
-            yield from _paths(value, prefix + (key,))
-    elif isinstance(data, list):
-        for index, value in enumerate(data[:3]):
-            yield from _paths(value, prefix + (index,))
-
-
 @settings(max_examples=150, deadline=None)
-@given(st.sampled_from([p for p in _paths(_REPLAY) if p]), _values)
+@given(st.sampled_from([p for p in item_paths(_REPLAY, list_items=3) if p]), json_values)
 @example(("inputs", 0, "held"), "left")
 @example(("inputs", 1, "strokes"), None)
 @example(("checkpoints", 0, "state", "bodies"), [[1, 2]])

@@ -29,7 +29,7 @@ from game.solver.kinematics import gauss_unit
 from game.solver.special import psi
 from game.solver.statics import rest_rod
 
-from .test_dynamics_reference import Reference, random_clamp, random_params
+from .test_dynamics_reference import Reference, as_clamp, random_clamp, random_params
 
 
 def _model(p):
@@ -42,17 +42,6 @@ def _model(p):
         p["tip_load"][None],
         [p["damping"]],
         [p["drag"]],
-    )
-
-
-def _clamp(c):
-    return Clamp(
-        [[c["r0"].real, c["r0"].imag]],
-        [c["theta0"]],
-        [[c["v0"].real, c["v0"].imag]],
-        [c["w0"]],
-        [[c["a0"].real, c["a0"].imag]],
-        [c["alpha0"]],
     )
 
 
@@ -71,7 +60,7 @@ def _case(seed, n, spread, moving=True, damping=0.2, drag=0.3, tip_load=(0.3, -0
 def test_mass_force_and_energy_match_the_independent_assembly(n, spread, seed):
     p, c, q, v = _case(seed, n, spread)
     ref = Reference(p)
-    model, clamp, state = _model(p), _clamp(c), RopeState(q[None], v[None])
+    model, clamp, state = _model(p), as_clamp(c), RopeState(q[None], v[None])
     tip = np.array([[0.5, 0.25]])
     parts = assemble(model, state, clamp, tip)
     mass, force = ref.mass(q, c), ref.force(q, v, c, 0.5 + 0.25j)
@@ -122,7 +111,7 @@ def test_stiffness_is_the_rods_hessian_and_minus_the_force_jacobian():
 
 def test_gyroscopic_matrix_is_the_rate_derivative_of_the_force():
     p, c, q, v = _case(8, 5, 0.9, damping=0.0, drag=0.0)
-    model, clamp = _model(p), _clamp(c)
+    model, clamp = _model(p), as_clamp(c)
     parts = assemble(model, RopeState(q[None], v[None]), clamp)
     step = 1e-6
     columns = []
@@ -149,14 +138,14 @@ def test_rest_is_an_equilibrium_to_round_off():
 
 def test_kinetic_energy_with_a_still_clamp_is_the_mass_quadratic_form():
     p, c, q, v = _case(3, 5, 0.6, moving=False)
-    model, clamp, state = _model(p), _clamp(c), RopeState(q[None], v[None])
+    model, clamp, state = _model(p), as_clamp(c), RopeState(q[None], v[None])
     mass = assemble(model, state, clamp).mass[0]
     assert np.isclose(kinetic_energy(model, state, clamp)[0], 0.5 * v @ mass @ v, rtol=1e-13)
 
 
 def test_tip_coupling_is_consistent_with_the_mass_matrix():
     p, c, q, v = _case(5, 6, 0.7)
-    model, clamp, state = _model(p), _clamp(c), RopeState(q[None], v[None])
+    model, clamp, state = _model(p), as_clamp(c), RopeState(q[None], v[None])
     coupling = tip_coupling(model, state, clamp)
     parts = assemble(model, state, clamp)
     jac = parts.tip_jacobian[0]
@@ -170,7 +159,7 @@ def test_tip_coupling_is_consistent_with_the_mass_matrix():
     assert np.allclose((later - earlier) / (2 * step), coupling.velocity, rtol=1e-7, atol=1e-7)
     # an impulse P changes the tip velocity by W P and, with the clamp still
     # (a moving clamp also works on the rope), the kinetic energy by P . (v + v') / 2
-    clamp = _clamp(dict(c, v0=0j, w0=0.0, a0=0j, alpha0=0.0))
+    clamp = as_clamp(dict(c, v0=0j, w0=0.0, a0=0j, alpha0=0.0))
     coupling = tip_coupling(model, state, clamp)
     impulse = np.array([[0.3, -0.7]])
     after = apply_tip_impulse(state, coupling, impulse)
@@ -184,7 +173,7 @@ def test_tip_coupling_is_consistent_with_the_mass_matrix():
 @pytest.mark.parametrize("turn", [0.7, 2.0 * SERIES_TURN_LIMIT])
 def test_tip_motion_gives_the_couplings_kinematics_bit_for_bit(turn):
     p, c, q, v = _case(8, 5, turn)
-    model, clamp, state = _model(p), _clamp(c), RopeState(q[None], v[None])
+    model, clamp, state = _model(p), as_clamp(c), RopeState(q[None], v[None])
     coupling = tip_coupling(model, state, clamp)
     motion = tip_motion(model, state, clamp)
     parts = assemble(model, state, clamp, np.array([[1.5, -2.0]]))
@@ -205,7 +194,7 @@ def test_tip_motion_gives_the_couplings_kinematics_bit_for_bit(turn):
 def test_clamp_reaction_balances_linear_and_angular_momentum(seed):
     p, c, q, v = _case(seed, 4, 0.8)
     ref = Reference(p)
-    model, clamp, state = _model(p), _clamp(c), RopeState(q[None], v[None])
+    model, clamp, state = _model(p), as_clamp(c), RopeState(q[None], v[None])
     tip_force = np.array([[0.4, 0.9]])
     a = accelerations(model, state, clamp, tip_force)[0]
     force, torque = clamp_reaction(model, state, clamp, a[None], tip_force)

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from game.solver.dynamics import Clamp
 from game.solver.kinematics import node_frame, swept_centripetal
 
 REFERENCE_NODES = 16
@@ -102,6 +103,18 @@ def random_clamp(rng, moving=True):
         "a0": scale * complex(*rng.normal(size=2)),
         "alpha0": scale * float(rng.normal()),
     }
+
+
+def as_clamp(c) -> Clamp:
+    """The solver's Clamp (one rope) of a clamp dict as :func:`random_clamp` makes them."""
+    return Clamp(
+        [[c["r0"].real, c["r0"].imag]],
+        [c["theta0"]],
+        [[c["v0"].real, c["v0"].imag]],
+        [c["w0"]],
+        [[c["a0"].real, c["a0"].imag]],
+        [c["alpha0"]],
+    )
 
 
 def test_reference_force_is_minus_the_potential_gradient_at_rest():

@@ -14,7 +14,7 @@ from game.solver.errors import SolverInputError
 from game.solver.integrators import INTEGRATORS, ImplicitMidpoint, LinearlyImplicitEuler, integrator
 from game.solver.statics import rest_rod
 
-from .test_dynamics_reference import Reference
+from .test_dynamics_reference import Reference, as_clamp
 
 
 def game_rope(n, *, turns=-2.0, length=300.0, origin=(0.0, 0.0), theta0=1.2, margin=1.5, tip_force=None):
@@ -67,15 +67,7 @@ def _path(t):
 
 
 def _clamp_at(t):
-    c = _path(t)
-    return Clamp(
-        [[c["r0"].real, c["r0"].imag]],
-        [c["theta0"]],
-        [[c["v0"].real, c["v0"].imag]],
-        [c["w0"]],
-        [[c["a0"].real, c["a0"].imag]],
-        [c["alpha0"]],
-    )
+    return as_clamp(_path(t))
 
 
 @pytest.fixture(scope="module")

@@ -30,6 +30,7 @@ import pygame  # noqa: E402
 
 from game.sim.input import NO_INPUT, TickInput  # noqa: E402
 from game.sim.level import default_levels_dir  # noqa: E402
+from game.sim.replay import default_replays_dir  # noqa: E402
 from game.sim.world import World  # noqa: E402
 
 from ..application import App  # noqa: E402
@@ -188,7 +189,7 @@ def make(levels: Path, replays: Path, data: Path) -> tuple[Path, Path | None]:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m game.app.editor.make_level", description=__doc__.splitlines()[0])
     parser.add_argument("--levels", type=Path, default=default_levels_dir())
-    parser.add_argument("--replays", type=Path, default=default_levels_dir().parent / "tests" / "replays")
+    parser.add_argument("--replays", type=Path, default=default_replays_dir())
     args = parser.parse_args(argv)
     import tempfile
 
