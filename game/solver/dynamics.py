@@ -25,6 +25,7 @@ Everything is batched over B ropes of the same N.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -80,8 +81,8 @@ class Assembly:
     stiffness : (B, N, N) or None, ``H``: ``EI diag(l)`` plus the Hessian of the
         gravity (effective: ``g - r0''``) and tip-load potential; the velocity
         and clamp-rotation terms are left out (explicit)
-    sum_sigma : (B,) complex ``int sigma ds``
-    moment_sigma : (B,) ``int rho x sigma ds``
+    rates : (B, N) q' of the state
+    clamp_spin : (B,) theta0' of the clamp
     """
 
     geometry: Geometry
@@ -89,8 +90,16 @@ class Assembly:
     damping: np.ndarray
     gyroscopic: np.ndarray | None
     stiffness: np.ndarray | None
-    sum_sigma: np.ndarray
-    moment_sigma: np.ndarray
+    rates: np.ndarray
+    clamp_spin: np.ndarray
+
+    @cached_property
+    def swept_sums(self) -> tuple[np.ndarray, np.ndarray]:
+        """``int sigma ds`` (B,) complex and ``int rho x sigma ds`` (B,) of the centripetal field ``sigma``."""
+        if not (self.rates.any() or self.clamp_spin.any()):
+            n_ropes = self.rates.shape[0]
+            return np.zeros(n_ropes, dtype=complex), np.zeros(n_ropes)
+        return _swept_field(self.geometry, self.geometry.model.constants, self.rates, self.clamp_spin)[1:]
 
     @property
     def mass(self) -> np.ndarray:
@@ -108,67 +117,120 @@ class Assembly:
         return self.geometry.tip_pairs
 
 
-def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.ndarray, rate_derivative: bool):
-    """Generalized force (per unit rhoS) of the centripetal field, and its derivative in the rates.
+def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Generalized force (per unit rhoS) of the centripetal field and its derivative in the rates.
 
     ``theta' = c0 + v u`` inside element e (``c0 = theta0' + sum_{j<e} l_j v_j``),
-    so ``sigma = sigma_e + eps S(x)`` with ``(k0, k1, k2) = (c0^2 l, 2 c0 v l^2, v^2 l^3)``.
-    The force ``int J^T sigma ds`` is linear in k; the derivative in ``v_j`` is
-    the same map applied to ``dk/dv_j``: ``(2 c0 l, 2 v l^2, 0) l_j`` on the
-    elements beyond j and ``(0, 2 c0 l^2, 2 v l^3)`` on element j. Row 0 of
-    the fields is k, rows 1..N the derivatives.
+    so ``sigma = sigma_e + eps S(x)``, ``S = k0 I0 + k1 I1 + k2 I2`` with
+    ``(k0, k1, k2) = (c0^2 l, 2 c0 v l^2, v^2 l^3)``. The force
+    ``int J^T sigma ds`` is a linear map of k (evaluated directly by
+    :func:`_swept_field` when the derivative is not wanted), and k is
+    homogeneous quadratic in ``(v, theta0')``: so the force is half the
+    derivative applied to the rates, ``(G v + g theta0') / 2`` (Euler's theorem).
+
+    The derivative ``G_ij = d f_i / d v_j`` is the map applied to
+    ``dk/dv_j``: ``l_j (a0, a1, 0)`` with ``a = (2 c0 l, 2 v l^2)`` on the
+    elements beyond j, and ``(0, l a0, l a1)`` on element j. Through the
+    prefix sums of the map this is, with per-element moments ``A = T a``
+    (beyond) and ``Bm = l T' a`` (own), ``alpha = eps A0`` and its exclusive
+    and inclusive prefix sums ``P``, ``Q``, ``gamma_j = eps_j Bm0_j - l_j Q_j``:
+
+    - ``i > j``: ``Re((h_i + o_i) gamma_j) + (z_i + w_i) l_j``,
+    - ``i = j``: ``Re(h_j gamma_j) + l_j z_j + l_j^3 Im(Bm3_j)``,
+    - ``i < j``: ``l_i u_j - Re(conj(d_i) V_j)``,
+
+    where ``h = -i l S_rho - S_l conj(d)`` and ``o = l^3 own`` (shape only),
+    ``z = l S_x - Re(conj(d) S_y)``, ``w = l^3 Re(own P - i A3)``,
+    ``u = l S_x + Im(gamma S_rho) + l Im(g_eps Bm1 + l Bm2)``,
+    ``V = l S_y + S_l gamma + l eps Bm1``, with ``x = l Im(rho_mean_conj P +
+    g_eps A1 + l A2)``, ``y = l (P + eps A1)`` and ``S_`` their sums over the
+    elements beyond. ``g = z + w`` is the derivative in ``theta0'``.
 
     Returns
     -------
     force : (B, N)
-    derivative : (B, N, N) or None, ``d force_i / d v_j``
-    sum_sigma : (B,) complex ``int sigma ds``
-    moment_sigma : (B,) ``int rho x sigma ds``
+    derivative : (B, N, N), ``d force_i / d v_j``
     """
-    table, eps, rho_mean_conj, g_eps, own, d_conj = geo.swept
-    lengths = const.lengths
+    swept = geo.swept
+    table, eps, g_eps, own, d_conj = swept.table, swept.eps, swept.g_eps, swept.own, swept.d_conj
+    lengths, lengths_c = const.lengths, const.complex_lengths
     lv = lengths * v
     c0 = lv.cumsum(axis=1)
     c0 -= lv
     c0 += w0[:, None]
-    two_c0_l = 2.0 * c0 * lengths
-    two_v_l2 = 2.0 * v * const.l2
-    if rate_derivative:
-        n_ropes, n = v.shape
-        fields = np.zeros((3, n_ropes, n + 1, n))
-        fields[0, :, 0] = 0.5 * c0 * two_c0_l
-        fields[1, :, 0] = c0 * two_v_l2
-        fields[2, :, 0] = 0.5 * v * two_v_l2 * lengths
-        beyond_j = const.beyond_j
-        np.multiply(beyond_j, two_c0_l[:, None, :], out=fields[0, :, 1:])
-        np.multiply(beyond_j, two_v_l2[:, None, :], out=fields[1, :, 1:])
-        own_rows = fields[:, :, 1:].reshape(3, n_ropes, n * n)
-        own_rows[1][:, :: n + 1] += two_c0_l * lengths
-        own_rows[2][:, :: n + 1] = two_v_l2 * lengths
-    else:
-        fields = np.empty((3, *v.shape))
-        np.multiply(c0, 0.5 * two_c0_l, out=fields[0])
-        np.multiply(c0, two_v_l2, out=fields[1])
-        np.multiply(v, 0.5 * two_v_l2 * lengths, out=fields[2])
-        fields = fields[:, :, None, :]
-    # three products rather than one (3, 4, B, R, N) temporary: the same sums, in the same order
-    end_s, mean_s, with_0, with_1 = table[0] * fields[0] + table[1] * fields[1] + table[2] * fields[2]
-    increment = eps * end_s
-    sigma_start = increment.cumsum(axis=-1)
+    a0 = 2.0 * c0 * lengths
+    a1 = 2.0 * v * const.l2
+    beyond = table[0] * a0 + table[1] * a1
+    own_k = (table[1] * a0 + table[2] * a1) * lengths_c
+    alpha = eps * beyond[0]
+    inclusive = alpha.cumsum(axis=1)
+    prefix = inclusive - alpha
+    gamma = eps * own_k[0] - lengths_c * inclusive
+    x = lengths * (swept.rho_mean_conj * prefix + g_eps * beyond[1] + lengths_c * beyond[2]).imag
+    y = lengths_c * (prefix + eps * beyond[1])
+    w = const.l3 * (own * prefix - 1j * beyond[3]).real
+    s_x = x @ const.beyond_real
+    s_y = y @ const.beyond_complex
+    z = lengths * s_x - (d_conj * s_y).real
+    spin = z + w
+    u = lengths * (s_x + (g_eps * own_k[1] + lengths_c * own_k[2]).imag) + (gamma * swept.s_rho).imag
+    big_v = lengths_c * (s_y + eps * own_k[1]) + const.complex_beyond_lengths * gamma
+
+    n_ropes, n = v.shape
+    left = np.empty((n_ropes, n, 2), dtype=complex)
+    right = np.empty((n_ropes, 2, n), dtype=complex)
+    left[:, :, 0] = swept.h_o
+    left[:, :, 1] = spin
+    right[:, 0] = gamma
+    right[:, 1] = lengths
+    below = (left @ right).real
+    left[:, :, 0] = lengths
+    left[:, :, 1] = -d_conj
+    right[:, 0] = u
+    right[:, 1] = big_v
+    above = (left @ right).real
+    derivative = np.where(const.upper, above, below)
+    derivative.reshape(n_ropes, n * n)[:, :: n + 1] = (
+        (swept.h * gamma).real + lengths * z + const.l3 * own_k[3].imag
+    )
+    force = 0.5 * ((derivative @ v[:, :, None])[:, :, 0] + spin * w0[:, None])
+    return force, derivative
+
+
+def _swept_field(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.ndarray):
+    """The centripetal field evaluated directly: its generalized force (per unit rhoS) and its integrals.
+
+    ``S = k0 I0 + k1 I1 + k2 I2`` on each element (see :func:`_centripetal`);
+    ``sigma_e = sum_{e' < e} eps S(1)`` at the element's start.
+
+    Returns
+    -------
+    force : (B, N) ``int J^T sigma ds``
+    sum_sigma : (B,) complex ``int sigma ds``
+    moment_sigma : (B,) ``int rho x sigma ds``
+    """
+    swept = geo.swept
+    lengths, lengths_c = const.lengths, const.complex_lengths
+    lv = lengths * v
+    c0 = lv.cumsum(axis=1)
+    c0 -= lv
+    c0 += w0[:, None]
+    table = swept.table
+    end_s, mean_s, with_0, with_1 = table[0] * (c0 * c0 * lengths) + table[1] * (2.0 * c0 * v * const.l2) + table[
+        2
+    ] * (v * v * const.l3)
+    increment = swept.eps * end_s
+    sigma_start = increment.cumsum(axis=1)
     sigma_start -= increment
-    lengths_r = lengths[:, None, :]
-    sigma_e = const.complex_lengths[:, None, :] * (sigma_start + eps * mean_s)
-    rho_x_sigma_e = lengths_r * (
-        rho_mean_conj * sigma_start + g_eps * mean_s + const.complex_lengths[:, None, :] * with_0
-    ).imag
-    own_sigma_e = const.l3[:, None, :] * (own * sigma_start - 1j * with_1).real
+    sigma_e = lengths_c * (sigma_start + swept.eps * mean_s)
+    rho_x_sigma_e = lengths * (swept.rho_mean_conj * sigma_start + swept.g_eps * mean_s + lengths_c * with_0).imag
+    own_sigma_e = const.l3 * (swept.own * sigma_start - 1j * with_1).real
     force = (
-        lengths_r * (rho_x_sigma_e @ const.beyond_real)
-        - (d_conj * (sigma_e @ const.beyond_complex)).real
+        lengths * (rho_x_sigma_e @ const.beyond_real)
+        - (swept.d_conj * (sigma_e @ const.beyond_complex)).real
         + own_sigma_e
     )
-    derivative = force[:, 1:].transpose(0, 2, 1) if rate_derivative else None
-    return force[:, 0], derivative, sigma_e[:, 0].sum(axis=1), rho_x_sigma_e[:, 0].sum(axis=1)
+    return force, sigma_e.sum(axis=1), rho_x_sigma_e.sum(axis=1)
 
 
 def assemble(
@@ -211,14 +273,12 @@ def assemble(
     force -= const.ei_l * (q - model.natural_curvatures + const.damping_column * v)
 
     matrix_g = None
-    if v.any() or w0.any():
-        centripetal, derivative, sum_sigma, moment_sigma = _centripetal(geo, const, v, w0, gyroscopic)
+    if (v.any() or w0.any()) and gyroscopic:
+        centripetal, derivative = _centripetal(geo, const, v, w0)
         force += const.rho_s_column * centripetal
-        if gyroscopic:
-            matrix_g = const.rho_s_matrix * derivative
-    else:
-        sum_sigma = np.zeros(q.shape[0], dtype=complex)
-        moment_sigma = np.zeros(q.shape[0])
+        matrix_g = const.rho_s_matrix * derivative
+    elif v.any() or w0.any():
+        force += const.rho_s_column * _swept_field(geo, const, v, w0)[0]
 
     damping = const.friction
     if const.drag:
@@ -238,8 +298,8 @@ def assemble(
         damping=damping,
         gyroscopic=matrix_g,
         stiffness=hessian,
-        sum_sigma=sum_sigma,
-        moment_sigma=moment_sigma,
+        rates=v,
+        clamp_spin=w0,
     )
 
 
@@ -420,9 +480,10 @@ def clamp_reaction(
     load = _as_complex(model.tip_load) if tip_force is None else _as_complex(model.tip_load + tip_force)
     geo = parts.geometry
     z, p = geo.mean_jacobian, geo.swing
+    sum_sigma, moment_sigma = parts.swept_sums
     v = state.rates
     accel_integral = (
-        total_length * r0_acc + a0 * 1j * geo.sum_rho - np.sum(z * accelerations, axis=1) - parts.sum_sigma
+        total_length * r0_acc + a0 * 1j * geo.sum_rho - np.sum(z * accelerations, axis=1) - sum_sigma
     )
     velocity_integral = total_length * r0_vel + w0 * 1j * geo.sum_rho - np.sum(z * v, axis=1)
     force = rho_s * (accel_integral - total_length * g) - load + nu * velocity_integral
@@ -433,7 +494,7 @@ def clamp_reaction(
             np.imag(np.conj(geo.sum_rho) * (r0_acc - g))
             + a0 * geo.sum_rho2
             + np.sum(p * accelerations, axis=1)
-            - parts.moment_sigma
+            - moment_sigma
         )
         - np.imag(np.conj(tip) * load)
         + nu * (np.imag(np.conj(geo.sum_rho) * r0_vel) + w0 * geo.sum_rho2 + np.sum(p * v, axis=1))

@@ -103,27 +103,57 @@ class Geometry:
         return frozen(np.stack((self.tip.real, self.tip.imag), axis=1))
 
     @cached_property
-    def swept(self) -> tuple[np.ndarray, ...]:
-        """What the centripetal force needs (:func:`game.solver.dynamics._centripetal`).
-
-        ``(table, eps, rho_mean_conj, g_eps, own, d_conj)``, each with an axis of
-        length 1 inserted before the elements (for fields of several rows):
-        ``table`` (3, 4, B, 1, N) maps the coefficients ``k`` of
-        ``S = k0 I0 + k1 I1 + k2 I2`` to ``S(1)``, ``int S dx``,
-        ``int conj(I0) S dx``, ``int conj(I1) S dx``; ``rho_mean_conj`` the
-        conjugate mean of ``rho`` over each element, ``g_eps = conj(gate) eps``,
-        ``own = conj(i eps J1)``.
-        """
+    def swept(self) -> "Swept":
+        """What the centripetal terms need beyond the chain (:class:`Swept`), built on first use."""
         const = self.model.constants
         columns = self.columns
         extended = np.concatenate((columns, np.conj(columns[8:9])))
-        table = extended[_SWEPT_COLUMNS][:, :, :, None, :]
         eps = self.eps
         rho_mean_conj = np.conj(self.gate + eps * const.complex_lengths * columns[4])
         own = np.conj(1j * eps * columns[5])
-        g_eps = np.conj(self.gate) * eps
-        parts = (eps, rho_mean_conj, g_eps, own, np.conj(self.d))
-        return (table,) + tuple(part[:, None, :] for part in parts)
+        d_conj = np.conj(self.d)
+        s_rho = (const.complex_lengths * rho_mean_conj) @ const.beyond_complex
+        h = -1j * const.complex_lengths * s_rho - const.complex_beyond_lengths * d_conj
+        return Swept(
+            table=extended[_SWEPT_COLUMNS],
+            eps=eps,
+            rho_mean_conj=rho_mean_conj,
+            g_eps=np.conj(self.gate) * eps,
+            own=own,
+            d_conj=d_conj,
+            s_rho=s_rho,
+            h=h,
+            h_o=h + const.complex_l3 * own,
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Swept:
+    """Per-element values of the shape that the centripetal field ``sigma`` and its rate derivative read.
+
+    Attributes (B ropes, N elements, complex)
+    ----------
+    table : (3, 4, B, N) row k maps the coefficient ``k_k`` of ``S = k0 I0 + k1 I1 + k2 I2``
+        to ``S(1)``, ``int S dx``, ``int conj(I0) S dx``, ``int conj(I1) S dx``
+    eps : (B, N) direction at the start of each element
+    rho_mean_conj : (B, N) conjugate mean of ``rho`` over each element
+    g_eps : (B, N) ``conj(gate) eps``
+    own : (B, N) ``conj(i eps J1)``
+    d_conj : (B, N) ``conj(d)``
+    s_rho : (B, N) ``sum_{e > i} l_e rho_mean_conj_e``
+    h : (B, N) ``-i l s_rho - (sum_{e > i} l_e) conj(d)``
+    h_o : (B, N) ``h + l^3 own``
+    """
+
+    table: np.ndarray
+    eps: np.ndarray
+    rho_mean_conj: np.ndarray
+    g_eps: np.ndarray
+    own: np.ndarray
+    d_conj: np.ndarray
+    s_rho: np.ndarray
+    h: np.ndarray
+    h_o: np.ndarray
 
 
 _MEMORY: OrderedDict = OrderedDict()
