@@ -117,6 +117,15 @@ class Assembly:
         return self.geometry.tip_pairs
 
 
+def _start_rates(lengths: np.ndarray, v: np.ndarray, w0: np.ndarray) -> np.ndarray:
+    """``theta'`` at the start of each element (B, N): ``theta0' + sum_{j<e} l_j v_j``."""
+    lv = lengths * v
+    c0 = lv.cumsum(axis=1)
+    c0 -= lv
+    c0 += w0[:, None]
+    return c0
+
+
 def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Generalized force (per unit rhoS) of the centripetal field and its derivative in the rates.
 
@@ -154,10 +163,7 @@ def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
     swept = geo.swept
     table, eps, g_eps, own, d_conj = swept.table, swept.eps, swept.g_eps, swept.own, swept.d_conj
     lengths, lengths_c = const.lengths, const.complex_lengths
-    lv = lengths * v
-    c0 = lv.cumsum(axis=1)
-    c0 -= lv
-    c0 += w0[:, None]
+    c0 = _start_rates(lengths, v, w0)
     a0 = 2.0 * c0 * lengths
     a1 = 2.0 * v * const.l2
     beyond = table[0] * a0 + table[1] * a1
@@ -211,14 +217,10 @@ def _swept_field(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
     """
     swept = geo.swept
     lengths, lengths_c = const.lengths, const.complex_lengths
-    lv = lengths * v
-    c0 = lv.cumsum(axis=1)
-    c0 -= lv
-    c0 += w0[:, None]
+    c0 = _start_rates(lengths, v, w0)
     table = swept.table
-    end_s, mean_s, with_0, with_1 = table[0] * (c0 * c0 * lengths) + table[1] * (2.0 * c0 * v * const.l2) + table[
-        2
-    ] * (v * v * const.l3)
+    k0, k1, k2 = c0 * c0 * lengths, 2.0 * c0 * v * const.l2, v * v * const.l3
+    end_s, mean_s, with_0, with_1 = table[0] * k0 + table[1] * k1 + table[2] * k2
     increment = swept.eps * end_s
     sigma_start = increment.cumsum(axis=1)
     sigma_start -= increment
