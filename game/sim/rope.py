@@ -221,6 +221,8 @@ def _implicit_mobility(result, h: float, rows: list[int]) -> dict[int, tuple[np.
     if parts.stiffness is None:
         return {}
     index = np.array(rows)
+    # without the step's gyroscopic part: W = J A^-1 J^T must stay symmetric
+    # positive definite for the tip constraint's impulses
     matrix = parts.mass[index] + h * parts.damping[index] + (h * h) * parts.stiffness[index]
     jacobian = parts.tip_jacobian[index]
     with np.errstate(invalid="ignore"):
@@ -232,9 +234,9 @@ def _implicit_mobility(result, h: float, rows: list[int]) -> dict[int, tuple[np.
 
 
 def _healthy(state: RopeState, lengths: np.ndarray) -> np.ndarray:
-    turn_rate = np.abs(state.rates * lengths)
-    finite = np.all(np.isfinite(state.curvatures), axis=1) & np.all(np.isfinite(turn_rate), axis=1)
-    return finite & (np.max(np.where(np.isfinite(turn_rate), turn_rate, np.inf), axis=1) <= MAX_TURN_RATE)
+    """(B,) finite curvatures and turn rates no faster than :data:`MAX_TURN_RATE` (a NaN rate fails the comparison)."""
+    fastest = np.abs(state.rates * lengths).max(axis=1)
+    return np.isfinite(state.curvatures).all(axis=1) & (fastest <= MAX_TURN_RATE)
 
 
 def _integrate(model: RopeModel, state: RopeState, h: float, path, forces, depth: int = 0):

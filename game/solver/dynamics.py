@@ -57,7 +57,9 @@ __all__ = [
 
 
 def _pairs(values: np.ndarray) -> np.ndarray:
-    return np.stack((values.real, values.imag), axis=-1)
+    """(...) complex as (..., 2) float (x, y), a view when contiguous."""
+    values = np.ascontiguousarray(values)
+    return values.view(float).reshape(*values.shape, 2)
 
 
 def _as_complex(pairs: np.ndarray) -> np.ndarray:
@@ -162,6 +164,7 @@ def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
     """
     swept = geo.swept
     table, eps, g_eps, own, d_conj = swept.table, swept.eps, swept.g_eps, swept.own, swept.d_conj
+    s_rho, h, h_o = geo.rate_derivative_terms
     lengths, lengths_c = const.lengths, const.complex_lengths
     c0 = _start_rates(lengths, v, w0)
     a0 = 2.0 * c0 * lengths
@@ -179,13 +182,13 @@ def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
     s_y = y @ const.beyond_complex
     z = lengths * s_x - (d_conj * s_y).real
     spin = z + w
-    u = lengths * (s_x + (g_eps * own_k[1] + lengths_c * own_k[2]).imag) + (gamma * swept.s_rho).imag
+    u = lengths * (s_x + (g_eps * own_k[1] + lengths_c * own_k[2]).imag) + (gamma * s_rho).imag
     big_v = lengths_c * (s_y + eps * own_k[1]) + const.complex_beyond_lengths * gamma
 
     n_ropes, n = v.shape
     left = np.empty((n_ropes, n, 2), dtype=complex)
     right = np.empty((n_ropes, 2, n), dtype=complex)
-    left[:, :, 0] = swept.h_o
+    left[:, :, 0] = h_o
     left[:, :, 1] = spin
     right[:, 0] = gamma
     right[:, 1] = lengths
@@ -197,7 +200,7 @@ def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
     above = (left @ right).real
     derivative = np.where(const.upper, above, below)
     derivative.reshape(n_ropes, n * n)[:, :: n + 1] = (
-        (swept.h * gamma).real + lengths * z + const.l3 * own_k[3].imag
+        (h * gamma).real + lengths * z + const.l3 * own_k[3].imag
     )
     force = 0.5 * ((derivative @ v[:, :, None])[:, :, 0] + spin * w0[:, None])
     return force, derivative

@@ -45,7 +45,10 @@ class Geometry:
     """The shape of B ropes of N elements and everything the dynamics derives from it alone.
 
     Arrays are read-only. Complex values are positions or directions in the
-    plane (``x + i y``), relative to the clamp point.
+    plane (``x + i y``), relative to the clamp point. The chain of elements
+    is built at once; the mass matrix and the integrals that go with it
+    (:class:`Inertia`) on first use, so that a caller that only wants the
+    tip's kinematics (:func:`game.solver.dynamics.tip_motion`) does not pay for them.
 
     Attributes
     ----------
@@ -59,11 +62,6 @@ class Geometry:
     tip : (B,) complex ``r(L) - r0``
     d : (B, N) complex, ``J_i = i l_i rho - d_i`` beyond element i
     tip_jacobian : (B, N) complex ``J(L) = dr(L)/dq``
-    mass : (B, N, N) M, symmetric positive definite (mass x unit^4: J is unit^2 per 1/unit)
-    swing : (B, N) ``P = int rho x J ds`` (``rho x J = Im(conj(rho) J)``)
-    mean_jacobian : (B, N) complex ``Z = -int J ds``
-    sum_rho_elements : (B, N) complex ``int_e rho du``
-    sum_rho2_elements : (B, N) ``int_e |rho|^2 du``
     """
 
     model: RopeModel
@@ -76,21 +74,36 @@ class Geometry:
     tip: np.ndarray
     d: np.ndarray
     tip_jacobian: np.ndarray
-    mass: np.ndarray
-    swing: np.ndarray
-    mean_jacobian: np.ndarray
-    sum_rho_elements: np.ndarray
-    sum_rho2_elements: np.ndarray
+
+    @cached_property
+    def inertia(self) -> "Inertia":
+        """The mass matrix and the per-element integrals of ``rho`` (:class:`Inertia`)."""
+        return _inertia(self)
+
+    @property
+    def mass(self) -> np.ndarray:
+        """(B, N, N) M, symmetric positive definite (mass x unit^4: J is unit^2 per 1/unit)."""
+        return self.inertia.mass
+
+    @property
+    def swing(self) -> np.ndarray:
+        """(B, N) ``P = int rho x J ds`` (``rho x J = Im(conj(rho) J)``)."""
+        return self.inertia.swing
+
+    @property
+    def mean_jacobian(self) -> np.ndarray:
+        """(B, N) complex ``Z = -int J ds``."""
+        return self.inertia.mean_jacobian
 
     @cached_property
     def sum_rho(self) -> np.ndarray:
         """(B,) complex ``int rho ds``."""
-        return self.sum_rho_elements.sum(axis=1)
+        return self.inertia.sum_rho_elements.sum(axis=1)
 
     @cached_property
     def sum_rho2(self) -> np.ndarray:
         """(B,) ``int |rho|^2 ds``."""
-        return self.sum_rho2_elements.sum(axis=1)
+        return self.inertia.sum_rho2_elements.sum(axis=1)
 
     @cached_property
     def tip_jacobian_pairs(self) -> np.ndarray:
@@ -111,20 +124,51 @@ class Geometry:
         eps = self.eps
         rho_mean_conj = np.conj(self.gate + eps * const.complex_lengths * columns[4])
         own = np.conj(1j * eps * columns[5])
-        d_conj = np.conj(self.d)
-        s_rho = (const.complex_lengths * rho_mean_conj) @ const.beyond_complex
-        h = -1j * const.complex_lengths * s_rho - const.complex_beyond_lengths * d_conj
         return Swept(
             table=extended[_SWEPT_COLUMNS],
             eps=eps,
             rho_mean_conj=rho_mean_conj,
-            g_eps=np.conj(self.gate) * eps,
+            g_eps=self.inertia.g_eps,
             own=own,
-            d_conj=d_conj,
-            s_rho=s_rho,
-            h=h,
-            h_o=h + const.complex_l3 * own,
+            d_conj=self.inertia.d_conj,
         )
+
+    @cached_property
+    def rate_derivative_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """``(s_rho, h, h_o)`` (B, N) complex, the shape's part of the centripetal rate derivative.
+
+        ``s_rho = sum_{e > i} l_e rho_mean_conj_e``, ``h = -i l s_rho - (sum_{e > i} l_e) conj(d)``,
+        ``h_o = h + l^3 own`` (see :func:`game.solver.dynamics._centripetal`).
+        """
+        const = self.model.constants
+        swept = self.swept
+        s_rho = (const.complex_lengths * swept.rho_mean_conj) @ const.beyond_complex
+        h = -1j * const.complex_lengths * s_rho - const.complex_beyond_lengths * swept.d_conj
+        return s_rho, h, h + const.complex_l3 * swept.own
+
+
+@dataclass(frozen=True, eq=False)
+class Inertia:
+    """The mass matrix of a :class:`Geometry` and the per-element integrals it is made of (read-only).
+
+    Attributes (B ropes, N elements)
+    ----------
+    mass : (B, N, N) M
+    swing : (B, N) ``P = int rho x J ds``
+    mean_jacobian : (B, N) complex ``Z = -int J ds``
+    sum_rho_elements : (B, N) complex ``int_e rho du``
+    sum_rho2_elements : (B, N) ``int_e |rho|^2 du``
+    g_eps : (B, N) complex ``conj(gate) eps``
+    d_conj : (B, N) complex ``conj(d)``
+    """
+
+    mass: np.ndarray
+    swing: np.ndarray
+    mean_jacobian: np.ndarray
+    sum_rho_elements: np.ndarray
+    sum_rho2_elements: np.ndarray
+    g_eps: np.ndarray
+    d_conj: np.ndarray
 
 
 @dataclass(frozen=True, eq=False)
@@ -140,9 +184,6 @@ class Swept:
     g_eps : (B, N) ``conj(gate) eps``
     own : (B, N) ``conj(i eps J1)``
     d_conj : (B, N) ``conj(d)``
-    s_rho : (B, N) ``sum_{e > i} l_e rho_mean_conj_e``
-    h : (B, N) ``-i l s_rho - (sum_{e > i} l_e) conj(d)``
-    h_o : (B, N) ``h + l^3 own``
     """
 
     table: np.ndarray
@@ -151,9 +192,6 @@ class Swept:
     g_eps: np.ndarray
     own: np.ndarray
     d_conj: np.ndarray
-    s_rho: np.ndarray
-    h: np.ndarray
-    h_o: np.ndarray
 
 
 _MEMORY: OrderedDict = OrderedDict()
@@ -181,8 +219,7 @@ def geometry(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray) -> Geo
 
 def _build(model: RopeModel, q: np.ndarray, angle: np.ndarray) -> Geometry:
     const = model.constants
-    lengths, lengths_c = const.lengths, const.complex_lengths
-    turn = q * lengths
+    turn = q * const.lengths
     columns = element_columns(turn)
     start = turn.cumsum(axis=1)
     start -= turn
@@ -195,7 +232,26 @@ def _build(model: RopeModel, q: np.ndarray, angle: np.ndarray) -> Geometry:
     tip = gate_next[:, -1]
     d = const.i_lengths * gate_next - 1j * tau[1]
     tip_jac = const.i_lengths * tip[:, None] - d
+    for array in (tip_jac, tip, tau, columns, eps, gate, d):
+        array.setflags(write=False)
+    return Geometry(
+        model=model,
+        curvatures=q,
+        angle=angle,
+        columns=columns,
+        eps=eps,
+        tau=tau,
+        gate=gate,
+        tip=tip,
+        d=d,
+        tip_jacobian=tip_jac,
+    )
 
+
+def _inertia(geo: Geometry) -> Inertia:
+    const = geo.model.constants
+    lengths, lengths_c = const.lengths, const.complex_lengths
+    columns, eps, gate, d = geo.columns, geo.eps, geo.gate, geo.d
     # integrals over each element of rho = gate + eps l I0(x) and of the own
     # Jacobian column o = i eps l^2 I1(x) (du = l dx)
     gate_conj = np.conj(gate)
@@ -217,7 +273,7 @@ def _build(model: RopeModel, q: np.ndarray, angle: np.ndarray) -> Geometry:
     # M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j)) above the diagonal, mirrored below;
     # on the diagonal the own element's terms differ from that product by
     # l^5 Re L_11 - l cross + Re(conj(d) o)
-    n_ropes, n = q.shape
+    n_ropes, n = lengths.shape
     left = np.empty((n_ropes, n, 2), dtype=complex)
     left[:, :, 0] = lengths_c
     left[:, :, 1] = d_conj
@@ -228,23 +284,14 @@ def _build(model: RopeModel, q: np.ndarray, angle: np.ndarray) -> Geometry:
     mass = np.where(const.upper, full, full.transpose(0, 2, 1))
     mass.reshape(n_ropes, n * n)[:, :: n + 1] += const.l5 * columns[10].real - lengths * cross_e + (d_conj * own_e).real
     mass *= const.rho_s_matrix
-
-    for array in (mass, swing, mean_jac, tip_jac, tip, tau, columns, eps, gate, d):
+    for array in (mass, swing, mean_jac, sum_rho_e, sum_rho2_e, g_eps, d_conj):
         array.setflags(write=False)
-    return Geometry(
-        model=model,
-        curvatures=q,
-        angle=angle,
-        columns=columns,
-        eps=eps,
-        tau=tau,
-        gate=gate,
-        tip=tip,
-        d=d,
-        tip_jacobian=tip_jac,
+    return Inertia(
         mass=mass,
         swing=swing,
         mean_jacobian=mean_jac,
         sum_rho_elements=sum_rho_e,
         sum_rho2_elements=sum_rho2_e,
+        g_eps=g_eps,
+        d_conj=d_conj,
     )
