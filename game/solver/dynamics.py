@@ -16,9 +16,10 @@ mass matrix and every per-element integral (:func:`~game.solver.geometry.geometr
 built once per shape and remembered); this module adds what depends on the
 rates, the clamp's motion and the loads. The centripetal field ``sigma`` is,
 inside element e, ``sigma_e + eps_e S(x)`` with ``S = k0 I0 + k1 I1 + k2 I2``
-linear in three coefficients per element, so its generalized force and that
-force's derivative in the rates (the gyroscopic matrix) are one linear map
-applied to 1 + N coefficient fields at once (:func:`_centripetal`).
+linear in three coefficients per element: its generalized force is a linear
+map of them (:func:`_swept_field`), and that force's derivative in the rates
+(the gyroscopic matrix) is in closed form through prefix and suffix sums
+(:func:`_centripetal`).
 Everything is batched over B ropes of the same N.
 """
 
