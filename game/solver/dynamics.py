@@ -50,6 +50,7 @@ __all__ = [
     "clamp_at",
     "clamp_reaction",
     "energy",
+    "energy_parts",
     "kinetic_energy",
     "potential_energy",
     "tip_coupling",
@@ -341,6 +342,12 @@ def energy(model: RopeModel, state: RopeState, clamp: Clamp) -> np.ndarray:
     """
     geo = geometry(model, state.curvatures, clamp.angle)
     return _kinetic(model, state, clamp, geo) + _potential(model, state, clamp, geo)
+
+
+def energy_parts(model: RopeModel, state: RopeState, clamp: Clamp) -> tuple[np.ndarray, np.ndarray]:
+    """Potential and kinetic energy (B,) each, as :func:`potential_energy` and :func:`kinetic_energy`."""
+    geo = geometry(model, state.curvatures, clamp.angle)
+    return _potential(model, state, clamp, geo), _kinetic(model, state, clamp, geo)
 
 
 def potential_energy(model: RopeModel, state: RopeState, clamp: Clamp) -> np.ndarray:

@@ -69,19 +69,17 @@ def _terms_for(turn_64ths: int) -> int:
 
 @lru_cache(maxsize=None)
 def _series_table(terms: int) -> np.ndarray:
-    """Coefficients (terms / 2, 2 * columns) of the even powers ``Y^(2m)``.
+    """Coefficients (columns, terms) of the powers ``Y^(2m)`` then ``Y^(2m+1)``, m < terms / 2.
 
-    ``(i Y)^p`` is real for even p and imaginary for odd p; the odd powers are
-    the even ones times ``Y``, so one table of pairs (real part from
-    ``Y^(2m)``, imaginary part from ``Y^(2m+1)`` divided by ``Y``) serves
-    both, and the matmul's output is viewed in place as complex.
+    ``(i Y)^p`` is real for even p and imaginary for odd p: the even powers
+    give the real parts, the odd ones the imaginary parts (see :func:`_series`).
     """
-    table = np.zeros((terms // 2, COLUMNS, 2))
-    for m in range(terms // 2):
+    half = terms // 2
+    table = np.zeros((COLUMNS, terms))
+    for m in range(half):
         sign = (-1.0) ** m
-        table[m, :, 0] = sign * np.array(_series_coefficients(2 * m))
-        table[m, :, 1] = sign * np.array(_series_coefficients(2 * m + 1))
-    table = table.reshape(terms // 2, -1)
+        table[:, m] = sign * np.array(_series_coefficients(2 * m))
+        table[:, half + m] = sign * np.array(_series_coefficients(2 * m + 1))
     table.setflags(write=False)
     return table
 
@@ -90,11 +88,16 @@ def _series(turn: np.ndarray, largest: float) -> np.ndarray:
     """(12, R) complex columns of R turns (R,), all at most ``largest`` in size."""
     # terms for the largest turn rounded up to 1/64 rad: a few cached counts
     terms = _terms_for(math.ceil(largest * 64.0))
-    rows = turn[:, None]
-    even = (rows * rows) ** _EXPONENTS[: terms // 2]
-    values = (even @ _series_table(terms)).reshape(rows.shape[0], COLUMNS, 2)
-    values[:, :, 1] *= rows
-    return values.view(complex).reshape(rows.shape[0], COLUMNS).T.copy()
+    half = terms // 2
+    # powers (terms, R, 2): even powers in the real slots, odd ones in the
+    # imaginary slots, so that one real matmul lands on the interleaved
+    # (real, imaginary) layout of a complex (12, R) array
+    powers = np.zeros((terms, turn.shape[0], 2))
+    even = powers[:half, :, 0]
+    np.power(turn * turn, _EXPONENTS[:half, None], out=even)
+    np.multiply(even, turn, out=powers[half:, :, 1])
+    values = _series_table(terms) @ powers.reshape(terms, -1)
+    return values.view(complex)
 
 
 _EXPONENTS = np.arange(64)

@@ -38,8 +38,7 @@ from .dynamics import (
     assemble,
     clamp_at,
     energy,
-    kinetic_energy,
-    potential_energy,
+    energy_parts,
 )
 from .errors import SolverInputError
 
@@ -209,11 +208,10 @@ class LinearlyImplicitEuler(Integrator):
         if self.energy_guard:
             guarded = end.still & (isinstance(clamp, Clamp) or np.all(clamp_at(clamp, 0.0).still))
             if tip_force is not None:
-                guarded &= ~np.any(np.asarray(tip_force) != 0.0, axis=1)
-            if np.any(guarded):
+                guarded &= ~(np.asarray(tip_force) != 0.0).any(axis=1)
+            if guarded.any():
                 new = self._guard(model, state, new, end, guarded)
-        converged = np.ones(model.n_ropes, dtype=bool)
-        return StepResult(new, (new.rates - v) / h, 1, converged, (state, end, parts))
+        return StepResult(new, (new.rates - v) / h, 1, model.constants.all_ropes, (state, end, parts))
 
     def _guard(self, model, old, new, clamp, guarded):
         known = self._known
@@ -224,10 +222,9 @@ class LinearlyImplicitEuler(Integrator):
         # round-off of an energy is a few ulps of its largest term; a gain
         # below this is noise, not the integrator
         slack = 1e-13 * np.abs(budget)
-        potential = potential_energy(model, new, clamp)
-        kinetic = kinetic_energy(model, new, clamp)
+        potential, kinetic = energy_parts(model, new, clamp)
         gaining = guarded & (potential + kinetic > budget + slack)
-        if not np.any(gaining):
+        if not gaining.any():
             self._known = (model, new, clamp, potential + kinetic)
             return new
         room = np.clip(budget - potential, 0.0, None)

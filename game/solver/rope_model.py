@@ -156,6 +156,7 @@ class ModelConstants:
     beyond_j : (B, N, N) ``l_j`` where ``e > j`` (row j, column e), else 0
     total_length : (B,) L
     tip_load_conj : (B,) complex conjugate of the constant tip load
+    all_ropes : (B,) bool, all True
     """
 
     lengths: np.ndarray
@@ -185,6 +186,7 @@ class ModelConstants:
     beyond_j: np.ndarray
     total_length: np.ndarray
     tip_load_conj: np.ndarray
+    all_ropes: np.ndarray
 
     @classmethod
     def of(cls, model: "RopeModel") -> "ModelConstants":
@@ -229,6 +231,7 @@ class ModelConstants:
             beyond_j=frozen(np.where(upper[None], lengths[:, :, None], 0.0)),
             total_length=frozen(lengths.sum(axis=1)),
             tip_load_conj=frozen(model.tip_load[:, 0] - 1j * model.tip_load[:, 1]),
+            all_ropes=frozen(np.ones(model.n_ropes, dtype=bool)),
         )
 
 
