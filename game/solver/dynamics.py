@@ -103,7 +103,8 @@ class Assembly:
         if not (self.rates.any() or self.clamp_spin.any()):
             n_ropes = self.rates.shape[0]
             return np.zeros(n_ropes, dtype=complex), np.zeros(n_ropes)
-        return _swept_field(self.geometry, self.geometry.model.constants, self.rates, self.clamp_spin)[1:]
+        _, sigma_e, rho_x_sigma_e = _swept_field(self.geometry, self.geometry.model.constants, self.rates, self.clamp_spin)
+        return sigma_e.sum(axis=1), rho_x_sigma_e.sum(axis=1)
 
     @property
     def mass(self) -> np.ndarray:
@@ -121,11 +122,9 @@ class Assembly:
         return self.geometry.tip_pairs
 
 
-def _start_rates(lengths: np.ndarray, v: np.ndarray, w0: np.ndarray) -> np.ndarray:
+def _start_rates(const: ModelConstants, v: np.ndarray, w0: np.ndarray) -> np.ndarray:
     """``theta'`` at the start of each element (B, N): ``theta0' + sum_{j<e} l_j v_j``."""
-    lv = lengths * v
-    c0 = lv.cumsum(axis=1)
-    c0 -= lv
+    c0 = (const.lengths * v) @ const.before
     c0 += w0[:, None]
     return c0
 
@@ -152,8 +151,8 @@ def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
     - ``i = j``: ``Re(h_j gamma_j) + l_j z_j + l_j^3 Im(Bm3_j)``,
     - ``i < j``: ``l_i u_j - Re(conj(d_i) V_j)``,
 
-    where ``h = -i l S_rho - S_l conj(d)`` and ``o = l^3 own`` (shape only),
-    ``z = l S_x - Re(conj(d) S_y)``, ``w = l^3 Re(own P - i A3)``,
+    where ``h = -i l S_rho - S_l conj(d)`` and ``o = own`` (shape only),
+    ``z = l S_x - Re(conj(d) S_y)``, ``w = Re(own P) + l^3 Im(A3)``,
     ``u = l S_x + Im(gamma S_rho) + l Im(g_eps Bm1 + l Bm2)``,
     ``V = l S_y + S_l gamma + l eps Bm1``, with ``x = l Im(rho_mean_conj P +
     g_eps A1 + l A2)``, ``y = l (P + eps A1)`` and ``S_`` their sums over the
@@ -168,7 +167,7 @@ def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
     table, eps, g_eps, own, d_conj = swept.table, swept.eps, swept.g_eps, swept.own, swept.d_conj
     s_rho, h, h_o = geo.rate_derivative_terms
     lengths, lengths_c = const.lengths, const.complex_lengths
-    c0 = _start_rates(lengths, v, w0)
+    c0 = _start_rates(const, v, w0)
     a0 = 2.0 * c0 * lengths
     a1 = 2.0 * v * const.l2
     beyond = table[0] * a0 + table[1] * a1
@@ -179,7 +178,7 @@ def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
     gamma = eps * own_k[0] - lengths_c * inclusive
     x = lengths * (swept.rho_mean_conj * prefix + g_eps * beyond[1] + lengths_c * beyond[2]).imag
     y = lengths_c * (prefix + eps * beyond[1])
-    w = const.l3 * (own * prefix - 1j * beyond[3]).real
+    w = (own * prefix).real + const.l3 * beyond[3].imag
     s_x = x @ const.beyond_real
     s_y = y @ const.beyond_complex
     z = lengths * s_x - (d_conj * s_y).real
@@ -209,35 +208,35 @@ def _centripetal(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
 
 
 def _swept_field(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.ndarray):
-    """The centripetal field evaluated directly: its generalized force (per unit rhoS) and its integrals.
+    """The centripetal field evaluated directly: its generalized force (per unit rhoS) and per-element integrals.
 
     ``S = k0 I0 + k1 I1 + k2 I2`` on each element (see :func:`_centripetal`);
-    ``sigma_e = sum_{e' < e} eps S(1)`` at the element's start.
+    ``sigma_e = sum_{e' < e} eps S(1)`` at the element's start. The table
+    (:attr:`~game.solver.geometry.Geometry.field_table`) carries the
+    coefficients' length factors and the outputs' factors, so the rates
+    enter as the three products ``c0^2, c0 v, v^2``.
 
     Returns
     -------
     force : (B, N) ``int J^T sigma ds``
-    sum_sigma : (B,) complex ``int sigma ds``
-    moment_sigma : (B,) ``int rho x sigma ds``
+    sigma_e : (B, N) complex ``int_e sigma du``
+    rho_x_sigma_e : (B, N) ``int_e rho x sigma du``
     """
     swept = geo.swept
-    lengths, lengths_c = const.lengths, const.complex_lengths
-    c0 = _start_rates(lengths, v, w0)
-    table = swept.table
-    k0, k1, k2 = c0 * c0 * lengths, 2.0 * c0 * v * const.l2, v * v * const.l3
-    end_s, mean_s, with_0, with_1 = table[0] * k0 + table[1] * k1 + table[2] * k2
-    increment = swept.eps * end_s
-    sigma_start = increment.cumsum(axis=1)
-    sigma_start -= increment
-    sigma_e = lengths_c * (sigma_start + swept.eps * mean_s)
-    rho_x_sigma_e = lengths * (swept.rho_mean_conj * sigma_start + swept.g_eps * mean_s + lengths_c * with_0).imag
-    own_sigma_e = const.l3 * (swept.own * sigma_start - 1j * with_1).real
+    lengths = const.lengths
+    c0 = _start_rates(const, v, w0)
+    products = np.stack((c0 * c0, c0 * v, v * v))
+    # eps S(1), eps int S, l int conj(I0) S, -i l^3 int conj(I1) S
+    increment, mean, with_0, with_1 = (geo.field_table * products[:, None]).sum(axis=0)
+    sigma_start = increment @ const.before_complex
+    sigma_e = const.complex_lengths * (sigma_start + mean)
+    rho_x_sigma_e = lengths * (swept.rho_mean_conj * sigma_start + geo.inertia.gate_conj * mean + with_0).imag
     force = (
         lengths * (rho_x_sigma_e @ const.beyond_real)
         - (swept.d_conj * (sigma_e @ const.beyond_complex)).real
-        + own_sigma_e
+        + (swept.own * sigma_start + with_1).real
     )
-    return force, sigma_e.sum(axis=1), rho_x_sigma_e.sum(axis=1)
+    return force, sigma_e, rho_x_sigma_e
 
 
 def assemble(
@@ -267,25 +266,34 @@ def assemble(
     q, v = state.curvatures, state.rates
     const = model.constants
     geo = geometry(model, q, clamp.angle)
-    rho_s = model.rho_s
-    g_eff = const.gravity - _as_complex(clamp.acceleration)
-    loads = model.tip_load if tip_force is None else model.tip_load + tip_force
-    loads_conj = np.conj(_as_complex(loads))
-    w0, a0 = clamp.angular_velocity, clamp.angular_acceleration
-    weight = rho_s * np.conj(g_eff)  # rhoS conj(g - r0'')
+    if tip_force is None:
+        loads_conj = const.tip_load_column
+    else:
+        loads_conj = np.conj(_as_complex(model.tip_load + tip_force))[:, None]
+    still = clamp.all_still
+    w0 = clamp.angular_velocity
+    if still:
+        weight = const.weight_column
+    else:
+        # rhoS conj(g - r0'')
+        weight = (model.rho_s * np.conj(const.gravity - _as_complex(clamp.acceleration)))[:, None]
 
-    force = (geo.tip_jacobian * loads_conj[:, None] - geo.mean_jacobian * weight[:, None]).real
-    if a0.any():
-        force -= (rho_s * a0)[:, None] * geo.swing
-    force -= const.ei_l * (q - model.natural_curvatures + const.damping_column * v)
+    force = (geo.tip_jacobian * loads_conj - geo.mean_jacobian * weight).real
+    if not still and clamp.angular_acceleration.any():
+        force -= (model.rho_s * clamp.angular_acceleration)[:, None] * geo.swing
+    bend = q - model.natural_curvatures
+    if const.damped:
+        bend += const.damping_column * v
+    force -= const.ei_l * bend
 
     matrix_g = None
-    if (v.any() or w0.any()) and gyroscopic:
-        centripetal, derivative = _centripetal(geo, const, v, w0)
+    if v.any() or (not still and w0.any()):
+        if gyroscopic:
+            centripetal, derivative = _centripetal(geo, const, v, w0)
+            matrix_g = const.rho_s_matrix * derivative
+        else:
+            centripetal = _swept_field(geo, const, v, w0)[0]
         force += const.rho_s_column * centripetal
-        matrix_g = const.rho_s_matrix * derivative
-    elif v.any() or w0.any():
-        force += const.rho_s_column * _swept_field(geo, const, v, w0)[0]
 
     damping = const.friction
     if const.drag:
@@ -314,15 +322,12 @@ def _stiffness(geo: Geometry, const: ModelConstants, weight: np.ndarray, loads_c
     """``EI diag(l)`` plus the Hessian of the load potential (B, N, N) (:func:`game.solver.rod.load_hessian`).
 
     With the tangent moments ``tau_k`` and the load per unit length
-    ``weight = rhoS conj(g - r0'')`` plus the tip load, the load moments are
-    ``m_k = (weight reach + conj(F)) tau_k - weight tau_{k+1}``.
+    ``weight = rhoS conj(g - r0'')`` (B, 1) plus the tip load (B, 1), the load
+    moments are ``m_k = (weight reach + conj(F)) tau_k - weight tau_{k+1}``.
     """
     tau = geo.tau
-    moments = (weight[:, None] * const.reach + loads_conj[:, None]) * tau[:3] - weight[:, None] * tau[1:]
-    hessian = load_hessian(moments, const.lengths)
-    n_ropes, n = const.lengths.shape
-    hessian.reshape(n_ropes, n * n)[:, :: n + 1] += const.ei_l
-    return hessian
+    moments = (weight * const.reach + loads_conj) * tau[:3] - weight * tau[1:]
+    return load_hessian(moments, const.lengths, const.ei_l)
 
 
 def accelerations(
@@ -362,18 +367,20 @@ def kinetic_energy(model: RopeModel, state: RopeState, clamp: Clamp) -> np.ndarr
 
 def _potential(model: RopeModel, state: RopeState, clamp: Clamp, geo: Geometry) -> np.ndarray:
     const = model.constants
-    r0 = _as_complex(clamp.position)
+    r0 = clamp.complex_position
     bend = state.curvatures - model.natural_curvatures
-    elastic = 0.5 * model.ei * (model.lengths * bend * bend).sum(axis=1)
-    gravity = -model.rho_s * (np.conj(const.gravity) * (const.total_length * r0 + geo.sum_rho)).real
-    tip = -(const.tip_load_conj * (r0 + geo.tip)).real
-    return elastic + gravity + tip
+    bend *= bend
+    elastic = 0.5 * (const.ei_l * bend).sum(axis=1)
+    gravity = (const.weight_column[:, 0] * (const.total_length * r0 + geo.sum_rho)).real
+    if not const.loaded:
+        return elastic - gravity
+    return elastic - gravity - (const.tip_load_conj * (r0 + geo.tip)).real
 
 
 def _kinetic(model: RopeModel, state: RopeState, clamp: Clamp, geo: Geometry) -> np.ndarray:
     v = state.rates
     relative = 0.5 * ((geo.mass @ v[:, :, None])[:, :, 0] * v).sum(axis=1)
-    if clamp.still.all():
+    if clamp.all_still:
         # the clamp's terms are products with its zero velocities
         return relative
     r0_vel = _as_complex(clamp.velocity)

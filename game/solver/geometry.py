@@ -57,7 +57,11 @@ class Geometry:
     angle : (B,) theta0 (rad)
     columns : (12, B, N) complex element integrals (element_columns of ``q l``)
     eps : (B, N) complex direction at the start of each element
-    tau : (4, B, N) complex tangent moments ``int_e u^k t du``, k = 0..3 (``tau[0]`` the chord)
+    scaled : (6, B, N) complex ``eps`` times the first six columns, each scaled by
+        :attr:`~game.solver.rope_model.ModelConstants.column_scales`: the tangent
+        moments ``tau_k = int_e u^k t du`` (k = 0..3, ``tau_0`` the chord), then
+        ``int_e (rho - gate) du`` and the own Jacobian column's integral ``int_e o du``
+    tau : (4, B, N) complex, ``scaled[:4]``
     gate : (B, N) complex start of each element ``r_e - r0``
     tip : (B,) complex ``r(L) - r0``
     d : (B, N) complex, ``J_i = i l_i rho - d_i`` beyond element i
@@ -69,6 +73,7 @@ class Geometry:
     angle: np.ndarray
     columns: np.ndarray
     eps: np.ndarray
+    scaled: np.ndarray
     tau: np.ndarray
     gate: np.ndarray
     tip: np.ndarray
@@ -118,20 +123,29 @@ class Geometry:
     @cached_property
     def swept(self) -> "Swept":
         """What the centripetal terms need beyond the chain (:class:`Swept`), built on first use."""
-        const = self.model.constants
         columns = self.columns
+        inertia = self.inertia
         extended = np.concatenate((columns, np.conj(columns[8:9])))
-        eps = self.eps
-        rho_mean_conj = np.conj(self.gate + eps * const.complex_lengths * columns[4])
-        own = np.conj(1j * eps * columns[5])
         return Swept(
             table=extended[_SWEPT_COLUMNS],
-            eps=eps,
-            rho_mean_conj=rho_mean_conj,
-            g_eps=self.inertia.g_eps,
-            own=own,
-            d_conj=self.inertia.d_conj,
+            eps=self.eps,
+            rho_mean_conj=np.conj(inertia.sum_rho_elements * self.model.constants.inverse_lengths),
+            g_eps=inertia.gate_conj * self.eps,
+            own=np.conj(self.scaled[5]),
+            d_conj=inertia.d_conj,
         )
+
+    @cached_property
+    def field_table(self) -> np.ndarray:
+        """(3, 4, B, N) complex :attr:`Swept.table` with the factors the direct field evaluation applies folded in.
+
+        Row k is scaled by ``(l, 2 l^2, l^3)[k]`` (the coefficients ``k_k``
+        without their rates) and output c by ``(eps, eps, l, -i l^3)[c]``
+        (see :func:`game.solver.dynamics._swept_field`).
+        """
+        const = self.model.constants
+        outputs = np.stack((self.eps, self.eps, const.complex_lengths, const.minus_i_l3))
+        return frozen(self.swept.table * (const.coefficient_scales * outputs))
 
     @cached_property
     def rate_derivative_terms(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -144,7 +158,7 @@ class Geometry:
         swept = self.swept
         s_rho = (const.complex_lengths * swept.rho_mean_conj) @ const.beyond_complex
         h = -1j * const.complex_lengths * s_rho - const.complex_beyond_lengths * swept.d_conj
-        return s_rho, h, h + const.complex_l3 * swept.own
+        return s_rho, h, h + swept.own
 
 
 @dataclass(frozen=True, eq=False)
@@ -158,7 +172,7 @@ class Inertia:
     mean_jacobian : (B, N) complex ``Z = -int J ds``
     sum_rho_elements : (B, N) complex ``int_e rho du``
     sum_rho2_elements : (B, N) ``int_e |rho|^2 du``
-    g_eps : (B, N) complex ``conj(gate) eps``
+    gate_conj : (B, N) complex ``conj(gate)``
     d_conj : (B, N) complex ``conj(d)``
     """
 
@@ -167,7 +181,7 @@ class Inertia:
     mean_jacobian: np.ndarray
     sum_rho_elements: np.ndarray
     sum_rho2_elements: np.ndarray
-    g_eps: np.ndarray
+    gate_conj: np.ndarray
     d_conj: np.ndarray
 
 
@@ -182,7 +196,7 @@ class Swept:
     eps : (B, N) direction at the start of each element
     rho_mean_conj : (B, N) conjugate mean of ``rho`` over each element
     g_eps : (B, N) ``conj(gate) eps``
-    own : (B, N) ``conj(i eps J1)``
+    own : (B, N) ``conj(int_e o du) = conj(i eps l^3 J1)``
     d_conj : (B, N) ``conj(d)``
     """
 
@@ -220,78 +234,62 @@ def geometry(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray) -> Geo
 def _build(model: RopeModel, q: np.ndarray, angle: np.ndarray) -> Geometry:
     const = model.constants
     turn = q * const.lengths
-    columns = element_columns(turn)
-    start = turn.cumsum(axis=1)
-    start -= turn
+    columns = frozen(element_columns(turn))
+    start = turn @ const.before
     start += angle[:, None]
-    eps = np.exp(1j * start)
-    tau = (eps * const.length_powers) * columns[:4]
-    chord = tau[0]
-    gate_next = chord.cumsum(axis=1)  # r_{e+1} - r0
-    gate = gate_next - chord
+    eps = frozen(np.exp(start * 1j))
+    scaled = frozen(eps * (const.column_scales * columns[:6]))
+    chord = scaled[0]
+    gate_next = frozen(chord @ const.up_to)  # r_{e+1} - r0
+    gate = frozen(gate_next - chord)
+    d = frozen(const.i_lengths * gate_next - 1j * scaled[1])
     tip = gate_next[:, -1]
-    d = const.i_lengths * gate_next - 1j * tau[1]
-    tip_jac = const.i_lengths * tip[:, None] - d
-    for array in (tip_jac, tip, tau, columns, eps, gate, d):
-        array.setflags(write=False)
     return Geometry(
         model=model,
         curvatures=q,
         angle=angle,
         columns=columns,
         eps=eps,
-        tau=tau,
+        scaled=scaled,
+        tau=scaled[:4],
         gate=gate,
         tip=tip,
         d=d,
-        tip_jacobian=tip_jac,
+        tip_jacobian=frozen(const.i_lengths * tip[:, None] - d),
     )
 
 
 def _inertia(geo: Geometry) -> Inertia:
     const = geo.model.constants
     lengths, lengths_c = const.lengths, const.complex_lengths
-    columns, eps, gate, d = geo.columns, geo.eps, geo.gate, geo.d
-    # integrals over each element of rho = gate + eps l I0(x) and of the own
-    # Jacobian column o = i eps l^2 I1(x) (du = l dx)
+    columns, scaled, gate, d = geo.columns, geo.scaled, geo.gate, geo.d
+    # rho = gate + eps l I0(x) on each element, the own Jacobian column
+    # o = i eps l^2 I1(x) (du = l dx); scaled[4] = int (rho - gate) du, scaled[5] = int o du
     gate_conj = np.conj(gate)
-    g_eps = gate_conj * eps
-    eps_l2 = eps * const.complex_l2
-    sum_rho_e = lengths_c * gate + eps_l2 * columns[4]
-    sum_rho2_e = (
-        lengths_c * (gate * gate_conj) + const.two_l2 * (g_eps * columns[4]) + const.complex_l3 * columns[7]
-    ).real
-    own_e = const.i_l3 * eps * columns[5]
-    cross_e = (const.complex_l3 * (g_eps * columns[5] + lengths_c * columns[8])).real
-    alpha = sum_rho2_e @ const.beyond_real
-    beta = 1j * (sum_rho_e @ const.beyond_complex)
+    sum_rho_e = lengths_c * gate + scaled[4]
+    sum_rho2_e = (gate_conj * (sum_rho_e + scaled[4])).real + const.l3 * columns[7].real
+    own_e = scaled[5]
+    cross_e = (gate_conj * own_e).imag + const.l4 * columns[8].real
+    beta = sum_rho_e @ const.i_beyond  # i sum_{e > i} int_e rho du
     d_conj = np.conj(d)
-    red = (d_conj * beta).real
-    swing = lengths * alpha - red + cross_e
+    swing = lengths * (sum_rho2_e @ const.beyond_real) - (d_conj * beta).real + cross_e
     mean_jac = const.complex_beyond_lengths * d - lengths_c * beta - own_e
 
     # M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j)) above the diagonal, mirrored below;
     # on the diagonal the own element's terms differ from that product by
     # l^5 Re L_11 - l cross + Re(conj(d) o)
     n_ropes, n = lengths.shape
-    left = np.empty((n_ropes, n, 2), dtype=complex)
-    left[:, :, 0] = lengths_c
-    left[:, :, 1] = d_conj
-    right = np.empty((n_ropes, 2, n), dtype=complex)
-    right[:, 0] = swing
-    right[:, 1] = mean_jac
-    full = (left @ right).real
+    full = const.lengths_column * swing[:, None, :]
+    full += (d_conj[:, :, None] * mean_jac[:, None, :]).real
     mass = np.where(const.upper, full, full.transpose(0, 2, 1))
     mass.reshape(n_ropes, n * n)[:, :: n + 1] += const.l5 * columns[10].real - lengths * cross_e + (d_conj * own_e).real
     mass *= const.rho_s_matrix
-    for array in (mass, swing, mean_jac, sum_rho_e, sum_rho2_e, g_eps, d_conj):
-        array.setflags(write=False)
     return Inertia(
-        mass=mass,
-        swing=swing,
-        mean_jacobian=mean_jac,
-        sum_rho_elements=sum_rho_e,
-        sum_rho2_elements=sum_rho2_e,
-        g_eps=g_eps,
-        d_conj=d_conj,
+        mass=frozen(mass),
+        swing=frozen(swing),
+        mean_jacobian=frozen(mean_jac),
+        sum_rho_elements=frozen(sum_rho_e),
+        sum_rho2_elements=frozen(sum_rho2_e),
+        gate_conj=frozen(gate_conj),
+        d_conj=frozen(d_conj),
     )

@@ -132,8 +132,8 @@ def load_moments(
 
 
 def _beyond(m0: np.ndarray) -> np.ndarray:
-    """``sum_{e > i} m0_e`` for every i, shape of ``m0``."""
-    return m0.sum(axis=-1, keepdims=True) - np.cumsum(m0, axis=-1)
+    """``sum_{e > i} m0_e`` for every i, shape of ``m0`` (complex)."""
+    return m0 @ _beyond_matrix(m0.shape[-1])
 
 
 @lru_cache(maxsize=64)
@@ -144,7 +144,17 @@ def _upper(n: int) -> np.ndarray:
     return upper
 
 
-def load_terms(moments: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+@lru_cache(maxsize=64)
+def _beyond_matrix(n: int) -> np.ndarray:
+    """(n, n) complex, read-only: ``x @ it`` is ``sum_{e > i} x_e`` (one matmul instead of two sums)."""
+    beyond = _upper(n).T + 0j
+    beyond.setflags(write=False)
+    return beyond
+
+
+def load_terms(
+    moments: np.ndarray, lengths: np.ndarray, diagonal: np.ndarray | float = 0.0
+) -> tuple[np.ndarray, np.ndarray]:
     """The load's gradient and Hessian from :func:`load_moments`.
 
     With ``a_i = l_i`` beyond element i, ``u`` inside it and 0 before, and
@@ -159,6 +169,7 @@ def load_terms(moments: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np
     ----------
     moments : complex (3, ..., N)
     lengths : (..., N)
+    diagonal : (..., N) or float, added to the Hessian's diagonal (the elastic ``EI l``, say)
 
     Returns
     -------
@@ -173,8 +184,10 @@ def load_terms(moments: np.ndarray, lengths: np.ndarray) -> tuple[np.ndarray, np
     # l_min(i,j) Re(reach_max(i,j)): the outer product above the diagonal, its transpose below
     full = lengths[..., :, None] * reach.real[..., None, :]
     hessian = np.where(_upper(n), full, np.swapaxes(full, -1, -2))
-    diagonal = hessian.reshape(hessian.shape[:-2] + (n * n,))[..., :: n + 1]
-    diagonal[...] = lengths * lengths * beyond.real + m2.real
+    on_diagonal = lengths * lengths * beyond.real
+    on_diagonal += m2.real
+    on_diagonal += diagonal
+    hessian.reshape(hessian.shape[:-2] + (n * n,))[..., :: n + 1] = on_diagonal
     return reach.imag, hessian
 
 
@@ -184,9 +197,9 @@ def load_gradient(moments: np.ndarray, lengths: np.ndarray) -> np.ndarray:
     return np.imag(np.asarray(lengths, dtype=float) * _beyond(m0) + m1)
 
 
-def load_hessian(moments: np.ndarray, lengths: np.ndarray) -> np.ndarray:
-    """The load's Hessian ``int a_i a_j f . t ds``, shape (..., N, N); see :func:`load_terms`."""
-    return load_terms(moments, lengths)[1]
+def load_hessian(moments: np.ndarray, lengths: np.ndarray, diagonal: np.ndarray | float = 0.0) -> np.ndarray:
+    """The load's Hessian ``int a_i a_j f . t ds`` (plus ``diagonal``), shape (..., N, N); see :func:`load_terms`."""
+    return load_terms(moments, lengths, diagonal)[1]
 
 
 def swept_integral(theta0: np.ndarray, curvatures: np.ndarray, lengths: np.ndarray) -> np.ndarray:

@@ -138,54 +138,72 @@ class ModelConstants:
 
     Attributes
     ----------
-    lengths, l2, l3, l5 : (B, N) powers of the element lengths
-    complex_lengths, complex_l2, complex_l3, two_l2 : (B, N) complex ``l``, ``l^2``, ``l^3``, ``2 l^2``
-    i_lengths, i_l3 : (B, N) complex ``i l``, ``i l^3``
-    length_powers : (4, B, N) complex ``l^(k+1)``, k = 0..3
+    lengths, l2, l3, l4, l5 : (B, N) powers of the element lengths
+    inverse_lengths : (B, N) ``1 / l``
+    lengths_column : (B, N, 1) ``l``
+    complex_lengths, complex_l3 : (B, N) complex ``l``, ``l^3``
+    i_lengths, minus_i_l3 : (B, N) complex ``i l``, ``-i l^3``
+    column_scales : (6, B, N) complex ``l, l^2, l^3, l^4, l^2, i l^3``: the factors of
+        the first six element columns in :attr:`game.solver.geometry.Geometry.scaled`
+    coefficient_scales : (3, 1, B, N) ``l, 2 l^2, l^3``: the centripetal coefficients per rate product
     complex_beyond_lengths : (B, N) complex ``sum_{e > i} l_e``
     reach : (B, N) complex ``sum_{e >= i} l_e``
     beyond_real, beyond_complex : (N, N) ``x @ beyond`` is ``sum_{e > i} x_e`` (row e, column i)
+    i_beyond : (N, N) complex ``i beyond``
+    before, before_complex : (N, N) ``x @ before`` is ``sum_{e < i} x_e``
+    up_to : (N, N) complex, ``x @ up_to`` is ``sum_{e <= i} x_e``
     ei_l : (B, N) ``EI l``
     damping_column : (B, 1) gamma
     friction : (B, N, N) ``gamma EI diag(l)``
+    damped : bool, any rope has internal friction or air drag
     drag : bool, any rope has air drag
     drag_ratio : (B, 1, 1) ``nu / rhoS``
     rho_s_column : (B, 1) rhoS; ``rho_s_matrix`` (B, 1, 1)
     gravity : (B,) complex gravity
+    weight_column : (B, 1) complex ``rhoS conj(g)``, the load per unit length of a still clamp
     upper : (N, N) bool, strictly upper triangle
-    beyond_j : (B, N, N) ``l_j`` where ``e > j`` (row j, column e), else 0
     total_length : (B,) L
-    tip_load_conj : (B,) complex conjugate of the constant tip load
+    tip_load_conj : (B,) complex conjugate of the constant tip load; ``tip_load_column`` (B, 1)
+    loaded : bool, any rope has a constant tip load
     all_ropes : (B,) bool, all True
     """
 
     lengths: np.ndarray
     l2: np.ndarray
     l3: np.ndarray
+    l4: np.ndarray
     l5: np.ndarray
+    inverse_lengths: np.ndarray
+    lengths_column: np.ndarray
     complex_lengths: np.ndarray
-    complex_l2: np.ndarray
     complex_l3: np.ndarray
-    two_l2: np.ndarray
     i_lengths: np.ndarray
-    i_l3: np.ndarray
-    length_powers: np.ndarray
+    minus_i_l3: np.ndarray
+    column_scales: np.ndarray
+    coefficient_scales: np.ndarray
     complex_beyond_lengths: np.ndarray
     reach: np.ndarray
     beyond_real: np.ndarray
     beyond_complex: np.ndarray
+    i_beyond: np.ndarray
+    before: np.ndarray
+    before_complex: np.ndarray
+    up_to: np.ndarray
     ei_l: np.ndarray
     damping_column: np.ndarray
     friction: np.ndarray
+    damped: bool
     drag: bool
     drag_ratio: np.ndarray
     rho_s_column: np.ndarray
     rho_s_matrix: np.ndarray
     gravity: np.ndarray
+    weight_column: np.ndarray
     upper: np.ndarray
-    beyond_j: np.ndarray
     total_length: np.ndarray
     tip_load_conj: np.ndarray
+    tip_load_column: np.ndarray
+    loaded: bool
     all_ropes: np.ndarray
 
     @classmethod
@@ -203,34 +221,45 @@ class ModelConstants:
         friction[:, index, index] = model.damping[:, None] * ei_l
         upper = np.triu(np.ones((n, n), dtype=bool), k=1)
         beyond = upper.T.astype(float)
+        gravity = model.gravity[:, 0] + 1j * model.gravity[:, 1]
+        tip_load_conj = model.tip_load[:, 0] - 1j * model.tip_load[:, 1]
         return cls(
             lengths=frozen(lengths),
             l2=frozen(l2),
             l3=frozen(l3),
+            l4=frozen(l2 * l2),
             l5=frozen(l3 * l2),
+            inverse_lengths=frozen(1.0 / lengths),
+            lengths_column=frozen(lengths[:, :, None].copy()),
             complex_lengths=frozen(lengths + 0j),
-            complex_l2=frozen(l2 + 0j),
             complex_l3=frozen(l3 + 0j),
-            two_l2=frozen(2.0 * l2 + 0j),
             i_lengths=frozen(1j * lengths),
-            i_l3=frozen(1j * l3),
-            length_powers=frozen(lengths[None] ** np.arange(1, 5)[:, None, None] + 0j),
+            minus_i_l3=frozen(-1j * l3),
+            column_scales=frozen(np.stack((lengths, l2, l3, l2 * l2, l2, 1j * l3)) + 0j),
+            coefficient_scales=frozen(np.stack((lengths, 2.0 * l2, l3))[:, None]),
             complex_beyond_lengths=frozen(beyond_lengths + 0j),
             reach=frozen(beyond_lengths + lengths + 0j),
             beyond_real=frozen(beyond),
             beyond_complex=frozen(beyond + 0j),
+            i_beyond=frozen(1j * beyond),
+            before=frozen(upper.astype(float)),
+            before_complex=frozen(upper + 0j),
+            up_to=frozen(np.triu(np.ones((n, n))) + 0j),
             ei_l=frozen(ei_l),
             damping_column=frozen(model.damping[:, None].copy()),
             friction=frozen(friction),
+            damped=bool(np.any(model.damping) or np.any(model.drag)),
             drag=bool(np.any(model.drag)),
             drag_ratio=frozen((model.drag / model.rho_s)[:, None, None]),
             rho_s_column=frozen(model.rho_s[:, None].copy()),
             rho_s_matrix=frozen(model.rho_s[:, None, None].copy()),
-            gravity=frozen(model.gravity[:, 0] + 1j * model.gravity[:, 1]),
+            gravity=frozen(gravity),
+            weight_column=frozen((model.rho_s * np.conj(gravity))[:, None]),
             upper=frozen(upper),
-            beyond_j=frozen(np.where(upper[None], lengths[:, :, None], 0.0)),
             total_length=frozen(lengths.sum(axis=1)),
-            tip_load_conj=frozen(model.tip_load[:, 0] - 1j * model.tip_load[:, 1]),
+            tip_load_conj=frozen(tip_load_conj),
+            tip_load_column=frozen(tip_load_conj[:, None].copy()),
+            loaded=bool(np.any(model.tip_load)),
             all_ropes=frozen(np.ones(model.n_ropes, dtype=bool)),
         )
 
@@ -311,7 +340,7 @@ class Clamp:
 
     def advanced(self, dt: float) -> "Clamp":
         """The clamps ``dt`` seconds later, at constant acceleration."""
-        if self.still.all():
+        if self.all_still:
             return self
         return Clamp._trusted(
             self.position + dt * self.velocity + 0.5 * dt * dt * self.acceleration,
@@ -335,6 +364,16 @@ class Clamp:
             | (self.angular_acceleration != 0.0)
         )
         return frozen(~moving)
+
+    @cached_property
+    def all_still(self) -> bool:
+        """Every clamp of the batch is still (:attr:`still`)."""
+        return bool(self.still.all())
+
+    @cached_property
+    def complex_position(self) -> np.ndarray:
+        """(B,) complex r0, read-only."""
+        return frozen(self.position[:, 0] + 1j * self.position[:, 1])
 
     def take(self, index: np.ndarray) -> "Clamp":
         """The clamps at ``index``."""
