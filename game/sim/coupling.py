@@ -138,12 +138,27 @@ def body_inverse_mass(body: pymunk.Body, point: np.ndarray) -> np.ndarray:
     """The body's 2x2 inverse effective mass at world ``point`` (zero for static and kinematic bodies)."""
     if body.body_type != pymunk.Body.DYNAMIC:
         return np.zeros((2, 2))
-    centre = _vec(body.local_to_world(body.center_of_gravity))
-    rx, ry = point - centre
-    inverse = np.eye(2) / body.mass
-    if math.isfinite(body.moment):
-        inverse += np.array([[ry * ry, -rx * ry], [-rx * ry, rx * rx]]) / body.moment
-    return inverse
+    centre = body.local_to_world(body.center_of_gravity)
+    rx, ry = float(point[0]) - centre.x, float(point[1]) - centre.y
+    linear = 1.0 / body.mass
+    if not math.isfinite(body.moment):
+        return np.array(((linear, 0.0), (0.0, linear)))
+    turning = 1.0 / body.moment
+    return np.array(((linear + ry * ry * turning, -rx * ry * turning), (-rx * ry * turning, linear + rx * rx * turning)))
+
+
+def solve_2x2(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:
+    """``x`` (2,) with ``matrix x = vector`` by Cramer's rule (the tip's symmetric positive definite 2x2 systems).
+
+    ``numpy.linalg.solve`` would wrap a 2x2 system in several microseconds of
+    checks; this is a handful of float operations. A singular matrix gives
+    NaN, which the rope's health check then catches.
+    """
+    (a, b), (c, d) = matrix.tolist()
+    x, y = float(vector[0]), float(vector[1])
+    determinant = a * d - b * c
+    inverse = 1.0 / determinant if determinant != 0.0 else math.nan
+    return np.array(((d * x - b * y) * inverse, (a * y - c * x) * inverse))
 
 
 class TipLink:
@@ -180,7 +195,7 @@ class TipLink:
         hand = self.hand()
         effective = self.rope.tip_inverse_mass() + body_inverse_mass(body, hand)
         relative = self.rope.tip_velocity() - _vec(body.velocity_at_world_point(tuple(hand)))
-        impulse = -np.linalg.solve(effective, relative)
+        impulse = -solve_2x2(effective, relative)
         self.rope.apply_tip_impulse(impulse)
         if body.body_type == pymunk.Body.DYNAMIC:
             body.apply_impulse_at_world_point((-impulse[0], -impulse[1]), tuple(hand))
@@ -195,7 +210,7 @@ class TipLink:
         error = error * (1.0 - POSITION_SLOP / distance)
         # The position-level impulse moves both points as an impulse would
         # move them over one unit of time, without touching velocities.
-        shift = -np.linalg.solve(effective, POSITION_CORRECTION * error)
+        shift = -solve_2x2(effective, POSITION_CORRECTION * error)
         self.rope.shift_tip(shift)
         body = self.body
         if body.body_type == pymunk.Body.DYNAMIC:

@@ -37,6 +37,7 @@ from game.solver.dynamics import (
     tip_motion,
 )
 from game.solver import small_linalg
+from game.solver.rope_model import frozen
 from game.solver.integrators import LinearlyImplicitEuler
 
 from .coupling import AnchorPoint, ClampMotion
@@ -55,15 +56,22 @@ MAX_SPLITS = 2
 
 
 def _clamps(motions: Sequence[ClampMotion]) -> Clamp:
-    """The solver's clamp of several ropes, shape (B,)."""
-    return Clamp(
-        np.array([m.position for m in motions]),
-        np.array([m.angle for m in motions]),
-        np.array([m.velocity for m in motions]),
-        np.array([m.angular_velocity for m in motions]),
-        np.array([m.acceleration for m in motions]),
-        np.array([m.angular_acceleration for m in motions]),
+    """The solver's clamp of several ropes, shape (B,).
+
+    Every substep builds one: the values go into one array checked at once
+    (a non-finite one gets the validating constructor and its error).
+    """
+    values = np.array(
+        [
+            (*m.position, m.angle, *m.velocity, m.angular_velocity, *m.acceleration, m.angular_acceleration)
+            for m in motions
+        ],
+        dtype=float,
     )
+    columns = [values[:, 0:2], values[:, 2], values[:, 3:5], values[:, 5], values[:, 6:8], values[:, 8]]
+    if not np.isfinite(values).all():
+        return Clamp(*columns)
+    return Clamp._trusted(*(frozen(column.copy()) for column in columns))
 
 
 class Rope:
@@ -220,10 +228,12 @@ def _implicit_mobility(result, h: float, rows: list[int]) -> dict[int, tuple[np.
     parts = result.assembled[2]
     if parts.stiffness is None:
         return {}
-    index = np.array(rows)
+    index = slice(None) if len(rows) == parts.mass.shape[0] else np.array(rows)
     # without the step's gyroscopic part: W = J A^-1 J^T must stay symmetric
     # positive definite for the tip constraint's impulses
-    matrix = parts.mass[index] + h * parts.damping[index] + (h * h) * parts.stiffness[index]
+    matrix = parts.mass[index] + (h * h) * parts.stiffness[index]
+    if parts.geometry.model.constants.damped:
+        matrix += h * parts.damping[index]
     jacobian = parts.tip_jacobian[index]
     with np.errstate(invalid="ignore"):
         mobility = small_linalg.solve_columns(matrix, np.swapaxes(jacobian, 1, 2))
@@ -297,8 +307,8 @@ def _group_model(ropes: list[Rope]) -> RopeModel:
 def _same_still_clamp(start: Clamp, end: Clamp) -> bool:
     """Both clamps still and at the same place and angle (then one of them serves the whole step)."""
     return bool(
-        start.still.all()
-        and end.still.all()
+        start.all_still
+        and end.all_still
         and np.array_equal(start.position, end.position)
         and np.array_equal(start.angle, end.angle)
     )

@@ -225,7 +225,7 @@ def _swept_field(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
     swept = geo.swept
     lengths = const.lengths
     c0 = _start_rates(const, v, w0)
-    products = np.stack((c0 * c0, c0 * v, v * v))
+    products = np.array((c0 * c0, c0 * v, v * v))
     # eps S(1), eps int S, l int conj(I0) S, -i l^3 int conj(I1) S
     increment, mean, with_0, with_1 = (geo.field_table * products[:, None]).sum(axis=0)
     sigma_start = increment @ const.before_complex
@@ -431,10 +431,11 @@ class TipMotion:
     jacobian: np.ndarray
 
 
-def _tip_motion(state: RopeState, clamp: Clamp, jacobian: np.ndarray, offset: np.ndarray) -> TipMotion:
-    rel = np.einsum("bkn,bn->bk", jacobian, state.rates)
-    velocity = _pairs(_as_complex(clamp.velocity) + clamp.angular_velocity * 1j * _as_complex(offset)) + rel
-    return TipMotion(clamp.position + offset, velocity, jacobian)
+def _tip_motion(state: RopeState, clamp: Clamp, geo: Geometry) -> TipMotion:
+    velocity = (geo.tip_jacobian * state.rates).sum(axis=1)
+    if not clamp.all_still:
+        velocity += _as_complex(clamp.velocity) + (clamp.angular_velocity * 1j) * geo.tip
+    return TipMotion(clamp.position + geo.tip_pairs, _pairs(velocity), geo.tip_jacobian_pairs)
 
 
 def tip_motion(model: RopeModel, state: RopeState, clamp: Clamp) -> TipMotion:
@@ -444,8 +445,7 @@ def tip_motion(model: RopeModel, state: RopeState, clamp: Clamp) -> TipMotion:
     :func:`~game.solver.geometry.geometry` (remembered: after a step that
     checked its energy at the new shape, nothing is built again).
     """
-    geo = geometry(model, state.curvatures, clamp.angle)
-    return _tip_motion(state, clamp, geo.tip_jacobian_pairs, geo.tip_pairs)
+    return _tip_motion(state, clamp, geometry(model, state.curvatures, clamp.angle))
 
 
 def tip_coupling(model: RopeModel, state: RopeState, clamp: Clamp) -> TipCoupling:
@@ -454,7 +454,7 @@ def tip_coupling(model: RopeModel, state: RopeState, clamp: Clamp) -> TipCouplin
     jac = geo.tip_jacobian_pairs
     with np.errstate(invalid="ignore"):
         mobility = small_linalg.solve_columns(geo.mass, np.swapaxes(jac, 1, 2))
-    motion = _tip_motion(state, clamp, jac, geo.tip_pairs)
+    motion = _tip_motion(state, clamp, geo)
     return TipCoupling(
         position=motion.position,
         velocity=motion.velocity,
@@ -466,7 +466,7 @@ def tip_coupling(model: RopeModel, state: RopeState, clamp: Clamp) -> TipCouplin
 def apply_tip_impulse(state: RopeState, coupling: TipCoupling, impulse: np.ndarray) -> RopeState:
     """The state after an impulse (B, 2) (force x s) at the tips: ``q' += M^-1 J(L)^T P``."""
     impulse = np.asarray(impulse, dtype=float).reshape(-1, 2)
-    return RopeState(state.curvatures, state.rates + np.einsum("bnk,bk->bn", coupling.mobility, impulse))
+    return RopeState(state.curvatures, state.rates + (coupling.mobility @ impulse[:, :, None])[:, :, 0])
 
 
 # --------------------------------------------------------- clamp reaction

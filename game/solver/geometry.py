@@ -113,12 +113,12 @@ class Geometry:
     @cached_property
     def tip_jacobian_pairs(self) -> np.ndarray:
         """(B, 2, N) ``J(L)`` as x and y rows."""
-        return frozen(np.stack((self.tip_jacobian.real, self.tip_jacobian.imag), axis=1))
+        return frozen(np.array((self.tip_jacobian.real, self.tip_jacobian.imag)).transpose(1, 0, 2))
 
     @cached_property
     def tip_pairs(self) -> np.ndarray:
         """(B, 2) ``r(L) - r0``."""
-        return frozen(np.stack((self.tip.real, self.tip.imag), axis=1))
+        return frozen(np.array((self.tip.real, self.tip.imag)).T)
 
     @cached_property
     def swept(self) -> "Swept":
@@ -144,7 +144,7 @@ class Geometry:
         (see :func:`game.solver.dynamics._swept_field`).
         """
         const = self.model.constants
-        outputs = np.stack((self.eps, self.eps, const.complex_lengths, const.minus_i_l3))
+        outputs = np.array((self.eps, self.eps, const.complex_lengths, const.minus_i_l3))
         return frozen(self.swept.table * (const.coefficient_scales * outputs))
 
     @cached_property
