@@ -2,12 +2,13 @@
 
 With ``I_k(x) = int_0^x xi^k exp(i Y xi) d xi`` (an arc of turn ``Y = kappa l``
 traversed up to the fraction x of its length), :func:`element_columns` gives,
-per element, the 12 complex numbers
+per element, the 13 complex numbers
 
 - ``I_k(1)``, ``k = 0..3`` (chord, moments),
 - ``J_k = int_0^1 I_k(x) dx``, ``k = 0..2``,
 - ``L_ab = int_0^1 conj(I_a(x)) I_b(x) dx`` for ``(a, b)`` in
-  (0,0), (0,1), (0,2), (1,1), (1,2).
+  (0,0), (0,1), (0,2), (1,1), (1,2),
+- and ``L_10 = conj(L_01)``, which the centripetal table reads beside the others.
 
 Up to :data:`SERIES_TURN_LIMIT` every column is a power series
 ``sum_p (i Y)^p r_p`` with real ``r_p`` bounded by ``2^p / p!``: one real
@@ -34,8 +35,9 @@ _TRUNCATION = 1e-18
 
 # (a, b) of the L_ab columns, in order
 PAIRS = ((0, 0), (0, 1), (0, 2), (1, 1), (1, 2))
-COLUMNS = 4 + 3 + len(PAIRS)
-"""Columns of :func:`element_columns`: ``I_0..I_3(1)``, ``J_0..J_2``, then the ``L_ab`` of :data:`PAIRS`."""
+COLUMNS = 4 + 3 + len(PAIRS) + 1
+"""Columns of :func:`element_columns`: ``I_0..I_3(1)``, ``J_0..J_2``, the ``L_ab`` of :data:`PAIRS`, then ``L_10``."""
+_L01, _L10 = 8, 12
 
 
 def _series_terms(turn: float) -> int:
@@ -78,20 +80,23 @@ def _series_table(terms: int) -> np.ndarray:
     table = np.zeros((COLUMNS, terms))
     for m in range(half):
         sign = (-1.0) ** m
-        table[:, m] = sign * np.array(_series_coefficients(2 * m))
-        table[:, half + m] = sign * np.array(_series_coefficients(2 * m + 1))
+        table[:_L10, m] = sign * np.array(_series_coefficients(2 * m))
+        table[:_L10, half + m] = sign * np.array(_series_coefficients(2 * m + 1))
+    # the conjugate: the same real parts, the imaginary parts negated
+    table[_L10, :half] = table[_L01, :half]
+    table[_L10, half:] = -table[_L01, half:]
     table.setflags(write=False)
     return table
 
 
 def _series(turn: np.ndarray, largest: float) -> np.ndarray:
-    """(12, R) complex columns of R turns (R,), all at most ``largest`` in size."""
+    """(13, R) complex columns of R turns (R,), all at most ``largest`` in size."""
     # terms for the largest turn rounded up to 1/64 rad: a few cached counts
     terms = _terms_for(math.ceil(largest * 64.0))
     half = terms // 2
     # powers (terms, R, 2): even powers in the real slots, odd ones in the
     # imaginary slots, so that one real matmul lands on the interleaved
-    # (real, imaginary) layout of a complex (12, R) array
+    # (real, imaginary) layout of a complex (13, R) array
     powers = np.zeros((terms, turn.shape[0], 2))
     even = powers[:half, :, 0]
     np.power(turn * turn, _EXPONENTS[:half, None], out=even)
@@ -111,11 +116,11 @@ def _binomials(size: int) -> np.ndarray:
 def _doubling_tables() -> tuple[np.ndarray, np.ndarray]:
     """The linear part of a doubling: (12, 13) complex ``same`` and ``turned`` (see :func:`_doubled`).
 
-    They act on the 12 columns of the half followed by ``conj(L_01)`` (that
-    is ``L_10``): ``same`` gives the terms without ``exp(i Y)``, ``turned``
-    those multiplied by it.
+    They act on the 13 columns of the half (the last is ``L_10``) and give
+    the first 12 of the whole: ``same`` the terms without ``exp(i Y)``,
+    ``turned`` those multiplied by it.
     """
-    same, turned = np.zeros((13, COLUMNS)), np.zeros((13, COLUMNS))
+    same, turned = np.zeros((COLUMNS, _L10)), np.zeros((COLUMNS, _L10))
     same[:4, :4] = np.eye(4)
     turned[:4, :4] = _binomials(4)
     same[4:7, 4:7] = np.eye(3)
@@ -145,7 +150,7 @@ _PRODUCT_SCALE = np.array([2.0 ** -(a + b + 3) for a, b in PAIRS])[:, None]
 
 
 def _doubled(half: np.ndarray, half_turn: np.ndarray) -> np.ndarray:
-    """The columns (12, R) of arcs of turn ``2 Y`` from those of turn ``Y`` (R,).
+    """The columns (13, R) of arcs of turn ``2 Y`` from those of turn ``Y`` (R,).
 
     On the first half of the arc (``x = y / 2``) ``I_k(x) = 2^-(k+1) I~_k(y)``;
     on the second (``x = (1 + y) / 2``) ``I_k(x) = 2^-(k+1) (A_k + E sum_j C(k, j) I~_j(y))``
@@ -154,9 +159,8 @@ def _doubled(half: np.ndarray, half_turn: np.ndarray) -> np.ndarray:
     ``E``: :func:`_doubling_tables`) plus, for ``L_ab``, the products
     ``conj(A_a) (A_b + E B_b) + A_b conj(E B_a)``, ``B_k = sum_j C(k, j) J~_j``.
     """
-    rows = np.concatenate((half, np.conj(half[8:9])))
-    turned = (_TURNED @ rows) * np.exp(1j * half_turn)
-    whole = _SAME @ rows
+    turned = (_TURNED @ half) * np.exp(1j * half_turn)
+    whole = _SAME @ half
     whole += turned
     ends = half[:4]
     left, right = ends[_LEFT], ends[_RIGHT]
@@ -164,7 +168,7 @@ def _doubled(half: np.ndarray, half_turn: np.ndarray) -> np.ndarray:
     shifted_left = turned[_MEANS_LEFT] * _LEFT_RESCALE
     shifted_right = turned[_MEANS_RIGHT] * _RIGHT_RESCALE
     whole[7:] += _PRODUCT_SCALE * (np.conj(left) * (right + shifted_right) + right * np.conj(shifted_left))
-    return whole
+    return np.concatenate((whole, np.conj(whole[_L01 : _L01 + 1])))
 
 
 # turned[:, 4 + k] carries 2^-(k+2); the products want B_k itself
@@ -173,7 +177,7 @@ _RIGHT_RESCALE = 2.0 ** (_RIGHT + 2.0)[:, None]
 
 
 def element_columns(turn: np.ndarray) -> np.ndarray:
-    """The 12 integrals of the module docstring for every element, columns first.
+    """The 13 integrals of the module docstring for every element, columns first.
 
     Parameters
     ----------
@@ -181,7 +185,7 @@ def element_columns(turn: np.ndarray) -> np.ndarray:
 
     Returns
     -------
-    complex ndarray, shape ``(12,) + turn.shape``, columns as in :data:`COLUMNS`
+    complex ndarray, shape ``(13,) + turn.shape``, columns as in :data:`COLUMNS`
     (each column contiguous).
 
     Notes

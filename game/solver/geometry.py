@@ -36,7 +36,7 @@ MEMORY = 16
 """Geometries :func:`geometry` keeps (most recently used first out last)."""
 
 # columns of the centripetal table: per k, I_k(1), J_k, int conj(I0) I_k dx and
-# int conj(I1) I_k dx; column 12 is conj(L_01) = int conj(I1) I0 dx
+# int conj(I1) I_k dx; column 12 is L_10 = int conj(I1) I0 dx
 _SWEPT_COLUMNS = np.array([[0, 4, 7, 12], [1, 5, 8, 10], [2, 6, 9, 11]])
 
 
@@ -55,7 +55,7 @@ class Geometry:
     model : RopeModel
     curvatures : (B, N) q (1/unit)
     angle : (B,) theta0 (rad)
-    columns : (12, B, N) complex element integrals (element_columns of ``q l``)
+    columns : (13, B, N) complex element integrals (element_columns of ``q l``)
     eps : (B, N) complex direction at the start of each element
     scaled : (6, B, N) complex ``eps`` times the first six columns, each scaled by
         :attr:`~game.solver.rope_model.ModelConstants.column_scales`: the tangent
@@ -123,11 +123,9 @@ class Geometry:
     @cached_property
     def swept(self) -> "Swept":
         """What the centripetal terms need beyond the chain (:class:`Swept`), built on first use."""
-        columns = self.columns
         inertia = self.inertia
-        extended = np.concatenate((columns, np.conj(columns[8:9])))
         return Swept(
-            table=extended[_SWEPT_COLUMNS],
+            table=self.columns[_SWEPT_COLUMNS],
             eps=self.eps,
             rho_mean_conj=np.conj(inertia.sum_rho_elements * self.model.constants.inverse_lengths),
             g_eps=inertia.gate_conj * self.eps,

@@ -129,7 +129,9 @@ rate derivative changes a step by less than it costs to build, and is left out."
 
 def _spinning(model: RopeModel, state: RopeState, clamp: Clamp, h: float) -> bool:
     """Whether any rope turns fast enough in one step for the gyroscopic matrix to matter."""
-    bound = np.abs(clamp.angular_velocity) + np.abs(state.rates * model.lengths).sum(axis=1)
+    bound = np.abs(state.rates * model.lengths).sum(axis=1)
+    if not clamp.all_still:
+        bound += np.abs(clamp.angular_velocity)
     return bool(h * bound.max() > SPIN_LIMIT)
 
 
@@ -177,7 +179,7 @@ class LinearlyImplicitEuler(Integrator):
 
     def _adaptive(self, model, state, h, clamp, tip_force, halvings):
         result = self._single(model, state, h, clamp, tip_force)
-        moved = h * np.max(np.abs(result.state.rates * model.lengths))
+        moved = h * np.abs(result.state.rates * model.lengths).max()
         if halvings == 0 or moved <= self.rotation_limit:
             return result
         first = self._adaptive(model, state, 0.5 * h, clamp, tip_force, halvings - 1)

@@ -84,7 +84,7 @@ def test_element_integrals_match_brute_force_quadrature(limit):
     means = [(partial[k] * w).sum(axis=-1) for k in range(3)]
     pairs = [(0, 0), (0, 1), (0, 2), (1, 1), (1, 2)]
     products = [(np.conj(partial[a]) * partial[b] * w).sum(axis=-1) for a, b in pairs]
-    want = np.stack(ends + means + products, axis=-1)
+    want = np.stack(ends + means + products + [np.conj(products[1])], axis=-1)
     assert np.abs(got - want).max() < 2e-14
 
 
