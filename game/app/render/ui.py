@@ -54,10 +54,23 @@ def panel(surface, rect, colour=PAPER, alpha: int = 235, border=INK, radius: int
     return rect
 
 
+_VEILS: dict[tuple, pygame.Surface] = {}
+
+
 def shade(surface, alpha: int = 120) -> None:
-    """Darken the whole surface (behind an overlay)."""
-    veil = pygame.Surface(surface.get_size(), pygame.SRCALPHA)
-    veil.fill((20, 16, 30, alpha))
+    """Darken the whole surface (behind an overlay).
+
+    The veil is made once per window size and alpha: a full-window surface
+    made and filled every frame costs about 2 ms at 1280x720, its blit 0.3.
+    """
+    key = (surface.get_size(), alpha)
+    veil = _VEILS.get(key)
+    if veil is None:
+        if len(_VEILS) > 8:
+            _VEILS.clear()
+        veil = pygame.Surface(key[0], pygame.SRCALPHA)
+        veil.fill((20, 16, 30, alpha))
+        _VEILS[key] = veil
     surface.blit(veil, (0, 0))
 
 

@@ -26,6 +26,9 @@ from ..render.stroke_view import draw_preview_panel, draw_stroke
 from ..render.world_view import blend, capture, draw_view
 from ..stroke import StrokeDraft
 from .base import Scene
+from .help import HelpScene
+from .pause import PauseScene
+from .result import ResultScene
 
 MESSAGE_TICKS = 200
 #: most lines of rope readouts under the level's name
@@ -109,12 +112,8 @@ class PlayScene(Scene):
 
     def key_down(self, key: int) -> None:
         if key == pygame.K_ESCAPE:
-            from .pause import PauseScene
-
             self.app.push(PauseScene(self.app, self))
         elif key in (pygame.K_h, pygame.K_F1):
-            from .help import HelpScene
-
             self.app.push(HelpScene(self.app))
         elif key == pygame.K_r:
             self.retry()
@@ -175,14 +174,10 @@ class PlayScene(Scene):
             self.message = None
             self.previous = self.current
         elif event.kind == "won":
-            from .result import ResultScene
-
             ticks = self.world.attempt_tick
             best = self.app.record_win(self.entry.id, ticks)
             self.app.push(ResultScene(self.app, self, won=True, ticks=ticks, best=best))
         elif event.kind == "lost":
-            from .result import ResultScene
-
             self.app.push(ResultScene(self.app, self, won=False, detail=event.detail))
 
     def pause(self) -> None:
