@@ -200,10 +200,11 @@ class LinearlyImplicitEuler(Integrator):
         parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
-        matrix = parts.mass + h * parts.damping
+        matrix = parts.mass + (h * h) * stiffness
+        if model.constants.damped:
+            matrix += h * parts.damping
         if parts.gyroscopic is not None:
             matrix -= h * parts.gyroscopic
-        matrix += (h * h) * stiffness
         rhs = parts.force - h * (stiffness @ v[:, :, None])[:, :, 0]
         rates = v + small_linalg.solve(matrix, h * rhs)
         new = RopeState(state.curvatures + h * rates, rates)
