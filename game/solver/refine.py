@@ -192,6 +192,20 @@ def _feasible(x: np.ndarray, n: int, log_min_length: float) -> np.ndarray:
     return capped
 
 
+def _held(x: np.ndarray, gradient: np.ndarray, n: int, log_min_length: float) -> np.ndarray:
+    """Parameters on a bound of :func:`_feasible` that a descent step would push across it, bool (2N+1,).
+
+    A length at its minimum whose cost falls as it shrinks, and a curvature at
+    its turning limit whose cost falls as it turns further.
+    """
+    held = np.zeros(len(x), dtype=bool)
+    held[n + 1 :] = (x[n + 1 :] <= log_min_length) & (gradient[n + 1 :] > 0.0)
+    limit = MAX_TURNING / np.exp(x[n + 1 :])
+    kappa, slope = x[1 : n + 1], gradient[1 : n + 1]
+    held[1 : n + 1] = ((kappa >= limit) & (slope < 0.0)) | ((kappa <= -limit) & (slope > 0.0))
+    return held
+
+
 def _residuals(shape: _Shape, q: np.ndarray, tip: complex, foot):
     """Distances from the targets to their foot points, and the weighted tip offset.
 
@@ -322,10 +336,18 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
         diag = np.diag(normal).copy()
         diag = np.maximum(diag, 1e-12 * max(1.0, float(diag.max())))
         index = np.arange(len(diag))
+        # a parameter on a bound that the gradient pushes further out stays where it is:
+        # projecting the unconstrained step instead ruins it (the step is rejected, and the
+        # iteration creeps at high damping)
+        held = _held(x, gradient, n, log_min)
+        normal[held, :] = 0.0
+        normal[:, held] = 0.0
+        diag[held] = 1.0
+        gradient[held] = 0.0
         accepted = False
         while damping < 1e10:
             damped = normal.copy()
-            damped[index, index] += damping * diag
+            damped[index, index] += damping * diag + held
             step = np.linalg.solve(damped, -gradient)
             # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
             size = max(abs(step[0]), float(np.max(np.abs(step[1 : n + 1]) * shape.lengths)),
