@@ -50,7 +50,9 @@ TIP_WEIGHT = 2.0
 MAX_STEP = 0.5
 #: Levenberg-Marquardt damping: start, factor after a rejected step, after an accepted one.
 #: Gentle factors measured better than aggressive ones (0.1 / 4) on sparse strokes,
-#: whose cost valleys are long and curved.
+#: whose cost valleys are long and curved. The damping only falls after an iteration
+#: whose first step was accepted: halving it after one that needed a larger damping
+#: made every next first step fail (one wasted projection per iteration).
 DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
 #: Newton steps on the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
@@ -344,7 +346,7 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
         normal[:, held] = 0.0
         diag[held] = 1.0
         gradient[held] = 0.0
-        accepted = False
+        accepted = rejected = False
         while damping < 1e10:
             damped = normal.copy()
             damped[index, index] += damping * diag + held
@@ -366,12 +368,14 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
                 accepted = True
                 break
             damping *= DAMPING_UP
+            rejected = True
         if not accepted:
             break
         decrease = math.sqrt(cost / len(q)) - math.sqrt(trial_cost / len(q))
         x, shape, sigma, cost = trial_x, trial, trial_sigma, trial_cost
         r, feet = trial_r, trial_feet
-        damping = max(damping * DAMPING_DOWN, 1e-9)
+        if not rejected:
+            damping = max(damping * DAMPING_DOWN, 1e-9)
         # one small decrease can be a step the damping held back: stop after two in a row
         slow = slow + 1 if decrease < tol * stroke_length else 0
         if slow == 2:
