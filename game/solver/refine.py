@@ -127,11 +127,15 @@ class _Shape:
         self.kappa = x[1 : n + 1]
         self.lengths = np.exp(x[n + 1 :])
         turn = self.kappa * self.lengths
-        self.gate_s = np.concatenate(([0.0], np.cumsum(self.lengths)))
-        self.gate_angle = self.theta0 + np.concatenate(([0.0], np.cumsum(turn)))
+        # running sums written after a leading zero: one call each instead of cumsum and concatenate
+        self.gate_s = np.zeros(n + 1)
+        np.cumsum(self.lengths, out=self.gate_s[1:])
+        self.gate_angle = np.full(n + 1, self.theta0)
+        self.gate_angle[1:] += np.cumsum(turn)
         self.unit = np.exp(1j * self.gate_angle)
         chords = _chords(self.lengths, turn, self.unit[:-1])
-        self.gates = z0 + np.concatenate(([0.0], np.cumsum(chords)))
+        self.gates = np.full(n + 1, z0, dtype=complex)
+        self.gates[1:] += np.cumsum(chords)
         self.total = float(self.gate_s[-1])
 
     def locate(self, sigma: np.ndarray):
@@ -148,13 +152,14 @@ class _Shape:
         return self.gates[element] + u * sinc * half_way, half_way * rotation, k
 
 
-def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int):
+def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, element: np.ndarray | None = None):
     """Foot points of ``q`` on the curve by safeguarded Newton steps from ``sigma``.
 
     A step is kept only where it brings the foot point closer to its target,
     so the distances never grow: the cost the refinement compares between
     iterations is then a continuous, descending function of the foot points,
     and each foot point slides along its own branch without jumping to another.
+    ``element``, when given, is the element each ``sigma`` lies in (saves the search).
 
     Returns
     -------
@@ -162,17 +167,22 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int):
     complex position and unit tangent of every foot point.
     """
     limit = shape.total / 16.0
-    element, u = shape.locate(sigma)
+    if element is None:
+        element, u = shape.locate(sigma)
+    else:
+        u = sigma - shape.gate_s[element]
     point, tangent, k = shape.at(element, u)
-    distance = np.abs(q - point)
+    offset = q - point
+    distance = np.abs(offset)
     for _ in range(steps):
-        d = (q - point) * np.conj(tangent)
+        d = offset * np.conj(tangent)
         # d.real along the tangent, d.imag along the normal; the curvature term is Newton's
-        step = d.real / np.maximum(1.0 - k * d.imag, 0.3)
-        trial = np.minimum(np.maximum(sigma + np.minimum(np.maximum(step, -limit), limit), 0.0), shape.total)
+        step = np.clip(d.real / np.maximum(1.0 - k * d.imag, 0.3), -limit, limit)
+        trial = np.clip(sigma + step, 0.0, shape.total)
         trial_element, trial_u = shape.locate(trial)
         trial_point, trial_tangent, trial_k = shape.at(trial_element, trial_u)
-        trial_distance = np.abs(q - trial_point)
+        trial_offset = q - trial_point
+        trial_distance = np.abs(trial_offset)
         better = trial_distance < distance
         sigma = np.where(better, trial, sigma)
         element = np.where(better, trial_element, element)
@@ -180,6 +190,7 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int):
         point = np.where(better, trial_point, point)
         tangent = np.where(better, trial_tangent, tangent)
         k = np.where(better, trial_k, k)
+        offset = np.where(better, trial_offset, offset)
         distance = np.where(better, trial_distance, distance)
     return sigma, element, u, point, tangent
 
@@ -357,10 +368,17 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
             if size > MAX_STEP:
                 step *= MAX_STEP / size
             trial_x = _feasible(x + step, n, log_min)
+            # the bounds can turn the step into one the linear model already says is worse:
+            # no need to project the targets to find out (a tenth of a trial's cost)
+            linear = r + jac @ (trial_x - x)
+            if not float(linear @ linear) <= cost:
+                damping *= DAMPING_UP
+                rejected = True
+                continue
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
             trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
-            trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS)
+            trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS, element)
             trial_sigma = trial_foot[0]
             trial_r, trial_feet = _residuals(trial, q, tip, trial_foot)
             trial_cost = float(trial_r @ trial_r)
