@@ -28,10 +28,12 @@ from .curve import ArcCurve
 
 #: Weight of the pull towards the stroke's gate-to-gate arclengths (dimensionless).
 LENGTH_PRIOR = 0.05
+#: Corrections of the guessed active set in :func:`nonnegative_least_squares` before Lawson-Hanson takes over.
+WARM_ROUNDS = 4
 
 
 def nonnegative_least_squares(a: np.ndarray, b: np.ndarray, *, max_iter: int | None = None) -> np.ndarray:
-    """``argmin ||a x - b||`` subject to ``x >= 0`` (Lawson and Hanson 1974, active set).
+    """``argmin ||a x - b||`` subject to ``x >= 0`` (warm-started active set, then Lawson and Hanson 1974).
 
     Parameters
     ----------
@@ -49,6 +51,19 @@ def nonnegative_least_squares(a: np.ndarray, b: np.ndarray, *, max_iter: int | N
     if np.all(x >= 0.0):
         return x
     tol = 1e-12 * max(1.0, float(np.abs(rhs).max()))
+    # usually only a few bounds bind: guess them from the unconstrained solution and correct
+    # the guess by the optimality conditions; the unique optimum (full column rank) is then
+    # found in two or three solves, where Lawson and Hanson free one variable per solve
+    passive = x > 0.0
+    for _ in range(WARM_ROUNDS):
+        if not passive.any():
+            break
+        z = np.zeros(n)
+        z[passive] = np.linalg.solve(gram[np.ix_(passive, passive)], rhs[passive])
+        pushing = ~passive & (rhs - gram @ z > tol)
+        if np.all(z[passive] > 0.0) and not pushing.any():
+            return z
+        passive = (passive & (z > 0.0)) | pushing
     passive = np.zeros(n, dtype=bool)
     x = np.zeros(n)
     for _ in range(max_iter or 3 * n + 10):
