@@ -95,27 +95,41 @@ def _chords(u: np.ndarray, turn: np.ndarray, start: np.ndarray) -> np.ndarray:
 
 _SERIES_TERMS = 11
 _SERIES = 1.0 / (np.array([math.factorial(k) for k in range(_SERIES_TERMS)]) * (np.arange(_SERIES_TERMS) + 2.0))
+# the series at a = i turn in real arithmetic: even powers give the real part, odd ones the
+# imaginary part, both polynomials in turn^2 with the signs of i^k
+_SIGNS = np.array([1.0, 1.0, -1.0, -1.0] * 3)[:_SERIES_TERMS]
+_SERIES_REAL = (_SIGNS * _SERIES)[0::2]
+_SERIES_IMAG = (_SIGNS * _SERIES)[1::2]
 
 
 def _moment(turn: np.ndarray) -> np.ndarray:
     """``psi_1(i turn) = int_0^1 x e^{i turn x} dx`` for real ``turn``.
 
-    Closed form ``((a - 1) e^a + 1) / a^2`` with ``a = i turn`` where
-    ``|turn| >= 1/4`` (cancellation costs at most about 1.2 digits there);
+    Closed form ``((a - 1) e^a + 1) / a^2`` with ``a = i turn``, in real
+    arithmetic ``(t sin t + cos t - 1) / t^2 + i (sin t - t cos t) / t^2``, where
+    ``|turn| >= 1/4`` (cancellation costs at most about 1.7 digits there);
     below, 11 terms of ``sum a^k / (k! (k + 2))`` (truncation under 3e-16).
     The same function as :func:`special.psi` with ``k = 1``, for imaginary
     arguments only, in a few array operations.
     """
-    a = 1j * np.asarray(turn, dtype=float)
-    small = np.abs(a) < 0.25
-    safe = np.where(small, 1j, a)
-    result = ((safe - 1.0) * np.exp(safe) + 1.0) / (safe * safe)
+    turn = np.asarray(turn, dtype=float)
+    small = np.abs(turn) < 0.25
+    safe = np.where(small, 1.0, turn)
+    sin, cos = np.sin(safe), np.cos(safe)
+    inverse = 1.0 / (safe * safe)
+    result = np.empty(turn.shape, dtype=complex)
+    result.real = (safe * sin + cos - 1.0) * inverse
+    result.imag = (sin - safe * cos) * inverse
     if small.any():
-        z = a[small]
-        series = np.full(z.shape, _SERIES[-1], dtype=complex)
-        for coefficient in _SERIES[-2::-1]:
-            series = series * z + coefficient
-        result[small] = series
+        z = turn[small]
+        z2 = z * z
+        real = np.full(z.shape, _SERIES_REAL[-1])
+        for coefficient in _SERIES_REAL[-2::-1]:
+            real = real * z2 + coefficient
+        imag = np.full(z.shape, _SERIES_IMAG[-1])
+        for coefficient in _SERIES_IMAG[-2::-1]:
+            imag = imag * z2 + coefficient
+        result[small] = real + 1j * z * imag
     return result
 
 
@@ -252,25 +266,32 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     ``dC/dkappa_e = i u^2 psi_1(i kappa_e u) e^{i phi_e}`` and, with ``u / l_e``
     held fixed, ``dC/dl_e = (u / l_e) t(C)``. The tip is a point past the last element.
     """
-    n = len(shape.kappa)
+    n, count = len(shape.kappa), len(element)
     lengths, kappa = shape.lengths, shape.kappa
-    moment = lengths**2 * _moment(kappa * lengths) * shape.unit[:-1]
+    # one call for the element moments and the moments inside each target's own element
+    moments = _moment(np.concatenate((kappa * lengths, kappa[element] * u)))
+    moment = lengths**2 * moments[:n] * shape.unit[:-1]
     later, unit_next = shape.gates[1:], shape.unit[1:]
-    # target rows in real arithmetic: Re(c w) with c = conj(direction), and a = i c
-    c = np.conj(direction)
-    a = 1j * c
-    ar, ai, cr, ci = a.real[:, None], a.imag[:, None], c.real[:, None], c.imag[:, None]
+    # target rows in real arithmetic: Re(a w) = a.re w.re - a.im w.im with a = i conj(direction);
+    # Re(conj(direction) w) = Re(a (-i w)). One matrix product gives, for every target and
+    # element, Re(a M_i), Re(a g_{i+1}) and Re(a (-i t_{i+1}))
+    a = 1j * np.conj(direction)
+    left = np.empty((count, 2))
+    left[:, 0], left[:, 1] = a.real, -a.imag
+    right = np.empty((2, 3 * n))
+    right[0, :n], right[0, n : 2 * n], right[0, 2 * n :] = moment.real, later.real, unit_next.imag
+    right[1, :n], right[1, n : 2 * n], right[1, 2 * n :] = moment.imag, later.imag, -unit_next.real
+    products = left @ right
     # D[j, i] = Re(a_j (C_j - g_{i+1})), shared by both blocks
-    rel = (a * point).real[:, None] - (ar * later.real[None, :] - ai * later.imag[None, :])
+    rel = (a * point).real[:, None] - products[:, n : 2 * n]
     before = np.arange(n)[None, :] < element[:, None]
-    d_kappa = np.where(before, ar * moment.real[None, :] - ai * moment.imag[None, :] + lengths * rel, 0.0)
-    d_log_l = np.where(before, lengths * (cr * unit_next.real[None, :] - ci * unit_next.imag[None, :]
-                                          + kappa * rel), 0.0)
-    rows = np.arange(len(element))
-    d_kappa[rows, element] += (a * u * u * _moment(kappa[element] * u) * shape.unit[element]).real
-    d_log_l[rows, element] += u * (c * tangent).real
-    d_theta = (a * (point - z0)).real
-    targets = np.concatenate((d_theta[:, None], d_kappa, d_log_l), axis=1)
+    jac = np.empty((count + 2, 2 * n + 1))
+    jac[:count, 0] = (a * (point - z0)).real
+    np.multiply(products[:, :n] + lengths * rel, before, out=jac[:count, 1 : n + 1])
+    np.multiply(lengths * (products[:, 2 * n :] + kappa * rel), before, out=jac[:count, n + 1 :])
+    rows = np.arange(count)
+    jac[rows, 1 + element] = (a * u * u * moments[n:] * shape.unit[element]).real
+    jac[rows, n + 1 + element] = u * (-1j * a * tangent).real
     # the tip: a point past the last element, both components
     tip_rel = shape.gates[-1] - later
     tip = TIP_WEIGHT * np.concatenate((
@@ -278,7 +299,9 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
         1j * (moment + lengths * tip_rel),
         lengths * (unit_next + 1j * kappa * tip_rel),
     ))
-    return np.vstack((targets, tip.real, tip.imag))
+    jac[count] = tip.real
+    jac[count + 1] = tip.imag
+    return jac
 
 
 def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
