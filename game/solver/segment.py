@@ -33,16 +33,22 @@ from .errors import SolverInputError
 SHORT_PIECE_PENALTY = 0.05
 
 
+def _lags(m: int) -> np.ndarray:
+    """``i - k`` for row k and column i, shape (m, m): a read-only view, no (m, m) computation."""
+    lag = np.arange(-(m - 1), m)
+    return np.lib.stride_tricks.sliding_window_view(lag, m)[::-1]
+
+
 def _misfits(c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """``sum_{k..i} (c - mean)^2`` for every pair ``k <= i`` and the sample counts, both (m, m)."""
     s1 = np.concatenate(([0.0], np.cumsum(c)))
     s2 = np.concatenate(([0.0], np.cumsum(c * c)))
-    count = np.arange(1, len(c) + 1)[None, :] - np.arange(len(c))[:, None]
-    sum1 = s1[None, 1:] - s1[:-1, None]
-    sum2 = s2[None, 1:] - s2[:-1, None]
+    count = _lags(len(c)) + 1
+    sum1 = np.subtract.outer(s1[:-1], s1[1:])
     with np.errstate(divide="ignore", invalid="ignore"):
-        misfit = sum2 - sum1 * sum1 / count
-    return np.maximum(misfit, 0.0), count
+        misfit = np.subtract.outer(s2[1:], s2[:-1]).T
+        misfit -= sum1 * sum1 / count
+    return np.maximum(misfit, 0.0, out=misfit), count
 
 
 def paper_costs(curvatures: np.ndarray, arclengths: np.ndarray) -> np.ndarray:
@@ -67,11 +73,10 @@ def ours_costs(curvatures: np.ndarray, arclengths: np.ndarray, n_pieces: int,
     misfit, _ = _misfits(np.asarray(curvatures, dtype=float) * length)
     misfit *= ds / length
     scale = max(float(misfit[0, -1]), 1e-12)
-    # evenly spaced samples: the penalty depends on i - k only
-    lag = np.arange(len(arclengths))
-    offsets = lag[None, :] - lag[:, None]
-    shape = penalty * scale * np.exp(-np.abs(lag) * ds * n_pieces / length)
-    return misfit + shape[np.abs(offsets)]
+    # evenly spaced samples: the penalty depends on |i - k| only, a Toeplitz view of one row
+    m = len(arclengths)
+    shape = penalty * scale * np.exp(-np.abs(np.arange(-(m - 1), m)) * ds * n_pieces / length)
+    return misfit + np.lib.stride_tricks.sliding_window_view(shape, m)[::-1]
 
 
 def segment(costs: np.ndarray, n_pieces: int) -> np.ndarray:
@@ -92,7 +97,8 @@ def segment(costs: np.ndarray, n_pieces: int) -> np.ndarray:
     if not 1 <= n_pieces <= m - 1:
         raise SolverInputError(f"cannot split {m} samples into {n_pieces} pieces")
     # row i holds the costs of the pieces ending at i: reductions run along contiguous memory
-    ending = np.where(np.tril(np.ones((m, m), dtype=bool), k=-1), costs.T, np.inf)
+    rows = np.arange(m)
+    ending = np.where(rows[:, None] > rows[None, :], costs.T, np.inf)
     best = np.full(m, np.inf)
     best[0] = 0.0
     choice = np.empty((n_pieces, m), dtype=np.intp)
@@ -100,7 +106,7 @@ def segment(costs: np.ndarray, n_pieces: int) -> np.ndarray:
     for layer in range(n_pieces):
         np.add(ending, best[None, :], out=total)
         choice[layer] = np.argmin(total, axis=1)
-        best = np.take_along_axis(total, choice[layer][:, None], axis=1)[:, 0]
+        best = total[rows, choice[layer]]
     gates = np.empty(n_pieces + 1, dtype=np.intp)
     gates[-1] = m - 1
     for layer in range(n_pieces - 1, -1, -1):
