@@ -191,8 +191,8 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, elemen
     for _ in range(steps):
         d = offset * np.conj(tangent)
         # d.real along the tangent, d.imag along the normal; the curvature term is Newton's
-        step = np.clip(d.real / np.maximum(1.0 - k * d.imag, 0.3), -limit, limit)
-        trial = np.clip(sigma + step, 0.0, shape.total)
+        step = d.real / np.maximum(1.0 - k * d.imag, 0.3)
+        trial = np.minimum(np.maximum(sigma + np.minimum(np.maximum(step, -limit), limit), 0.0), shape.total)
         trial_element, trial_u = shape.locate(trial)
         trial_point, trial_tangent, trial_k = shape.at(trial_element, trial_u)
         trial_offset = q - trial_point
@@ -227,9 +227,9 @@ def _held(x: np.ndarray, gradient: np.ndarray, n: int, log_min_length: float) ->
     """
     held = np.zeros(len(x), dtype=bool)
     held[n + 1 :] = (x[n + 1 :] <= log_min_length) & (gradient[n + 1 :] > 0.0)
-    limit = MAX_TURNING / np.exp(x[n + 1 :])
+    # |kappa| at the limit :func:`_feasible` clips it to, the slope pointing the other way
     kappa, slope = x[1 : n + 1], gradient[1 : n + 1]
-    held[1 : n + 1] = ((kappa >= limit) & (slope < 0.0)) | ((kappa <= -limit) & (slope > 0.0))
+    held[1 : n + 1] = (np.abs(kappa) >= MAX_TURNING / np.exp(x[n + 1 :])) & (kappa * slope < 0.0)
     return held
 
 
@@ -369,25 +369,25 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
         element, u = feet[0], feet[1]
         normal = jac.T @ jac
         gradient = jac.T @ r
-        diag = np.diag(normal).copy()
+        diag = normal.diagonal().copy()
         diag = np.maximum(diag, 1e-12 * max(1.0, float(diag.max())))
-        index = np.arange(len(diag))
         # a parameter on a bound that the gradient pushes further out stays where it is:
         # projecting the unconstrained step instead ruins it (the step is rejected, and the
         # iteration creeps at high damping)
         held = _held(x, gradient, n, log_min)
-        normal[held, :] = 0.0
-        normal[:, held] = 0.0
-        diag[held] = 1.0
-        gradient[held] = 0.0
+        if held.any():
+            normal[held, :] = 0.0
+            normal[:, held] = 0.0
+            diag[held] = 1.0
+            gradient[held] = 0.0
+        # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
+        natural = np.ones(len(x))
+        natural[1 : n + 1] = shape.lengths
         accepted = rejected = False
         while damping < 1e10:
-            damped = normal.copy()
-            damped[index, index] += damping * diag + held
+            damped = normal + np.diag(damping * diag + held)
             step = np.linalg.solve(damped, -gradient)
-            # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
-            size = max(abs(step[0]), float(np.max(np.abs(step[1 : n + 1]) * shape.lengths)),
-                       float(np.max(np.abs(step[n + 1 :]))))
+            size = float(np.max(np.abs(step) * natural))
             if size > MAX_STEP:
                 step *= MAX_STEP / size
             trial_x = _feasible(x + step, n, log_min)
