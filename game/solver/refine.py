@@ -9,7 +9,9 @@ targets ``q_j`` spread evenly along the stroke:
   construction (the curve *is* its curvatures and lengths), and the log keeps
   every length positive whatever the step; each step is projected on two
   bounds: no arc shorter than ``min_length`` and none turning by more than
-  ``MAX_TURNING`` (short of a full circle), so no arc can overlap itself;
+  ``MAX_TURNING`` (short of a full circle), so no arc can overlap itself. A
+  parameter on its bound whose gradient points outward is held fixed for the
+  step (an active set): projecting a step that moves it would ruin the step;
 - residuals: the signed normal distance ``n_j . (C(sigma_j) - q_j)`` from each
   target to its foot point ``sigma_j`` on the curve, plus the tip against the
   stroke's last point (weighted, both components). By the envelope theorem
@@ -27,8 +29,10 @@ targets ``q_j`` spread evenly along the stroke:
   :func:`jacobian`. It is checked against finite differences in the tests.
 
 Levenberg-Marquardt with Marquardt's diagonal scaling and a trust region in
-natural units (``MAX_STEP``); it stops after two accepted steps in a row that
-each improve the rms distance by less than ``tol`` times the stroke's length.
+natural units (``MAX_STEP``); a step whose linear model, after the bounds,
+already predicts a higher cost is rejected without projecting the targets.
+It stops after two accepted steps in a row that each improve the rms
+distance by less than ``tol`` times the stroke's length.
 All work is O(T N) numpy per iteration on (T, N) arrays.
 """
 
@@ -50,9 +54,7 @@ TIP_WEIGHT = 2.0
 MAX_STEP = 0.5
 #: Levenberg-Marquardt damping: start, factor after a rejected step, after an accepted one.
 #: Gentle factors measured better than aggressive ones (0.1 / 4) on sparse strokes,
-#: whose cost valleys are long and curved. The damping only falls after an iteration
-#: whose first step was accepted: halving it after one that needed a larger damping
-#: made every next first step fail (one wasted projection per iteration).
+#: whose cost valleys are long and curved.
 DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
 #: Newton steps on the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
@@ -359,7 +361,6 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
     shape = _Shape(z0, x, n)
     fraction = np.linspace(0.0, 1.0, len(q))
     foot = _project(shape, q, fraction * shape.total, FOOT_STEPS + 2)
-    sigma = foot[0]
     r, feet = _residuals(shape, q, tip, foot)
     cost = float(r @ r)
     damping = DAMPING_START
@@ -383,7 +384,7 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
         # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
         natural = np.ones(len(x))
         natural[1 : n + 1] = shape.lengths
-        accepted = rejected = False
+        accepted = False
         while damping < 1e10:
             damped = normal + np.diag(damping * diag + held)
             step = np.linalg.solve(damped, -gradient)
@@ -392,31 +393,27 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
                 step *= MAX_STEP / size
             trial_x = _feasible(x + step, n, log_min)
             # the bounds can turn the step into one the linear model already says is worse:
-            # no need to project the targets to find out (a tenth of a trial's cost)
+            # no need to project the targets to find out (one matrix product instead)
             linear = r + jac @ (trial_x - x)
             if not float(linear @ linear) <= cost:
                 damping *= DAMPING_UP
-                rejected = True
                 continue
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
             trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
             trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS, element)
-            trial_sigma = trial_foot[0]
             trial_r, trial_feet = _residuals(trial, q, tip, trial_foot)
             trial_cost = float(trial_r @ trial_r)
             if np.isfinite(trial_cost) and trial_cost <= cost:
                 accepted = True
                 break
             damping *= DAMPING_UP
-            rejected = True
         if not accepted:
             break
         decrease = math.sqrt(cost / len(q)) - math.sqrt(trial_cost / len(q))
-        x, shape, sigma, cost = trial_x, trial, trial_sigma, trial_cost
+        x, shape, cost = trial_x, trial, trial_cost
         r, feet = trial_r, trial_feet
-        if not rejected:
-            damping = max(damping * DAMPING_DOWN, 1e-9)
+        damping = max(damping * DAMPING_DOWN, 1e-9)
         # one small decrease can be a step the damping held back: stop after two in a row
         slow = slow + 1 if decrease < tol * stroke_length else 0
         if slow == 2:
