@@ -190,7 +190,7 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, elemen
     point, tangent, k = shape.at(element, u)
     offset = q - point
     distance = np.abs(offset)
-    for _ in range(steps):
+    for remaining in range(steps - 1, -1, -1):
         d = offset * np.conj(tangent)
         # d.real along the tangent, d.imag along the normal; the curvature term is Newton's
         step = d.real / np.maximum(1.0 - k * d.imag, 0.3)
@@ -205,9 +205,10 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, elemen
         u = np.where(better, trial_u, u)
         point = np.where(better, trial_point, point)
         tangent = np.where(better, trial_tangent, tangent)
-        k = np.where(better, trial_k, k)
-        offset = np.where(better, trial_offset, offset)
-        distance = np.where(better, trial_distance, distance)
+        if remaining:
+            k = np.where(better, trial_k, k)
+            offset = np.where(better, trial_offset, offset)
+            distance = np.where(better, trial_distance, distance)
     return sigma, element, u, point, tangent
 
 
