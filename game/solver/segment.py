@@ -103,10 +103,12 @@ def segment(costs: np.ndarray, n_pieces: int) -> np.ndarray:
     best[0] = 0.0
     choice = np.empty((n_pieces, m), dtype=np.intp)
     total = np.empty((m, m))
-    for layer in range(n_pieces):
+    for layer in range(n_pieces - 1):
         np.add(ending, best[None, :], out=total)
         choice[layer] = np.argmin(total, axis=1)
         best = total[rows, choice[layer]]
+    # the last piece ends at the last sample: one row
+    choice[-1, -1] = np.argmin(ending[-1] + best)
     gates = np.empty(n_pieces + 1, dtype=np.intp)
     gates[-1] = m - 1
     for layer in range(n_pieces - 1, -1, -1):
