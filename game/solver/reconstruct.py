@@ -13,8 +13,9 @@ loop. Here each chord is written through its length ``l_k``:
 the turning ``Delta_k = phi_{k+1} - phi_k`` taken from the *unwrapped* tangent
 angle, so a drawn loop keeps its winding and no loop can appear that was not
 drawn. The problem is linear in ``l`` and bounded below by ``l_min > 0``: a
-small bounded least-squares problem, solved exactly by the Lawson-Hanson
-active-set method. A light pull towards the gate-to-gate arclengths of the
+small bounded least-squares problem, solved exactly by an active-set method
+(the bounds the unconstrained solution violates as the first guess, then
+Lawson-Hanson should the guess not settle). A light pull towards the gate-to-gate arclengths of the
 stroke makes the solution unique when chords are parallel (straight strokes).
 The start ``p'_0`` is pinned to the stroke's first point: the rope hangs from
 where the player began to draw.
