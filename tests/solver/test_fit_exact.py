@@ -77,6 +77,34 @@ def test_nonnegative_least_squares_agrees_with_scipy(seed):
     assert np.linalg.norm(a @ ours - b) == pytest.approx(np.linalg.norm(a @ reference - b), rel=1e-9, abs=1e-12)
 
 
+@pytest.mark.parametrize("seed", range(40))
+def test_warm_started_nonnegative_least_squares_agrees_with_lawson_hanson(seed, monkeypatch):
+    from game.solver import reconstruct
+
+    rng = np.random.default_rng(100 + seed)
+    n = int(rng.integers(2, 16))
+    a = rng.normal(size=(n + int(rng.integers(0, 12)), n))
+    b = a @ rng.normal(size=n)  # about half the bounds bind
+    warm = nonnegative_least_squares(a, b)
+    monkeypatch.setattr(reconstruct, "WARM_ROUNDS", 0)
+    cold = nonnegative_least_squares(a, b)
+    assert np.all(warm >= 0.0)
+    assert np.linalg.norm(a @ warm - b) == pytest.approx(np.linalg.norm(a @ cold - b), rel=1e-9, abs=1e-12)
+
+
+def test_refinement_holds_a_parameter_that_its_bound_stops():
+    n, log_min = 3, math.log(2.0)
+    limit = refine_module.MAX_TURNING / 2.0
+    # theta0, three curvatures, three log lengths: the first arc at its minimum length and
+    # at its positive turning limit, the others free
+    x = np.array([0.1, limit, 0.01, -0.02, log_min, math.log(50.0), math.log(40.0)])
+    outward = np.array([1.0, -1.0, 1.0, 1.0, 1.0, 1.0, 1.0])  # descent would shrink and turn it further
+    inward = -outward
+    held = refine_module._held(x, outward, n, log_min)
+    assert held.tolist() == [False, True, False, False, True, False, False]
+    assert not refine_module._held(x, inward, n, log_min).any()
+
+
 def test_lemma_tangents_interpolate_cocircular_gates_exactly():
     true = ArcCurve([10.0, 20.0], 0.3, [0.01, -0.02, 0.005, 0.03], [100.0, 80.0, 150.0, 90.0])
     start, gates = lemma_tangents(true.gate_points, true.gate_angles)
