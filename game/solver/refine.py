@@ -9,7 +9,9 @@ targets ``q_j`` spread evenly along the stroke:
   construction (the curve *is* its curvatures and lengths), and the log keeps
   every length positive whatever the step; each step is projected on two
   bounds: no arc shorter than ``min_length`` and none turning by more than
-  ``MAX_TURNING`` (short of a full circle), so no arc can overlap itself;
+  ``MAX_TURNING`` (short of a full circle), so no arc can overlap itself. A
+  parameter on its bound whose gradient points outward is held fixed for the
+  step (an active set): projecting a step that moves it would ruin the step;
 - residuals: the signed normal distance ``n_j . (C(sigma_j) - q_j)`` from each
   target to its foot point ``sigma_j`` on the curve, plus the tip against the
   stroke's last point (weighted, both components). By the envelope theorem
@@ -27,8 +29,10 @@ targets ``q_j`` spread evenly along the stroke:
   :func:`jacobian`. It is checked against finite differences in the tests.
 
 Levenberg-Marquardt with Marquardt's diagonal scaling and a trust region in
-natural units (``MAX_STEP``); it stops after two accepted steps in a row that
-each improve the rms distance by less than ``tol`` times the stroke's length.
+natural units (``MAX_STEP``); a step whose linear model, after the bounds,
+already predicts a higher cost is rejected without projecting the targets.
+It stops after two accepted steps in a row that each improve the rms
+distance by less than ``tol`` times the stroke's length.
 All work is O(T N) numpy per iteration on (T, N) arrays.
 """
 
@@ -93,27 +97,41 @@ def _chords(u: np.ndarray, turn: np.ndarray, start: np.ndarray) -> np.ndarray:
 
 _SERIES_TERMS = 11
 _SERIES = 1.0 / (np.array([math.factorial(k) for k in range(_SERIES_TERMS)]) * (np.arange(_SERIES_TERMS) + 2.0))
+# the series at a = i turn in real arithmetic: even powers give the real part, odd ones the
+# imaginary part, both polynomials in turn^2 with the signs of i^k
+_SIGNS = np.array([1.0, 1.0, -1.0, -1.0] * 3)[:_SERIES_TERMS]
+_SERIES_REAL = (_SIGNS * _SERIES)[0::2]
+_SERIES_IMAG = (_SIGNS * _SERIES)[1::2]
 
 
 def _moment(turn: np.ndarray) -> np.ndarray:
     """``psi_1(i turn) = int_0^1 x e^{i turn x} dx`` for real ``turn``.
 
-    Closed form ``((a - 1) e^a + 1) / a^2`` with ``a = i turn`` where
-    ``|turn| >= 1/4`` (cancellation costs at most about 1.2 digits there);
+    Closed form ``((a - 1) e^a + 1) / a^2`` with ``a = i turn``, in real
+    arithmetic ``(t sin t + cos t - 1) / t^2 + i (sin t - t cos t) / t^2``, where
+    ``|turn| >= 1/4`` (cancellation costs at most about 1.7 digits there);
     below, 11 terms of ``sum a^k / (k! (k + 2))`` (truncation under 3e-16).
     The same function as :func:`special.psi` with ``k = 1``, for imaginary
     arguments only, in a few array operations.
     """
-    a = 1j * np.asarray(turn, dtype=float)
-    small = np.abs(a) < 0.25
-    safe = np.where(small, 1j, a)
-    result = ((safe - 1.0) * np.exp(safe) + 1.0) / (safe * safe)
+    turn = np.asarray(turn, dtype=float)
+    small = np.abs(turn) < 0.25
+    safe = np.where(small, 1.0, turn)
+    sin, cos = np.sin(safe), np.cos(safe)
+    inverse = 1.0 / (safe * safe)
+    result = np.empty(turn.shape, dtype=complex)
+    result.real = (safe * sin + cos - 1.0) * inverse
+    result.imag = (sin - safe * cos) * inverse
     if small.any():
-        z = a[small]
-        series = np.full(z.shape, _SERIES[-1], dtype=complex)
-        for coefficient in _SERIES[-2::-1]:
-            series = series * z + coefficient
-        result[small] = series
+        z = turn[small]
+        z2 = z * z
+        real = np.full(z.shape, _SERIES_REAL[-1])
+        for coefficient in _SERIES_REAL[-2::-1]:
+            real = real * z2 + coefficient
+        imag = np.full(z.shape, _SERIES_IMAG[-1])
+        for coefficient in _SERIES_IMAG[-2::-1]:
+            imag = imag * z2 + coefficient
+        result[small] = real + 1j * z * imag
     return result
 
 
@@ -125,11 +143,15 @@ class _Shape:
         self.kappa = x[1 : n + 1]
         self.lengths = np.exp(x[n + 1 :])
         turn = self.kappa * self.lengths
-        self.gate_s = np.concatenate(([0.0], np.cumsum(self.lengths)))
-        self.gate_angle = self.theta0 + np.concatenate(([0.0], np.cumsum(turn)))
+        # running sums written after a leading zero: one call each instead of cumsum and concatenate
+        self.gate_s = np.zeros(n + 1)
+        np.cumsum(self.lengths, out=self.gate_s[1:])
+        self.gate_angle = np.full(n + 1, self.theta0)
+        self.gate_angle[1:] += np.cumsum(turn)
         self.unit = np.exp(1j * self.gate_angle)
         chords = _chords(self.lengths, turn, self.unit[:-1])
-        self.gates = z0 + np.concatenate(([0.0], np.cumsum(chords)))
+        self.gates = np.full(n + 1, z0, dtype=complex)
+        self.gates[1:] += np.cumsum(chords)
         self.total = float(self.gate_s[-1])
 
     def locate(self, sigma: np.ndarray):
@@ -146,13 +168,14 @@ class _Shape:
         return self.gates[element] + u * sinc * half_way, half_way * rotation, k
 
 
-def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int):
+def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, element: np.ndarray | None = None):
     """Foot points of ``q`` on the curve by safeguarded Newton steps from ``sigma``.
 
     A step is kept only where it brings the foot point closer to its target,
     so the distances never grow: the cost the refinement compares between
     iterations is then a continuous, descending function of the foot points,
     and each foot point slides along its own branch without jumping to another.
+    ``element``, when given, is the element each ``sigma`` lies in (saves the search).
 
     Returns
     -------
@@ -160,25 +183,32 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int):
     complex position and unit tangent of every foot point.
     """
     limit = shape.total / 16.0
-    element, u = shape.locate(sigma)
+    if element is None:
+        element, u = shape.locate(sigma)
+    else:
+        u = sigma - shape.gate_s[element]
     point, tangent, k = shape.at(element, u)
-    distance = np.abs(q - point)
-    for _ in range(steps):
-        d = (q - point) * np.conj(tangent)
+    offset = q - point
+    distance = np.abs(offset)
+    for remaining in range(steps - 1, -1, -1):
+        d = offset * np.conj(tangent)
         # d.real along the tangent, d.imag along the normal; the curvature term is Newton's
         step = d.real / np.maximum(1.0 - k * d.imag, 0.3)
         trial = np.minimum(np.maximum(sigma + np.minimum(np.maximum(step, -limit), limit), 0.0), shape.total)
         trial_element, trial_u = shape.locate(trial)
         trial_point, trial_tangent, trial_k = shape.at(trial_element, trial_u)
-        trial_distance = np.abs(q - trial_point)
+        trial_offset = q - trial_point
+        trial_distance = np.abs(trial_offset)
         better = trial_distance < distance
         sigma = np.where(better, trial, sigma)
         element = np.where(better, trial_element, element)
         u = np.where(better, trial_u, u)
         point = np.where(better, trial_point, point)
         tangent = np.where(better, trial_tangent, tangent)
-        k = np.where(better, trial_k, k)
-        distance = np.where(better, trial_distance, distance)
+        if remaining:
+            k = np.where(better, trial_k, k)
+            offset = np.where(better, trial_offset, offset)
+            distance = np.where(better, trial_distance, distance)
     return sigma, element, u, point, tangent
 
 
@@ -190,6 +220,20 @@ def _feasible(x: np.ndarray, n: int, log_min_length: float) -> np.ndarray:
     limit = MAX_TURNING / np.exp(capped[n + 1 :])
     capped[1 : n + 1] = np.minimum(np.maximum(x[1 : n + 1], -limit), limit)
     return capped
+
+
+def _held(x: np.ndarray, gradient: np.ndarray, n: int, log_min_length: float) -> np.ndarray:
+    """Parameters on a bound of :func:`_feasible` that a descent step would push across it, bool (2N+1,).
+
+    A length at its minimum whose cost falls as it shrinks, and a curvature at
+    its turning limit whose cost falls as it turns further.
+    """
+    held = np.zeros(len(x), dtype=bool)
+    held[n + 1 :] = (x[n + 1 :] <= log_min_length) & (gradient[n + 1 :] > 0.0)
+    # |kappa| at the limit :func:`_feasible` clips it to, the slope pointing the other way
+    kappa, slope = x[1 : n + 1], gradient[1 : n + 1]
+    held[1 : n + 1] = (np.abs(kappa) >= MAX_TURNING / np.exp(x[n + 1 :])) & (kappa * slope < 0.0)
+    return held
 
 
 def _residuals(shape: _Shape, q: np.ndarray, tip: complex, foot):
@@ -225,25 +269,32 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     ``dC/dkappa_e = i u^2 psi_1(i kappa_e u) e^{i phi_e}`` and, with ``u / l_e``
     held fixed, ``dC/dl_e = (u / l_e) t(C)``. The tip is a point past the last element.
     """
-    n = len(shape.kappa)
+    n, count = len(shape.kappa), len(element)
     lengths, kappa = shape.lengths, shape.kappa
-    moment = lengths**2 * _moment(kappa * lengths) * shape.unit[:-1]
+    # one call for the element moments and the moments inside each target's own element
+    moments = _moment(np.concatenate((kappa * lengths, kappa[element] * u)))
+    moment = lengths**2 * moments[:n] * shape.unit[:-1]
     later, unit_next = shape.gates[1:], shape.unit[1:]
-    # target rows in real arithmetic: Re(c w) with c = conj(direction), and a = i c
-    c = np.conj(direction)
-    a = 1j * c
-    ar, ai, cr, ci = a.real[:, None], a.imag[:, None], c.real[:, None], c.imag[:, None]
+    # target rows in real arithmetic: Re(a w) = a.re w.re - a.im w.im with a = i conj(direction);
+    # Re(conj(direction) w) = Re(a (-i w)). One matrix product gives, for every target and
+    # element, Re(a M_i), Re(a g_{i+1}) and Re(a (-i t_{i+1}))
+    a = 1j * np.conj(direction)
+    left = np.empty((count, 2))
+    left[:, 0], left[:, 1] = a.real, -a.imag
+    right = np.empty((2, 3 * n))
+    right[0, :n], right[0, n : 2 * n], right[0, 2 * n :] = moment.real, later.real, unit_next.imag
+    right[1, :n], right[1, n : 2 * n], right[1, 2 * n :] = moment.imag, later.imag, -unit_next.real
+    products = left @ right
     # D[j, i] = Re(a_j (C_j - g_{i+1})), shared by both blocks
-    rel = (a * point).real[:, None] - (ar * later.real[None, :] - ai * later.imag[None, :])
+    rel = (a * point).real[:, None] - products[:, n : 2 * n]
     before = np.arange(n)[None, :] < element[:, None]
-    d_kappa = np.where(before, ar * moment.real[None, :] - ai * moment.imag[None, :] + lengths * rel, 0.0)
-    d_log_l = np.where(before, lengths * (cr * unit_next.real[None, :] - ci * unit_next.imag[None, :]
-                                          + kappa * rel), 0.0)
-    rows = np.arange(len(element))
-    d_kappa[rows, element] += (a * u * u * _moment(kappa[element] * u) * shape.unit[element]).real
-    d_log_l[rows, element] += u * (c * tangent).real
-    d_theta = (a * (point - z0)).real
-    targets = np.concatenate((d_theta[:, None], d_kappa, d_log_l), axis=1)
+    jac = np.empty((count + 2, 2 * n + 1))
+    jac[:count, 0] = (a * (point - z0)).real
+    np.multiply(products[:, :n] + lengths * rel, before, out=jac[:count, 1 : n + 1])
+    np.multiply(lengths * (products[:, 2 * n :] + kappa * rel), before, out=jac[:count, n + 1 :])
+    rows = np.arange(count)
+    jac[rows, 1 + element] = (a * u * u * moments[n:] * shape.unit[element]).real
+    jac[rows, n + 1 + element] = u * (-1j * a * tangent).real
     # the tip: a point past the last element, both components
     tip_rel = shape.gates[-1] - later
     tip = TIP_WEIGHT * np.concatenate((
@@ -251,7 +302,9 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
         1j * (moment + lengths * tip_rel),
         lengths * (unit_next + 1j * kappa * tip_rel),
     ))
-    return np.vstack((targets, tip.real, tip.imag))
+    jac[count] = tip.real
+    jac[count + 1] = tip.imag
+    return jac
 
 
 def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
@@ -309,7 +362,6 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
     shape = _Shape(z0, x, n)
     fraction = np.linspace(0.0, 1.0, len(q))
     foot = _project(shape, q, fraction * shape.total, FOOT_STEPS + 2)
-    sigma = foot[0]
     r, feet = _residuals(shape, q, tip, foot)
     cost = float(r @ r)
     damping = DAMPING_START
@@ -319,25 +371,38 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
         element, u = feet[0], feet[1]
         normal = jac.T @ jac
         gradient = jac.T @ r
-        diag = np.diag(normal).copy()
+        diag = normal.diagonal().copy()
         diag = np.maximum(diag, 1e-12 * max(1.0, float(diag.max())))
-        index = np.arange(len(diag))
+        # a parameter on a bound that the gradient pushes further out stays where it is:
+        # projecting the unconstrained step instead ruins it (the step is rejected, and the
+        # iteration creeps at high damping)
+        held = _held(x, gradient, n, log_min)
+        if held.any():
+            normal[held, :] = 0.0
+            normal[:, held] = 0.0
+            diag[held] = 1.0
+            gradient[held] = 0.0
+        # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
+        natural = np.ones(len(x))
+        natural[1 : n + 1] = shape.lengths
         accepted = False
         while damping < 1e10:
-            damped = normal.copy()
-            damped[index, index] += damping * diag
+            damped = normal + np.diag(damping * diag + held)
             step = np.linalg.solve(damped, -gradient)
-            # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
-            size = max(abs(step[0]), float(np.max(np.abs(step[1 : n + 1]) * shape.lengths)),
-                       float(np.max(np.abs(step[n + 1 :]))))
+            size = float(np.max(np.abs(step) * natural))
             if size > MAX_STEP:
                 step *= MAX_STEP / size
             trial_x = _feasible(x + step, n, log_min)
+            # the bounds can turn the step into one the linear model already says is worse:
+            # no need to project the targets to find out (one matrix product instead)
+            linear = r + jac @ (trial_x - x)
+            if not float(linear @ linear) <= cost:
+                damping *= DAMPING_UP
+                continue
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
             trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
-            trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS)
-            trial_sigma = trial_foot[0]
+            trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS, element)
             trial_r, trial_feet = _residuals(trial, q, tip, trial_foot)
             trial_cost = float(trial_r @ trial_r)
             if np.isfinite(trial_cost) and trial_cost <= cost:
@@ -347,7 +412,7 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
         if not accepted:
             break
         decrease = math.sqrt(cost / len(q)) - math.sqrt(trial_cost / len(q))
-        x, shape, sigma, cost = trial_x, trial, trial_sigma, trial_cost
+        x, shape, cost = trial_x, trial, trial_cost
         r, feet = trial_r, trial_feet
         damping = max(damping * DAMPING_DOWN, 1e-9)
         # one small decrease can be a step the damping held back: stop after two in a row
