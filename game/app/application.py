@@ -18,6 +18,7 @@ import pygame
 from game.sim.level import TICK, Level, LevelError, list_levels, load_level
 
 from . import progress as progress_store
+from .background_fit import BackgroundFits
 from .loop import FixedClock
 from .render.backdrop import Backdrop
 from .scenes.base import Scene, SceneStack
@@ -61,11 +62,15 @@ class App:
         The display surface; None runs headless (nothing is drawn).
     progress_path : Path or None
         Where progress lives; None uses the user's data folder.
+    background_fits : bool
+        Fit previewed strokes in a worker process (:mod:`game.app.background_fit`);
+        the game and the editor do, tests and tools need not.
     """
 
     def __init__(self, assets, levels: list[LevelEntry], size=(1280, 720), *, screen=None,
-                 progress_path: Path | None = None) -> None:
+                 progress_path: Path | None = None, background_fits: bool = False) -> None:
         self.assets = assets
+        self.fits = BackgroundFits(enabled=background_fits)
         self.levels = levels
         self.size = (int(size[0]), int(size[1]))
         self.screen = screen

@@ -81,5 +81,6 @@ def launch(build, *, size, fullscreen: bool, caption: str, loop, expected: tuple
     try:
         loop(app)
     finally:
+        app.fits.close()
         pygame.quit()
     return 0

@@ -34,7 +34,7 @@ def build_app(args: argparse.Namespace, screen) -> App:
     assets = Assets(audio=not args.mute).load_all()
     levels = load_entries()
     size = screen.get_size() if screen is not None else args.size
-    app = App(assets, levels, size, screen=screen)
+    app = App(assets, levels, size, screen=screen, background_fits=True)
     app.fullscreen = args.fullscreen
     app.reset(TitleScene(app))
     if not levels:

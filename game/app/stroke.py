@@ -5,7 +5,9 @@ States: empty, drawing (the mouse is down, points are collected), preview
 with the mouse wheel or +/- and see at once). Confirming (Enter or a right
 click) hands a :class:`game.sim.input.Stroke` to the world; a new left
 press or Backspace discards the preview. Fits are cached per N, so going
-back and forth over N costs nothing.
+back and forth over N costs nothing. With a ``ready`` check (the play scene
+passes one that fits in a worker process) a fit that is not ready yet gives
+a pending preview, which cannot be confirmed, until it is.
 
 Points are world pixels (y up); the camera converts the mouse before they
 arrive here.
@@ -24,7 +26,7 @@ from game.solver import SolverInputError
 from game.solver.curve import ArcCurve
 
 MIN_SPACING = 1.5
-ERROR_SAMPLES = 400
+ERROR_SAMPLES = 200
 
 
 @dataclass(frozen=True)
@@ -47,6 +49,8 @@ class Preview:
         The stable rod the world would make (``ei``, ``ei_min_exact``), when known.
     attached : bool or None
         Whether the rope would end in the character's hand, when known.
+    pending : bool
+        The fit is still being made (no curve yet, nothing wrong).
     """
 
     curve: ArcCurve | None
@@ -56,6 +60,7 @@ class Preview:
     problem: str | None = None
     rod: object = None
     attached: bool | None = None
+    pending: bool = False
 
 
 #: ``fitter(points (k, 2), n_arcs) -> (curve, rod or None, attached or None)``; raises
@@ -75,7 +80,8 @@ def fit_error(curve: ArcCurve, points: np.ndarray) -> float:
 
     The curve is sampled densely into a polyline and the distance of each
     point to its nearest segment is exact; the sampling error is below
-    ``L^2 max|kappa| / (8 ERROR_SAMPLES^2)``, far under a pixel for game ropes.
+    ``L^2 max|kappa| / (8 (ERROR_SAMPLES - 1)^2)`` (the sagitta of one segment), far under a
+    pixel for game ropes (0.003 px for a half circle of radius 100 px).
     """
     polyline = curve.sample(ERROR_SAMPLES)
     a, b = polyline[:-1], polyline[1:]
@@ -100,10 +106,15 @@ class StrokeDraft:
         The level's allowed range of N and the starting value.
     fitter : Fitter
         Turns points and N into the curve to preview (the world's rope maker in play).
+    ready : callable (points (P, 2), N) -> bool, optional
+        Whether ``fitter`` would answer at once; while it says no, the
+        preview at that N is pending (asked again every time it is read).
     """
 
-    def __init__(self, min_arcs: int, max_arcs: int, default_arcs: int, fitter: Fitter = plain_fitter) -> None:
+    def __init__(self, min_arcs: int, max_arcs: int, default_arcs: int, fitter: Fitter = plain_fitter,
+                 ready: Callable[[np.ndarray, int], bool] | None = None) -> None:
         self.fitter = fitter
+        self.ready = ready
         self.min_arcs = int(min_arcs)
         self.max_arcs = int(max_arcs)
         self.n_arcs = min(max(int(default_arcs), self.min_arcs), self.max_arcs)
@@ -172,6 +183,8 @@ class StrokeDraft:
         if self.state != "preview":
             return None
         if self.n_arcs not in self._fits:
+            if self.ready is not None and not self.ready(np.asarray(self.points, dtype=float), self.n_arcs):
+                return Preview(None, self.n_arcs, math.inf, self.suggested, pending=True)
             self._fits[self.n_arcs] = self._fit(self.n_arcs)
         return self._fits[self.n_arcs]
 

@@ -22,4 +22,5 @@ def main(argv: list[str]) -> int:
     return int(import_module(f"game.bench.{argv[0]}").main(argv[1:]) or 0)
 
 
-raise SystemExit(main(sys.argv[1:]))
+if __name__ == "__main__":  # a spawned worker process imports this module too
+    raise SystemExit(main(sys.argv[1:]))

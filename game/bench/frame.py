@@ -6,7 +6,10 @@ as a 60 fps frame runs them (one world tick, then drawing):
 - ``typical``: level 1 replayed from its solution in ``tests/replays/``
   (drawing the rope, walking, the pull, the flight, the win), again and
   again from a fresh world; without a replay, a looped rope drawn from the
-  anchor to the hand, walked, released;
+  anchor to the hand, walked, released. Its stroke is played as a player
+  gives it: released into the preview (fitted by the app's worker process
+  while the frames go on, :mod:`game.app.background_fit`), then confirmed;
+  every attempt starts with no fit remembered, as a redrawn stroke would;
 - ``20 ropes``: level 1 with 20 extra anchors along the top, each with a
   hanging looped rope, all swinging (anchors shaken kinematically).
 
@@ -26,7 +29,6 @@ import math
 import os
 import sys
 import tempfile
-import time
 from pathlib import Path
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
@@ -46,7 +48,8 @@ def _app(screen, data_dir: Path, levels):
     from game.app.application import App
     from game.app.assets import Assets
 
-    return App(Assets(audio=False).load_all(), levels, SIZE, screen=screen, progress_path=data_dir / "p.json")
+    return App(Assets(audio=False).load_all(), levels, SIZE, screen=screen, progress_path=data_dir / "p.json",
+               background_fits=True)
 
 
 def _with_anchors(level, count: int):
@@ -110,36 +113,82 @@ def _scene(app, case: str):
     return scene, [TickInput(strokes=tuple(strokes))]
 
 
-def measure(case: str, frames: int, screen, levels) -> dict:
-    """Frame times of ``case`` over ``frames`` frames (after a short warm-up)."""
+#: frames a stroke waits in its preview for the worker's fit, at most
+PREVIEW_WAIT = 120
+
+
+def _as_played(scene, inputs):
+    """The tick inputs as a player gives them: each stroke drawn, previewed until fitted, then confirmed."""
+    from dataclasses import replace
+
     from game.sim.input import NO_INPUT
 
+    for tick_input in inputs:
+        if not tick_input.strokes:
+            yield tick_input
+            continue
+        strokes = []
+        for stroke in tick_input.strokes:
+            draft = scene.draft
+            draft.begin(stroke.points[0])
+            # the replay's points exactly, so that the attempt stays the recorded
+            # one (the draft's spacing filter would thin a scripted stroke)
+            draft.points = [(float(x), float(y)) for x, y in stroke.points]
+            draft.finish()
+            if stroke.n_arcs is not None:
+                draft.change_arcs(stroke.n_arcs - draft.n_arcs)
+            for _ in range(PREVIEW_WAIT):
+                preview = draft.preview
+                if preview is None or not preview.pending:
+                    break
+                yield NO_INPUT
+            confirmed = draft.confirm()
+            strokes.append(stroke if confirmed is None else confirmed)
+        yield replace(tick_input, strokes=tuple(strokes))
+
+
+def _frames(app, scene, inputs, repeat: bool):
+    """Tick inputs frame after frame.
+
+    With ``repeat`` (the typical case) the attempt is played as a player
+    plays it (:func:`_as_played`), again and again from a fresh world;
+    without, the inputs are given once as they are (20 strokes in one tick
+    is no player's input), then nothing.
+    """
+    from game.sim import fit_memory
+    from game.sim.input import NO_INPUT
+
+    while True:
+        fit_memory.forget()
+        yield from (_as_played(scene, inputs) if repeat else inputs)
+        if not repeat:
+            break
+        # the attempt is over: play it again from a fresh world, as a retry does
+        app.reset(scene)
+        scene.restart()
+    while True:
+        yield NO_INPUT
+
+
+def measure(case: str, frames: int, screen, levels) -> dict:
+    """Frame times of ``case`` over ``frames`` frames (after a short warm-up)."""
     with tempfile.TemporaryDirectory() as data:
         app = _app(screen, Path(data), levels)
-        scene, inputs = _scene(app, case)
-        if inputs is None:
-            inputs = _scripted_inputs(scene)
-        update, draw, cpu = [], [], []
-        repeat = case == "typical"
-        for index in range(frames + 10):
-            if repeat and index and index % len(inputs) == 0:
-                # the attempt is over: play it again from a fresh world, as a retry does
-                app.reset(scene)
-                scene.restart()
-            if repeat or index < len(inputs):
-                tick_input = inputs[index % len(inputs)]
-            else:
-                tick_input = NO_INPUT
-            cpu_start = time.thread_time()
-            start = time.perf_counter()
-            scene.step_with(tick_input)
-            middle = time.perf_counter()
-            app.draw(screen, 0.5)
-            end = time.perf_counter()
-            if index >= 10:
-                update.append(middle - start)
-                draw.append(end - middle)
-                cpu.append(time.thread_time() - cpu_start)
+        try:
+            scene, inputs = _scene(app, case)
+            if inputs is None:
+                inputs = _scripted_inputs(scene)
+            update, draw, cpu = [], [], []
+            source = _frames(app, scene, inputs, repeat=case == "typical")
+            for index in range(frames + 10):
+                tick_input = next(source)
+                times = report.time_frame(lambda: scene.step_with(tick_input), lambda: app.draw(screen, 0.5))
+                if index >= 10:
+                    update.append(times[0])
+                    draw.append(times[1])
+                    cpu.append(times[2])
+        finally:
+            app.fits.close()
         total = 1e3 * (np.array(update) + np.array(draw))
         return {
             "case": case,

@@ -61,6 +61,17 @@ def median_time(function: Callable[[], object], *, repeat: int = 30, min_time: f
     return times[len(times) // 2]
 
 
+def time_frame(update: Callable[[], object], draw: Callable[[], object]) -> tuple[float, float, float]:
+    """One frame: wall seconds of ``update()`` and of ``draw()``, and this thread's CPU seconds of both."""
+    cpu = time.thread_time()
+    start = time.perf_counter()
+    update()
+    middle = time.perf_counter()
+    draw()
+    end = time.perf_counter()
+    return middle - start, end - middle, time.thread_time() - cpu
+
+
 def save_figure(figure, out_dir: str, name: str, *, dpi: int = 120) -> str:
     """Lay out ``figure``, write it to ``out_dir/name`` (creating the folder), say where; return the path."""
     os.makedirs(out_dir, exist_ok=True)

@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import os
 import sys
-import time
 
 os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
@@ -66,16 +65,11 @@ def measure(count: int, frames: int, moving: bool = True) -> dict:
     updates, draws, cpus, awake = [], [], [], []
     for frame in report.progress(range(frames + 10), f"{count} strands"):
         tick_input = SandboxInput(play_motion=moving and frame % period == 0)
-        cpu = time.process_time()
-        start = time.perf_counter()
-        sandbox.step(tick_input)
-        middle = time.perf_counter()
-        scene.draw(screen, 0.0)
-        end = time.perf_counter()
+        update, draw, cpu = report.time_frame(lambda: sandbox.step(tick_input), lambda: scene.draw(screen, 0.0))
         if frame >= 10:
-            updates.append(middle - start)
-            draws.append(end - middle)
-            cpus.append(time.process_time() - cpu)
+            updates.append(update)
+            draws.append(draw)
+            cpus.append(cpu)
             awake.append(sandbox.bank.stepped)
     update, draw = 1e3 * float(np.median(updates)), 1e3 * float(np.median(draws))
     frame_ms = 1e3 * float(np.median(np.add(updates, draws)))

@@ -79,17 +79,32 @@ def _direction_at_start(points: np.ndarray, reach: float = 15.0) -> float:
     return math.atan2(d[1], d[0])
 
 
-def make_rope(stroke: Stroke, level: Level, anchors, hand) -> MadeRope:
-    """Turn ``stroke`` into a stable rope on ``level``.
+@dataclass(frozen=True)
+class RopePoints:
+    """What a stroke gives the fit, once snapped and checked (:func:`rope_points`).
 
-    Parameters
+    Attributes
     ----------
-    stroke : Stroke
-    level : Level
-    anchors : sequence of (position (2,), angle or None)
-        Current anchor positions (px) and clamp angles (rad).
-    hand : ndarray (2,)
-        The character's hand now (px).
+    anchor : int
+        Index of the level's anchor the stroke starts from.
+    points : ndarray (P, 2)
+        The points to fit (px): the anchor, then the stroke (with the lead-in for a clamp angle).
+    n_arcs : int
+    anchor_point : ndarray (2,)
+    clamp_angle : float or None
+    """
+
+    anchor: int
+    points: np.ndarray
+    n_arcs: int
+    anchor_point: np.ndarray
+    clamp_angle: float | None
+
+
+def rope_points(stroke: Stroke, level: Level, anchors) -> RopePoints:
+    """The points and N that ``stroke`` would be fitted with on ``level`` (cheap: no fit).
+
+    Parameters are those of :func:`make_rope` (without the hand).
 
     Raises
     ------
@@ -121,11 +136,38 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand) -> MadeRope:
         lead = anchor_point + np.outer(LEAD_IN, direction)
         later = points[np.linalg.norm(points - anchor_point, axis=1) > LEAD_IN[-1]]
         points = np.vstack((anchor_point, lead, later))
+    return RopePoints(index, points, int(n_arcs), anchor_point, clamp_angle)
+
+
+def make_rope(stroke: Stroke, level: Level, anchors, hand) -> MadeRope:
+    """Turn ``stroke`` into a stable rope on ``level``.
+
+    The fit comes from :func:`game.sim.fit_memory.fit`: a stroke the game
+    already previewed (with the same anchor position) is not fitted again.
+
+    Parameters
+    ----------
+    stroke : Stroke
+    level : Level
+    anchors : sequence of (position (2,), angle or None)
+        Current anchor positions (px) and clamp angles (rad).
+    hand : ndarray (2,)
+        The character's hand now (px).
+
+    Raises
+    ------
+    RopeRefused
+        With a reason the game can show.
+    """
+    wanted = rope_points(stroke, level, anchors)
+    anchor_point, clamp_angle = wanted.anchor_point, wanted.clamp_angle
     # The fitting and the statics load with the first stroke, not with the world.
-    from game.solver import fit_arcs, rest_rod
+    from game.solver import rest_rod
+
+    from . import fit_memory
 
     try:
-        curve = fit_arcs(points, n_arcs)
+        curve = fit_memory.fit(wanted.points, wanted.n_arcs)
         curve = curve.transformed(offset=anchor_point - curve.origin)
         if clamp_angle is not None:
             # Start exactly at the clamp angle by bending the first arc only:
@@ -145,4 +187,4 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand) -> MadeRope:
     except SolverInputError as error:
         raise RopeRefused(f"cannot make a rope: {error}") from None
     attached = float(np.linalg.norm(curve.tip - np.asarray(hand, dtype=float))) <= GRAB_RADIUS
-    return MadeRope(index, rod, attached)
+    return MadeRope(wanted.anchor, rod, attached)

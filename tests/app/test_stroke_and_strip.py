@@ -7,7 +7,7 @@ import pygame
 import pytest
 
 from game.app.render.strip import draw_strip, strip_outline
-from game.app.stroke import StrokeDraft, fit_error
+from game.app.stroke import ERROR_SAMPLES, StrokeDraft, fit_error
 from game.solver.curve import ArcCurve
 
 
@@ -121,7 +121,10 @@ def test_fit_error_on_an_arc_against_the_closed_form():
     radius = 100.0
     arc = ArcCurve((radius, 0.0), math.pi / 2, [1.0 / radius], [math.pi * radius])
     outside = [[0.0, 130.0], [-110.0, 0.0], [0.0, 95.0]]
-    assert fit_error(arc, outside) == pytest.approx(30.0, abs=1e-3)
+    # the curve is sampled into chords: the bound is one chord's sagitta
+    sagitta = (math.pi * radius / (ERROR_SAMPLES - 1)) ** 2 / (8.0 * radius)
+    error = fit_error(arc, outside)
+    assert 30.0 <= error <= 30.0 + sagitta
 
 
 def test_batched_outlines_equal_one_at_a_time():

@@ -66,7 +66,7 @@ def build_app(args: argparse.Namespace, screen, path: Path | None, level: Level 
 
     assets = Assets(audio=False).load_all()
     size = screen.get_size() if screen is not None else args.size
-    app = App(assets, load_entries(), size, screen=screen)
+    app = App(assets, load_entries(), size, screen=screen, background_fits=True)
     app.reset(EditorScene(app, path, level, replay_path=args.replay))
     return app
 

@@ -40,11 +40,13 @@ def draw_arcs(surface, camera: Camera, preview: Preview) -> None:
     curve = preview.curve
     gates = curve.gate_arclengths
     width = max(3, int(6 * camera.scale))
-    for i in range(curve.n_arcs):
-        s = np.linspace(gates[i], gates[i + 1], SAMPLES_PER_ARC)
-        arc = camera.to_screen(curve.points_at(s))
-        pygame.draw.lines(surface, ui.INK, False, arc.tolist(), width + 4)
-        pygame.draw.lines(surface, ARC_COLOURS[i % 2], False, arc.tolist(), width)
+    # every arc's samples in one evaluation of the curve (row i: arc i, ends included)
+    fraction = np.linspace(0.0, 1.0, SAMPLES_PER_ARC)
+    s = gates[:-1, None] + (gates[1:] - gates[:-1])[:, None] * fraction
+    arcs = camera.to_screen(curve.points_at(s.ravel())).reshape(curve.n_arcs, SAMPLES_PER_ARC, 2).tolist()
+    for i, arc in enumerate(arcs):
+        pygame.draw.lines(surface, ui.INK, False, arc, width + 4)
+        pygame.draw.lines(surface, ARC_COLOURS[i % 2], False, arc, width)
     radius = max(3, int(5 * camera.scale))
     for gate in camera.to_screen(curve.gate_points):
         pygame.draw.circle(surface, ui.INK, gate.astype(int), radius + 2)
@@ -58,6 +60,9 @@ def preview_lines(draft: StrokeDraft) -> list[tuple[str, tuple]]:
         return []
     lines = [(f"{preview.n_arcs} arcs   (suggested: at least {preview.suggested}; here {draft.min_arcs} to"
               f" {draft.max_arcs})", ui.INK)]
+    if preview.pending:
+        lines.append(("fitting the arcs...", ui.MUTED))
+        return lines
     if preview.curve is None:
         lines.append((f"cannot make a rope: {preview.problem}", ui.BAD))
         lines.append(("draw again (press and drag from a ring)", ui.MUTED))

@@ -15,7 +15,8 @@ import numpy as np
 import pygame
 
 from game.sim.level import TICK
-from game.sim.rope_maker import SNAP_RADIUS, make_rope
+from game.sim.input import Stroke
+from game.sim.rope_maker import SNAP_RADIUS, RopeRefused, make_rope, rope_points
 from game.sim.world import World
 
 from ..camera import Camera
@@ -64,7 +65,9 @@ class PlayScene(Scene):
         self.world = World(self.level, seed=0)
         self.camera = Camera(self.level.bounds, app.size)
         self.layer = LevelLayer(app.assets, app.backdrop, self.level)
-        self.draft = StrokeDraft(self.level.min_arcs, self.level.max_arcs, self.level.default_arcs, self._fit)
+        self.draft = StrokeDraft(
+            self.level.min_arcs, self.level.max_arcs, self.level.default_arcs, self._fit, ready=self._fit_ready
+        )
         self.input = TickInputBuilder()
         self.current = capture(self.world)
         self.previous = self.current
@@ -72,14 +75,22 @@ class PlayScene(Scene):
         self.message: tuple[str, tuple, int] | None = None
 
     # ------------------------------------------------------------- fitting
+    def _anchors(self) -> list:
+        world = self.world
+        return [(world.anchor_point(i), a.angle) for i, a in enumerate(self.level.anchors)]
+
     def _fit(self, points: np.ndarray, n_arcs: int) -> tuple:
         """The preview is the rope the world would make now (same snapping, clamp and statics)."""
-        from game.sim.input import Stroke
-
-        world = self.world
-        anchors = [(world.anchor_point(i), a.angle) for i, a in enumerate(self.level.anchors)]
-        made = make_rope(Stroke(tuple(map(tuple, points)), n_arcs), self.level, anchors, world.hand)
+        made = make_rope(Stroke(tuple(map(tuple, points)), n_arcs), self.level, self._anchors(), self.world.hand)
         return made.rod.curve, made.rod, made.attached
+
+    def _fit_ready(self, points: np.ndarray, n_arcs: int) -> bool:
+        """Whether the preview's fit is made (by the app's worker, :mod:`game.app.background_fit`)."""
+        try:
+            wanted = rope_points(Stroke(tuple(map(tuple, points)), n_arcs), self.level, self._anchors())
+        except RopeRefused:
+            return True  # refused before any fit: the preview says why at once
+        return self.app.fits.ready(wanted.points, wanted.n_arcs)
 
     # -------------------------------------------------------------- events
     def world_point(self, pos) -> np.ndarray:
@@ -153,6 +164,7 @@ class PlayScene(Scene):
 
     # -------------------------------------------------------------- ticking
     def update(self, dt: float) -> None:
+        self.app.fits.poll()
         self.step_with(self.input.take())
 
     def step_with(self, tick_input) -> None:

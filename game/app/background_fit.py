@@ -1,0 +1,122 @@
+"""Stroke fits in a worker process, so that no frame of the game waits for one.
+
+A fit takes 5 to 15 ms (:func:`game.solver.fit_arcs`): done on the frame the
+player releases the mouse (or changes N), it is a hitch. The play scene asks
+:meth:`BackgroundFits.ready` instead; the first ask sends the points to one
+worker process (on the other core: the main loop keeps its frame rate) and
+the preview says "fitting" until the answer is in. Finished fits go to
+:func:`game.sim.fit_memory.remember`, so the preview's rope and the world's
+rope on the confirming tick both find them there. The worker runs the same
+pure function on the same bytes, so this changes no result (a test compares
+it bit for bit with a fit in this process).
+
+Decisions: one worker, started with the app (``spawn``: a fresh interpreter,
+nothing of pygame or SDL inherited; like every spawned process it imports the
+main module, so a script that makes an App with ``background_fits`` keeps its
+top level under ``if __name__ == "__main__"``, as the game's entry points do);
+when it cannot start or breaks, fits are made in this process as before, and
+the game says nothing (a slower frame is all that changes). Tests and
+headless tools do not start it.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures
+import multiprocessing
+from concurrent.futures.process import BrokenProcessPool
+
+import numpy as np
+
+from game.sim import fit_memory
+from game.solver.curve import ArcCurve
+
+
+def _fit(points: np.ndarray, n_arcs: int) -> tuple:
+    """The worker's job: the fit's fields (plain arrays pickle; an ArcCurve is rebuilt by the caller)."""
+    from game.solver import fit_arcs
+
+    curve = fit_arcs(points, n_arcs)
+    return curve.origin, curve.theta0, curve.curvatures, curve.lengths
+
+
+def _warm_up() -> None:
+    """Load the solver in the worker before the first stroke needs it."""
+    import importlib
+
+    importlib.import_module("game.solver.fit")
+
+
+class BackgroundFits:
+    """Fits of stroke points done by a worker process (see the module docstring).
+
+    Parameters
+    ----------
+    enabled : bool
+        Start the worker; False makes :meth:`ready` always true (fits happen
+        where they are asked for, in this process).
+    """
+
+    def __init__(self, enabled: bool = True) -> None:
+        self._pool: concurrent.futures.ProcessPoolExecutor | None = None
+        self._pending: dict[tuple, tuple[np.ndarray, int, concurrent.futures.Future]] = {}
+        self._failed: set[tuple] = set()
+        if enabled:
+            try:
+                self._pool = concurrent.futures.ProcessPoolExecutor(
+                    max_workers=1, mp_context=multiprocessing.get_context("spawn")
+                )
+                self._pool.submit(_warm_up)
+            except (OSError, RuntimeError, ValueError):
+                self._pool = None
+
+    @property
+    def working(self) -> bool:
+        """Whether a worker process is there to fit."""
+        return self._pool is not None
+
+    def ready(self, points: np.ndarray, n_arcs: int) -> bool:
+        """Whether asking :func:`game.sim.fit_memory.fit` for this fit now costs no wait.
+
+        True when the fit is remembered, when the worker failed on it (the
+        fit in this process then raises the same refusal, at once) or when
+        there is no worker. Otherwise the fit is sent to the worker (once)
+        and False is returned until it is back.
+        """
+        points = np.ascontiguousarray(points, dtype=float)
+        self.poll()
+        if self._pool is None or fit_memory.known(points, n_arcs):
+            return True
+        key = (points.shape, points.tobytes(), int(n_arcs))
+        if key in self._failed:
+            return True
+        if key not in self._pending:
+            try:
+                future = self._pool.submit(_fit, points.copy(), int(n_arcs))
+            except (BrokenProcessPool, RuntimeError):
+                self.close()
+                return True
+            self._pending[key] = (points.copy(), int(n_arcs), future)
+        return False
+
+    def poll(self) -> None:
+        """Hand the finished fits to :mod:`game.sim.fit_memory`."""
+        for key, (points, n_arcs, future) in list(self._pending.items()):
+            if not future.done():
+                continue
+            del self._pending[key]
+            try:
+                origin, theta0, curvatures, lengths = future.result()
+            except BrokenProcessPool:
+                self.close()
+                return
+            except Exception:  # the fit's own refusal, whatever it is: this process repeats it at once
+                self._failed.add(key)
+                continue
+            fit_memory.remember(points, n_arcs, ArcCurve(origin, theta0, curvatures, lengths))
+
+    def close(self) -> None:
+        """Stop the worker (pending fits are dropped; later fits happen in this process)."""
+        pool, self._pool = self._pool, None
+        self._pending.clear()
+        if pool is not None:
+            pool.shutdown(wait=False, cancel_futures=True)

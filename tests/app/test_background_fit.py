@@ -1,0 +1,90 @@
+"""Fits in the worker process are the fits of this process, bit for bit; the preview waits for them."""
+
+import time
+
+import numpy as np
+import pytest
+
+from game.app.background_fit import BackgroundFits
+from game.app.stroke import StrokeDraft
+from game.sim import fit_memory
+from game.sim.replay import solution_replays
+from game.sim.rope_maker import rope_points
+from game.solver import fit_arcs
+from game.app.application import load_entries
+
+
+def _wait(fits, points, n_arcs, seconds=60.0):
+    deadline = time.monotonic() + seconds
+    while not fits.ready(points, n_arcs):
+        assert time.monotonic() < deadline, "the worker never answered"
+        time.sleep(0.01)
+
+
+def _replay_fits():
+    """The points and N of the first stroke of every solution replay, as the rope maker fits them."""
+    cases = []
+    for entry in load_entries():
+        replays, _ = solution_replays(entry.path.name)
+        if entry.level is None or not replays:
+            continue
+        replay = replays[0]
+        at = replay.tick_inputs()
+        stroke = next(s for t in range(replay.ticks) for s in at(t).strokes)
+        anchors = [(a.position, a.angle) for a in entry.level.anchors]
+        wanted = rope_points(stroke, entry.level, anchors)
+        cases.append((wanted.points, wanted.n_arcs))
+    return cases
+
+
+@pytest.fixture
+def worker():
+    fit_memory.forget()
+    fits = BackgroundFits()
+    assert fits.working
+    yield fits
+    fits.close()
+    fit_memory.forget()
+
+
+def test_the_workers_fits_are_this_process_fits_bit_for_bit(worker):
+    cases = _replay_fits()
+    assert len(cases) >= 8
+    for points, n_arcs in cases:
+        assert not worker.ready(points, n_arcs)
+    for points, n_arcs in cases:
+        _wait(worker, points, n_arcs)
+        remembered = fit_memory.fit(points, n_arcs)
+        here = fit_arcs(points, n_arcs)
+        for name in ("origin", "curvatures", "lengths"):
+            assert np.array_equal(getattr(remembered, name), getattr(here, name)), name
+        assert remembered.theta0 == here.theta0
+
+
+def test_a_fit_the_worker_refuses_is_left_to_this_process(worker):
+    points = np.array([[0.0, 0.0], [1.0, 0.0]])
+    _wait(worker, points, 50)
+    assert not fit_memory.known(points, 50)
+
+
+def test_without_a_worker_every_fit_is_ready_at_once():
+    fits = BackgroundFits(enabled=False)
+    assert not fits.working
+    assert fits.ready(np.array([[0.0, 0.0], [10.0, 0.0], [20.0, 5.0]]), 2)
+    stopped = BackgroundFits()
+    stopped.close()
+    assert not stopped.working and stopped.ready(np.array([[0.0, 0.0], [10.0, 0.0], [20.0, 5.0]]), 2)
+
+
+def test_a_pending_preview_cannot_be_confirmed_until_its_fit_is_in():
+    answers = {"ready": False}
+    draft = StrokeDraft(2, 8, 4, ready=lambda points, n: answers["ready"])
+    draft.begin((0.0, 0.0))
+    for x in range(1, 40):
+        draft.extend((5.0 * x, 20.0 * np.sin(x / 6.0)))
+    preview = draft.finish()
+    assert preview.pending and preview.curve is None
+    assert draft.confirm() is None and draft.state == "preview"
+    answers["ready"] = True
+    assert not draft.preview.pending and draft.preview.curve is not None
+    assert draft.confirm().n_arcs == 4
