@@ -84,17 +84,15 @@ def fit_error(curve: ArcCurve, points: np.ndarray) -> float:
     pixel for game ropes (0.003 px for a half circle of radius 100 px).
     """
     polyline = curve.sample(ERROR_SAMPLES)
-    a, b = polyline[:-1], polyline[1:]
-    ab = b - a
-    ab2 = np.maximum(np.einsum("ij,ij->i", ab, ab), 1e-300)
-    p = np.asarray(points, dtype=float)
-    nearest = np.empty(len(p))
-    for start in range(0, len(p), 64):
-        chunk = p[start : start + 64, None, :]
-        t = np.clip(np.einsum("kij,ij->ki", chunk - a, ab) / ab2, 0.0, 1.0)
-        d = chunk - (a + t[..., None] * ab)
-        nearest[start : start + 64] = np.sqrt(np.einsum("kij,kij->ki", d, d).min(axis=1))
-    return float(nearest.max())
+    vertices = polyline[:, 0] + 1j * polyline[:, 1]
+    a = vertices[:-1]
+    ab = vertices[1:] - a
+    ab2 = np.maximum(ab.real * ab.real + ab.imag * ab.imag, 1e-300)
+    p = np.asarray(points, dtype=float).reshape(-1, 2)
+    # (points, segments) in complex arithmetic: the foot on each segment, clipped to it
+    offset = (p[:, 0] + 1j * p[:, 1])[:, None] - a
+    t = np.clip((offset * np.conj(ab)).real / ab2, 0.0, 1.0)
+    return float(np.abs(offset - t * ab).min(axis=1).max())
 
 
 class StrokeDraft:
