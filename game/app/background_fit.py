@@ -23,12 +23,18 @@ from __future__ import annotations
 
 import concurrent.futures
 import multiprocessing
+import time
 from concurrent.futures.process import BrokenProcessPool
 
 import numpy as np
 
 from game.sim import fit_memory
 from game.solver.curve import ArcCurve
+
+
+PATIENCE = 1.5
+"""Seconds a preview waits for the worker before the fit is made in this process after all
+(a worker still starting up, or stuck): a preview never stays "fitting" for long."""
 
 
 def _fit(points: np.ndarray, n_arcs: int) -> tuple:
@@ -58,7 +64,7 @@ class BackgroundFits:
 
     def __init__(self, enabled: bool = True) -> None:
         self._pool: concurrent.futures.ProcessPoolExecutor | None = None
-        self._pending: dict[tuple, tuple[np.ndarray, int, concurrent.futures.Future]] = {}
+        self._pending: dict[tuple, tuple[np.ndarray, int, concurrent.futures.Future, float]] = {}
         self._failed: set[tuple] = set()
         if enabled:
             try:
@@ -78,9 +84,10 @@ class BackgroundFits:
         """Whether asking :func:`game.sim.fit_memory.fit` for this fit now costs no wait.
 
         True when the fit is remembered, when the worker failed on it (the
-        fit in this process then raises the same refusal, at once) or when
-        there is no worker. Otherwise the fit is sent to the worker (once)
-        and False is returned until it is back.
+        fit in this process then raises the same refusal, at once), when it
+        has waited :data:`PATIENCE` seconds, or when there is no worker.
+        Otherwise the fit is sent to the worker (once) and False is returned
+        until it is back.
         """
         points = np.ascontiguousarray(points, dtype=float)
         self.poll()
@@ -89,18 +96,20 @@ class BackgroundFits:
         key = (points.shape, points.tobytes(), int(n_arcs))
         if key in self._failed:
             return True
-        if key not in self._pending:
+        pending = self._pending.get(key)
+        if pending is None:
             try:
                 future = self._pool.submit(_fit, points.copy(), int(n_arcs))
             except (BrokenProcessPool, RuntimeError):
                 self.close()
                 return True
-            self._pending[key] = (points.copy(), int(n_arcs), future)
-        return False
+            self._pending[key] = (points.copy(), int(n_arcs), future, time.monotonic())
+            return False
+        return time.monotonic() - pending[3] > PATIENCE
 
     def poll(self) -> None:
         """Hand the finished fits to :mod:`game.sim.fit_memory`."""
-        for key, (points, n_arcs, future) in list(self._pending.items()):
+        for key, (points, n_arcs, future, _) in list(self._pending.items()):
             if not future.done():
                 continue
             del self._pending[key]

@@ -67,6 +67,21 @@ def test_a_fit_the_worker_refuses_is_left_to_this_process(worker):
     assert not fit_memory.known(points, 50)
 
 
+def test_a_fit_that_keeps_the_preview_waiting_too_long_is_left_to_this_process(worker, monkeypatch):
+    import concurrent.futures
+
+    import game.app.background_fit as background_fit
+
+    # a worker that never answers
+    monkeypatch.setattr(worker._pool, "submit", lambda *args, **kwargs: concurrent.futures.Future())
+    points = np.array([[0.0, 0.0], [30.0, 5.0], [60.0, 0.0], [90.0, -8.0]])
+    assert not worker.ready(points, 2)
+    assert not worker.ready(points, 2)
+    monkeypatch.setattr(background_fit, "PATIENCE", -1.0)
+    assert worker.ready(points, 2)
+    assert not fit_memory.known(points, 2)
+
+
 def test_without_a_worker_every_fit_is_ready_at_once():
     fits = BackgroundFits(enabled=False)
     assert not fits.working
