@@ -141,7 +141,7 @@ class ModelConstants:
     lengths, l2, l3, l4, l5 : (B, N) powers of the element lengths
     inverse_lengths : (B, N) ``1 / l``
     lengths_column : (B, N, 1) ``l``
-    complex_lengths, complex_l3 : (B, N) complex ``l``, ``l^3``
+    complex_lengths : (B, N) complex ``l``
     i_lengths, minus_i_l3 : (B, N) complex ``i l``, ``-i l^3``
     column_scales : (6, B, N) complex ``l, l^2, l^3, l^4, l^2, i l^3``: the factors of
         the first six element columns in :attr:`game.solver.geometry.Geometry.scaled`
@@ -176,7 +176,6 @@ class ModelConstants:
     inverse_lengths: np.ndarray
     lengths_column: np.ndarray
     complex_lengths: np.ndarray
-    complex_l3: np.ndarray
     i_lengths: np.ndarray
     minus_i_l3: np.ndarray
     column_scales: np.ndarray
@@ -232,7 +231,6 @@ class ModelConstants:
             inverse_lengths=frozen(1.0 / lengths),
             lengths_column=frozen(lengths[:, :, None].copy()),
             complex_lengths=frozen(lengths + 0j),
-            complex_l3=frozen(l3 + 0j),
             i_lengths=frozen(1j * lengths),
             minus_i_l3=frozen(-1j * l3),
             column_scales=frozen(np.stack((lengths, l2, l3, l2 * l2, l2, 1j * l3)) + 0j),
