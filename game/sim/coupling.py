@@ -101,18 +101,20 @@ class AnchorPoint:
     def motion(self, h: float) -> ClampMotion:
         """The clamp's motion now; ``h`` is the substep just taken (for the accelerations)."""
         body = self.body
-        position = _vec(body.local_to_world(self.local_point))
-        velocity = _vec(body.velocity_at_world_point(tuple(position)))
+        # every rope asks every substep: plain floats, one small array per field
+        point = body.local_to_world(self.local_point)
+        moving = body.velocity_at_world_point(point)
+        x, y, vx, vy = float(point.x), float(point.y), float(moving.x), float(moving.y)
         angular_velocity = float(body.angular_velocity)
         last = self._last
         if last is None:
-            acceleration, angular_acceleration = np.zeros(2), 0.0
+            ax = ay = angular_acceleration = 0.0
         else:
-            acceleration = (velocity - last.velocity) / h
+            ax, ay = (vx - float(last.velocity[0])) / h, (vy - float(last.velocity[1])) / h
             angular_acceleration = (angular_velocity - last.angular_velocity) / h
         motion = ClampMotion(
-            position, float(body.angle) + self.local_angle, velocity, angular_velocity, acceleration,
-            angular_acceleration,
+            np.array((x, y)), float(body.angle) + self.local_angle, np.array((vx, vy)), angular_velocity,
+            np.array((ax, ay)), angular_acceleration,
         )
         self._last = motion
         return motion
