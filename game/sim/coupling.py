@@ -65,6 +65,13 @@ class ClampMotion:
     acceleration: np.ndarray
     angular_acceleration: float
 
+    def as_row(self) -> tuple:
+        """The nine numbers (x, y, angle, vx, vy, angular velocity, ax, ay, angular acceleration), as floats."""
+        x, y = self.position.tolist()
+        vx, vy = self.velocity.tolist()
+        ax, ay = self.acceleration.tolist()
+        return x, y, self.angle, vx, vy, self.angular_velocity, ax, ay, self.angular_acceleration
+
     @property
     def still(self) -> bool:
         """No velocity and no acceleration: a rope on it may sleep."""

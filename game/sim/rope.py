@@ -61,13 +61,7 @@ def _clamps(motions: Sequence[ClampMotion]) -> Clamp:
     Every substep builds one: the values go into one array checked at once
     (a non-finite one gets the validating constructor and its error).
     """
-    values = np.array(
-        [
-            (*m.position, m.angle, *m.velocity, m.angular_velocity, *m.acceleration, m.angular_acceleration)
-            for m in motions
-        ],
-        dtype=float,
-    )
+    values = np.array([motion.as_row() for motion in motions], dtype=float)
     columns = [values[:, 0:2], values[:, 2], values[:, 3:5], values[:, 5], values[:, 6:8], values[:, 8]]
     if not np.isfinite(values).all():
         return Clamp(*columns)
