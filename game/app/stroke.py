@@ -7,7 +7,7 @@ click) hands a :class:`game.sim.input.Stroke` to the world; a new left
 press or Backspace discards the preview. Fits are cached per N, so going
 back and forth over N costs nothing. With a ``ready`` check (the play scene
 passes one that fits in a worker process) a fit that is not ready yet gives
-a pending preview, which cannot be confirmed, until it is.
+a pending preview; confirming it makes the fit at once.
 
 Points are world pixels (y up); the camera converts the mouse before they
 arrive here.
@@ -199,7 +199,13 @@ class StrokeDraft:
         return Preview(curve, n_arcs, error, self.suggested, None, rod, attached)
 
     def confirm(self) -> Stroke | None:
-        """The stroke for the world (and back to empty), or None when there is nothing to confirm."""
+        """The stroke for the world (and back to empty), or None when there is nothing to confirm.
+
+        A pending preview is fitted here and now: the player asked for the
+        rope, so the answer is worth one slow frame (never a lost key press).
+        """
+        if self.state == "preview" and self.n_arcs not in self._fits:
+            self._fits[self.n_arcs] = self._fit(self.n_arcs)
         preview = self.preview
         if preview is None or preview.curve is None:
             return None

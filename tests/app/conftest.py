@@ -27,15 +27,21 @@ def assets(display):
 
 @pytest.fixture
 def make_app(assets, display, tmp_path, monkeypatch):
-    """``make_app(drawn=True, levels=None)``: an App on its own progress file."""
+    """``make_app(drawn=True, levels=None, background_fits=False)``: an App on its own progress file."""
     monkeypatch.setenv("SPRINGLINE_DATA_DIR", str(tmp_path / "data"))
 
-    def make(drawn: bool = True, levels=None):
-        entries = load_entries() if levels is None else levels
-        return App(assets, entries, (1280, 720), screen=display if drawn else None,
-                   progress_path=tmp_path / "data" / "progress.json")
+    apps = []
 
-    return make
+    def make(drawn: bool = True, levels=None, background_fits: bool = False):
+        entries = load_entries() if levels is None else levels
+        app = App(assets, entries, (1280, 720), screen=display if drawn else None,
+                  progress_path=tmp_path / "data" / "progress.json", background_fits=background_fits)
+        apps.append(app)
+        return app
+
+    yield make
+    for app in apps:
+        app.fits.close()
 
 
 def key(k, down=True, mod=0):

@@ -91,7 +91,7 @@ def test_without_a_worker_every_fit_is_ready_at_once():
     assert not stopped.working and stopped.ready(np.array([[0.0, 0.0], [10.0, 0.0], [20.0, 5.0]]), 2)
 
 
-def test_a_pending_preview_cannot_be_confirmed_until_its_fit_is_in():
+def test_a_pending_preview_shows_no_curve_and_confirming_it_fits_at_once():
     answers = {"ready": False}
     draft = StrokeDraft(2, 8, 4, ready=lambda points, n: answers["ready"])
     draft.begin((0.0, 0.0))
@@ -99,7 +99,12 @@ def test_a_pending_preview_cannot_be_confirmed_until_its_fit_is_in():
         draft.extend((5.0 * x, 20.0 * np.sin(x / 6.0)))
     preview = draft.finish()
     assert preview.pending and preview.curve is None
-    assert draft.confirm() is None and draft.state == "preview"
+    assert draft.preview.pending
+    stroke = draft.confirm()
+    assert stroke is not None and stroke.n_arcs == 4 and draft.state == "empty"
+    draft.begin((0.0, 0.0))
+    for x in range(1, 40):
+        draft.extend((5.0 * x, 20.0 * np.cos(x / 6.0)))
+    draft.finish()
     answers["ready"] = True
     assert not draft.preview.pending and draft.preview.curve is not None
-    assert draft.confirm().n_arcs == 4

@@ -75,6 +75,22 @@ def test_headless_and_drawn_runs_of_the_same_events_reach_the_same_state(make_ap
         assert a == b, f"headless and drawn runs differ after frame {tick}"
 
 
+def test_fits_in_the_worker_process_change_nothing(make_app):
+    """The scripted session with the game's background fits, drawn, ends where a headless one without them does."""
+    from game.sim import fit_memory
+
+    runs = []
+    for drawn, background in ((False, False), (True, True)):
+        fit_memory.forget()
+        app = make_app(drawn, background_fits=background)
+        assert app.fits.working == background
+        scene = play(app)
+        runs.append(run_frames(app, scene, scripted_events(scene)))
+    fit_memory.forget()
+    assert runs[0] == runs[1]
+    assert len(scene.world.ropes) >= 1
+
+
 def test_the_scripted_session_makes_a_rope_and_jumps(make_app):
     app = make_app(False)
     scene = play(app)
