@@ -31,7 +31,6 @@ import numpy as np
 from game.sim import fit_memory
 from game.solver.curve import ArcCurve
 
-
 PATIENCE = 1.5
 """Seconds a preview waits for the worker before the fit is made in this process after all
 (a worker still starting up, or stuck): a preview never stays "fitting" for long."""
