@@ -92,7 +92,7 @@ class BackgroundFits:
         self.poll()
         if self._pool is None or fit_memory.known(points, n_arcs):
             return True
-        key = (points.shape, points.tobytes(), int(n_arcs))
+        key = fit_memory.key(points, n_arcs)
         if key in self._failed:
             return True
         pending = self._pending.get(key)

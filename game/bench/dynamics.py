@@ -117,14 +117,7 @@ def _tip(model, state, clamp) -> np.ndarray:
 
 
 def _cost(function, repeat: int) -> tuple[float, float]:
-    wall = report.median_time(function, repeat=repeat)
-    function()
-    cpu = []
-    for _ in range(repeat):
-        start = time.thread_time()
-        function()
-        cpu.append(time.thread_time() - start)
-    return wall, float(np.median(cpu))
+    return report.median_time(function, repeat=repeat), report.median_cpu_time(function, repeat=repeat)
 
 
 def _single(name: str, n: int):

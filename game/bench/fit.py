@@ -54,15 +54,10 @@ def median_cpu_time(function, repeat: int) -> float:
     """Median processor time of one call (s): what the fit costs, whatever else the machine runs.
 
     Wall time on a shared 2-core machine includes the time the process waits
-    for a core; the process clock does not, so both are reported.
+    for a core; the process clock does not, so both are reported (the
+    process clock, so that work in BLAS threads counts too).
     """
-    function()
-    times = []
-    for _ in range(repeat):
-        start = time.process_time()
-        function()
-        times.append(time.process_time() - start)
-    return statistics.median(times)
+    return report.median_cpu_time(function, repeat=repeat, clock=time.process_time)
 
 
 def load_average() -> str:

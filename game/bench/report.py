@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import statistics
 import sys
 import tempfile
 import time
@@ -59,6 +60,24 @@ def median_time(function: Callable[[], object], *, repeat: int = 30, min_time: f
         times.append(time.perf_counter() - start)
     times.sort()
     return times[len(times) // 2]
+
+
+def median_cpu_time(
+    function: Callable[[], object], *, repeat: int, clock: Callable[[], float] = time.thread_time
+) -> float:
+    """Median CPU time of one call (s), over ``repeat`` calls after one warm-up.
+
+    Unlike wall time it does not count the time the process waits for a core
+    on a shared machine. ``clock`` is this thread's by default;
+    ``time.process_time`` also counts the work of library threads (BLAS).
+    """
+    function()
+    times = []
+    for _ in range(repeat):
+        start = clock()
+        function()
+        times.append(clock() - start)
+    return statistics.median(times)
 
 
 def time_frame(update: Callable[[], object], draw: Callable[[], object]) -> tuple[float, float, float]:

@@ -24,7 +24,6 @@ from __future__ import annotations
 
 import argparse
 import math
-import time
 
 import numpy as np
 
@@ -49,15 +48,6 @@ def drawn_curve(rng: np.random.Generator, n: int) -> ArcCurve:
     return ArcCurve(rng.uniform(0.0, 1280.0, 2), rng.uniform(-math.pi, math.pi), turning / lengths, lengths)
 
 
-def median_cpu_time(function, *, repeat: int) -> float:
-    """Median CPU time of one call (s): unlike wall time, blind to other processes on the machine."""
-    function()
-    times = []
-    for _ in range(repeat):
-        start = time.thread_time()
-        function()
-        times.append(time.thread_time() - start)
-    return float(np.median(times))
 
 
 def time_table(sizes: list[int], n_curves: int, repeat: int, rng: np.random.Generator) -> list[tuple]:
@@ -65,7 +55,7 @@ def time_table(sizes: list[int], n_curves: int, repeat: int, rng: np.random.Gene
     for n in report.progress(sizes, "timing"):
         curves = [drawn_curve(rng, n) for _ in range(n_curves)]
         single = [report.median_time(lambda c=c: rest_rod(c, RHO_S, GRAVITY), repeat=repeat) for c in curves]
-        cpu = [median_cpu_time(lambda c=c: rest_rod(c, RHO_S, GRAVITY), repeat=repeat) for c in curves]
+        cpu = [report.median_cpu_time(lambda c=c: rest_rod(c, RHO_S, GRAVITY), repeat=repeat) for c in curves]
         batch = [drawn_curve(rng, n) for _ in range(BATCH)]
         batched = report.median_time(lambda: rest_rods(batch, RHO_S, GRAVITY), repeat=max(3, repeat // 5)) / BATCH
         wall, cpu_ms = 1e3 * float(np.median(single)), 1e3 * float(np.median(cpu))

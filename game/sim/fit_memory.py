@@ -24,14 +24,22 @@ MEMORY = 32
 _FITS: OrderedDict = OrderedDict()
 
 
-def _key(points, n_arcs: int) -> tuple:
+def key(points, n_arcs: int) -> tuple:
+    """What a fit is remembered by: the points' shape and exact bytes, and N."""
     points = np.ascontiguousarray(points, dtype=float)
     return points.shape, points.tobytes(), int(n_arcs)
 
 
 def known(points, n_arcs: int) -> bool:
     """Whether the fit of ``points`` (P, 2) with ``n_arcs`` arcs is remembered."""
-    return _key(points, n_arcs) in _FITS
+    return key(points, n_arcs) in _FITS
+
+
+def _store(fit_key: tuple, curve: ArcCurve) -> None:
+    _FITS[fit_key] = curve
+    _FITS.move_to_end(fit_key)
+    while len(_FITS) > MEMORY:
+        _FITS.popitem(last=False)
 
 
 def remember(points, n_arcs: int, curve: ArcCurve) -> None:
@@ -40,11 +48,7 @@ def remember(points, n_arcs: int, curve: ArcCurve) -> None:
     Only for what :func:`game.solver.fit_arcs` itself returned for exactly
     these inputs (in this process or in a worker running the same code).
     """
-    key = _key(points, n_arcs)
-    _FITS[key] = curve
-    _FITS.move_to_end(key)
-    while len(_FITS) > MEMORY:
-        _FITS.popitem(last=False)
+    _store(key(points, n_arcs), curve)
 
 
 def fit(points, n_arcs: int) -> ArcCurve:
@@ -55,17 +59,13 @@ def fit(points, n_arcs: int) -> ArcCurve:
     SolverInputError
         As ``fit_arcs`` (a refused fit is not remembered).
     """
-    key = _key(points, n_arcs)
-    curve = _FITS.get(key)
+    fit_key = key(points, n_arcs)
+    curve = _FITS.get(fit_key)
     if curve is None:
         from game.solver import fit_arcs
 
         curve = fit_arcs(points, n_arcs)
-        _FITS[key] = curve
-        while len(_FITS) > MEMORY:
-            _FITS.popitem(last=False)
-    else:
-        _FITS.move_to_end(key)
+    _store(fit_key, curve)
     return curve
 
 

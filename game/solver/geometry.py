@@ -61,7 +61,6 @@ class Geometry:
         :attr:`~game.solver.rope_model.ModelConstants.column_scales`: the tangent
         moments ``tau_k = int_e u^k t du`` (k = 0..3, ``tau_0`` the chord), then
         ``int_e (rho - gate) du`` and the own Jacobian column's integral ``int_e o du``
-    tau : (4, B, N) complex, ``scaled[:4]``
     gate : (B, N) complex start of each element ``r_e - r0``
     tip : (B,) complex ``r(L) - r0``
     d : (B, N) complex, ``J_i = i l_i rho - d_i`` beyond element i
@@ -74,11 +73,15 @@ class Geometry:
     columns: np.ndarray
     eps: np.ndarray
     scaled: np.ndarray
-    tau: np.ndarray
     gate: np.ndarray
     tip: np.ndarray
     d: np.ndarray
     tip_jacobian: np.ndarray
+
+    @property
+    def tau(self) -> np.ndarray:
+        """(4, B, N) complex tangent moments ``int_e u^k t du``, k = 0..3 (``scaled[:4]``)."""
+        return self.scaled[:4]
 
     @cached_property
     def inertia(self) -> "Inertia":
@@ -249,7 +252,6 @@ def _build(model: RopeModel, q: np.ndarray, angle: np.ndarray) -> Geometry:
         columns=columns,
         eps=eps,
         scaled=scaled,
-        tau=scaled[:4],
         gate=gate,
         tip=tip,
         d=d,
