@@ -25,6 +25,7 @@ step.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 
@@ -50,8 +51,8 @@ class StepResult:
     Attributes
     ----------
     state : RopeState after the step
-    accelerations : (B, N) mean ``q''`` over the step, ``(q'_1 - q'_0) / h``
-        (what :func:`~game.solver.dynamics.clamp_reaction` wants)
+    start_rates : (B, N) ``q'_0``, the rates at the start of the step
+    h : float, the step (s)
     iterations : int, linear solves made
     converged : (B,) bool, False where an iterative solve ran out of iterations
     assembled : (RopeState, Clamp, Assembly), the configuration the step
@@ -59,10 +60,16 @@ class StepResult:
     """
 
     state: RopeState
-    accelerations: np.ndarray
+    start_rates: np.ndarray
+    h: float
     iterations: int
     converged: np.ndarray
     assembled: tuple[RopeState, Clamp, Assembly]
+
+    @cached_property
+    def accelerations(self) -> np.ndarray:
+        """(B, N) mean ``q''`` over the step, ``(q'_1 - q'_0) / h`` (what :func:`~game.solver.dynamics.clamp_reaction` wants)."""
+        return (self.state.rates - self.start_rates) / self.h
 
 
 class Integrator:
@@ -188,7 +195,8 @@ class LinearlyImplicitEuler(Integrator):
         )
         return StepResult(
             second.state,
-            (second.state.rates - state.rates) / h,
+            state.rates,
+            h,
             result.iterations + first.iterations + second.iterations,
             second.converged,
             second.assembled,
@@ -208,13 +216,13 @@ class LinearlyImplicitEuler(Integrator):
         rhs = parts.force - h * (stiffness @ v[:, :, None])[:, :, 0]
         rates = v + small_linalg.solve(matrix, h * rhs)
         new = RopeState(state.curvatures + h * rates, rates)
-        if self.energy_guard:
-            guarded = end.still & (isinstance(clamp, Clamp) or np.all(clamp_at(clamp, 0.0).still))
+        if self.energy_guard and (isinstance(clamp, Clamp) or clamp_at(clamp, 0.0).all_still):
+            guarded = end.still
             if tip_force is not None:
-                guarded &= ~(np.asarray(tip_force) != 0.0).any(axis=1)
-            if guarded.any():
+                guarded = guarded & ~(np.asarray(tip_force) != 0.0).any(axis=1)
+            if (end.all_still and tip_force is None) or guarded.any():
                 new = self._guard(model, state, new, end, guarded)
-        return StepResult(new, (new.rates - v) / h, 1, model.constants.all_ropes, (state, end, parts))
+        return StepResult(new, v, h, 1, model.constants.all_ropes, (state, end, parts))
 
     def _guard(self, model, old, new, clamp, guarded):
         known = self._known
@@ -299,7 +307,7 @@ class ImplicitMidpoint(Integrator):
             if np.all(converged):
                 break
         rates = 2.0 * vm - v0
-        return StepResult(RopeState(q0 + h * vm, rates), (rates - v0) / h, iterations, converged, (at, middle, parts))
+        return StepResult(RopeState(q0 + h * vm, rates), v0, h, iterations, converged, (at, middle, parts))
 
 
 INTEGRATORS = {cls.name: cls for cls in (LinearlyImplicitEuler, ImplicitMidpoint)}
