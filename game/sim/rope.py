@@ -226,7 +226,7 @@ def _implicit_mobility(result, h: float, rows: list[int]) -> dict[int, tuple[np.
     # without the step's gyroscopic part: W = J A^-1 J^T must stay symmetric
     # positive definite for the tip constraint's impulses
     matrix = parts.mass[index] + (h * h) * parts.stiffness[index]
-    if parts.geometry.model.constants.damped:
+    if parts.model.constants.damped:
         matrix += h * parts.damping[index]
     jacobian = parts.tip_jacobian[index]
     with np.errstate(invalid="ignore"):

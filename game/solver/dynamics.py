@@ -33,7 +33,7 @@ import numpy as np
 from . import small_linalg
 from .geometry import Geometry, geometry
 from .rod import load_hessian
-from .rope_model import Clamp, ClampPath, ModelConstants, RopeModel, RopeState, clamp_at
+from .rope_model import Clamp, ClampPath, ModelConstants, RopeModel, RopeState, clamp_at, frozen
 
 __all__ = [
     "Assembly",
@@ -74,9 +74,15 @@ def _as_complex(pairs: np.ndarray) -> np.ndarray:
 class Assembly:
     """Everything one step needs at one configuration of B ropes.
 
+    Built by :func:`assemble` from the closed forms, or for a lone rope from
+    Gauss nodes (:mod:`game.solver.node_assembly`); both give the same
+    values to round-off.
+
     Attributes
     ----------
-    geometry : Geometry of the shape (mass matrix, chain, per-element integrals)
+    model : RopeModel
+    curvatures : (B, N) q of the configuration
+    angle : (B,) theta0 of the clamp
     force : (B, N) f, all generalized forces at this state
     damping : (B, N, N) ``-df/dq'`` of the friction and drag (``gamma K + nu / rhoS M``)
     gyroscopic : (B, N, N) or None, ``df/dq'`` of the centripetal force
@@ -85,17 +91,32 @@ class Assembly:
     stiffness : (B, N, N) or None, ``H``: ``EI diag(l)`` plus the Hessian of the
         gravity (effective: ``g - r0''``) and tip-load potential; the velocity
         and clamp-rotation terms are left out (explicit)
+    mass : (B, N, N) M, symmetric positive definite, read-only
     rates : (B, N) q' of the state
     clamp_spin : (B,) theta0' of the clamp
+    tip_jacobian_complex : (B, N) complex ``J(L)``, or None to read it from the geometry
+    known_geometry : Geometry of the shape, or None to look it up (:func:`~game.solver.geometry.geometry`) when asked
     """
 
-    geometry: Geometry
+    model: RopeModel
+    curvatures: np.ndarray
+    angle: np.ndarray
     force: np.ndarray
     damping: np.ndarray
     gyroscopic: np.ndarray | None
     stiffness: np.ndarray | None
+    mass: np.ndarray
     rates: np.ndarray
     clamp_spin: np.ndarray
+    tip_jacobian_complex: np.ndarray | None = None
+    known_geometry: Geometry | None = None
+
+    @property
+    def geometry(self) -> Geometry:
+        """The :class:`~game.solver.geometry.Geometry` of the shape (chain, mass matrix, per-element integrals)."""
+        if self.known_geometry is not None:
+            return self.known_geometry
+        return geometry(self.model, self.curvatures, self.angle)
 
     @cached_property
     def swept_sums(self) -> tuple[np.ndarray, np.ndarray]:
@@ -103,18 +124,16 @@ class Assembly:
         if not (self.rates.any() or self.clamp_spin.any()):
             n_ropes = self.rates.shape[0]
             return np.zeros(n_ropes, dtype=complex), np.zeros(n_ropes)
-        _, sigma_e, rho_x_sigma_e = _swept_field(self.geometry, self.geometry.model.constants, self.rates, self.clamp_spin)
+        _, sigma_e, rho_x_sigma_e = _swept_field(self.geometry, self.model.constants, self.rates, self.clamp_spin)
         return sigma_e.sum(axis=1), rho_x_sigma_e.sum(axis=1)
 
-    @property
-    def mass(self) -> np.ndarray:
-        """(B, N, N) M, symmetric positive definite, read-only."""
-        return self.geometry.mass
-
-    @property
+    @cached_property
     def tip_jacobian(self) -> np.ndarray:
-        """(B, 2, N) ``dr(L)/dq``."""
-        return self.geometry.tip_jacobian_pairs
+        """(B, 2, N) ``dr(L)/dq``, read-only."""
+        if self.tip_jacobian_complex is None:
+            return self.geometry.tip_jacobian_pairs
+        jacobian = self.tip_jacobian_complex
+        return frozen(np.array((jacobian.real, jacobian.imag)).transpose(1, 0, 2))
 
     @property
     def tip_offset(self) -> np.ndarray:
@@ -308,13 +327,17 @@ def assemble(
     if stiffness:
         hessian = _stiffness(geo, const, weight, loads_conj)
     return Assembly(
-        geometry=geo,
+        model=model,
+        curvatures=q,
+        angle=clamp.angle,
         force=force,
         damping=damping,
         gyroscopic=matrix_g,
         stiffness=hessian,
+        mass=geo.mass,
         rates=v,
         clamp_spin=w0,
+        known_geometry=geo,
     )
 
 

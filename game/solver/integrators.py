@@ -42,6 +42,7 @@ from .dynamics import (
     energy_parts,
 )
 from .errors import SolverInputError
+from .node_assembly import node_rule
 
 
 @dataclass(frozen=True, eq=False)
@@ -177,7 +178,7 @@ class LinearlyImplicitEuler(Integrator):
         self.energy_guard = bool(energy_guard)
         self.rotation_limit = float(rotation_limit)
         self.max_halvings = int(max_halvings)
-        # (model, state, clamp, energy) of the last guarded step's result, by identity
+        # (model, state, clamp, energy, node evaluation or None) of the last guarded step's result, by identity
         self._known: tuple | None = None
 
     def step(self, model, state, h, clamp, tip_force=None):
@@ -205,7 +206,11 @@ class LinearlyImplicitEuler(Integrator):
     def _single(self, model, state, h, clamp, tip_force):
         end = clamp_at(clamp, h)
         spinning = _spinning(model, state, end, h)
-        parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
+        parts = None
+        if tip_force is None and not spinning:
+            parts = self._from_nodes(model, state, end)
+        if parts is None:
+            parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
         matrix = parts.mass + (h * h) * stiffness
@@ -224,6 +229,24 @@ class LinearlyImplicitEuler(Integrator):
                 new = self._guard(model, state, new, end, guarded)
         return StepResult(new, v, h, 1, model.constants.all_ropes, (state, end, parts))
 
+    def _nodes(self, model, state, clamp):
+        """:meth:`~game.solver.node_assembly.NodeRule.evaluate` of a lone rope at a still clamp, or None.
+
+        The last guarded step's evaluation of its result is reused (by identity).
+        """
+        known = self._known
+        if known is not None and known[0] is model and known[1] is state and known[2] is clamp:
+            return known[4]
+        rule = node_rule(model)
+        if rule is None or not clamp.all_still:
+            return None
+        return rule.evaluate(model, state, clamp)
+
+    def _from_nodes(self, model, state, clamp):
+        """The step's assembly from the Gauss nodes (:mod:`game.solver.node_assembly`) where they cover it, else None."""
+        evaluation = self._nodes(model, state, clamp)
+        return None if evaluation is None else evaluation[0]
+
     def _guard(self, model, old, new, clamp, guarded):
         known = self._known
         if known is not None and known[0] is model and known[1] is old and known[2] is clamp:
@@ -233,10 +256,14 @@ class LinearlyImplicitEuler(Integrator):
         # round-off of an energy is a few ulps of its largest term; a gain
         # below this is noise, not the integrator
         slack = 1e-13 * np.abs(budget)
-        potential, kinetic = energy_parts(model, new, clamp)
+        evaluation = self._nodes(model, new, clamp)
+        if evaluation is None:
+            potential, kinetic = energy_parts(model, new, clamp)
+        else:
+            potential, kinetic = evaluation[1:]
         gaining = guarded & (potential + kinetic > budget + slack)
         if not gaining.any():
-            self._known = (model, new, clamp, potential + kinetic)
+            self._known = (model, new, clamp, potential + kinetic, evaluation)
             return new
         room = np.clip(budget - potential, 0.0, None)
         scale = np.where(gaining, np.sqrt(room / np.maximum(kinetic, np.finfo(float).tiny)), 1.0)
@@ -247,7 +274,7 @@ class LinearlyImplicitEuler(Integrator):
         if np.any(stuck):
             curvatures, rates = self._shorten(model, old, new, clamp, budget + slack, stuck)
         guarded_state = RopeState(curvatures, rates)
-        self._known = (model, guarded_state, clamp, energy(model, guarded_state, clamp))
+        self._known = (model, guarded_state, clamp, energy(model, guarded_state, clamp), None)
         return guarded_state
 
     def _shorten(self, model, old, new, clamp, limit, stuck):

@@ -1,0 +1,272 @@
+"""One rope's mass matrix, forces, stiffness and energies from Gauss nodes, in a few large array operations.
+
+The closed forms of :mod:`game.solver.geometry` and :mod:`game.solver.dynamics`
+build a step of one rope from about 150 numpy calls on arrays of N elements,
+and each call costs about 1 us whatever its size: for a lone rope of ten
+elements the call count is the cost. At :data:`NODES` Gauss-Legendre nodes per
+element (plus the element's end, with weight 0) the same integrals are
+weighted sums over P = N (NODES + 1) nodes, and the whole evaluation is about
+30 calls on (N, P)-sized arrays:
+
+- the element integrals ``I_m(x) = int_0^x xi^m exp(i Y xi) d xi`` (m = 0, 1, 2)
+  and ``exp(i Y x)`` at the nodes come from one matmul of the powers of the
+  turns ``Y = q l`` with a constant table of their power series
+  (:data:`TERMS` terms, exact to round-off for ``|Y| <=`` :data:`TURN_LIMIT`);
+- per element, the own Jacobian column ``o = i l^2 eps I1``, the position
+  ``rho - gate = l eps I0``, the centripetal field ``sigma - sigma_e = l eps
+  (c0^2 I0 + 2 c0 v l I1 + v^2 l^2 I2)`` (``theta' = c0 + v u`` inside the
+  element) and the tangent ``t = eps exp(i Y x)`` come from one batched
+  matmul with per-element coefficients, then one rotation by the element's
+  start direction ``eps`` and one prefix-sum matmul;
+- the Jacobian at every node, ``J_j = i l_j rho - d_j`` beyond element j and
+  ``o`` on it, is one batched matmul; an extra row holds ``g + sigma``;
+- the Gram product ``rhoS Re(J^H W J)`` gives the mass matrix and, in its extra
+  column, the gravity and centripetal forces (``f = rhoS int J^T (g + sigma) ds``);
+- the load Hessian ``int a_i a_j Re(conj(f_beyond) t) ds`` (levers ``a``, the
+  load ``f_beyond`` carried at s, see :func:`game.solver.rod.load_terms`) is
+  one product of the tangents with a constant table.
+
+The integrands are entire functions of arclength whose frequency is the
+element's turn, so the node sums equal the closed forms to round-off (tests
+check M, f, H and the energies against :func:`~game.solver.dynamics.assemble`).
+It covers what a lone rope at a still clamp needs; :func:`node_rule` says for
+which models, :meth:`NodeRule.evaluate` returns None for a state it does not
+cover (turns beyond the limit), and everything else stays with the closed
+forms: batches (whose per-element arithmetic, not the call count, is the
+cost), N above :data:`LARGEST_N` (the tables grow as N^3), air drag, moving
+clamps, external tip forces and the centripetal rate derivative.
+"""
+
+from __future__ import annotations
+
+import math
+import weakref
+
+import numpy as np
+
+from .dynamics import Assembly
+from .kinematics import gauss_unit
+from .rope_model import Clamp, RopeModel, RopeState, frozen
+
+NODES = 10
+"""Gauss nodes per element: round-off accuracy up to a turn of pi (tests/solver/test_node_assembly.py)."""
+
+TURN_LIMIT = math.pi
+"""Largest Euclidean norm of the element turns ``q l`` (rad) a node evaluation covers (it bounds every turn)."""
+
+TERMS = 34
+"""Power-series terms of the node integrals: ``pi^34 / 34!`` is below 1e-19."""
+
+LARGEST_N = 16
+"""Most elements of a rope evaluated at nodes; the load-Hessian table holds (2 P, N^2) numbers."""
+
+# blocks of the node table, in order
+_I0, _I1, _I1_AGAIN, _I2, _I_I1, _EXP = range(6)
+_BLOCKS = 6
+# rows of the per-element node values: own Jacobian column, rho, sigma, tangent, then ones
+_OWN, _RHO, _SIGMA, _TANGENT, _ONE = range(5)
+
+
+class NodeRule:
+    """The constant tables of one model's node evaluation (built once per model by :func:`node_rule`).
+
+    Parameters
+    ----------
+    model : RopeModel of one rope, N <= LARGEST_N, without air drag
+    """
+
+    def __init__(self, model: RopeModel):
+        lengths = np.array(model.lengths[0])
+        n = lengths.size
+        k1 = NODES + 1
+        self.n, self.k1 = n, k1
+        x, w = gauss_unit(NODES)
+        x = np.append(x, 1.0)
+        weights = np.append(w, 0.0)
+        rho_s = float(model.rho_s[0])
+        g = complex(*model.gravity[0])
+        tip_load = complex(*model.tip_load[0])
+        self.lengths = lengths
+        self.ei_l = float(model.ei[0]) * lengths
+        self.natural = np.array(model.natural_curvatures[0])
+        self.friction = float(model.damping[0])
+        self.damped = bool(model.damping[0])
+        self.tip_load_conj = tip_load.conjugate()
+        self.loaded = tip_load != 0.0
+
+        p = np.arange(TERMS)[:, None]
+        factorial = np.array([math.factorial(k) for k in range(TERMS)], dtype=float)[:, None]
+        i_power = 1j ** p
+
+        def integral(m):
+            return i_power * x ** (p + m + 1) / (factorial * (p + m + 1))
+
+        table = np.empty((TERMS, _BLOCKS, k1), dtype=complex)
+        table[:, _I0] = integral(0)
+        table[:, _I1] = integral(1)
+        table[:, _I1_AGAIN] = integral(1)
+        table[:, _I2] = integral(2)
+        table[:, _I_I1] = 1j * integral(1)
+        table[:, _EXP] = i_power * x**p / factorial
+        # a real matmul of the real powers with the interleaved (real, imaginary) layout
+        self.table = np.ascontiguousarray(table.reshape(TERMS, _BLOCKS * k1)).view(float)
+        self.powers_seed = np.ones((n, TERMS))
+
+        # per element: rows own, rho, sigma, tangent over the blocks; sigma's four
+        # entries are written per evaluation (see rates_to_sigma)
+        self.coefficients = np.zeros((n, 4, _BLOCKS))
+        self.coefficients[:, _OWN, _I_I1] = lengths * lengths
+        self.coefficients[:, _RHO, _I0] = lengths
+        self.coefficients[:, _TANGENT, _EXP] = 1.0
+        self.sigma_coefficients = self.coefficients[:, _SIGMA, :4].reshape(n, 2, 2)
+        # z_e = sqrt(l_e) (c0_e, l_e v_e) with c0_e = sum_{j<e} l_j v_j: z z^T
+        # holds l (c0^2, c0 l v; l v c0, l^2 v^2), sigma's coefficients of I0, I1, I1, I2
+        root = np.sqrt(lengths)
+        rates_to_z = np.zeros((n, n, 2))
+        for e in range(n):
+            rates_to_z[:e, e, 0] = root[e] * lengths[:e]
+            rates_to_z[e, e, 1] = root[e] * lengths[e]
+        self.rates_to_z = rates_to_z.reshape(n, 2 * n)
+
+        self.raw = np.zeros((4, n, k1), dtype=complex)
+        self.raw_out = self.raw.view(float).transpose(1, 0, 2)  # (N, 4, 2 K1), the matmul's output view
+        self.values = np.ones((5, n, k1), dtype=complex)  # the last row stays 1
+        self.values_by_element = self.values.transpose(1, 0, 2)
+        self.ends = self.values[_RHO : _SIGMA + 1, :, NODES]  # rho and sigma at the element ends
+        upper = np.triu(np.ones((n, n)), 1)
+        self.before = upper + 0j  # x @ before: sum_{j<e} x_j
+        self.i_turn_before = 1j * lengths[:, None] * upper  # q @ it: i sum_{j<e} l_j q_j
+        self.i_lengths = 1j * lengths
+
+        # the Jacobian: per element e, rows j over [own, rho, sigma, tangent, 1];
+        # row N is g + sigma, the field the Gram product integrates against J
+        left = np.zeros((n, n + 1, 5), dtype=complex)
+        for e in range(n):
+            left[e, e, _OWN] = 1.0
+            left[e, :e, _RHO] = 1j * lengths[:e]
+            left[e, n, _SIGMA] = 1.0
+            left[e, n, _ONE] = g
+        self.left = left
+        self.left_d = left[:, :n, _ONE]  # written -d_j for j < e
+        self.minus_before_mask = -(np.arange(n)[None, :] < np.arange(n)[:, None]).astype(complex)
+        self.jacobian = np.zeros((n + 1, n, k1), dtype=complex)
+        self.jacobian_out = self.jacobian.transpose(1, 0, 2)
+        self.jacobian_real = self.jacobian.reshape(n + 1, n * k1).view(float)
+        node_weights = (lengths[:, None] * weights[None, :]).reshape(-1)
+        self.gram_weights = rho_s * np.repeat(node_weights, 2)
+
+        # gravity potential rhoS Re(conj(g) int rho ds) as a dot product with rho's real view
+        self.gravity_weights = np.empty((n * k1, 2))
+        self.gravity_weights[:, 0] = rho_s * node_weights * g.real
+        self.gravity_weights[:, 1] = rho_s * node_weights * g.imag
+        self.gravity_weights = self.gravity_weights.reshape(-1)
+        self.rho_real = self.values[_RHO].reshape(-1).view(float)
+        self.tangent_real = self.values[_TANGENT].reshape(-1).view(float)
+        self.total_weight = rho_s * g.conjugate() * lengths.sum()
+
+        # load Hessian table: Re(load t) W a a^T per node, load = rhoS conj(g) (L - s) + conj(F)
+        starts = np.concatenate(([0.0], np.cumsum(lengths)[:-1]))
+        total = lengths.sum()
+        hessian_table = np.zeros((n, k1, 2, n, n))
+        for e in range(n):
+            for k in range(k1):
+                lever = np.zeros(n)
+                lever[:e] = lengths[:e]
+                lever[e] = lengths[e] * x[k]
+                load = rho_s * g.conjugate() * (total - starts[e] - lengths[e] * x[k]) + tip_load.conjugate()
+                outer = np.outer(lever, lever) * (lengths[e] * weights[k])
+                hessian_table[e, k, 0] = load.real * outer
+                hessian_table[e, k, 1] = -load.imag * outer
+        self.hessian_table = hessian_table.reshape(n * k1 * 2, n * n)
+        self.elastic = np.diag(self.ei_l)
+
+    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp) -> tuple[Assembly, np.ndarray, np.ndarray] | None:
+        """The assembly (with its stiffness, without the centripetal rate derivative) and the energies at a state.
+
+        Parameters
+        ----------
+        model : the RopeModel this rule was built for
+        state : RopeState (1, N)
+        clamp : Clamp (1,), still
+
+        Returns
+        -------
+        (Assembly, potential (1,), kinetic (1,)), as :func:`~game.solver.dynamics.assemble`
+        with ``gyroscopic=False`` and :func:`~game.solver.dynamics.energy_parts`; None
+        where the Euclidean norm of the element turns exceeds :data:`TURN_LIMIT`
+        (which bounds every turn).
+        """
+        q, v = state.curvatures[0], state.rates[0]
+        n = self.n
+        turn = q * self.lengths
+        # the norm bounds every turn: one dot product instead of a maximum of absolute values
+        if turn @ turn > TURN_LIMIT * TURN_LIMIT:
+            return None
+        seed = self.powers_seed
+        seed[:, 1:] = turn[:, None]
+        powers = np.cumprod(seed, axis=1)
+        integrals = (powers @ self.table).reshape(n, _BLOCKS, 2 * self.k1)
+        z = v @ self.rates_to_z
+        np.multiply(z.reshape(n, 2, 1), z.reshape(n, 1, 2), out=self.sigma_coefficients)
+        np.matmul(self.coefficients, integrals, out=self.raw_out)
+
+        eps = np.exp(q @ self.i_turn_before + 1j * float(clamp.angle[0]))
+        values = self.values
+        np.multiply(self.raw, eps[:, None], out=values[:4])
+        ends = self.ends
+        values[_RHO : _SIGMA + 1] += (ends @ self.before)[:, :, None]
+        d = self.i_lengths * ends[0]
+        d -= values[_OWN, :, NODES]
+        np.multiply(self.minus_before_mask, d, out=self.left_d)
+        np.matmul(self.left, self.values_by_element, out=self.jacobian_out)
+
+        jacobian = self.jacobian_real
+        gram = (jacobian * self.gram_weights) @ jacobian.T
+        mass = gram[:n, :n]
+        bend = q - self.natural
+        elastic_force = self.ei_l * bend
+        force = gram[:n, n] - elastic_force
+        if self.damped:
+            force -= (self.friction * self.ei_l) * v
+        tip_jacobian = self.jacobian[None, :n, n - 1, NODES].copy()
+        position = complex(clamp.complex_position[0])
+        potential = float(bend @ elastic_force) * 0.5 - float(self.rho_real @ self.gravity_weights)
+        potential -= (self.total_weight * position).real
+        if self.loaded:
+            force += (tip_jacobian[0] * self.tip_load_conj).real
+            potential -= (self.tip_load_conj * (position + complex(ends[0, -1]))).real
+        stiffness = (self.tangent_real @ self.hessian_table).reshape(1, n, n)
+        stiffness += self.elastic
+        kinetic = 0.5 * float(v @ (mass @ v))
+        assembly = Assembly(
+            model=model,
+            curvatures=state.curvatures,
+            angle=clamp.angle,
+            force=force[None],
+            damping=model.constants.friction,
+            gyroscopic=None,
+            stiffness=stiffness,
+            mass=frozen(mass[None]),
+            rates=state.rates,
+            clamp_spin=clamp.angular_velocity,
+            tip_jacobian_complex=tip_jacobian,
+        )
+        return assembly, np.array((potential,)), np.array((kinetic,))
+
+
+_RULES: "weakref.WeakKeyDictionary[RopeModel, NodeRule | None]" = weakref.WeakKeyDictionary()
+
+
+def node_rule(model: RopeModel) -> NodeRule | None:
+    """The :class:`NodeRule` of ``model`` (built once), or None for a model the nodes do not cover.
+
+    Covered: one rope of at most :data:`LARGEST_N` elements without air drag.
+    """
+    try:
+        return _RULES[model]
+    except KeyError:
+        pass
+    covered = model.n_ropes == 1 and model.n_arcs <= LARGEST_N and not model.drag.any()
+    rule = NodeRule(model) if covered else None
+    _RULES[model] = rule
+    return rule

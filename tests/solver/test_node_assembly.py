@@ -1,0 +1,92 @@
+"""The Gauss-node assembly of a lone rope against the closed forms, and the integrator's use of it."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
+
+from game.solver.curve import ArcCurve
+from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy_parts
+from game.solver.integrators import LinearlyImplicitEuler
+from game.solver.node_assembly import LARGEST_N, TURN_LIMIT, node_rule
+from game.solver.statics import rest_rod
+
+
+def lone_rope(n, turn_norm, seed, *, damping=0.0, tip_load=(0.0, 0.0)):
+    """A rope of n arcs whose element turns have the Euclidean norm ``turn_norm``, and a state with rates."""
+    rng = np.random.default_rng(seed)
+    lengths = rng.uniform(10.0, 40.0, n)
+    turns = rng.normal(size=n)
+    turns *= turn_norm / np.linalg.norm(turns)
+    curve = ArcCurve(rng.uniform(-50.0, 50.0, 2), rng.uniform(-3.0, 3.0), turns / lengths, lengths)
+    rod = rest_rod(curve, 5e-4, [0.0, -900.0], tip_force=tip_load)
+    model = RopeModel.from_rods([rod], damping=damping)
+    rates = rng.normal(size=(1, n)) * 2.0 / lengths
+    return model, Clamp.of_rods([rod]), RopeState(np.array(rod.curve.curvatures)[None], rates)
+
+
+def relative(found, expected, scale=None):
+    return float(np.max(np.abs(found - expected)) / (np.max(np.abs(expected)) if scale is None else scale))
+
+
+@given(
+    n=st.integers(1, LARGEST_N),
+    turn_norm=st.floats(1e-9, 0.999 * TURN_LIMIT),
+    seed=st.integers(0, 2**16),
+    damped=st.booleans(),
+    loaded=st.booleans(),
+)
+@example(1, 1e-9, 0, False, False)  # one straight element
+@example(10, 0.999 * TURN_LIMIT, 3, False, False)  # one element near the turn limit
+@example(LARGEST_N, 2.0, 7, True, True)
+@settings(max_examples=30, deadline=None)
+def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, seed, damped, loaded):
+    model, clamp, state = lone_rope(n, turn_norm, seed, damping=0.3 if damped else 0.0, tip_load=(0.2, -0.1) if loaded else (0.0, 0.0))
+    closed = assemble(model, state, clamp, gyroscopic=False)
+    potential, kinetic = energy_parts(model, state, clamp)
+    nodes, node_potential, node_kinetic = node_rule(model).evaluate(model, state, clamp)
+    assert relative(nodes.mass, closed.mass) < 1e-13
+    assert relative(nodes.stiffness, closed.stiffness) < 1e-13
+    assert relative(nodes.tip_jacobian, closed.tip_jacobian) < 1e-13
+    # the force of a rope at rest in its drawn shape is round-off: measure it against its parts
+    force_scale = np.max(np.abs(model.constants.ei_l * (state.curvatures - model.natural_curvatures))) + np.max(
+        np.abs(closed.geometry.mean_jacobian * model.constants.weight_column)
+    )
+    assert relative(nodes.force, closed.force, force_scale) < 1e-13
+    energy_scale = abs(potential[0]) + kinetic[0] + model.rho_s[0] * 900.0 * model.lengths.sum() * np.abs(closed.geometry.tip)
+    assert abs(node_potential[0] - potential[0]) < 1e-13 * energy_scale
+    assert abs(node_kinetic[0] - kinetic[0]) <= 1e-13 * kinetic[0]
+    assert np.array_equal(nodes.damping, closed.damping) and nodes.gyroscopic is None
+    # the shape's geometry, when asked for, is the closed form's
+    assert nodes.geometry is closed.geometry
+
+
+def test_the_nodes_cover_lone_ropes_of_few_elements_without_drag_and_turns_within_the_limit():
+    model, clamp, state = lone_rope(6, 1.0, 1)
+    assert node_rule(model) is node_rule(model)
+    rods_model = RopeModel(np.repeat(model.lengths, 2, axis=0), [1.0, 1.0], [1.0, 1.0], [[0, -1]] * 2, np.zeros((2, 6)), np.zeros((2, 2)), 0.0, 0.0)
+    assert node_rule(rods_model) is None
+    assert node_rule(RopeModel(model.lengths, 1.0, 1.0, [0, -1], np.zeros((1, 6)), [0, 0], 0.0, 0.1)) is None
+    long = RopeModel(np.ones((1, LARGEST_N + 1)), 1.0, 1.0, [0, -1], np.zeros((1, LARGEST_N + 1)), [0, 0], 0.0, 0.0)
+    assert node_rule(long) is None
+    beyond = RopeState(state.curvatures * 0.0 + 1.01 * TURN_LIMIT / math.sqrt(6) / model.lengths, state.rates)
+    assert node_rule(model).evaluate(model, beyond, clamp) is None
+
+
+def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch():
+    # a batch of two is assembled from the closed forms; the lone rope from the nodes
+    model, clamp, state = lone_rope(10, 1.5, 11, damping=0.05)
+    pair = RopeModel(*(np.repeat(getattr(model, name), 2, axis=0) for name in ("lengths", "ei", "rho_s", "gravity", "natural_curvatures", "tip_load", "damping", "drag")))
+    pair_clamp = Clamp.fixed(np.repeat(clamp.position, 2, axis=0), np.repeat(clamp.angle, 2))
+    lone, both = LinearlyImplicitEuler(), LinearlyImplicitEuler()
+    lone_state = state
+    pair_state = RopeState(np.repeat(state.curvatures, 2, axis=0), np.repeat(state.rates, 2, axis=0))
+    for _ in range(120):
+        lone_state = lone.step(model, lone_state, 1.0 / 60.0, clamp).state
+        pair_state = both.step(pair, pair_state, 1.0 / 60.0, pair_clamp).state
+    assert node_rule(model) is not None and node_rule(pair) is None
+    angle_error = np.max(np.abs((lone_state.curvatures - pair_state.curvatures[:1]) * model.lengths))
+    assert angle_error < 1e-11
