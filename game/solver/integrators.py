@@ -42,7 +42,7 @@ from .dynamics import (
     energy_parts,
 )
 from .errors import SolverInputError
-from .node_assembly import node_rule
+from . import node_assembly
 
 
 @dataclass(frozen=True, eq=False)
@@ -116,9 +116,11 @@ def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     (its factor is NaN); only those are decomposed. Call under
     ``numpy.errstate(invalid="ignore")`` (see :mod:`game.solver.small_linalg`).
     """
-    falling = np.isnan(small_linalg.cholesky(stiffness)[:, -1, -1])
-    if not falling.any():
+    last = small_linalg.cholesky(stiffness)[:, -1, -1]
+    # the sum is NaN where any rope's factor is
+    if not np.isnan(np.add.reduce(last)):
         return stiffness
+    falling = np.isnan(last)
     which = np.flatnonzero(falling)
     lower = np.linalg.cholesky(mass[which])
     half = np.linalg.solve(lower, stiffness[which])
@@ -135,12 +137,16 @@ SPIN_LIMIT = 0.02
 rate derivative changes a step by less than it costs to build, and is left out."""
 
 
-def _spinning(model: RopeModel, state: RopeState, clamp: Clamp, h: float) -> bool:
-    """Whether any rope turns fast enough in one step for the gyroscopic matrix to matter."""
-    bound = np.abs(state.rates * model.lengths).sum(axis=1)
+def _spinning(model: RopeModel, state: RopeState, clamp: Clamp, h: float, turn_rates: np.ndarray | None = None) -> bool:
+    """Whether any rope turns fast enough in one step for the gyroscopic matrix to matter.
+
+    ``turn_rates`` (B,), ``sum |l q'|`` of the state, when the caller has it.
+    """
+    if turn_rates is None:
+        turn_rates = np.add.reduce(np.abs(state.rates * model.lengths), axis=1)
     if not clamp.all_still:
-        bound += np.abs(clamp.angular_velocity)
-    return bool(h * bound.max() > SPIN_LIMIT)
+        turn_rates = turn_rates + np.abs(clamp.angular_velocity)
+    return bool(h * np.maximum.reduce(turn_rates) > SPIN_LIMIT)
 
 
 class LinearlyImplicitEuler(Integrator):
@@ -180,15 +186,16 @@ class LinearlyImplicitEuler(Integrator):
         self.max_halvings = int(max_halvings)
         # (model, state, clamp, energy, node evaluation or None) of the last guarded step's result, by identity
         self._known: tuple | None = None
+        # (state, sum |l q'| per rope) of the last step's result, for the next step's spin test
+        self._turn_rates: tuple | None = None
 
     def step(self, model, state, h, clamp, tip_force=None):
         with np.errstate(invalid="ignore"):
             return self._adaptive(model, state, h, clamp, tip_force, self.max_halvings)
 
     def _adaptive(self, model, state, h, clamp, tip_force, halvings):
-        result = self._single(model, state, h, clamp, tip_force)
-        moved = h * np.abs(result.state.rates * model.lengths).max()
-        if halvings == 0 or moved <= self.rotation_limit:
+        result, largest = self._single(model, state, h, clamp, tip_force)
+        if halvings == 0 or h * largest <= self.rotation_limit:
             return result
         first = self._adaptive(model, state, 0.5 * h, clamp, tip_force, halvings - 1)
         second = self._adaptive(
@@ -204,12 +211,16 @@ class LinearlyImplicitEuler(Integrator):
         )
 
     def _single(self, model, state, h, clamp, tip_force):
+        """One step and the largest ``|l q'|`` (rad/s) after it."""
         end = clamp_at(clamp, h)
-        spinning = _spinning(model, state, end, h)
-        parts = None
+        known_rates = self._turn_rates
+        spinning = _spinning(model, state, end, h, known_rates[1] if known_rates and known_rates[0] is state else None)
+        evaluation = None
         if tip_force is None and not spinning:
-            parts = self._from_nodes(model, state, end)
-        if parts is None:
+            evaluation = self._nodes(model, state, end)
+        if evaluation is not None:
+            parts = evaluation[0]
+        else:
             parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
@@ -226,28 +237,26 @@ class LinearlyImplicitEuler(Integrator):
             if tip_force is not None:
                 guarded = guarded & ~(np.asarray(tip_force) != 0.0).any(axis=1)
             if (end.all_still and tip_force is None) or guarded.any():
-                new = self._guard(model, state, new, end, guarded)
-        return StepResult(new, v, h, 1, model.constants.all_ropes, (state, end, parts))
+                new = self._guard(model, state, new, end, None if end.all_still and tip_force is None else guarded)
+        turn_rates = np.abs(new.rates * model.lengths)
+        self._turn_rates = (new, np.add.reduce(turn_rates, axis=1))
+        result = StepResult(new, v, h, 1, model.constants.all_ropes, (state, end, parts))
+        return result, np.maximum.reduce(turn_rates, axis=None)
 
     def _nodes(self, model, state, clamp):
-        """:meth:`~game.solver.node_assembly.NodeRule.evaluate` of a lone rope at a still clamp, or None.
+        """:func:`~game.solver.node_assembly.evaluate` of a lone rope at a still clamp, or None.
 
         The last guarded step's evaluation of its result is reused (by identity).
         """
         known = self._known
         if known is not None and known[0] is model and known[1] is state and known[2] is clamp:
             return known[4]
-        rule = node_rule(model)
-        if rule is None or not clamp.all_still:
+        if not clamp.all_still:
             return None
-        return rule.evaluate(model, state, clamp)
-
-    def _from_nodes(self, model, state, clamp):
-        """The step's assembly from the Gauss nodes (:mod:`game.solver.node_assembly`) where they cover it, else None."""
-        evaluation = self._nodes(model, state, clamp)
-        return None if evaluation is None else evaluation[0]
+        return node_assembly.evaluate(model, state, clamp)
 
     def _guard(self, model, old, new, clamp, guarded):
+        """``new``, or where a guarded rope gained energy, its rates scaled back; ``guarded`` (B,) bool or None for all."""
         known = self._known
         if known is not None and known[0] is model and known[1] is old and known[2] is clamp:
             budget = known[3]
@@ -261,9 +270,12 @@ class LinearlyImplicitEuler(Integrator):
             potential, kinetic = energy_parts(model, new, clamp)
         else:
             potential, kinetic = evaluation[1:]
-        gaining = guarded & (potential + kinetic > budget + slack)
-        if not gaining.any():
-            self._known = (model, new, clamp, potential + kinetic, evaluation)
+        total = potential + kinetic
+        gaining = total > budget + slack
+        if guarded is not None:
+            gaining &= guarded
+        if not np.logical_or.reduce(gaining):
+            self._known = (model, new, clamp, total, evaluation)
             return new
         room = np.clip(budget - potential, 0.0, None)
         scale = np.where(gaining, np.sqrt(room / np.maximum(kinetic, np.finfo(float).tiny)), 1.0)

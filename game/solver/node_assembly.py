@@ -3,15 +3,15 @@
 The closed forms of :mod:`game.solver.geometry` and :mod:`game.solver.dynamics`
 build a step of one rope from about 150 numpy calls on arrays of N elements,
 and each call costs about 1 us whatever its size: for a lone rope of ten
-elements the call count is the cost. At :data:`NODES` Gauss-Legendre nodes per
-element (plus the element's end, with weight 0) the same integrals are
-weighted sums over P = N (NODES + 1) nodes, and the whole evaluation is about
+elements the call count is the cost. At a few Gauss-Legendre nodes per element
+(:data:`LEVELS`; plus the element's end, with weight 0) the same integrals are
+weighted sums over P = N (nodes + 1) points, and the whole evaluation is about
 30 calls on (N, P)-sized arrays:
 
 - the element integrals ``I_m(x) = int_0^x xi^m exp(i Y xi) d xi`` (m = 0, 1, 2)
   and ``exp(i Y x)`` at the nodes come from one matmul of the powers of the
   turns ``Y = q l`` with a constant table of their power series
-  (:data:`TERMS` terms, exact to round-off for ``|Y| <=`` :data:`TURN_LIMIT`);
+  (exact to round-off within a level's turn limit);
 - per element, the own Jacobian column ``o = i l^2 eps I1``, the position
   ``rho - gate = l eps I0``, the centripetal field ``sigma - sigma_e = l eps
   (c0^2 I0 + 2 c0 v l I1 + v^2 l^2 I2)`` (``theta' = c0 + v u`` inside the
@@ -29,9 +29,9 @@ weighted sums over P = N (NODES + 1) nodes, and the whole evaluation is about
 The integrands are entire functions of arclength whose frequency is the
 element's turn, so the node sums equal the closed forms to round-off (tests
 check M, f, H and the energies against :func:`~game.solver.dynamics.assemble`).
-It covers what a lone rope at a still clamp needs; :func:`node_rule` says for
-which models, :meth:`NodeRule.evaluate` returns None for a state it does not
-cover (turns beyond the limit), and everything else stays with the closed
+It covers what a lone rope at a still clamp needs; :func:`node_rules` says for
+which models, :func:`evaluate` returns None for a state it does not cover
+(turns beyond the limit), and everything else stays with the closed
 forms: batches (whose per-element arithmetic, not the call count, is the
 cost), N above :data:`LARGEST_N` (the tables grow as N^3), air drag, moving
 clamps, external tip forces and the centripetal rate derivative.
@@ -48,17 +48,18 @@ from .dynamics import Assembly
 from .kinematics import gauss_unit
 from .rope_model import Clamp, RopeModel, RopeState, frozen
 
-NODES = 10
-"""Gauss nodes per element: round-off accuracy up to a turn of pi (tests/solver/test_node_assembly.py)."""
+LEVELS = ((1.0, 6, 22), (math.pi, 10, 34))
+"""``(turn limit, nodes, terms)`` of the node rules, cheapest first: a rule covers the
+states whose element turns ``q l`` have at most the limit as Euclidean norm (which
+bounds every turn); its Gauss nodes per element and power-series terms give
+round-off accuracy there (tests/solver/test_node_assembly.py; ``1 / 22!`` and
+``pi^34 / 34!`` are below 1e-19)."""
 
-TURN_LIMIT = math.pi
-"""Largest Euclidean norm of the element turns ``q l`` (rad) a node evaluation covers (it bounds every turn)."""
-
-TERMS = 34
-"""Power-series terms of the node integrals: ``pi^34 / 34!`` is below 1e-19."""
+TURN_LIMIT = LEVELS[-1][0]
+"""Largest Euclidean norm of the element turns (rad) a node evaluation covers."""
 
 LARGEST_N = 16
-"""Most elements of a rope evaluated at nodes; the load-Hessian table holds (2 P, N^2) numbers."""
+"""Most elements of a rope evaluated at nodes; a load-Hessian table holds (2 P, N^2) numbers."""
 
 # blocks of the node table, in order
 _I0, _I1, _I1_AGAIN, _I2, _I_I1, _EXP = range(6)
@@ -68,19 +69,21 @@ _OWN, _RHO, _SIGMA, _TANGENT, _ONE = range(5)
 
 
 class NodeRule:
-    """The constant tables of one model's node evaluation (built once per model by :func:`node_rule`).
+    """The constant tables of one model's node evaluation at one level (built once by :func:`node_rules`).
 
     Parameters
     ----------
     model : RopeModel of one rope, N <= LARGEST_N, without air drag
+    nodes : Gauss nodes per element
+    terms : power-series terms of the node integrals
     """
 
-    def __init__(self, model: RopeModel):
+    def __init__(self, model: RopeModel, nodes: int, terms: int):
         lengths = np.array(model.lengths[0])
         n = lengths.size
-        k1 = NODES + 1
-        self.n, self.k1 = n, k1
-        x, w = gauss_unit(NODES)
+        k1 = nodes + 1
+        self.n, self.k1, self.nodes = n, k1, nodes
+        x, w = gauss_unit(nodes)
         x = np.append(x, 1.0)
         weights = np.append(w, 0.0)
         rho_s = float(model.rho_s[0])
@@ -94,14 +97,14 @@ class NodeRule:
         self.tip_load_conj = tip_load.conjugate()
         self.loaded = tip_load != 0.0
 
-        p = np.arange(TERMS)[:, None]
-        factorial = np.array([math.factorial(k) for k in range(TERMS)], dtype=float)[:, None]
+        p = np.arange(terms)[:, None]
+        factorial = np.array([math.factorial(k) for k in range(terms)], dtype=float)[:, None]
         i_power = 1j ** p
 
         def integral(m):
             return i_power * x ** (p + m + 1) / (factorial * (p + m + 1))
 
-        table = np.empty((TERMS, _BLOCKS, k1), dtype=complex)
+        table = np.empty((terms, _BLOCKS, k1), dtype=complex)
         table[:, _I0] = integral(0)
         table[:, _I1] = integral(1)
         table[:, _I1_AGAIN] = integral(1)
@@ -109,8 +112,8 @@ class NodeRule:
         table[:, _I_I1] = 1j * integral(1)
         table[:, _EXP] = i_power * x**p / factorial
         # a real matmul of the real powers with the interleaved (real, imaginary) layout
-        self.table = np.ascontiguousarray(table.reshape(TERMS, _BLOCKS * k1)).view(float)
-        self.powers_seed = np.ones((n, TERMS))
+        self.table = np.ascontiguousarray(table.reshape(terms, _BLOCKS * k1)).view(float)
+        self.powers_seed = np.ones((n, terms))
 
         # per element: rows own, rho, sigma, tangent over the blocks; sigma's four
         # entries are written per evaluation (see rates_to_sigma)
@@ -132,10 +135,10 @@ class NodeRule:
         self.raw_out = self.raw.view(float).transpose(1, 0, 2)  # (N, 4, 2 K1), the matmul's output view
         self.values = np.ones((5, n, k1), dtype=complex)  # the last row stays 1
         self.values_by_element = self.values.transpose(1, 0, 2)
-        self.ends = self.values[_RHO : _SIGMA + 1, :, NODES]  # rho and sigma at the element ends
+        self.ends = self.values[_RHO : _SIGMA + 1, :, nodes]  # rho and sigma at the element ends
         upper = np.triu(np.ones((n, n)), 1)
         self.before = upper + 0j  # x @ before: sum_{j<e} x_j
-        self.i_turn_before = 1j * lengths[:, None] * upper  # q @ it: i sum_{j<e} l_j q_j
+        self.directions = np.empty(n, dtype=complex)
         self.i_lengths = 1j * lengths
 
         # the Jacobian: per element e, rows j over [own, rho, sigma, tangent, 1];
@@ -161,6 +164,8 @@ class NodeRule:
         self.gravity_weights[:, 1] = rho_s * node_weights * g.imag
         self.gravity_weights = self.gravity_weights.reshape(-1)
         self.rho_real = self.values[_RHO].reshape(-1).view(float)
+        # the tangents' real view and one more number, the first 1 of the ones row behind them,
+        # which picks the elastic diagonal out of the Hessian table's last row
         self.tangent_real = self.values[_TANGENT].reshape(-1).view(float)
         self.total_weight = rho_s * g.conjugate() * lengths.sum()
 
@@ -180,28 +185,10 @@ class NodeRule:
         self.hessian_table = hessian_table.reshape(n * k1 * 2, n * n)
         self.elastic = np.diag(self.ei_l)
 
-    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp) -> tuple[Assembly, np.ndarray, np.ndarray] | None:
-        """The assembly (with its stiffness, without the centripetal rate derivative) and the energies at a state.
-
-        Parameters
-        ----------
-        model : the RopeModel this rule was built for
-        state : RopeState (1, N)
-        clamp : Clamp (1,), still
-
-        Returns
-        -------
-        (Assembly, potential (1,), kinetic (1,)), as :func:`~game.solver.dynamics.assemble`
-        with ``gyroscopic=False`` and :func:`~game.solver.dynamics.energy_parts`; None
-        where the Euclidean norm of the element turns exceeds :data:`TURN_LIMIT`
-        (which bounds every turn).
-        """
+    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray) -> tuple[Assembly, np.ndarray, np.ndarray]:
+        """See :func:`evaluate`; ``turn`` (N,) is ``q l``, within this rule's level."""
         q, v = state.curvatures[0], state.rates[0]
-        n = self.n
-        turn = q * self.lengths
-        # the norm bounds every turn: one dot product instead of a maximum of absolute values
-        if turn @ turn > TURN_LIMIT * TURN_LIMIT:
-            return None
+        n, end = self.n, self.nodes
         seed = self.powers_seed
         seed[:, 1:] = turn[:, None]
         powers = np.cumprod(seed, axis=1)
@@ -210,13 +197,17 @@ class NodeRule:
         np.multiply(z.reshape(n, 2, 1), z.reshape(n, 1, 2), out=self.sigma_coefficients)
         np.matmul(self.coefficients, integrals, out=self.raw_out)
 
-        eps = np.exp(q @ self.i_turn_before + 1j * float(clamp.angle[0]))
+        # eps_e = exp(i theta0) prod_{j<e} exp(i Y_j), the factors from the series at each element's end
+        directions = self.directions
+        directions[0] = np.exp(1j * clamp.angle[0])
+        directions[1:] = self.raw[_TANGENT, :-1, end]
+        eps = np.cumprod(directions)
         values = self.values
         np.multiply(self.raw, eps[:, None], out=values[:4])
         ends = self.ends
         values[_RHO : _SIGMA + 1] += (ends @ self.before)[:, :, None]
         d = self.i_lengths * ends[0]
-        d -= values[_OWN, :, NODES]
+        d -= values[_OWN, :, end]
         np.multiply(self.minus_before_mask, d, out=self.left_d)
         np.matmul(self.left, self.values_by_element, out=self.jacobian_out)
 
@@ -228,7 +219,7 @@ class NodeRule:
         force = gram[:n, n] - elastic_force
         if self.damped:
             force -= (self.friction * self.ei_l) * v
-        tip_jacobian = self.jacobian[None, :n, n - 1, NODES].copy()
+        tip_jacobian = self.jacobian[None, :n, n - 1, end].copy()
         position = complex(clamp.complex_position[0])
         potential = float(bend @ elastic_force) * 0.5 - float(self.rho_real @ self.gravity_weights)
         potential -= (self.total_weight * position).real
@@ -238,7 +229,7 @@ class NodeRule:
         stiffness = (self.tangent_real @ self.hessian_table).reshape(1, n, n)
         stiffness += self.elastic
         kinetic = 0.5 * float(v @ (mass @ v))
-        assembly = Assembly(
+        assembly = Assembly.trusted(
             model=model,
             curvatures=state.curvatures,
             angle=clamp.angle,
@@ -254,11 +245,11 @@ class NodeRule:
         return assembly, np.array((potential,)), np.array((kinetic,))
 
 
-_RULES: "weakref.WeakKeyDictionary[RopeModel, NodeRule | None]" = weakref.WeakKeyDictionary()
+_RULES: "weakref.WeakKeyDictionary[RopeModel, tuple[tuple[float, NodeRule], ...]]" = weakref.WeakKeyDictionary()
 
 
-def node_rule(model: RopeModel) -> NodeRule | None:
-    """The :class:`NodeRule` of ``model`` (built once), or None for a model the nodes do not cover.
+def node_rules(model: RopeModel) -> tuple[tuple[float, NodeRule], ...]:
+    """``(turn limit, NodeRule)`` of ``model`` per level of :data:`LEVELS` (built once); empty where the nodes do not cover it.
 
     Covered: one rope of at most :data:`LARGEST_N` elements without air drag.
     """
@@ -267,6 +258,33 @@ def node_rule(model: RopeModel) -> NodeRule | None:
     except KeyError:
         pass
     covered = model.n_ropes == 1 and model.n_arcs <= LARGEST_N and not model.drag.any()
-    rule = NodeRule(model) if covered else None
-    _RULES[model] = rule
-    return rule
+    rules = tuple((limit, NodeRule(model, nodes, terms)) for limit, nodes, terms in LEVELS) if covered else ()
+    _RULES[model] = rules
+    return rules
+
+
+def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> tuple[Assembly, np.ndarray, np.ndarray] | None:
+    """The assembly (with its stiffness, without the centripetal rate derivative) and the energies of a lone rope.
+
+    Parameters
+    ----------
+    model : RopeModel of one rope
+    state : RopeState (1, N)
+    clamp : Clamp (1,), still
+
+    Returns
+    -------
+    (Assembly, potential (1,), kinetic (1,)), as :func:`~game.solver.dynamics.assemble`
+    with ``gyroscopic=False`` and :func:`~game.solver.dynamics.energy_parts`; None
+    for a model :func:`node_rules` does not cover or where the Euclidean norm of
+    the element turns exceeds :data:`TURN_LIMIT`.
+    """
+    rules = node_rules(model)
+    if not rules:
+        return None
+    turn = state.curvatures[0] * model.constants.lengths[0]
+    size = turn @ turn
+    for limit, rule in rules:
+        if size <= limit * limit:
+            return rule.evaluate(model, state, clamp, turn)
+    return None

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy_parts
 from game.solver.integrators import LinearlyImplicitEuler
-from game.solver.node_assembly import LARGEST_N, TURN_LIMIT, node_rule
+from game.solver.node_assembly import LARGEST_N, LEVELS, TURN_LIMIT, evaluate, node_rules
 from game.solver.statics import rest_rod
 
 
@@ -34,20 +34,22 @@ def relative(found, expected, scale=None):
 
 @given(
     n=st.integers(1, LARGEST_N),
-    turn_norm=st.floats(1e-9, 0.999 * TURN_LIMIT),
+    turn_norm=st.floats(1e-9, TURN_LIMIT),
     seed=st.integers(0, 2**16),
     damped=st.booleans(),
     loaded=st.booleans(),
 )
 @example(1, 1e-9, 0, False, False)  # one straight element
-@example(10, 0.999 * TURN_LIMIT, 3, False, False)  # one element near the turn limit
+@example(10, TURN_LIMIT, 3, False, False)  # at the turn limit
+@example(1, TURN_LIMIT, 3, False, False)  # one element turning by the limit
+@example(7, LEVELS[0][0], 5, False, False)  # at the cheaper level's limit
 @example(LARGEST_N, 2.0, 7, True, True)
 @settings(max_examples=30, deadline=None)
 def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, seed, damped, loaded):
     model, clamp, state = lone_rope(n, turn_norm, seed, damping=0.3 if damped else 0.0, tip_load=(0.2, -0.1) if loaded else (0.0, 0.0))
     closed = assemble(model, state, clamp, gyroscopic=False)
     potential, kinetic = energy_parts(model, state, clamp)
-    nodes, node_potential, node_kinetic = node_rule(model).evaluate(model, state, clamp)
+    nodes, node_potential, node_kinetic = evaluate(model, state, clamp)
     assert relative(nodes.mass, closed.mass) < 1e-13
     assert relative(nodes.stiffness, closed.stiffness) < 1e-13
     assert relative(nodes.tip_jacobian, closed.tip_jacobian) < 1e-13
@@ -66,14 +68,14 @@ def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, se
 
 def test_the_nodes_cover_lone_ropes_of_few_elements_without_drag_and_turns_within_the_limit():
     model, clamp, state = lone_rope(6, 1.0, 1)
-    assert node_rule(model) is node_rule(model)
-    rods_model = RopeModel(np.repeat(model.lengths, 2, axis=0), [1.0, 1.0], [1.0, 1.0], [[0, -1]] * 2, np.zeros((2, 6)), np.zeros((2, 2)), 0.0, 0.0)
-    assert node_rule(rods_model) is None
-    assert node_rule(RopeModel(model.lengths, 1.0, 1.0, [0, -1], np.zeros((1, 6)), [0, 0], 0.0, 0.1)) is None
+    assert node_rules(model) is node_rules(model) and len(node_rules(model)) == len(LEVELS)
+    pair = RopeModel(np.repeat(model.lengths, 2, axis=0), [1.0, 1.0], [1.0, 1.0], [[0, -1]] * 2, np.zeros((2, 6)), np.zeros((2, 2)), 0.0, 0.0)
+    assert node_rules(pair) == () and evaluate(pair, RopeState(np.zeros((2, 6)), np.zeros((2, 6))), Clamp.fixed(np.zeros((2, 2)), [0, 0])) is None
+    assert node_rules(RopeModel(model.lengths, 1.0, 1.0, [0, -1], np.zeros((1, 6)), [0, 0], 0.0, 0.1)) == ()
     long = RopeModel(np.ones((1, LARGEST_N + 1)), 1.0, 1.0, [0, -1], np.zeros((1, LARGEST_N + 1)), [0, 0], 0.0, 0.0)
-    assert node_rule(long) is None
+    assert node_rules(long) == ()
     beyond = RopeState(state.curvatures * 0.0 + 1.01 * TURN_LIMIT / math.sqrt(6) / model.lengths, state.rates)
-    assert node_rule(model).evaluate(model, beyond, clamp) is None
+    assert evaluate(model, beyond, clamp) is None
 
 
 def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch():
@@ -87,6 +89,6 @@ def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch():
     for _ in range(120):
         lone_state = lone.step(model, lone_state, 1.0 / 60.0, clamp).state
         pair_state = both.step(pair, pair_state, 1.0 / 60.0, pair_clamp).state
-    assert node_rule(model) is not None and node_rule(pair) is None
+    assert node_rules(model) and not node_rules(pair)
     angle_error = np.max(np.abs((lone_state.curvatures - pair_state.curvatures[:1]) * model.lengths))
     assert angle_error < 1e-11
