@@ -219,9 +219,9 @@ class LinearlyImplicitEuler(Integrator):
         if tip_force is None and not spinning:
             evaluation = self._nodes(model, state, end)
         if evaluation is not None:
-            parts = evaluation[0]
-        else:
-            parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
+            guard = self.energy_guard and (isinstance(clamp, Clamp) or clamp_at(clamp, 0.0).all_still)
+            return self._lone(model, state, h, end, evaluation, guard)
+        parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
         matrix = parts.mass + (h * h) * stiffness
@@ -241,6 +241,40 @@ class LinearlyImplicitEuler(Integrator):
         turn_rates = np.abs(new.rates * model.lengths)
         self._turn_rates = (new, np.add.reduce(turn_rates, axis=1))
         result = StepResult(new, v, h, 1, model.constants.all_ropes, (state, end, parts))
+        return result, np.maximum.reduce(turn_rates, axis=None)
+
+    def _lone(self, model, state, h, clamp, evaluation, guard):
+        """:meth:`_single` of a lone rope at a still clamp assembled from nodes, in (N,)-shaped arithmetic.
+
+        The same step as the batched path (a test compares them); for one
+        rope every numpy call is most of its own cost, so this path makes
+        fewer: no batch axes, and the energy check in Python floats.
+        """
+        parts = evaluation[0]
+        stiffness, v = parts.stiffness[0], state.rates[0]
+        if np.isnan(small_linalg.cholesky(stiffness)[-1, -1]):
+            stiffness = stable_stiffness(parts.stiffness, parts.mass)[0]
+        matrix = parts.mass[0] + (h * h) * stiffness
+        if model.constants.damped:
+            matrix += h * parts.damping[0]
+        rhs = parts.force[0] - h * (stiffness @ v)
+        rates = v + small_linalg.solve(matrix, h * rhs)
+        new = RopeState((state.curvatures[0] + h * rates)[None], rates[None])
+        if guard:
+            known = self._known
+            if known is not None and known[0] is model and known[1] is state and known[2] is clamp:
+                budget = float(known[3][0])
+            else:
+                budget = float(energy(model, state, clamp)[0])
+            after = self._nodes(model, new, clamp)
+            total = None if after is None else after[1] + after[2]
+            if total is not None and total <= budget + 1e-13 * abs(budget):
+                self._known = (model, new, clamp, np.array((total,)), after)
+            else:
+                new = self._guard(model, state, new, clamp, None)
+        turn_rates = np.abs(new.rates * model.lengths)
+        self._turn_rates = (new, np.add.reduce(turn_rates, axis=1))
+        result = StepResult(new, state.rates, h, 1, model.constants.all_ropes, (state, clamp, parts))
         return result, np.maximum.reduce(turn_rates, axis=None)
 
     def _nodes(self, model, state, clamp):
@@ -269,7 +303,7 @@ class LinearlyImplicitEuler(Integrator):
         if evaluation is None:
             potential, kinetic = energy_parts(model, new, clamp)
         else:
-            potential, kinetic = evaluation[1:]
+            potential, kinetic = np.array(evaluation[1:2]), np.array(evaluation[2:])
         total = potential + kinetic
         gaining = total > budget + slack
         if guarded is not None:

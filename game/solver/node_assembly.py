@@ -185,7 +185,7 @@ class NodeRule:
         self.hessian_table = hessian_table.reshape(n * k1 * 2, n * n)
         self.elastic = np.diag(self.ei_l)
 
-    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray) -> tuple[Assembly, np.ndarray, np.ndarray]:
+    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray) -> tuple[Assembly, float, float]:
         """See :func:`evaluate`; ``turn`` (N,) is ``q l``, within this rule's level."""
         q, v = state.curvatures[0], state.rates[0]
         n, end = self.n, self.nodes
@@ -242,7 +242,7 @@ class NodeRule:
             clamp_spin=clamp.angular_velocity,
             tip_jacobian_complex=tip_jacobian,
         )
-        return assembly, np.array((potential,)), np.array((kinetic,))
+        return assembly, potential, kinetic
 
 
 _RULES: "weakref.WeakKeyDictionary[RopeModel, tuple[tuple[float, NodeRule], ...]]" = weakref.WeakKeyDictionary()
@@ -263,7 +263,7 @@ def node_rules(model: RopeModel) -> tuple[tuple[float, NodeRule], ...]:
     return rules
 
 
-def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> tuple[Assembly, np.ndarray, np.ndarray] | None:
+def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> tuple[Assembly, float, float] | None:
     """The assembly (with its stiffness, without the centripetal rate derivative) and the energies of a lone rope.
 
     Parameters
@@ -274,7 +274,7 @@ def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> tuple[Assembly
 
     Returns
     -------
-    (Assembly, potential (1,), kinetic (1,)), as :func:`~game.solver.dynamics.assemble`
+    (Assembly, potential, kinetic), as :func:`~game.solver.dynamics.assemble`
     with ``gyroscopic=False`` and :func:`~game.solver.dynamics.energy_parts`; None
     for a model :func:`node_rules` does not cover or where the Euclidean norm of
     the element turns exceeds :data:`TURN_LIMIT`.

@@ -59,8 +59,8 @@ def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, se
     )
     assert relative(nodes.force, closed.force, force_scale) < 1e-13
     energy_scale = abs(potential[0]) + kinetic[0] + model.rho_s[0] * 900.0 * model.lengths.sum() * np.abs(closed.geometry.tip)
-    assert abs(node_potential[0] - potential[0]) < 1e-13 * energy_scale
-    assert abs(node_kinetic[0] - kinetic[0]) <= 1e-13 * kinetic[0]
+    assert abs(node_potential - potential[0]) < 1e-13 * energy_scale
+    assert abs(node_kinetic - kinetic[0]) <= 1e-13 * kinetic[0]
     assert np.array_equal(nodes.damping, closed.damping) and nodes.gyroscopic is None
     # the shape's geometry, when asked for, is the closed form's
     assert nodes.geometry is closed.geometry
