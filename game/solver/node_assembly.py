@@ -48,7 +48,7 @@ from .dynamics import Assembly
 from .kinematics import gauss_unit
 from .rope_model import Clamp, RopeModel, RopeState, frozen
 
-LEVELS = ((1.0, 6, 22), (math.pi, 10, 34))
+LEVELS = ((1.0, 7, 22), (math.pi, 10, 34))
 """``(turn limit, nodes, terms)`` of the node rules, cheapest first: a rule covers the
 states whose element turns ``q l`` have at most the limit as Euclidean norm (which
 bounds every turn); its Gauss nodes per element and power-series terms give
@@ -62,8 +62,8 @@ LARGEST_N = 16
 """Most elements of a rope evaluated at nodes; a load-Hessian table holds (2 P, N^2) numbers."""
 
 # blocks of the node table, in order
-_I0, _I1, _I1_AGAIN, _I2, _I_I1, _EXP = range(6)
-_BLOCKS = 6
+_I0, _I1, _I1_AGAIN, _I2, _EXP = range(5)
+_BLOCKS = 5
 # rows of the per-element node values: own Jacobian column, rho, sigma, tangent, then ones
 _OWN, _RHO, _SIGMA, _TANGENT, _ONE = range(5)
 
@@ -109,7 +109,6 @@ class NodeRule:
         table[:, _I1] = integral(1)
         table[:, _I1_AGAIN] = integral(1)
         table[:, _I2] = integral(2)
-        table[:, _I_I1] = 1j * integral(1)
         table[:, _EXP] = i_power * x**p / factorial
         # a real matmul of the real powers with the interleaved (real, imaginary) layout
         self.table = np.ascontiguousarray(table.reshape(terms, _BLOCKS * k1)).view(float)
@@ -118,7 +117,7 @@ class NodeRule:
         # per element: rows own, rho, sigma, tangent over the blocks; sigma's four
         # entries are written per evaluation (see rates_to_sigma)
         self.coefficients = np.zeros((n, 4, _BLOCKS))
-        self.coefficients[:, _OWN, _I_I1] = lengths * lengths
+        self.coefficients[:, _OWN, _I1] = lengths * lengths  # o / i: the i is in the Jacobian's left factor
         self.coefficients[:, _RHO, _I0] = lengths
         self.coefficients[:, _TANGENT, _EXP] = 1.0
         self.sigma_coefficients = self.coefficients[:, _SIGMA, :4].reshape(n, 2, 2)
@@ -145,7 +144,7 @@ class NodeRule:
         # row N is g + sigma, the field the Gram product integrates against J
         left = np.zeros((n, n + 1, 5), dtype=complex)
         for e in range(n):
-            left[e, e, _OWN] = 1.0
+            left[e, e, _OWN] = 1j
             left[e, :e, _RHO] = 1j * lengths[:e]
             left[e, n, _SIGMA] = 1.0
             left[e, n, _ONE] = g
@@ -207,7 +206,7 @@ class NodeRule:
         ends = self.ends
         values[_RHO : _SIGMA + 1] += (ends @ self.before)[:, :, None]
         d = self.i_lengths * ends[0]
-        d -= values[_OWN, :, end]
+        d -= values[_OWN, :, end] * 1j
         np.multiply(self.minus_before_mask, d, out=self.left_d)
         np.matmul(self.left, self.values_by_element, out=self.jacobian_out)
 

@@ -43,15 +43,19 @@ def relative(found, expected, scale=None):
 @example(10, TURN_LIMIT, 3, False, False)  # at the turn limit
 @example(1, TURN_LIMIT, 3, False, False)  # one element turning by the limit
 @example(7, LEVELS[0][0], 5, False, False)  # at the cheaper level's limit
+@example(1, LEVELS[0][0], 2, False, False)  # one element turning by it
+@example(1, 1.001 * LEVELS[0][0], 2, False, False)  # just beyond it
 @example(LARGEST_N, 2.0, 7, True, True)
-@settings(max_examples=30, deadline=None)
+@settings(max_examples=60, deadline=None)
 def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, seed, damped, loaded):
     model, clamp, state = lone_rope(n, turn_norm, seed, damping=0.3 if damped else 0.0, tip_load=(0.2, -0.1) if loaded else (0.0, 0.0))
     closed = assemble(model, state, clamp, gyroscopic=False)
     potential, kinetic = energy_parts(model, state, clamp)
     nodes, node_potential, node_kinetic = evaluate(model, state, clamp)
     assert relative(nodes.mass, closed.mass) < 1e-13
-    assert relative(nodes.stiffness, closed.stiffness) < 1e-13
+    # H = EI l minus nearly as much load (EI is 1.5 x the threshold): measure it against its parts
+    load_scale = model.rho_s[0] * 900.0 * model.lengths.sum() ** 3
+    assert relative(nodes.stiffness, closed.stiffness, np.max(model.constants.ei_l) + load_scale) < 1e-13
     assert relative(nodes.tip_jacobian, closed.tip_jacobian) < 1e-13
     # the force of a rope at rest in its drawn shape is round-off: measure it against its parts
     force_scale = np.max(np.abs(model.constants.ei_l * (state.curvatures - model.natural_curvatures))) + np.max(
