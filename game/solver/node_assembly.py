@@ -138,7 +138,6 @@ class NodeRule:
         upper = np.triu(np.ones((n, n)), 1)
         self.before = upper + 0j  # x @ before: sum_{j<e} x_j
         self.directions = np.empty(n, dtype=complex)
-        self.i_lengths = 1j * lengths
 
         # the Jacobian: per element e, rows j over [own, rho, sigma, tangent, 1];
         # row N is g + sigma, the field the Gram product integrates against J
@@ -150,7 +149,7 @@ class NodeRule:
             left[e, n, _ONE] = g
         self.left = left
         self.left_d = left[:, :n, _ONE]  # written -d_j for j < e
-        self.minus_before_mask = -(np.arange(n)[None, :] < np.arange(n)[:, None]).astype(complex)
+        self.minus_i_before_mask = -1j * (np.arange(n)[None, :] < np.arange(n)[:, None])
         self.jacobian = np.zeros((n + 1, n, k1), dtype=complex)
         self.jacobian_out = self.jacobian.transpose(1, 0, 2)
         self.jacobian_real = self.jacobian.reshape(n + 1, n * k1).view(float)
@@ -165,7 +164,9 @@ class NodeRule:
         self.rho_real = self.values[_RHO].reshape(-1).view(float)
         # the tangents' real view and one more number, the first 1 of the ones row behind them,
         # which picks the elastic diagonal out of the Hessian table's last row
-        self.tangent_real = self.values[_TANGENT].reshape(-1).view(float)
+        # the tangents' real view and the first 1 + 0i of the ones row behind them,
+        # which pick the elastic diagonal out of the Hessian table's last two rows
+        self.tangent_real = self.values.reshape(-1).view(float)[2 * _TANGENT * n * k1 : 2 * _ONE * n * k1 + 2]
         self.total_weight = rho_s * g.conjugate() * lengths.sum()
 
         # load Hessian table: Re(load t) W a a^T per node, load = rhoS conj(g) (L - s) + conj(F)
@@ -181,8 +182,9 @@ class NodeRule:
                 outer = np.outer(lever, lever) * (lengths[e] * weights[k])
                 hessian_table[e, k, 0] = load.real * outer
                 hessian_table[e, k, 1] = -load.imag * outer
-        self.hessian_table = hessian_table.reshape(n * k1 * 2, n * n)
-        self.elastic = np.diag(self.ei_l)
+        elastic = np.zeros((2, n * n))
+        elastic[0] = np.diag(self.ei_l).reshape(-1)
+        self.hessian_table = np.concatenate((hessian_table.reshape(n * k1 * 2, n * n), elastic))
 
     def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray) -> tuple[Assembly, float, float]:
         """See :func:`evaluate`; ``turn`` (N,) is ``q l``, within this rule's level."""
@@ -205,9 +207,10 @@ class NodeRule:
         np.multiply(self.raw, eps[:, None], out=values[:4])
         ends = self.ends
         values[_RHO : _SIGMA + 1] += (ends @ self.before)[:, :, None]
-        d = self.i_lengths * ends[0]
-        d -= values[_OWN, :, end] * 1j
-        np.multiply(self.minus_before_mask, d, out=self.left_d)
+        # d = i (l rho_end - o_end / i); the mask carries the i
+        d = self.lengths * ends[0]
+        d -= values[_OWN, :, end]
+        np.multiply(self.minus_i_before_mask, d, out=self.left_d)
         np.matmul(self.left, self.values_by_element, out=self.jacobian_out)
 
         jacobian = self.jacobian_real
@@ -226,7 +229,6 @@ class NodeRule:
             force += (tip_jacobian[0] * self.tip_load_conj).real
             potential -= (self.tip_load_conj * (position + complex(ends[0, -1]))).real
         stiffness = (self.tangent_real @ self.hessian_table).reshape(1, n, n)
-        stiffness += self.elastic
         kinetic = 0.5 * float(v @ (mass @ v))
         assembly = Assembly.trusted(
             model=model,
