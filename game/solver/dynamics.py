@@ -111,13 +111,6 @@ class Assembly:
     tip_jacobian_complex: np.ndarray | None = None
     known_geometry: Geometry | None = None
 
-    @classmethod
-    def trusted(cls, **fields) -> "Assembly":
-        """An Assembly of checked arrays, every field named: a hot path skips the dataclass's ``__init__``."""
-        assembly = object.__new__(cls)
-        assembly.__dict__.update(_ASSEMBLY_DEFAULTS, **fields)
-        return assembly
-
     @property
     def geometry(self) -> Geometry:
         """The :class:`~game.solver.geometry.Geometry` of the shape (chain, mass matrix, per-element integrals)."""
@@ -146,9 +139,6 @@ class Assembly:
     def tip_offset(self) -> np.ndarray:
         """(B, 2) ``r(L) - r0``."""
         return self.geometry.tip_pairs
-
-
-_ASSEMBLY_DEFAULTS = {"tip_jacobian_complex": None, "known_geometry": None}
 
 
 def _start_rates(const: ModelConstants, v: np.ndarray, w0: np.ndarray) -> np.ndarray:

@@ -56,8 +56,8 @@ class StepResult:
     h : float, the step (s)
     iterations : int, linear solves made
     converged : (B,) bool, False where an iterative solve ran out of iterations
-    assembled : (RopeState, Clamp, Assembly), the configuration the step
-        linearized about, for a clamp reaction without another assembly
+    linearized : (RopeState, Clamp, Assembly or NodeEvaluation), the configuration
+        the step linearized about; :attr:`assembled` reads it
     """
 
     state: RopeState
@@ -65,7 +65,15 @@ class StepResult:
     h: float
     iterations: int
     converged: np.ndarray
-    assembled: tuple[RopeState, Clamp, Assembly]
+    linearized: tuple[RopeState, Clamp, Assembly | node_assembly.NodeEvaluation]
+
+    @cached_property
+    def assembled(self) -> tuple[RopeState, Clamp, Assembly]:
+        """(RopeState, Clamp, Assembly) the step linearized about, for a clamp reaction without another assembly."""
+        state, clamp, parts = self.linearized
+        if isinstance(parts, node_assembly.NodeEvaluation):
+            parts = parts.assembly()
+        return state, clamp, parts
 
     @cached_property
     def accelerations(self) -> np.ndarray:
@@ -207,7 +215,7 @@ class LinearlyImplicitEuler(Integrator):
             h,
             result.iterations + first.iterations + second.iterations,
             second.converged,
-            second.assembled,
+            second.linearized,
         )
 
     def _single(self, model, state, h, clamp, tip_force):
@@ -250,15 +258,19 @@ class LinearlyImplicitEuler(Integrator):
         rope every numpy call is most of its own cost, so this path makes
         fewer: no batch axes, and the energy check in Python floats.
         """
-        parts = evaluation[0]
-        stiffness, v = parts.stiffness[0], state.rates[0]
+        stiffness, v = evaluation.stiffness[0], state.rates[0]
         if np.isnan(small_linalg.cholesky(stiffness)[-1, -1]):
-            stiffness = stable_stiffness(parts.stiffness, parts.mass)[0]
-        matrix = parts.mass[0] + (h * h) * stiffness
+            stiffness = stable_stiffness(evaluation.stiffness, evaluation.mass)[0]
+        matrix = evaluation.mass[0] + (h * h) * stiffness
+        # (M + h C + h^2 H) q'_1 = (M + h C) q' + h f: the batched path's system for the new
+        # rates themselves, whose right-hand side reuses the evaluation's M q'
+        rhs = h * evaluation.force[0]
+        rhs += evaluation.momentum
         if model.constants.damped:
-            matrix += h * parts.damping[0]
-        rhs = parts.force[0] - h * (stiffness @ v)
-        rates = v + small_linalg.solve(matrix, h * rhs)
+            damping = model.constants.friction[0]
+            matrix += h * damping
+            rhs += h * (damping @ v)
+        rates = small_linalg.solve(matrix, rhs)
         new = RopeState((state.curvatures[0] + h * rates)[None], rates[None])
         if guard:
             known = self._known
@@ -267,14 +279,14 @@ class LinearlyImplicitEuler(Integrator):
             else:
                 budget = float(energy(model, state, clamp)[0])
             after = self._nodes(model, new, clamp)
-            total = None if after is None else after[1] + after[2]
+            total = None if after is None else after.potential + after.kinetic
             if total is not None and total <= budget + 1e-13 * abs(budget):
                 self._known = (model, new, clamp, np.array((total,)), after)
             else:
                 new = self._guard(model, state, new, clamp, None)
         turn_rates = np.abs(new.rates * model.lengths)
         self._turn_rates = (new, np.add.reduce(turn_rates, axis=1))
-        result = StepResult(new, state.rates, h, 1, model.constants.all_ropes, (state, clamp, parts))
+        result = StepResult(new, state.rates, h, 1, model.constants.all_ropes, (state, clamp, evaluation))
         return result, np.maximum.reduce(turn_rates, axis=None)
 
     def _nodes(self, model, state, clamp):
@@ -303,7 +315,7 @@ class LinearlyImplicitEuler(Integrator):
         if evaluation is None:
             potential, kinetic = energy_parts(model, new, clamp)
         else:
-            potential, kinetic = np.array(evaluation[1:2]), np.array(evaluation[2:])
+            potential, kinetic = np.array((evaluation.potential,)), np.array((evaluation.kinetic,))
         total = potential + kinetic
         gaining = total > budget + slack
         if guarded is not None:

@@ -41,6 +41,7 @@ from __future__ import annotations
 
 import math
 import weakref
+from typing import NamedTuple
 
 import numpy as np
 
@@ -66,6 +67,51 @@ _I0, _I1, _I1_AGAIN, _I2, _EXP = range(5)
 _BLOCKS = 5
 # rows of the per-element node values: own Jacobian column, rho, sigma, tangent, then ones
 _OWN, _RHO, _SIGMA, _TANGENT, _ONE = range(5)
+
+
+class NodeEvaluation(NamedTuple):
+    """What a linearly implicit step of a lone rope needs at one state, from the nodes.
+
+    A named tuple, not a frozen dataclass: one is made per step, and a tuple
+    is made in a fraction of the time. Arrays are not to be written.
+
+    Attributes
+    ----------
+    model, state, clamp : what was evaluated (one rope, still clamp)
+    mass : (1, N, N) M
+    force : (1, N) f: gravity, elastic, internal friction, centripetal and the constant tip load
+    stiffness : (1, N, N) ``EI diag(l)`` plus the load Hessian
+    tip_jacobian_complex : (1, N) complex ``J(L)``
+    potential, kinetic : float, as :func:`~game.solver.dynamics.energy_parts`
+    momentum : (N,) ``M q'``
+    """
+
+    model: RopeModel
+    state: RopeState
+    clamp: Clamp
+    mass: np.ndarray
+    force: np.ndarray
+    stiffness: np.ndarray
+    tip_jacobian_complex: np.ndarray
+    potential: float
+    kinetic: float
+    momentum: np.ndarray
+
+    def assembly(self) -> Assembly:
+        """The :class:`~game.solver.dynamics.Assembly` of these values (``gyroscopic`` None)."""
+        return Assembly(
+            model=self.model,
+            curvatures=self.state.curvatures,
+            angle=self.clamp.angle,
+            force=self.force,
+            damping=self.model.constants.friction,
+            gyroscopic=None,
+            stiffness=self.stiffness,
+            mass=self.mass,
+            rates=self.state.rates,
+            clamp_spin=self.clamp.angular_velocity,
+            tip_jacobian_complex=self.tip_jacobian_complex,
+        )
 
 
 class NodeRule:
@@ -186,7 +232,7 @@ class NodeRule:
         elastic[0] = np.diag(self.ei_l).reshape(-1)
         self.hessian_table = np.concatenate((hessian_table.reshape(n * k1 * 2, n * n), elastic))
 
-    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray) -> tuple[Assembly, float, float]:
+    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray) -> NodeEvaluation:
         """See :func:`evaluate`; ``turn`` (N,) is ``q l``, within this rule's level."""
         q, v = state.curvatures[0], state.rates[0]
         n, end = self.n, self.nodes
@@ -229,21 +275,11 @@ class NodeRule:
             force += (tip_jacobian[0] * self.tip_load_conj).real
             potential -= (self.tip_load_conj * (position + complex(ends[0, -1]))).real
         stiffness = (self.tangent_real @ self.hessian_table).reshape(1, n, n)
-        kinetic = 0.5 * float(v @ (mass @ v))
-        assembly = Assembly.trusted(
-            model=model,
-            curvatures=state.curvatures,
-            angle=clamp.angle,
-            force=force[None],
-            damping=model.constants.friction,
-            gyroscopic=None,
-            stiffness=stiffness,
-            mass=frozen(mass[None]),
-            rates=state.rates,
-            clamp_spin=clamp.angular_velocity,
-            tip_jacobian_complex=tip_jacobian,
+        momentum = mass @ v
+        kinetic = 0.5 * float(v @ momentum)
+        return NodeEvaluation(
+            model, state, clamp, frozen(mass[None]), force[None], stiffness, tip_jacobian, potential, kinetic, momentum
         )
-        return assembly, potential, kinetic
 
 
 _RULES: "weakref.WeakKeyDictionary[RopeModel, tuple[tuple[float, NodeRule], ...]]" = weakref.WeakKeyDictionary()
@@ -264,7 +300,7 @@ def node_rules(model: RopeModel) -> tuple[tuple[float, NodeRule], ...]:
     return rules
 
 
-def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> tuple[Assembly, float, float] | None:
+def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> NodeEvaluation | None:
     """The assembly (with its stiffness, without the centripetal rate derivative) and the energies of a lone rope.
 
     Parameters
@@ -275,8 +311,8 @@ def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> tuple[Assembly
 
     Returns
     -------
-    (Assembly, potential, kinetic), as :func:`~game.solver.dynamics.assemble`
-    with ``gyroscopic=False`` and :func:`~game.solver.dynamics.energy_parts`; None
+    NodeEvaluation, as :func:`~game.solver.dynamics.assemble` with
+    ``gyroscopic=False`` and :func:`~game.solver.dynamics.energy_parts`; None
     for a model :func:`node_rules` does not cover or where the Euclidean norm of
     the element turns exceeds :data:`TURN_LIMIT`.
     """

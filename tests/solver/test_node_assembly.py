@@ -51,7 +51,8 @@ def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, se
     model, clamp, state = lone_rope(n, turn_norm, seed, damping=0.3 if damped else 0.0, tip_load=(0.2, -0.1) if loaded else (0.0, 0.0))
     closed = assemble(model, state, clamp, gyroscopic=False)
     potential, kinetic = energy_parts(model, state, clamp)
-    nodes, node_potential, node_kinetic = evaluate(model, state, clamp)
+    evaluation = evaluate(model, state, clamp)
+    nodes, node_potential, node_kinetic, momentum = evaluation.assembly(), evaluation.potential, evaluation.kinetic, evaluation.momentum
     assert relative(nodes.mass, closed.mass) < 1e-13
     # H = EI l minus nearly as much load (EI is 1.5 x the threshold): measure it against its parts
     load_scale = model.rho_s[0] * 900.0 * model.lengths.sum() ** 3
@@ -65,6 +66,7 @@ def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, se
     energy_scale = abs(potential[0]) + kinetic[0] + model.rho_s[0] * 900.0 * model.lengths.sum() * np.abs(closed.geometry.tip)
     assert abs(node_potential - potential[0]) < 1e-13 * energy_scale
     assert abs(node_kinetic - kinetic[0]) <= 1e-13 * kinetic[0]
+    assert relative(momentum, (closed.mass @ state.rates[:, :, None])[0, :, 0]) < 1e-13
     assert np.array_equal(nodes.damping, closed.damping) and nodes.gyroscopic is None
     # the shape's geometry, when asked for, is the closed form's
     assert nodes.geometry is closed.geometry
