@@ -81,7 +81,8 @@ class NodeEvaluation(NamedTuple):
     mass : (1, N, N) M
     force : (1, N) f: gravity, elastic, internal friction, centripetal and the constant tip load
     stiffness : (1, N, N) ``EI diag(l)`` plus the load Hessian
-    tip_jacobian_complex : (1, N) complex ``J(L)``
+    tip : complex ``r(L) - r0``
+    offsets : (N,) complex ``d / i = l rho(end of element) - o(end) / i``: ``J_j(L) = i (l_j tip - offsets_j)``
     potential, kinetic : float, as :func:`~game.solver.dynamics.energy_parts`
     momentum : (N,) ``M q'``
     """
@@ -92,10 +93,16 @@ class NodeEvaluation(NamedTuple):
     mass: np.ndarray
     force: np.ndarray
     stiffness: np.ndarray
-    tip_jacobian_complex: np.ndarray
+    tip: complex
+    offsets: np.ndarray
     potential: float
     kinetic: float
     momentum: np.ndarray
+
+    @property
+    def tip_jacobian_complex(self) -> np.ndarray:
+        """(1, N) complex ``J(L)``."""
+        return (1j * (self.model.lengths[0] * self.tip - self.offsets))[None]
 
     def assembly(self) -> Assembly:
         """The :class:`~game.solver.dynamics.Assembly` of these values (``gyroscopic`` None)."""
@@ -267,18 +274,18 @@ class NodeRule:
         force = gram[:n, n] - elastic_force
         if self.damped:
             force -= (self.friction * self.ei_l) * v
-        tip_jacobian = self.jacobian[None, :n, n - 1, end].copy()
+        tip = complex(ends[0, -1])
         position = complex(clamp.complex_position[0])
         potential = float(bend @ elastic_force) * 0.5 - float(self.rho_real @ self.gravity_weights)
         potential -= (self.total_weight * position).real
         if self.loaded:
-            force += (tip_jacobian[0] * self.tip_load_conj).real
-            potential -= (self.tip_load_conj * (position + complex(ends[0, -1]))).real
+            force += ((1j * self.tip_load_conj) * (self.lengths * tip - d)).real
+            potential -= (self.tip_load_conj * (position + tip)).real
         stiffness = (self.tangent_real @ self.hessian_table).reshape(1, n, n)
         momentum = mass @ v
         kinetic = 0.5 * float(v @ momentum)
         return NodeEvaluation(
-            model, state, clamp, frozen(mass[None]), force[None], stiffness, tip_jacobian, potential, kinetic, momentum
+            model, state, clamp, frozen(mass[None]), force[None], stiffness, tip, d, potential, kinetic, momentum
         )
 
 
