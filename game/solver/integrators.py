@@ -202,8 +202,11 @@ class LinearlyImplicitEuler(Integrator):
             return self._adaptive(model, state, h, clamp, tip_force, self.max_halvings)
 
     def _adaptive(self, model, state, h, clamp, tip_force, halvings):
-        result, largest = self._single(model, state, h, clamp, tip_force)
-        if halvings == 0 or h * largest <= self.rotation_limit:
+        result, bound = self._single(model, state, h, clamp, tip_force)
+        # the largest sum of turn rates bounds the largest turn rate: most steps stop at it
+        if halvings == 0 or h * bound <= self.rotation_limit:
+            return result
+        if h * np.abs(result.state.rates * model.lengths).max() <= self.rotation_limit:
             return result
         first = self._adaptive(model, state, 0.5 * h, clamp, tip_force, halvings - 1)
         second = self._adaptive(
@@ -219,7 +222,7 @@ class LinearlyImplicitEuler(Integrator):
         )
 
     def _single(self, model, state, h, clamp, tip_force):
-        """One step and the largest ``|l q'|`` (rad/s) after it."""
+        """One step, and the largest ``sum_e |l_e q'_e|`` (rad/s) of a rope after it."""
         end = clamp_at(clamp, h)
         known_rates = self._turn_rates
         spinning = _spinning(model, state, end, h, known_rates[1] if known_rates and known_rates[0] is state else None)
@@ -246,10 +249,10 @@ class LinearlyImplicitEuler(Integrator):
                 guarded = guarded & ~(np.asarray(tip_force) != 0.0).any(axis=1)
             if (end.all_still and tip_force is None) or guarded.any():
                 new = self._guard(model, state, new, end, None if end.all_still and tip_force is None else guarded)
-        turn_rates = np.abs(new.rates * model.lengths)
-        self._turn_rates = (new, np.add.reduce(turn_rates, axis=1))
+        sums = np.add.reduce(np.abs(new.rates * model.lengths), axis=1)
+        self._turn_rates = (new, sums)
         result = StepResult(new, v, h, 1, model.constants.all_ropes, (state, end, parts))
-        return result, np.maximum.reduce(turn_rates, axis=None)
+        return result, np.maximum.reduce(sums)
 
     def _lone(self, model, state, h, clamp, evaluation, guard):
         """:meth:`_single` of a lone rope at a still clamp assembled from nodes, in (N,)-shaped arithmetic.
@@ -259,7 +262,8 @@ class LinearlyImplicitEuler(Integrator):
         fewer: no batch axes, and the energy check in Python floats.
         """
         stiffness, v = evaluation.stiffness[0], state.rates[0]
-        if np.isnan(small_linalg.cholesky(stiffness)[-1, -1]):
+        last = small_linalg.cholesky(stiffness)[-1, -1]
+        if last != last:  # NaN: H is not positive definite
             stiffness = stable_stiffness(evaluation.stiffness, evaluation.mass)[0]
         matrix = evaluation.mass[0] + (h * h) * stiffness
         # (M + h C + h^2 H) q'_1 = (M + h C) q' + h f: the batched path's system for the new
@@ -275,7 +279,7 @@ class LinearlyImplicitEuler(Integrator):
         if guard:
             known = self._known
             if known is not None and known[0] is model and known[1] is state and known[2] is clamp:
-                budget = float(known[3][0])
+                budget = known[3][0]
             else:
                 budget = float(energy(model, state, clamp)[0])
             after = self._nodes(model, new, clamp)
@@ -284,10 +288,10 @@ class LinearlyImplicitEuler(Integrator):
                 self._known = (model, new, clamp, np.array((total,)), after)
             else:
                 new = self._guard(model, state, new, clamp, None)
-        turn_rates = np.abs(new.rates * model.lengths)
-        self._turn_rates = (new, np.add.reduce(turn_rates, axis=1))
+        sums = np.abs(new.rates) @ model.lengths[0]
+        self._turn_rates = (new, sums)
         result = StepResult(new, state.rates, h, 1, model.constants.all_ropes, (state, clamp, evaluation))
-        return result, np.maximum.reduce(turn_rates, axis=None)
+        return result, sums[0]
 
     def _nodes(self, model, state, clamp):
         """:func:`~game.solver.node_assembly.evaluate` of a lone rope at a still clamp, or None.
