@@ -49,12 +49,12 @@ from .dynamics import Assembly
 from .kinematics import gauss_unit
 from .rope_model import Clamp, RopeModel, RopeState, frozen
 
-LEVELS = ((1.0, 7, 22), (math.pi, 10, 34))
+LEVELS = ((1.0, 7, 19), (math.pi, 10, 30))
 """``(turn limit, nodes, terms)`` of the node rules, cheapest first: a rule covers the
 states whose element turns ``q l`` have at most the limit as Euclidean norm (which
 bounds every turn); its Gauss nodes per element and power-series terms give
-round-off accuracy there (tests/solver/test_node_assembly.py; ``1 / 22!`` and
-``pi^34 / 34!`` are below 1e-19)."""
+round-off accuracy there (tests/solver/test_node_assembly.py; the first term
+left out, ``1 / 19!`` or ``pi^30 / 30!``, is below 1e-17)."""
 
 TURN_LIMIT = LEVELS[-1][0]
 """Largest Euclidean norm of the element turns (rad) a node evaluation covers."""
@@ -253,7 +253,7 @@ class NodeRule:
 
         # eps_e = exp(i theta0) prod_{j<e} exp(i Y_j), the factors from the series at each element's end
         directions = self.directions
-        directions[0] = np.exp(1j * clamp.angle[0])
+        directions[0] = clamp.direction[0]
         directions[1:] = self.raw[_TANGENT, :-1, end]
         eps = np.cumprod(directions)
         values = self.values
@@ -326,7 +326,7 @@ def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> NodeEvaluation
     rules = node_rules(model)
     if not rules:
         return None
-    turn = state.curvatures[0] * model.constants.lengths[0]
+    turn = state.curvatures[0] * rules[0][1].lengths
     size = turn @ turn
     for limit, rule in rules:
         if size <= limit * limit:

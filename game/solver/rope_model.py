@@ -373,6 +373,11 @@ class Clamp:
         """(B,) complex r0, read-only."""
         return frozen(self.position[:, 0] + 1j * self.position[:, 1])
 
+    @cached_property
+    def direction(self) -> np.ndarray:
+        """(B,) complex ``exp(i theta0)``, read-only."""
+        return frozen(np.exp(1j * self.angle))
+
     def take(self, index: np.ndarray) -> "Clamp":
         """The clamps at ``index``."""
         return Clamp._trusted(*(getattr(self, name)[index] for name in _CLAMP_FIELDS))
