@@ -222,19 +222,15 @@ class NodeRule:
         self.tangent_real = self.values.reshape(-1).view(float)[2 * _TANGENT * n * k1 : 2 * _ONE * n * k1 + 2]
         self.total_weight = rho_s * g.conjugate() * lengths.sum()
 
-        # load Hessian table: Re(load t) W a a^T per node, load = rhoS conj(g) (L - s) + conj(F)
-        starts = np.concatenate(([0.0], np.cumsum(lengths)[:-1]))
-        total = lengths.sum()
-        hessian_table = np.zeros((n, k1, 2, n, n))
-        for e in range(n):
-            for k in range(k1):
-                lever = np.zeros(n)
-                lever[:e] = lengths[:e]
-                lever[e] = lengths[e] * x[k]
-                load = rho_s * g.conjugate() * (total - starts[e] - lengths[e] * x[k]) + tip_load.conjugate()
-                outer = np.outer(lever, lever) * (lengths[e] * weights[k])
-                hessian_table[e, k, 0] = load.real * outer
-                hessian_table[e, k, 1] = -load.imag * outer
+        # load Hessian table: Re(load t) W a a^T per node, load = rhoS conj(g) (L - s) + conj(F),
+        # levers a_i = l_i before the node's element, u on it, 0 beyond
+        element = np.arange(n)
+        levers = np.where(element[None, :] < element[:, None], lengths[None, :], 0.0)[:, None, :].repeat(k1, axis=1)
+        levers[element, :, element] = lengths[:, None] * x[None, :]
+        arclength = (np.cumsum(lengths) - lengths)[:, None] + lengths[:, None] * x[None, :]
+        load = rho_s * g.conjugate() * (lengths.sum() - arclength) + tip_load.conjugate()
+        weighted = (levers[:, :, :, None] * levers[:, :, None, :]) * (lengths[:, None] * weights[None, :])[:, :, None, None]
+        hessian_table = np.stack((load.real[:, :, None, None] * weighted, -load.imag[:, :, None, None] * weighted), axis=2)
         elastic = np.zeros((2, n * n))
         elastic[0] = np.diag(self.ei_l).reshape(-1)
         self.hessian_table = np.concatenate((hessian_table.reshape(n * k1 * 2, n * n), elastic))
