@@ -261,14 +261,14 @@ class LinearlyImplicitEuler(Integrator):
         rope every numpy call is most of its own cost, so this path makes
         fewer: no batch axes, and the energy check in Python floats.
         """
-        stiffness, v = evaluation.stiffness[0], state.rates[0]
+        stiffness, v = evaluation.stiffness, state.rates[0]
         last = small_linalg.cholesky(stiffness)[-1, -1]
         if last != last:  # NaN: H is not positive definite
-            stiffness = stable_stiffness(evaluation.stiffness, evaluation.mass)[0]
-        matrix = evaluation.mass[0] + (h * h) * stiffness
+            stiffness = stable_stiffness(stiffness[None], evaluation.mass[None])[0]
+        matrix = evaluation.mass + (h * h) * stiffness
         # (M + h C + h^2 H) q'_1 = (M + h C) q' + h f: the batched path's system for the new
         # rates themselves, whose right-hand side reuses the evaluation's M q'
-        rhs = h * evaluation.force[0]
+        rhs = h * evaluation.force
         rhs += evaluation.momentum
         if model.constants.damped:
             damping = model.constants.friction[0]

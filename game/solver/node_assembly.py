@@ -78,9 +78,9 @@ class NodeEvaluation(NamedTuple):
     Attributes
     ----------
     model, state, clamp : what was evaluated (one rope, still clamp)
-    mass : (1, N, N) M
-    force : (1, N) f: gravity, elastic, internal friction, centripetal and the constant tip load
-    stiffness : (1, N, N) ``EI diag(l)`` plus the load Hessian
+    mass : (N, N) M
+    force : (N,) f: gravity, elastic, internal friction, centripetal and the constant tip load
+    stiffness : (N, N) ``EI diag(l)`` plus the load Hessian
     tip : complex ``r(L) - r0``
     offsets : (N,) complex ``d / i = l rho(end of element) - o(end) / i``: ``J_j(L) = i (l_j tip - offsets_j)``
     potential, kinetic : float, as :func:`~game.solver.dynamics.energy_parts`
@@ -110,11 +110,11 @@ class NodeEvaluation(NamedTuple):
             model=self.model,
             curvatures=self.state.curvatures,
             angle=self.clamp.angle,
-            force=self.force,
+            force=self.force[None],
             damping=self.model.constants.friction,
             gyroscopic=None,
-            stiffness=self.stiffness,
-            mass=self.mass,
+            stiffness=self.stiffness[None],
+            mass=self.mass[None],
             rates=self.state.rates,
             clamp_spin=self.clamp.angular_velocity,
             tip_jacobian_complex=self.tip_jacobian_complex,
@@ -277,11 +277,11 @@ class NodeRule:
         if self.loaded:
             force += ((1j * self.tip_load_conj) * (self.lengths * tip - d)).real
             potential -= (self.tip_load_conj * (position + tip)).real
-        stiffness = (self.tangent_real @ self.hessian_table).reshape(1, n, n)
+        stiffness = (self.tangent_real @ self.hessian_table).reshape(n, n)
         momentum = mass @ v
         kinetic = 0.5 * float(v @ momentum)
         return NodeEvaluation(
-            model, state, clamp, frozen(mass[None]), force[None], stiffness, tip, d, potential, kinetic, momentum
+            model, state, clamp, frozen(mass), force, stiffness, tip, d, potential, kinetic, momentum
         )
 
 
