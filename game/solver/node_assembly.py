@@ -167,10 +167,10 @@ class NodeRule:
         self.table = np.ascontiguousarray(table.reshape(terms, _BLOCKS * k1)).view(float)
         self.powers_seed = np.ones((n, terms))
 
-        # per element: rows own, rho, sigma, tangent over the blocks; sigma's four
-        # entries are written per evaluation (see rates_to_sigma)
+        # per element: rows own / i, rho, sigma, tangent over the blocks; sigma's four
+        # entries are written per evaluation (from rates_to_z)
         self.coefficients = np.zeros((n, 4, _BLOCKS))
-        self.coefficients[:, _OWN, _I1] = lengths * lengths  # o / i: the i is in the Jacobian's left factor
+        self.coefficients[:, _OWN, _I1] = lengths * lengths  # the i of o is in the Jacobian's left factor
         self.coefficients[:, _RHO, _I0] = lengths
         self.coefficients[:, _TANGENT, _EXP] = 1.0
         self.sigma_coefficients = self.coefficients[:, _SIGMA, :4].reshape(n, 2, 2)
@@ -192,7 +192,7 @@ class NodeRule:
         self.before = upper + 0j  # x @ before: sum_{j<e} x_j
         self.directions = np.empty(n, dtype=complex)
 
-        # the Jacobian: per element e, rows j over [own, rho, sigma, tangent, 1];
+        # the Jacobian: per element e, rows j over [own / i, rho, sigma, tangent, 1];
         # row N is g + sigma, the field the Gram product integrates against J
         left = np.zeros((n, n + 1, 5), dtype=complex)
         for e in range(n):
@@ -201,7 +201,7 @@ class NodeRule:
             left[e, n, _SIGMA] = 1.0
             left[e, n, _ONE] = g
         self.left = left
-        self.left_d = left[:, :n, _ONE]  # written -d_j for j < e
+        self.left_d = left[:, :n, _ONE]  # written -d_j for j < e, per evaluation
         self.minus_i_before_mask = -1j * (np.arange(n)[None, :] < np.arange(n)[:, None])
         self.jacobian = np.zeros((n + 1, n, k1), dtype=complex)
         self.jacobian_out = self.jacobian.transpose(1, 0, 2)
