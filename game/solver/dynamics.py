@@ -31,9 +31,9 @@ from functools import cached_property
 import numpy as np
 
 from . import small_linalg
-from .geometry import Geometry, geometry
+from .geometry import Geometry, complex_rows, geometry
 from .rod import load_hessian
-from .rope_model import Clamp, ClampPath, ModelConstants, RopeModel, RopeState, clamp_at, frozen
+from .rope_model import Clamp, ClampPath, ModelConstants, RopeModel, RopeState, clamp_at
 
 __all__ = [
     "Assembly",
@@ -132,8 +132,7 @@ class Assembly:
         """(B, 2, N) ``dr(L)/dq``, read-only."""
         if self.tip_jacobian_complex is None:
             return self.geometry.tip_jacobian_pairs
-        jacobian = self.tip_jacobian_complex
-        return frozen(np.array((jacobian.real, jacobian.imag)).transpose(1, 0, 2))
+        return complex_rows(self.tip_jacobian_complex)
 
     @property
     def tip_offset(self) -> np.ndarray:

@@ -116,7 +116,7 @@ class Geometry:
     @cached_property
     def tip_jacobian_pairs(self) -> np.ndarray:
         """(B, 2, N) ``J(L)`` as x and y rows."""
-        return frozen(np.array((self.tip_jacobian.real, self.tip_jacobian.imag)).transpose(1, 0, 2))
+        return complex_rows(self.tip_jacobian)
 
     @cached_property
     def tip_pairs(self) -> np.ndarray:
@@ -207,6 +207,11 @@ class Swept:
     g_eps: np.ndarray
     own: np.ndarray
     d_conj: np.ndarray
+
+
+def complex_rows(values: np.ndarray) -> np.ndarray:
+    """(B, N) complex as (B, 2, N) x and y rows, read-only."""
+    return frozen(np.array((values.real, values.imag)).transpose(1, 0, 2))
 
 
 _MEMORY: OrderedDict = OrderedDict()

@@ -9,7 +9,9 @@ its ``order`` (tests measure it: log-log slope of the error against ``h``):
   ``v += dv``, ``q += h v`` (Baraff-Witkin), with the unstable modes of H
   (if any) treated explicitly (:func:`stable_stiffness`). For a linear rope
   it is unconditionally stable and dissipative; it is the game's default at
-  1/60 s.
+  1/60 s. A lone rope that :mod:`game.solver.node_assembly` covers is
+  assembled from Gauss nodes and solves the same system for the new rates,
+  ``(M + h C + h^2 H) v_1 = (M + h C) v + h f``.
 - :class:`ImplicitMidpoint` (``"midpoint"``, order 2): symmetric, near energy
   conserving; solves ``M(q_m)(v_m - v_0) = h/2 f(q_m, v_m, t + h/2)``,
   ``q_m = q_0 + h/2 v_m`` by Newton iterations with the matrix
@@ -29,7 +31,7 @@ from functools import cached_property
 
 import numpy as np
 
-from . import small_linalg
+from . import node_assembly, small_linalg
 from .dynamics import (
     Assembly,
     Clamp,
@@ -42,7 +44,6 @@ from .dynamics import (
     energy_parts,
 )
 from .errors import SolverInputError
-from . import node_assembly
 
 
 @dataclass(frozen=True, eq=False)
@@ -287,7 +288,7 @@ class LinearlyImplicitEuler(Integrator):
             if total is not None and total <= budget + 1e-13 * abs(budget):
                 self._known = (model, new, clamp, np.array((total,)), after)
             else:
-                new = self._guard(model, state, new, clamp, None)
+                new = self._guard(model, state, new, clamp, None, after)
         sums = np.abs(new.rates) @ model.lengths[0]
         self._turn_rates = (new, sums)
         result = StepResult(new, state.rates, h, 1, model.constants.all_ropes, (state, clamp, evaluation))
@@ -305,8 +306,12 @@ class LinearlyImplicitEuler(Integrator):
             return None
         return node_assembly.evaluate(model, state, clamp)
 
-    def _guard(self, model, old, new, clamp, guarded):
-        """``new``, or where a guarded rope gained energy, its rates scaled back; ``guarded`` (B,) bool or None for all."""
+    def _guard(self, model, old, new, clamp, guarded, evaluation=None):
+        """``new``, or where a guarded rope gained energy, its rates scaled back.
+
+        ``guarded`` (B,) bool, or None for all ropes; ``evaluation``, the node
+        evaluation of ``new`` when the caller has made it.
+        """
         known = self._known
         if known is not None and known[0] is model and known[1] is old and known[2] is clamp:
             budget = known[3]
@@ -315,7 +320,8 @@ class LinearlyImplicitEuler(Integrator):
         # round-off of an energy is a few ulps of its largest term; a gain
         # below this is noise, not the integrator
         slack = 1e-13 * np.abs(budget)
-        evaluation = self._nodes(model, new, clamp)
+        if evaluation is None:
+            evaluation = self._nodes(model, new, clamp)
         if evaluation is None:
             potential, kinetic = energy_parts(model, new, clamp)
         else:

@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy, energy_parts
 from game.solver.integrators import LinearlyImplicitEuler
-from game.solver.node_assembly import LARGEST_N, LEVELS, TURN_LIMIT, evaluate, node_rules
+from game.solver.node_assembly import LARGEST_N, LEVELS, TURN_LIMIT, NodeEvaluation, evaluate, node_rules
 from game.solver.statics import rest_rod
 
 
@@ -89,26 +89,34 @@ def test_the_nodes_cover_lone_ropes_of_few_elements_without_drag_and_turns_withi
 def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch(softness):
     """A batch of two is assembled from the closed forms, the lone rope from the nodes.
 
-    A rope at half its stiffness threshold (``softness``) starts with a
-    stiffness that is not positive definite: its falling modes are clipped
-    on both paths, and neither gains energy.
+    The rope is let go from 0.5 % off its drawn shape: it moves slowly enough
+    (under 0.02 rad per step) that the centripetal rate derivative, which the
+    nodes leave to the closed forms, is not wanted. At half its stiffness threshold (``softness``) its
+    stiffness is not positive definite: the falling modes are clipped on both
+    paths (in its first, slow steps on the nodes), and neither gains energy.
     """
     model, clamp, state = lone_rope(10, 1.5, 11, damping=0.0 if softness else 0.05)
+    state = RopeState(state.curvatures * 1.005, np.zeros_like(state.rates))
     if softness:
-        threshold = rest_rod(ArcCurve(clamp.position[0], clamp.angle[0], state.curvatures[0], model.lengths[0]), 5e-4, [0.0, -900.0]).ei_min_exact
+        threshold = rest_rod(ArcCurve(clamp.position[0], clamp.angle[0], model.natural_curvatures[0], model.lengths[0]), 5e-4, [0.0, -900.0]).ei_min_exact
         model = RopeModel(model.lengths, softness * threshold, model.rho_s, model.gravity, model.natural_curvatures, model.tip_load, 0.0, 0.0)
         assert np.linalg.eigvalsh(assemble(model, state, clamp).stiffness[0])[0] < 0.0
     pair = RopeModel(*(np.repeat(getattr(model, name), 2, axis=0) for name in ("lengths", "ei", "rho_s", "gravity", "natural_curvatures", "tip_load", "damping", "drag")))
     pair_clamp = Clamp.fixed(np.repeat(clamp.position, 2, axis=0), np.repeat(clamp.angle, 2))
     lone, both = LinearlyImplicitEuler(), LinearlyImplicitEuler()
-    lone_state = state
+    lone_state, start = state, state
     pair_state = RopeState(np.repeat(state.curvatures, 2, axis=0), np.repeat(state.rates, 2, axis=0))
-    energies = [energy(model, lone_state, clamp)[0]]
+    energies, from_nodes, motion = [energy(model, lone_state, clamp)[0]], 0, 0.0
     for _ in range(120):
-        lone_state = lone.step(model, lone_state, 1.0 / 60.0, clamp).state
+        result = lone.step(model, lone_state, 1.0 / 60.0, clamp)
+        from_nodes += isinstance(result.linearized[2], NodeEvaluation)
+        lone_state = result.state
         pair_state = both.step(pair, pair_state, 1.0 / 60.0, pair_clamp).state
         energies.append(energy(model, lone_state, clamp)[0])
-    assert node_rules(model) and not node_rules(pair)
+        motion = max(motion, np.max(np.abs((lone_state.curvatures - start.curvatures) * model.lengths)))
+    # the soft rope falls: once it turns faster than 0.02 rad per step it is the closed forms' again
+    assert from_nodes >= (10 if softness else 120) and not node_rules(pair)
+    assert motion > 1e-3  # rad: the rope moved
     angle_error = np.max(np.abs((lone_state.curvatures - pair_state.curvatures[:1]) * model.lengths))
-    assert angle_error < 1e-11
+    assert angle_error < 1e-10 * motion
     assert np.all(np.diff(energies) <= 1e-12 * np.abs(energies).max())
