@@ -227,12 +227,10 @@ class LinearlyImplicitEuler(Integrator):
         end = clamp_at(clamp, h)
         known_rates = self._turn_rates
         spinning = _spinning(model, state, end, h, known_rates[1] if known_rates and known_rates[0] is state else None)
-        evaluation = None
-        if tip_force is None and not spinning:
-            evaluation = self._nodes(model, state, end)
+        evaluation = None if tip_force is not None else self._nodes(model, state, end, spinning)
         if evaluation is not None:
             guard = self.energy_guard and (isinstance(clamp, Clamp) or clamp_at(clamp, 0.0).all_still)
-            return self._lone(model, state, h, end, evaluation, guard)
+            return self._lone(model, state, h, end, evaluation, guard, spinning)
         parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
@@ -255,7 +253,7 @@ class LinearlyImplicitEuler(Integrator):
         result = StepResult(new, v, h, 1, model.constants.all_ropes, (state, end, parts))
         return result, np.maximum.reduce(sums)
 
-    def _lone(self, model, state, h, clamp, evaluation, guard):
+    def _lone(self, model, state, h, clamp, evaluation, guard, spinning):
         """:meth:`_single` of a lone rope at a still clamp assembled from nodes, in (N,)-shaped arithmetic.
 
         The same step as the batched path (a test compares them); for one
@@ -267,44 +265,52 @@ class LinearlyImplicitEuler(Integrator):
         if last != last:  # NaN: H is not positive definite
             stiffness = stable_stiffness(stiffness[None], evaluation.mass[None])[0]
         matrix = evaluation.mass + (h * h) * stiffness
-        # (M + h C + h^2 H) q'_1 = (M + h C) q' + h f: the batched path's system for the new
-        # rates themselves, whose right-hand side reuses the evaluation's M q'
+        # (M + h (C - G) + h^2 H) q'_1 = (M + h (C - G)) q' + h f: the batched path's system for
+        # the new rates themselves, whose right-hand side reuses the evaluation's M q'
         rhs = h * evaluation.force
         rhs += evaluation.momentum
         if model.constants.damped:
             damping = model.constants.friction[0]
             matrix += h * damping
             rhs += h * (damping @ v)
+        if spinning:
+            gyroscopic = evaluation.gyroscopic
+            matrix -= h * gyroscopic
+            rhs -= h * (gyroscopic @ v)
         rates = small_linalg.solve(matrix, rhs)
         new = RopeState((state.curvatures[0] + h * rates)[None], rates[None])
+        sums = np.abs(new.rates) @ model.lengths[0]
         if guard:
             known = self._known
             if known is not None and known[0] is model and known[1] is state and known[2] is clamp:
                 budget = known[3][0]
             else:
                 budget = float(energy(model, state, clamp)[0])
-            after = self._nodes(model, new, clamp)
+            # the evaluation of the new state is the next step's: with the rate derivative if that spins
+            after = self._nodes(model, new, clamp, h * sums[0] > SPIN_LIMIT)
             total = None if after is None else after.potential + after.kinetic
             if total is not None and total <= budget + 1e-13 * abs(budget):
                 self._known = (model, new, clamp, np.array((total,)), after)
             else:
                 new = self._guard(model, state, new, clamp, None, after)
-        sums = np.abs(new.rates) @ model.lengths[0]
+                sums = np.abs(new.rates) @ model.lengths[0]
         self._turn_rates = (new, sums)
         result = StepResult(new, state.rates, h, 1, model.constants.all_ropes, (state, clamp, evaluation))
         return result, sums[0]
 
-    def _nodes(self, model, state, clamp):
+    def _nodes(self, model, state, clamp, gyroscopic=False):
         """:func:`~game.solver.node_assembly.evaluate` of a lone rope at a still clamp, or None.
 
-        The last guarded step's evaluation of its result is reused (by identity).
+        The last guarded step's evaluation of its result is reused (by
+        identity) when it has the rate derivative or ``gyroscopic`` is False.
         """
         known = self._known
         if known is not None and known[0] is model and known[1] is state and known[2] is clamp:
-            return known[4]
+            if known[4] is None or not gyroscopic or known[4].gyroscopic is not None:
+                return known[4]
         if not clamp.all_still:
             return None
-        return node_assembly.evaluate(model, state, clamp)
+        return node_assembly.evaluate(model, state, clamp, gyroscopic)
 
     def _guard(self, model, old, new, clamp, guarded, evaluation=None):
         """``new``, or where a guarded rope gained energy, its rates scaled back.

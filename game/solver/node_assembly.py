@@ -65,8 +65,12 @@ LARGEST_N = 16
 # blocks of the node table, in order
 _I0, _I1, _I1_AGAIN, _I2, _EXP = range(5)
 _BLOCKS = 5
-# rows of the per-element node values: own Jacobian column, rho, sigma, tangent, then ones
-_OWN, _RHO, _SIGMA, _TANGENT, _ONE = range(5)
+# rows of the per-element node values: the swept integrals int theta' (u - s_e) t du and
+# int theta' t du (for the centripetal rate derivative), rho, sigma, the own Jacobian
+# column / i, the tangent, then ones. Contiguous where one operation reads them: the prefix
+# sums (swept, rho, sigma), the Jacobian (rho .. ones), the tangent and the first 1 behind it
+_LEVER, _SWEEP, _RHO, _SIGMA, _OWN, _TANGENT, _ONE = range(7)
+_RAW = _ONE  # rows the coefficient matmul makes
 
 
 class NodeEvaluation(NamedTuple):
@@ -81,6 +85,7 @@ class NodeEvaluation(NamedTuple):
     mass : (N, N) M
     force : (N,) f: gravity, elastic, internal friction, centripetal and the constant tip load
     stiffness : (N, N) ``EI diag(l)`` plus the load Hessian
+    gyroscopic : (N, N) or None, ``df/dq'`` of the centripetal force, where asked for
     tip : complex ``r(L) - r0``
     offsets : (N,) complex ``d / i = l rho(end of element) - o(end) / i``: ``J_j(L) = i (l_j tip - offsets_j)``
     potential, kinetic : float, as :func:`~game.solver.dynamics.energy_parts`
@@ -93,6 +98,7 @@ class NodeEvaluation(NamedTuple):
     mass: np.ndarray
     force: np.ndarray
     stiffness: np.ndarray
+    gyroscopic: np.ndarray | None
     tip: complex
     offsets: np.ndarray
     potential: float
@@ -105,14 +111,14 @@ class NodeEvaluation(NamedTuple):
         return (1j * (self.model.lengths[0] * self.tip - self.offsets))[None]
 
     def assembly(self) -> Assembly:
-        """The :class:`~game.solver.dynamics.Assembly` of these values (``gyroscopic`` None)."""
+        """The :class:`~game.solver.dynamics.Assembly` of these values."""
         return Assembly(
             model=self.model,
             curvatures=self.state.curvatures,
             angle=self.clamp.angle,
             force=self.force[None],
             damping=self.model.constants.friction,
-            gyroscopic=None,
+            gyroscopic=None if self.gyroscopic is None else self.gyroscopic[None],
             stiffness=self.stiffness[None],
             mass=self.mass[None],
             rates=self.state.rates,
@@ -167,15 +173,20 @@ class NodeRule:
         self.table = np.ascontiguousarray(table.reshape(terms, _BLOCKS * k1)).view(float)
         self.powers_seed = np.ones((n, terms))
 
-        # per element: rows own / i, rho, sigma, tangent over the blocks; sigma's four
-        # entries are written per evaluation (from rates_to_z)
-        self.coefficients = np.zeros((n, 4, _BLOCKS))
+        # per element: the raw rows over the blocks; the rate-dependent entries are written
+        # per evaluation from z_e = sqrt(l_e) (c0_e, l_e v_e), c0_e = sum_{j<e} l_j v_j:
+        # sigma's l (c0^2 I0 + 2 c0 v l I1 + v^2 l^2 I2) is z z^T over (I0, I1, I1, I2), the
+        # swept rows l^2 (c0 I1 + v l I2) and l (c0 I0 + v l I1) are l^1.5 z and sqrt(l) z
+        self.coefficients = np.zeros((n, _RAW, _BLOCKS))
         self.coefficients[:, _OWN, _I1] = lengths * lengths  # the i of o is in the Jacobian's left factor
         self.coefficients[:, _RHO, _I0] = lengths
         self.coefficients[:, _TANGENT, _EXP] = 1.0
         self.sigma_coefficients = self.coefficients[:, _SIGMA, :4].reshape(n, 2, 2)
-        # z_e = sqrt(l_e) (c0_e, l_e v_e) with c0_e = sum_{j<e} l_j v_j: z z^T
-        # holds l (c0^2, c0 l v; l v c0, l^2 v^2), sigma's coefficients of I0, I1, I1, I2
+        step = self.coefficients.strides
+        self.swept_coefficients = np.lib.stride_tricks.as_strided(
+            self.coefficients[:, _LEVER, _I1_AGAIN:], shape=(n, 2, 2), strides=(step[0], step[1] - 2 * step[2], step[2])
+        )
+        self.swept_scales = np.stack((lengths * np.sqrt(lengths), np.sqrt(lengths)), axis=1)[:, :, None]
         root = np.sqrt(lengths)
         rates_to_z = np.zeros((n, n, 2))
         for e in range(n):
@@ -183,29 +194,42 @@ class NodeRule:
             rates_to_z[e, e, 1] = root[e] * lengths[e]
         self.rates_to_z = rates_to_z.reshape(n, 2 * n)
 
-        self.raw = np.zeros((4, n, k1), dtype=complex)
-        self.raw_out = self.raw.view(float).transpose(1, 0, 2)  # (N, 4, 2 K1), the matmul's output view
-        self.values = np.ones((5, n, k1), dtype=complex)  # the last row stays 1
+        self.raw = np.zeros((_RAW, n, k1), dtype=complex)
+        self.raw_out = self.raw.view(float).transpose(1, 0, 2)  # (N, rows, 2 K1), the matmul's output view
+        self.values = np.ones((_ONE + 1, n, k1), dtype=complex)  # the last row stays 1
         self.values_by_element = self.values.transpose(1, 0, 2)
-        self.ends = self.values[_RHO : _SIGMA + 1, :, nodes]  # rho and sigma at the element ends
+        self.ends = self.values[_SWEEP : _SIGMA + 1, :, nodes]  # swept, rho and sigma at the element ends
         upper = np.triu(np.ones((n, n)), 1)
         self.before = upper + 0j  # x @ before: sum_{j<e} x_j
         self.directions = np.empty(n, dtype=complex)
+        below = (np.arange(n)[None, :] < np.arange(n)[:, None]).astype(float)  # [e, j]: j < e
 
-        # the Jacobian: per element e, rows j over [own / i, rho, sigma, tangent, 1];
+        # the Jacobian: per element e, rows j over [rho, sigma, own / i, tangent, 1];
         # row N is g + sigma, the field the Gram product integrates against J
-        left = np.zeros((n, n + 1, 5), dtype=complex)
+        left = np.zeros((n, n + 1, _ONE + 1 - _RHO), dtype=complex)
         for e in range(n):
-            left[e, e, _OWN] = 1j
-            left[e, :e, _RHO] = 1j * lengths[:e]
-            left[e, n, _SIGMA] = 1.0
-            left[e, n, _ONE] = g
+            left[e, e, _OWN - _RHO] = 1j
+            left[e, :e, 0] = 1j * lengths[:e]
+            left[e, n, _SIGMA - _RHO] = 1.0
+            left[e, n, _ONE - _RHO] = g
         self.left = left
-        self.left_d = left[:, :n, _ONE]  # written -d_j for j < e, per evaluation
-        self.minus_i_before_mask = -1j * (np.arange(n)[None, :] < np.arange(n)[:, None])
+        self.left_d = left[:, :n, _ONE - _RHO]  # written -d_j for j < e, per evaluation
+        self.minus_i_below = -1j * below
         self.jacobian = np.zeros((n + 1, n, k1), dtype=complex)
         self.jacobian_out = self.jacobian.transpose(1, 0, 2)
         self.jacobian_real = self.jacobian.reshape(n + 1, n * k1).view(float)
+        # half the centripetal field's rate derivative at the nodes, S_j = int theta' a_j t du
+        # (levers a_j), per element e over all rows: l_j sweep - ds_j for j < e, lever on e
+        left_sweep = np.zeros((n, n, _ONE + 1), dtype=complex)
+        for e in range(n):
+            left_sweep[e, e, _LEVER] = 1.0
+            left_sweep[e, :e, _SWEEP] = lengths[:e]
+        self.left_sweep = left_sweep
+        self.left_sweep_d = left_sweep[:, :, _ONE]  # written -ds_j for j < e
+        self.minus_below = -below
+        self.sweep = np.zeros((n, n, k1), dtype=complex)
+        self.sweep_out = self.sweep.transpose(1, 0, 2)
+        self.sweep_real = self.sweep.reshape(n, n * k1).view(float)
         node_weights = (lengths[:, None] * weights[None, :]).reshape(-1)
         self.gram_weights = rho_s * np.repeat(node_weights, 2)
 
@@ -215,8 +239,6 @@ class NodeRule:
         self.gravity_weights[:, 1] = rho_s * node_weights * g.imag
         self.gravity_weights = self.gravity_weights.reshape(-1)
         self.rho_real = self.values[_RHO].reshape(-1).view(float)
-        # the tangents' real view and one more number, the first 1 of the ones row behind them,
-        # which picks the elastic diagonal out of the Hessian table's last row
         # the tangents' real view and the first 1 + 0i of the ones row behind them,
         # which pick the elastic diagonal out of the Hessian table's last two rows
         self.tangent_real = self.values.reshape(-1).view(float)[2 * _TANGENT * n * k1 : 2 * _ONE * n * k1 + 2]
@@ -235,7 +257,7 @@ class NodeRule:
         elastic[0] = np.diag(self.ei_l).reshape(-1)
         self.hessian_table = np.concatenate((hessian_table.reshape(n * k1 * 2, n * n), elastic))
 
-    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray) -> NodeEvaluation:
+    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray, gyroscopic: bool) -> NodeEvaluation:
         """See :func:`evaluate`; ``turn`` (N,) is ``q l``, within this rule's level."""
         q, v = state.curvatures[0], state.rates[0]
         n, end = self.n, self.nodes
@@ -244,8 +266,13 @@ class NodeRule:
         powers = np.cumprod(seed, axis=1)
         integrals = (powers @ self.table).reshape(n, _BLOCKS, 2 * self.k1)
         z = v @ self.rates_to_z
-        np.multiply(z.reshape(n, 2, 1), z.reshape(n, 1, 2), out=self.sigma_coefficients)
-        np.matmul(self.coefficients, integrals, out=self.raw_out)
+        z = z.reshape(n, 1, 2)
+        np.multiply(z.reshape(n, 2, 1), z, out=self.sigma_coefficients)
+        # the swept rows only where the rate derivative is wanted
+        first = _LEVER if gyroscopic else _RHO
+        if gyroscopic:
+            np.multiply(self.swept_scales, z, out=self.swept_coefficients)
+        np.matmul(self.coefficients[:, first:], integrals, out=self.raw_out[:, first:])
 
         # eps_e = exp(i theta0) prod_{j<e} exp(i Y_j), the factors from the series at each element's end
         directions = self.directions
@@ -253,24 +280,34 @@ class NodeRule:
         directions[1:] = self.raw[_TANGENT, :-1, end]
         eps = np.cumprod(directions)
         values = self.values
-        np.multiply(self.raw, eps[:, None], out=values[:4])
-        ends = self.ends
-        values[_RHO : _SIGMA + 1] += (ends @ self.before)[:, :, None]
+        np.multiply(self.raw[first:], eps[:, None], out=values[first:_RAW])
+        ends = self.ends[max(first, _SWEEP) - _SWEEP :]
+        values[max(first, _SWEEP) : _SIGMA + 1] += (ends @ self.before)[:, :, None]
         # d = i (l rho_end - o_end / i); the mask carries the i
-        d = self.lengths * ends[0]
+        d = self.lengths * self.ends[_RHO - _SWEEP]
         d -= values[_OWN, :, end]
-        np.multiply(self.minus_i_before_mask, d, out=self.left_d)
-        np.matmul(self.left, self.values_by_element, out=self.jacobian_out)
+        np.multiply(self.minus_i_below, d, out=self.left_d)
+        np.matmul(self.left, self.values_by_element[:, _RHO:], out=self.jacobian_out)
 
         jacobian = self.jacobian_real
-        gram = (jacobian * self.gram_weights) @ jacobian.T
+        weighted = jacobian * self.gram_weights
+        gram = weighted @ jacobian.T
         mass = gram[:n, :n]
+        rate_derivative = None
+        if gyroscopic:
+            # ds_j = l_j sweep_end_j - lever_end_j; d f / d q' = 2 rhoS Re(J^H W S)
+            swept = self.lengths * self.ends[0]
+            swept -= values[_LEVER, :, end]
+            np.multiply(self.minus_below, swept, out=self.left_sweep_d)
+            np.matmul(self.left_sweep, self.values_by_element, out=self.sweep_out)
+            rate_derivative = weighted[:n] @ self.sweep_real.T
+            rate_derivative *= 2.0
         bend = q - self.natural
         elastic_force = self.ei_l * bend
         force = gram[:n, n] - elastic_force
         if self.damped:
             force -= (self.friction * self.ei_l) * v
-        tip = complex(ends[0, -1])
+        tip = complex(self.ends[_RHO - _SWEEP, -1])
         position = complex(clamp.complex_position[0])
         potential = float(bend @ elastic_force) * 0.5 - float(self.rho_real @ self.gravity_weights)
         potential -= (self.total_weight * position).real
@@ -281,7 +318,7 @@ class NodeRule:
         momentum = mass @ v
         kinetic = 0.5 * float(v @ momentum)
         return NodeEvaluation(
-            model, state, clamp, frozen(mass), force, stiffness, tip, d, potential, kinetic, momentum
+            model, state, clamp, frozen(mass), force, stiffness, rate_derivative, tip, d, potential, kinetic, momentum
         )
 
 
@@ -303,21 +340,22 @@ def node_rules(model: RopeModel) -> tuple[tuple[float, NodeRule], ...]:
     return rules
 
 
-def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> NodeEvaluation | None:
-    """The assembly (with its stiffness, without the centripetal rate derivative) and the energies of a lone rope.
+def evaluate(model: RopeModel, state: RopeState, clamp: Clamp, gyroscopic: bool = False) -> NodeEvaluation | None:
+    """The assembly (with its stiffness) and the energies of a lone rope.
 
     Parameters
     ----------
     model : RopeModel of one rope
     state : RopeState (1, N)
     clamp : Clamp (1,), still
+    gyroscopic : bool, also the centripetal force's rate derivative
 
     Returns
     -------
-    NodeEvaluation, as :func:`~game.solver.dynamics.assemble` with
-    ``gyroscopic=False`` and :func:`~game.solver.dynamics.energy_parts`; None
-    for a model :func:`node_rules` does not cover or where the Euclidean norm of
-    the element turns exceeds :data:`TURN_LIMIT`.
+    NodeEvaluation, as :func:`~game.solver.dynamics.assemble` and
+    :func:`~game.solver.dynamics.energy_parts`; None for a model
+    :func:`node_rules` does not cover or where the Euclidean norm of the
+    element turns exceeds :data:`TURN_LIMIT`.
     """
     rules = node_rules(model)
     if not rules:
@@ -326,5 +364,5 @@ def evaluate(model: RopeModel, state: RopeState, clamp: Clamp) -> NodeEvaluation
     size = turn @ turn
     for limit, rule in rules:
         if size <= limit * limit:
-            return rule.evaluate(model, state, clamp, turn)
+            return rule.evaluate(model, state, clamp, turn, gyroscopic)
     return None

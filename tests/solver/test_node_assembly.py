@@ -52,7 +52,14 @@ def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, se
     model, clamp, state = lone_rope(n, turn_norm, seed, damping=0.3 if damped else 0.0, tip_load=(0.2, -0.1) if loaded else (0.0, 0.0))
     closed = assemble(model, state, clamp, gyroscopic=False)
     potential, kinetic = energy_parts(model, state, clamp)
+    spinning = evaluate(model, state, clamp, gyroscopic=True)
+    closed_spinning = assemble(model, state, clamp, gyroscopic=True)
+    # |J| ~ l L, |d sigma / d q'| ~ theta' l L: the size of the rate derivative's terms
+    spin_scale = model.rho_s[0] * np.abs(state.rates * model.lengths).sum() * model.lengths.max() ** 2 * model.lengths.sum() ** 3
+    assert relative(spinning.gyroscopic, closed_spinning.gyroscopic[0], spin_scale) < 1e-13
     evaluation = evaluate(model, state, clamp)
+    assert evaluation.gyroscopic is None
+    assert np.array_equal(evaluation.force, spinning.force)
     nodes, node_potential, node_kinetic, momentum = evaluation.assembly(), evaluation.potential, evaluation.kinetic, evaluation.momentum
     assert relative(nodes.mass, closed.mass) < 1e-13
     # H = EI l minus nearly as much load (EI is 1.5 x the threshold): measure it against its parts
@@ -85,18 +92,20 @@ def test_the_nodes_cover_lone_ropes_of_few_elements_without_drag_and_turns_withi
     assert evaluate(model, beyond, clamp) is None
 
 
-@pytest.mark.parametrize("softness", [None, 0.5])
-def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch(softness):
+@pytest.mark.parametrize(("softness", "swing"), [(None, 0.0), (None, 1.0), (0.5, 0.0)])
+def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch(softness, swing):
     """A batch of two is assembled from the closed forms, the lone rope from the nodes.
 
-    The rope is let go from 0.5 % off its drawn shape: it moves slowly enough
-    (under 0.02 rad per step) that the centripetal rate derivative, which the
-    nodes leave to the closed forms, is not wanted. At half its stiffness threshold (``softness``) its
-    stiffness is not positive definite: the falling modes are clipped on both
-    paths (in its first, slow steps on the nodes), and neither gains energy.
+    The rope is let go from 0.5 % off its drawn shape, or (``swing``, rad/s
+    per element) swinging: then it turns by more than 0.02 rad per step and
+    both paths take the centripetal force's rate derivative. At half its
+    stiffness threshold (``softness``) its stiffness is not positive
+    definite: the falling modes are clipped on both paths, and neither gains
+    energy.
     """
     model, clamp, state = lone_rope(10, 1.5, 11, damping=0.0 if softness else 0.05)
-    state = RopeState(state.curvatures * 1.005, np.zeros_like(state.rates))
+    rates = swing / model.lengths * np.cos(np.arange(10))
+    state = RopeState(state.curvatures * 1.005, rates)
     if softness:
         threshold = rest_rod(ArcCurve(clamp.position[0], clamp.angle[0], model.natural_curvatures[0], model.lengths[0]), 5e-4, [0.0, -900.0]).ei_min_exact
         model = RopeModel(model.lengths, softness * threshold, model.rho_s, model.gravity, model.natural_curvatures, model.tip_load, 0.0, 0.0)
@@ -114,8 +123,7 @@ def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch(softness):
         pair_state = both.step(pair, pair_state, 1.0 / 60.0, pair_clamp).state
         energies.append(energy(model, lone_state, clamp)[0])
         motion = max(motion, np.max(np.abs((lone_state.curvatures - start.curvatures) * model.lengths)))
-    # the soft rope falls: once it turns faster than 0.02 rad per step it is the closed forms' again
-    assert from_nodes >= (10 if softness else 120) and not node_rules(pair)
+    assert from_nodes == 120 and not node_rules(pair)
     assert motion > 1e-3  # rad: the rope moved
     angle_error = np.max(np.abs((lone_state.curvatures - pair_state.curvatures[:1]) * model.lengths))
     assert angle_error < 1e-10 * motion
