@@ -24,17 +24,23 @@ weighted sums over P = N (nodes + 1) points, and the whole evaluation is about
   column, the gravity and centripetal forces (``f = rhoS int J^T (g + sigma) ds``);
 - the load Hessian ``int a_i a_j Re(conj(f_beyond) t) ds`` (levers ``a``, the
   load ``f_beyond`` carried at s, see :func:`game.solver.rod.load_terms`) is
-  one product of the tangents with a constant table.
+  one product of the tangents with a constant table;
+- where a rope turns fast enough to want it, the centripetal force's rate
+  derivative ``2 rhoS Re(J^H W S)``: ``S_j = int_0^s theta' a_j t du`` (half the
+  field's derivative in ``q'_j``) has the Jacobian's structure, ``l_j A - ds_j``
+  beyond element j with ``A = int theta' t du``, and comes from one more batched
+  matmul and one more product.
 
 The integrands are entire functions of arclength whose frequency is the
 element's turn, so the node sums equal the closed forms to round-off (tests
-check M, f, H and the energies against :func:`~game.solver.dynamics.assemble`).
+check M, f, H, the rate derivative and the energies against
+:func:`~game.solver.dynamics.assemble`).
 It covers what a lone rope at a still clamp needs; :func:`node_rules` says for
 which models, :func:`evaluate` returns None for a state it does not cover
 (turns beyond the limit), and everything else stays with the closed
 forms: batches (whose per-element arithmetic, not the call count, is the
 cost), N above :data:`LARGEST_N` (the tables grow as N^3), air drag, moving
-clamps, external tip forces and the centripetal rate derivative.
+clamps and external tip forces.
 """
 
 from __future__ import annotations
