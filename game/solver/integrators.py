@@ -227,9 +227,11 @@ class LinearlyImplicitEuler(Integrator):
         end = clamp_at(clamp, h)
         known_rates = self._turn_rates
         spinning = _spinning(model, state, end, h, known_rates[1] if known_rates and known_rates[0] is state else None)
-        evaluation = None if tip_force is not None else self._nodes(model, state, end, spinning)
+        evaluation = self._nodes(model, state, end, spinning, tip_force)
         if evaluation is not None:
+            # as the batched path's guard: a still clamp over the whole step and no pull at the tip
             guard = self.energy_guard and (isinstance(clamp, Clamp) or clamp_at(clamp, 0.0).all_still)
+            guard = guard and (tip_force is None or not np.any(tip_force))
             return self._lone(model, state, h, end, evaluation, guard, spinning)
         parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
         v = state.rates
@@ -298,19 +300,20 @@ class LinearlyImplicitEuler(Integrator):
         result = StepResult(new, state.rates, h, 1, model.constants.all_ropes, (state, clamp, evaluation))
         return result, sums[0]
 
-    def _nodes(self, model, state, clamp, gyroscopic=False):
+    def _nodes(self, model, state, clamp, gyroscopic=False, tip_force=None):
         """:func:`~game.solver.node_assembly.evaluate` of a lone rope at a still clamp, or None.
 
-        The last guarded step's evaluation of its result is reused (by
-        identity) when it has the rate derivative or ``gyroscopic`` is False.
+        The last guarded step's evaluation of its result (made without a tip
+        force) is reused by identity when it has the rate derivative or
+        ``gyroscopic`` is False, and there is no tip force.
         """
         known = self._known
-        if known is not None and known[0] is model and known[1] is state and known[2] is clamp:
+        if tip_force is None and known is not None and known[0] is model and known[1] is state and known[2] is clamp:
             if known[4] is None or not gyroscopic or known[4].gyroscopic is not None:
                 return known[4]
         if not clamp.all_still:
             return None
-        return node_assembly.evaluate(model, state, clamp, gyroscopic)
+        return node_assembly.evaluate(model, state, clamp, gyroscopic, None if tip_force is None else np.asarray(tip_force, dtype=float))
 
     def _guard(self, model, old, new, clamp, guarded, evaluation=None):
         """``new``, or where a guarded rope gained energy, its rates scaled back.

@@ -39,14 +39,15 @@ It covers what a lone rope at a still clamp needs; :func:`node_rules` says for
 which models, :func:`evaluate` returns None for a state it does not cover
 (turns beyond the limit), and everything else stays with the closed
 forms: batches (whose per-element arithmetic, not the call count, is the
-cost), N above :data:`LARGEST_N` (the tables grow as N^3), air drag, moving
-clamps and external tip forces.
+cost), N above :data:`LARGEST_N` (the tables grow as N^3), air drag and
+moving clamps.
 """
 
 from __future__ import annotations
 
 import math
 import weakref
+from functools import cached_property
 from typing import NamedTuple
 
 import numpy as np
@@ -89,8 +90,8 @@ class NodeEvaluation(NamedTuple):
     ----------
     model, state, clamp : what was evaluated (one rope, still clamp)
     mass : (N, N) M
-    force : (N,) f: gravity, elastic, internal friction, centripetal and the constant tip load
-    stiffness : (N, N) ``EI diag(l)`` plus the load Hessian
+    force : (N,) f: gravity, elastic, internal friction, centripetal and the tip loads
+    stiffness : (N, N) ``EI diag(l)`` plus the load Hessian (an external tip force included)
     gyroscopic : (N, N) or None, ``df/dq'`` of the centripetal force, where asked for
     tip : complex ``r(L) - r0``
     offsets : (N,) complex ``d / i = l rho(end of element) - o(end) / i``: ``J_j(L) = i (l_j tip - offsets_j)``
@@ -258,12 +259,29 @@ class NodeRule:
         arclength = (np.cumsum(lengths) - lengths)[:, None] + lengths[:, None] * x[None, :]
         load = rho_s * g.conjugate() * (lengths.sum() - arclength) + tip_load.conjugate()
         weighted = (levers[:, :, :, None] * levers[:, :, None, :]) * (lengths[:, None] * weights[None, :])[:, :, None, None]
+        self.lever_products = weighted.reshape(n * k1, n * n)  # W a a^T per node, for an external tip force
         hessian_table = np.stack((load.real[:, :, None, None] * weighted, -load.imag[:, :, None, None] * weighted), axis=2)
         elastic = np.zeros((2, n * n))
         elastic[0] = np.diag(self.ei_l).reshape(-1)
         self.hessian_table = np.concatenate((hessian_table.reshape(n * k1 * 2, n * n), elastic))
 
-    def evaluate(self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray, gyroscopic: bool) -> NodeEvaluation:
+    @cached_property
+    def tip_force_table(self) -> np.ndarray:
+        """(2 P + 2, 2 N^2): the tangents' real view times it gives ``int Re(t) a a^T ds`` and ``int Im(t) a a^T ds``.
+
+        An external tip force F adds ``Re(conj(F) t) = F_x Re(t) + F_y Im(t)``
+        to the load, so its Hessian is their combination. Built when a rope is
+        first pulled (held ropes only).
+        """
+        nodes, area = self.lever_products.shape
+        table = np.zeros((nodes, 2, 2, area))
+        table[:, 0, 0] = self.lever_products
+        table[:, 1, 1] = self.lever_products
+        return np.concatenate((table.reshape(2 * nodes, 2 * area), np.zeros((2, 2 * area))))
+
+    def evaluate(
+        self, model: RopeModel, state: RopeState, clamp: Clamp, turn: np.ndarray, gyroscopic: bool, tip_force: np.ndarray | None
+    ) -> NodeEvaluation:
         """See :func:`evaluate`; ``turn`` (N,) is ``q l``, within this rule's level."""
         q, v = state.curvatures[0], state.rates[0]
         n, end = self.n, self.nodes
@@ -318,9 +336,16 @@ class NodeRule:
         potential = float(bend @ elastic_force) * 0.5 - float(self.rho_real @ self.gravity_weights)
         potential -= (self.total_weight * position).real
         if self.loaded:
-            force += ((1j * self.tip_load_conj) * (self.lengths * tip - d)).real
             potential -= (self.tip_load_conj * (position + tip)).real
+        # the tip's loads: the constant one (in the energy) and an external force (not)
+        loads_conj = self.tip_load_conj
+        if tip_force is not None:
+            loads_conj += complex(tip_force[0, 0], -tip_force[0, 1])
+        if loads_conj != 0.0:
+            force += ((1j * loads_conj) * (self.lengths * tip - d)).real
         stiffness = (self.tangent_real @ self.hessian_table).reshape(n, n)
+        if tip_force is not None:
+            stiffness += (tip_force[0] @ (self.tangent_real @ self.tip_force_table).reshape(2, n * n)).reshape(n, n)
         momentum = mass @ v
         kinetic = 0.5 * float(v @ momentum)
         return NodeEvaluation(
@@ -346,7 +371,9 @@ def node_rules(model: RopeModel) -> tuple[tuple[float, NodeRule], ...]:
     return rules
 
 
-def evaluate(model: RopeModel, state: RopeState, clamp: Clamp, gyroscopic: bool = False) -> NodeEvaluation | None:
+def evaluate(
+    model: RopeModel, state: RopeState, clamp: Clamp, gyroscopic: bool = False, tip_force: np.ndarray | None = None
+) -> NodeEvaluation | None:
     """The assembly (with its stiffness) and the energies of a lone rope.
 
     Parameters
@@ -355,6 +382,8 @@ def evaluate(model: RopeModel, state: RopeState, clamp: Clamp, gyroscopic: bool 
     state : RopeState (1, N)
     clamp : Clamp (1,), still
     gyroscopic : bool, also the centripetal force's rate derivative
+    tip_force : (1, 2), optional external force at the tip (in the force and the
+        stiffness, as :func:`~game.solver.dynamics.assemble`; not in the energy)
 
     Returns
     -------
@@ -370,5 +399,5 @@ def evaluate(model: RopeModel, state: RopeState, clamp: Clamp, gyroscopic: bool 
     size = turn @ turn
     for limit, rule in rules:
         if size <= limit * limit:
-            return rule.evaluate(model, state, clamp, turn, gyroscopic)
+            return rule.evaluate(model, state, clamp, turn, gyroscopic, tip_force)
     return None

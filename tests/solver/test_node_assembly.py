@@ -39,25 +39,27 @@ def relative(found, expected, scale=None):
     seed=st.integers(0, 2**16),
     damped=st.booleans(),
     loaded=st.booleans(),
+    pulled=st.booleans(),
 )
-@example(1, 1e-9, 0, False, False)  # one straight element
-@example(10, 0.9999 * TURN_LIMIT, 3, False, False)  # at the turn limit
-@example(1, 0.9999 * TURN_LIMIT, 3, False, False)  # one element turning by the limit
-@example(7, 0.9999 * LEVELS[0][0], 5, False, False)  # at the cheaper level's limit
-@example(1, 0.9999 * LEVELS[0][0], 2, False, False)  # one element turning by it
-@example(1, 1.001 * LEVELS[0][0], 2, False, False)  # just beyond it
-@example(LARGEST_N, 2.0, 7, True, True)
+@example(1, 1e-9, 0, False, False, True)  # one straight element
+@example(10, 0.9999 * TURN_LIMIT, 3, False, False, False)  # at the turn limit
+@example(1, 0.9999 * TURN_LIMIT, 3, False, False, False)  # one element turning by the limit
+@example(7, 0.9999 * LEVELS[0][0], 5, False, False, False)  # at the cheaper level's limit
+@example(1, 0.9999 * LEVELS[0][0], 2, False, False, False)  # one element turning by it
+@example(1, 1.001 * LEVELS[0][0], 2, False, False, False)  # just beyond it
+@example(LARGEST_N, 2.0, 7, True, True, True)
 @settings(max_examples=60, deadline=None)
-def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, seed, damped, loaded):
+def test_the_node_assembly_equals_the_closed_forms_to_round_off(n, turn_norm, seed, damped, loaded, pulled):
     model, clamp, state = lone_rope(n, turn_norm, seed, damping=0.3 if damped else 0.0, tip_load=(0.2, -0.1) if loaded else (0.0, 0.0))
-    closed = assemble(model, state, clamp, gyroscopic=False)
+    pull = np.array([[0.3, 0.7]]) if pulled else None  # an external tip force, as a hand holding the tip
+    closed = assemble(model, state, clamp, pull, gyroscopic=False)
     potential, kinetic = energy_parts(model, state, clamp)
-    spinning = evaluate(model, state, clamp, gyroscopic=True)
-    closed_spinning = assemble(model, state, clamp, gyroscopic=True)
+    spinning = evaluate(model, state, clamp, gyroscopic=True, tip_force=pull)
+    closed_spinning = assemble(model, state, clamp, pull, gyroscopic=True)
     # |J| ~ l L, |d sigma / d q'| ~ theta' l L: the size of the rate derivative's terms
     spin_scale = model.rho_s[0] * np.abs(state.rates * model.lengths).sum() * model.lengths.max() ** 2 * model.lengths.sum() ** 3
     assert relative(spinning.gyroscopic, closed_spinning.gyroscopic[0], spin_scale) < 1e-13
-    evaluation = evaluate(model, state, clamp)
+    evaluation = evaluate(model, state, clamp, tip_force=pull)
     assert evaluation.gyroscopic is None
     assert np.array_equal(evaluation.force, spinning.force)
     nodes, node_potential, node_kinetic, momentum = evaluation.assembly(), evaluation.potential, evaluation.kinetic, evaluation.momentum
@@ -92,13 +94,14 @@ def test_the_nodes_cover_lone_ropes_of_few_elements_without_drag_and_turns_withi
     assert evaluate(model, beyond, clamp) is None
 
 
-@pytest.mark.parametrize(("softness", "swing"), [(None, 0.0), (None, 1.0), (0.5, 0.0)])
-def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch(softness, swing):
+@pytest.mark.parametrize(("softness", "swing", "pull"), [(None, 0.0, 0.0), (None, 1.0, 0.0), (0.5, 0.0, 0.0), (None, 0.0, 0.05)])
+def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch(softness, swing, pull):
     """A batch of two is assembled from the closed forms, the lone rope from the nodes.
 
     The rope is let go from 0.5 % off its drawn shape, or (``swing``, rad/s
     per element) swinging: then it turns by more than 0.02 rad per step and
-    both paths take the centripetal force's rate derivative. At half its
+    both paths take the centripetal force's rate derivative; or pulled at its
+    tip (``pull``, force, as a hand holding it; no energy check then). At half its
     stiffness threshold (``softness``) its stiffness is not positive
     definite: the falling modes are clipped on both paths, and neither gains
     energy.
@@ -116,15 +119,17 @@ def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch(softness, swi
     lone_state, start = state, state
     pair_state = RopeState(np.repeat(state.curvatures, 2, axis=0), np.repeat(state.rates, 2, axis=0))
     energies, from_nodes, motion = [energy(model, lone_state, clamp)[0]], 0, 0.0
+    force = np.array([[pull, -pull]]) if pull else None
     for _ in range(120):
-        result = lone.step(model, lone_state, 1.0 / 60.0, clamp)
+        result = lone.step(model, lone_state, 1.0 / 60.0, clamp, force)
         from_nodes += isinstance(result.linearized[2], NodeEvaluation)
         lone_state = result.state
-        pair_state = both.step(pair, pair_state, 1.0 / 60.0, pair_clamp).state
+        pair_state = both.step(pair, pair_state, 1.0 / 60.0, pair_clamp, None if force is None else np.repeat(force, 2, axis=0)).state
         energies.append(energy(model, lone_state, clamp)[0])
         motion = max(motion, np.max(np.abs((lone_state.curvatures - start.curvatures) * model.lengths)))
     assert from_nodes == 120 and not node_rules(pair)
     assert motion > 1e-3  # rad: the rope moved
     angle_error = np.max(np.abs((lone_state.curvatures - pair_state.curvatures[:1]) * model.lengths))
     assert angle_error < 1e-10 * motion
-    assert np.all(np.diff(energies) <= 1e-12 * np.abs(energies).max())
+    if not pull:
+        assert np.all(np.diff(energies) <= 1e-12 * np.abs(energies).max())
