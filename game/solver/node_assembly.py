@@ -206,6 +206,18 @@ class NodeRule:
         self.values = np.ones((_ONE + 1, n, k1), dtype=complex)  # the last row stays 1
         self.values_by_element = self.values.transpose(1, 0, 2)
         self.ends = self.values[_SWEEP : _SIGMA + 1, :, nodes]  # swept, rho and sigma at the element ends
+        # what one evaluation reads and writes, without the swept rows (calm) and with them (spinning):
+        # coefficients, their matmul's output, the raw rows to rotate, where they go, the end
+        # values to prefix-sum and the rows that take those sums
+        self.views = {
+            spinning: (
+                self.coefficients[:, first:], self.raw_out[:, first:], self.raw[first:], self.values[first:_RAW],
+                self.ends[summed - _SWEEP :], self.values[summed : _SIGMA + 1],
+            )
+            for spinning, first, summed in ((False, _RHO, _RHO), (True, _LEVER, _SWEEP))
+        }
+        self.rho_ends = self.ends[_RHO - _SWEEP]
+        self.jacobian_values = self.values_by_element[:, _RHO:]
         upper = np.triu(np.ones((n, n)), 1)
         self.before = upper + 0j  # x @ before: sum_{j<e} x_j
         self.directions = np.empty(n, dtype=complex)
@@ -289,14 +301,13 @@ class NodeRule:
         seed[:, 1:] = turn[:, None]
         powers = np.cumprod(seed, axis=1)
         integrals = (powers @ self.table).reshape(n, _BLOCKS, 2 * self.k1)
-        z = v @ self.rates_to_z
-        z = z.reshape(n, 1, 2)
+        z = (v @ self.rates_to_z).reshape(n, 1, 2)
         np.multiply(z.reshape(n, 2, 1), z, out=self.sigma_coefficients)
         # the swept rows only where the rate derivative is wanted
-        first = _LEVER if gyroscopic else _RHO
+        coefficients, raw_out, raw, rotated, ends, summed = self.views[gyroscopic]
         if gyroscopic:
             np.multiply(self.swept_scales, z, out=self.swept_coefficients)
-        np.matmul(self.coefficients[:, first:], integrals, out=self.raw_out[:, first:])
+        np.matmul(coefficients, integrals, out=raw_out)
 
         # eps_e = exp(i theta0) prod_{j<e} exp(i Y_j), the factors from the series at each element's end
         directions = self.directions
@@ -304,14 +315,13 @@ class NodeRule:
         directions[1:] = self.raw[_TANGENT, :-1, end]
         eps = np.cumprod(directions)
         values = self.values
-        np.multiply(self.raw[first:], eps[:, None], out=values[first:_RAW])
-        ends = self.ends[max(first, _SWEEP) - _SWEEP :]
-        values[max(first, _SWEEP) : _SIGMA + 1] += (ends @ self.before)[:, :, None]
+        np.multiply(raw, eps[:, None], out=rotated)
+        summed += (ends @ self.before)[:, :, None]
         # d = i (l rho_end - o_end / i); the mask carries the i
-        d = self.lengths * self.ends[_RHO - _SWEEP]
+        d = self.lengths * self.rho_ends
         d -= values[_OWN, :, end]
         np.multiply(self.minus_i_below, d, out=self.left_d)
-        np.matmul(self.left, self.values_by_element[:, _RHO:], out=self.jacobian_out)
+        np.matmul(self.left, self.jacobian_values, out=self.jacobian_out)
 
         jacobian = self.jacobian_real
         weighted = jacobian * self.gram_weights
@@ -331,7 +341,7 @@ class NodeRule:
         force = gram[:n, n] - elastic_force
         if self.damped:
             force -= (self.friction * self.ei_l) * v
-        tip = complex(self.ends[_RHO - _SWEEP, -1])
+        tip = complex(self.rho_ends[-1])
         position = complex(clamp.complex_position[0])
         potential = float(bend @ elastic_force) * 0.5 - float(self.rho_real @ self.gravity_weights)
         potential -= (self.total_weight * position).real
