@@ -29,7 +29,10 @@ weighted sums over P = N (nodes + 1) points, and the whole evaluation is about
   derivative ``2 rhoS Re(J^H W S)``: ``S_j = int_0^s theta' a_j t du`` (half the
   field's derivative in ``q'_j``) has the Jacobian's structure, ``l_j A - ds_j``
   beyond element j with ``A = int theta' t du``, and comes from one more batched
-  matmul and one more product.
+  matmul and one more product;
+- an external tip force (a hand holding the tip) adds ``J(L)^T F`` to the force
+  and its load Hessian, a product of the tangents with a table of the levers'
+  products (:attr:`NodeRule.tip_force_table`), to the stiffness.
 
 The integrands are entire functions of arclength whose frequency is the
 element's turn, so the node sums equal the closed forms to round-off (tests
