@@ -16,14 +16,20 @@ from game.solver.node_assembly import LARGEST_N, LEVELS, TURN_LIMIT, NodeEvaluat
 from game.solver.statics import rest_rod
 
 
-def lone_rope(n, turn_norm, seed, *, damping=0.0, tip_load=(0.0, 0.0)):
-    """A rope of n arcs whose element turns have the Euclidean norm ``turn_norm``, and a state with rates."""
+def lone_rope(n, turn_norm, seed, *, damping=0.0, tip_load=(0.0, 0.0), margin=None):
+    """A rope of n arcs whose element turns have the Euclidean norm ``turn_norm``, and a state with rates.
+
+    It rests in its drawn shape with EI = ``margin`` x its stability threshold
+    (1.5 x by default; a single arc's threshold is 0, and then EI is the default one's).
+    """
     rng = np.random.default_rng(seed)
     lengths = rng.uniform(10.0, 40.0, n)
     turns = rng.normal(size=n)
     turns *= turn_norm / np.linalg.norm(turns)
     curve = ArcCurve(rng.uniform(-50.0, 50.0, 2), rng.uniform(-3.0, 3.0), turns / lengths, lengths)
     rod = rest_rod(curve, 5e-4, [0.0, -900.0], tip_force=tip_load)
+    if margin is not None and rod.ei_min_exact > 0.0:
+        rod = rest_rod(curve, 5e-4, [0.0, -900.0], tip_force=tip_load, ei=margin * rod.ei_min_exact)
     model = RopeModel.from_rods([rod], damping=damping)
     rates = rng.normal(size=(1, n)) * 2.0 / lengths
     return model, Clamp.of_rods([rod]), RopeState(np.array(rod.curve.curvatures)[None], rates)
@@ -106,12 +112,10 @@ def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch(softness, swi
     definite: the falling modes are clipped on both paths, and neither gains
     energy.
     """
-    model, clamp, state = lone_rope(10, 1.5, 11, damping=0.0 if softness else 0.05)
+    model, clamp, state = lone_rope(10, 1.5, 11, damping=0.0 if softness else 0.05, margin=softness)
     rates = swing / model.lengths * np.cos(np.arange(10))
     state = RopeState(state.curvatures * 1.005, rates)
     if softness:
-        threshold = rest_rod(ArcCurve(clamp.position[0], clamp.angle[0], model.natural_curvatures[0], model.lengths[0]), 5e-4, [0.0, -900.0]).ei_min_exact
-        model = RopeModel(model.lengths, softness * threshold, model.rho_s, model.gravity, model.natural_curvatures, model.tip_load, 0.0, 0.0)
         assert np.linalg.eigvalsh(assemble(model, state, clamp).stiffness[0])[0] < 0.0
     pair = RopeModel(*(np.repeat(getattr(model, name), 2, axis=0) for name in ("lengths", "ei", "rho_s", "gravity", "natural_curvatures", "tip_load", "damping", "drag")))
     pair_clamp = Clamp.fixed(np.repeat(clamp.position, 2, axis=0), np.repeat(clamp.angle, 2))
@@ -133,3 +137,28 @@ def test_a_lone_rope_steps_as_the_same_rope_in_a_closed_form_batch(softness, swi
     assert angle_error < 1e-10 * motion
     if not pull:
         assert np.all(np.diff(energies) <= 1e-12 * np.abs(energies).max())
+
+
+@given(
+    n=st.integers(1, LARGEST_N),
+    stiffness=st.sampled_from([1.01, 10.0, 1e4]),
+    rate=st.sampled_from([30.0, 60.0, 240.0, 1000.0]),
+    seed=st.integers(0, 2**16),
+)
+@example(1, 1.01, 30.0, 0)
+@example(LARGEST_N, 1e4, 30.0, 1)
+@settings(max_examples=20, deadline=None)
+def test_a_lone_rope_on_the_nodes_never_gains_energy_nor_blows_up(n, stiffness, rate, seed):
+    """Let go 5 % off its shape and kicked: 150 steps of the stable integrator, whichever assembly each step takes."""
+    model, clamp, state = lone_rope(n, 1.0, seed, margin=stiffness)
+    state = RopeState(state.curvatures * 1.05, state.rates * 0.1)
+    stepper, h = LinearlyImplicitEuler(), 1.0 / rate
+    energies, from_nodes = [energy(model, state, clamp)[0]], 0
+    for _ in range(150):
+        result = stepper.step(model, state, h, clamp)
+        from_nodes += isinstance(result.linearized[2], NodeEvaluation)
+        state = result.state
+        energies.append(energy(model, state, clamp)[0])
+    assert np.all(np.isfinite(state.curvatures)) and np.all(np.isfinite(state.rates))
+    assert np.all(np.diff(energies) <= 1e-12 * np.abs(energies).max())
+    assert from_nodes > 0
