@@ -229,10 +229,8 @@ class LinearlyImplicitEuler(Integrator):
         spinning = _spinning(model, state, end, h, known_rates[1] if known_rates and known_rates[0] is state else None)
         evaluation = self._nodes(model, state, end, spinning, tip_force)
         if evaluation is not None:
-            # as the batched path's guard: a still clamp over the whole step and no pull at the tip
-            guard = self.energy_guard and (isinstance(clamp, Clamp) or clamp_at(clamp, 0.0).all_still)
-            guard = guard and (tip_force is None or not np.any(tip_force))
-            return self._lone(model, state, h, end, evaluation, guard, spinning)
+            guarded = self._guarded(clamp, end, tip_force)
+            return self._lone(model, state, h, end, evaluation, guarded is not None and bool(guarded[0]), spinning)
         parts = assemble(model, state, end, tip_force, gyroscopic=spinning)
         v = state.rates
         stiffness = stable_stiffness(parts.stiffness, parts.mass)
@@ -244,16 +242,25 @@ class LinearlyImplicitEuler(Integrator):
         rhs = parts.force - h * (stiffness @ v[:, :, None])[:, :, 0]
         rates = v + small_linalg.solve(matrix, h * rhs)
         new = RopeState(state.curvatures + h * rates, rates)
-        if self.energy_guard and (isinstance(clamp, Clamp) or clamp_at(clamp, 0.0).all_still):
-            guarded = end.still
-            if tip_force is not None:
-                guarded = guarded & ~(np.asarray(tip_force) != 0.0).any(axis=1)
-            if (end.all_still and tip_force is None) or guarded.any():
-                new = self._guard(model, state, new, end, None if end.all_still and tip_force is None else guarded)
+        guarded = self._guarded(clamp, end, tip_force)
+        if guarded is not None and guarded.any():
+            new = self._guard(model, state, new, end, None if guarded is end.still and end.all_still else guarded)
         sums = np.add.reduce(np.abs(new.rates * model.lengths), axis=1)
         self._turn_rates = (new, sums)
         result = StepResult(new, v, h, 1, model.constants.all_ropes, (state, end, parts))
         return result, np.maximum.reduce(sums)
+
+    def _guarded(self, clamp, end, tip_force):
+        """(B,) bool, the ropes whose step must not raise their energy, or None for none.
+
+        Those of a clamp still over the whole step (``end.still``, read-only),
+        not pulled at the tip.
+        """
+        if not self.energy_guard or not (isinstance(clamp, Clamp) or clamp_at(clamp, 0.0).all_still):
+            return None
+        if tip_force is None:
+            return end.still
+        return end.still & ~(np.asarray(tip_force) != 0.0).any(axis=1)
 
     def _lone(self, model, state, h, clamp, evaluation, guard, spinning):
         """:meth:`_single` of a lone rope at a still clamp assembled from nodes, in (N,)-shaped arithmetic.
