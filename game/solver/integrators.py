@@ -290,8 +290,8 @@ class LinearlyImplicitEuler(Integrator):
         new = RopeState((state.curvatures[0] + h * rates)[None], rates[None])
         sums = np.abs(new.rates) @ model.lengths[0]
         if guard:
-            known = self._known
-            if known is not None and known[0] is model and known[1] is state and known[2] is clamp:
+            known = self._remembered(model, state, clamp)
+            if known is not None:
                 budget = known[3][0]
             else:
                 budget = float(energy(model, state, clamp)[0])
@@ -307,6 +307,13 @@ class LinearlyImplicitEuler(Integrator):
         result = StepResult(new, state.rates, h, 1, model.constants.all_ropes, (state, clamp, evaluation))
         return result, sums[0]
 
+    def _remembered(self, model, state, clamp):
+        """What the last guarded step remembered of its result (see ``_known``) if it is this state, else None."""
+        known = self._known
+        if known is not None and known[0] is model and known[1] is state and known[2] is clamp:
+            return known
+        return None
+
     def _nodes(self, model, state, clamp, gyroscopic=False, tip_force=None):
         """:func:`~game.solver.node_assembly.evaluate` of a lone rope at a still clamp, or None.
 
@@ -314,10 +321,9 @@ class LinearlyImplicitEuler(Integrator):
         force) is reused by identity when it has the rate derivative or
         ``gyroscopic`` is False, and there is no tip force.
         """
-        known = self._known
-        if tip_force is None and known is not None and known[0] is model and known[1] is state and known[2] is clamp:
-            if known[4] is None or not gyroscopic or known[4].gyroscopic is not None:
-                return known[4]
+        known = None if tip_force is not None else self._remembered(model, state, clamp)
+        if known is not None and (known[4] is None or not gyroscopic or known[4].gyroscopic is not None):
+            return known[4]
         if not clamp.all_still:
             return None
         return node_assembly.evaluate(model, state, clamp, gyroscopic, None if tip_force is None else np.asarray(tip_force, dtype=float))
@@ -328,8 +334,8 @@ class LinearlyImplicitEuler(Integrator):
         ``guarded`` (B,) bool, or None for all ropes; ``evaluation``, the node
         evaluation of ``new`` when the caller has made it.
         """
-        known = self._known
-        if known is not None and known[0] is model and known[1] is old and known[2] is clamp:
+        known = self._remembered(model, old, clamp)
+        if known is not None:
             budget = known[3]
         else:
             budget = energy(model, old, clamp)
