@@ -1,32 +1,19 @@
-"""Coupling of super-circle ropes with pymunk bodies (solver notes section 4.3).
+"""Coupling of super-circle ropes with pymunk bodies: the clamp and the hand.
 
 Two joints tie a rope to the rigid world:
 
 - :class:`AnchorPoint`, the clamp: the rope's start point and tangent angle are
   a point and an angle fixed in a body (static, kinematic or dynamic). Each
   substep it reads the clamp's position, angle, velocities and accelerations
-  from the body; for a dynamic body it applies the rope's clamp reaction back
-  onto the body (two-way coupling).
+  from the body, and predicts them at the substep's end (exactly for static
+  and kinematic bodies, which pymunk moves at their velocity); for a dynamic
+  body the rope's clamp reaction goes back onto the body (two-way coupling).
 - :class:`TipLink`, the hand: a point constraint between the rope's tip and a
-  point of a body. Each substep the constraint force found so far (the
-  accumulated impulse per second, "warm start") acts on both, equal and
-  opposite: on the body before pymunk steps, on the rope as the tip force
-  of its implicit step (so the rope's stiffness sees the load). Then one
-  impulse, equal and opposite on both, through the summed inverse
-  effective masses ``W = W_rope + W_body`` (``W_rope = J(L) M^-1 J(L)^T``),
-  removes the relative velocity that is left: a perfectly inelastic
-  projection, which can only take kinetic energy away; it is added to the
-  force for the next substep. At rest the force is exactly the load and the
-  impulses vanish, so damping sees no spurious motion and the body hangs
-  where the loaded statics puts it. The drift that remains is removed by a
-  position-only correction (a "split impulse": positions move, velocities
-  do not), so no energy is pumped in through velocities the way a Baumgarte
-  bias would.
+  point of a body. The rope engine solves it inside the rope's implicit step
+  (:mod:`game.sim.rope_step`); the link keeps the constraint force found so
+  far, which the next substep starts from.
 
-A rope here is any object with the methods of the rope protocol used below
-(``tip_position``, ``tip_velocity``, ``tip_inverse_mass``,
-``apply_tip_impulse``, ``shift_tip``); :mod:`game.sim.rope` provides it on top of
-the solver. Vectors are numpy arrays of shape (2,), px and s.
+Vectors are numpy arrays of shape (2,), px and s.
 """
 
 from __future__ import annotations
@@ -36,12 +23,6 @@ from dataclasses import dataclass
 
 import numpy as np
 import pymunk
-
-#: fraction of the tip's position error beyond the slop removed per substep
-POSITION_CORRECTION = 0.5
-#: tip position error (px) left alone: correcting positions does work against
-#: the constraint force, so only drift beyond this is corrected
-POSITION_SLOP = 0.2
 
 
 @dataclass(frozen=True)
@@ -126,6 +107,27 @@ class AnchorPoint:
         self._last = motion
         return motion
 
+    def predicted(self, h: float) -> ClampMotion:
+        """The clamp's motion ``h`` s from now, the body moving at its velocity (pymunk's position update)."""
+        body = self.body
+        if body.body_type == pymunk.Body.STATIC:
+            return self.motion(h) if self._last is None else self._last
+        omega = float(body.angular_velocity)
+        angle = float(body.angle) + omega * h
+        px, py = float(body.position.x) + float(body.velocity.x) * h, float(body.position.y) + float(body.velocity.y) * h
+        c, s = math.cos(angle), math.sin(angle)
+        lx, ly = self.local_point
+        x, y = px + c * lx - s * ly, py + s * lx + c * ly
+        cog = body.center_of_gravity
+        cx, cy = px + c * cog.x - s * cog.y, py + s * cog.x + c * cog.y
+        vx, vy = float(body.velocity.x) - omega * (y - cy), float(body.velocity.y) + omega * (x - cx)
+        last = self._last if self._last is not None else self.motion(h)
+        return ClampMotion(
+            np.array((x, y)), angle + self.local_angle, np.array((vx, vy)), omega,
+            np.array(((vx - float(last.velocity[0])) / h, (vy - float(last.velocity[1])) / h)),
+            (omega - last.angular_velocity) / h,
+        )
+
     @property
     def dynamic(self) -> bool:
         return self.body.body_type == pymunk.Body.DYNAMIC
@@ -143,35 +145,39 @@ class AnchorPoint:
         self.body.torque += float(torque)
 
 
-def body_inverse_mass(body: pymunk.Body, point: np.ndarray) -> np.ndarray:
-    """The body's 2x2 inverse effective mass at world ``point`` (zero for static and kinematic bodies)."""
-    if body.body_type != pymunk.Body.DYNAMIC:
-        return np.zeros((2, 2))
-    centre = body.local_to_world(body.center_of_gravity)
-    rx, ry = float(point[0]) - centre.x, float(point[1]) - centre.y
-    linear = 1.0 / body.mass
-    if not math.isfinite(body.moment):
-        return np.array(((linear, 0.0), (0.0, linear)))
-    turning = 1.0 / body.moment
-    return np.array(((linear + ry * ry * turning, -rx * ry * turning), (-rx * ry * turning, linear + rx * rx * turning)))
+def hand_coupling(hands: list[tuple[pymunk.Body, np.ndarray]]) -> np.ndarray:
+    """(H, H, 2, 2) the bodies' inverse effective masses between H hands (body, world point).
 
-
-def solve_2x2(matrix: np.ndarray, vector: np.ndarray) -> np.ndarray:
-    """``x`` (2,) with ``matrix x = vector`` by Cramer's rule (the tip's symmetric positive definite 2x2 systems).
-
-    ``numpy.linalg.solve`` would wrap a 2x2 system in several microseconds of
-    checks; this is a handful of float operations. A singular matrix gives
-    NaN, which the rope's health check then catches.
+    Block (a, b) is the change of hand a's velocity per unit impulse at hand
+    b: zero for hands on different bodies or on a static or kinematic body.
     """
-    (a, b), (c, d) = matrix.tolist()
-    x, y = float(vector[0]), float(vector[1])
-    determinant = a * d - b * c
-    inverse = 1.0 / determinant if determinant != 0.0 else math.nan
-    return np.array(((d * x - b * y) * inverse, (a * y - c * x) * inverse))
+    count = len(hands)
+    coupling = np.zeros((count, count, 2, 2))
+    for a, (body_a, point_a) in enumerate(hands):
+        if body_a.body_type != pymunk.Body.DYNAMIC:
+            continue
+        centre = body_a.local_to_world(body_a.center_of_gravity)
+        ra = (float(point_a[0]) - centre.x, float(point_a[1]) - centre.y)
+        for b, (body_b, point_b) in enumerate(hands):
+            if body_b is not body_a:
+                continue
+            rb = (float(point_b[0]) - centre.x, float(point_b[1]) - centre.y)
+            block = np.eye(2) / body_a.mass
+            if math.isfinite(body_a.moment):
+                # v_a += (omega x r_a), omega = (r_b x P) / I
+                block += np.array(((ra[1] * rb[1], -ra[1] * rb[0]), (-ra[0] * rb[1], ra[0] * rb[0]))) / body_a.moment
+            coupling[a, b] = block
+    return coupling
 
 
 class TipLink:
-    """The rope's tip held at ``local_point`` (px, body frame) of ``body``."""
+    """The rope's tip held at ``local_point`` (px, body frame) of ``body``.
+
+    Attributes
+    ----------
+    force : (2,) the constraint force on the rope's tip found so far (the
+        body feels minus it), the start of the next substep's solve
+    """
 
     def __init__(self, rope, body: pymunk.Body, local_point):
         self.rope = rope
@@ -183,48 +189,14 @@ class TipLink:
         """World position of the held point (px)."""
         return _vec(self.body.local_to_world(self.local_point))
 
+    def hand_velocity(self) -> np.ndarray:
+        """Velocity of the held point (px/s)."""
+        return _vec(self.body.velocity_at_world_point(self.body.local_to_world(self.local_point)))
+
     def error(self) -> float:
         """Distance between the rope's tip and the hand (px)."""
         return float(np.linalg.norm(self.rope.tip_position() - self.hand()))
 
-    def preload(self) -> None:
-        """Before a substep: the constraint force so far acts on the body (here) and the rope (its step)."""
-        self.rope.tip_force = self.force.copy()
-        if self.body.body_type == pymunk.Body.DYNAMIC and np.any(self.force):
-            self.body.apply_force_at_world_point((-self.force[0], -self.force[1]), tuple(self.hand()))
-
     def release(self) -> None:
         """The hand lets go: no force on the rope any more."""
-        self.rope.tip_force = np.zeros(2)
         self.force = np.zeros(2)
-
-    def solve(self, h: float) -> None:
-        """After a substep of ``h`` seconds: the velocity impulse, the force update, the position correction."""
-        body = self.body
-        hand = self.hand()
-        effective = self.rope.tip_inverse_mass() + body_inverse_mass(body, hand)
-        relative = self.rope.tip_velocity() - _vec(body.velocity_at_world_point(tuple(hand)))
-        impulse = -solve_2x2(effective, relative)
-        self.rope.apply_tip_impulse(impulse)
-        if body.body_type == pymunk.Body.DYNAMIC:
-            body.apply_impulse_at_world_point((-impulse[0], -impulse[1]), tuple(hand))
-        self.force = self.force + impulse / h
-        self._correct_position(effective, hand)
-
-    def _correct_position(self, effective: np.ndarray, hand: np.ndarray) -> None:
-        error = self.rope.tip_position() - hand
-        distance = float(np.hypot(*error))
-        if distance <= POSITION_SLOP:
-            return
-        error = error * (1.0 - POSITION_SLOP / distance)
-        # The position-level impulse moves both points as an impulse would
-        # move them over one unit of time, without touching velocities.
-        shift = -solve_2x2(effective, POSITION_CORRECTION * error)
-        self.rope.shift_tip(shift)
-        body = self.body
-        if body.body_type == pymunk.Body.DYNAMIC:
-            centre = _vec(body.local_to_world(body.center_of_gravity))
-            body.position = tuple(_vec(body.position) - shift / body.mass)
-            if math.isfinite(body.moment):
-                rx, ry = hand - centre
-                body.angle = body.angle - (rx * shift[1] - ry * shift[0]) / body.moment

@@ -28,6 +28,7 @@ import numpy as np
 import pymunk
 
 from . import rope as rope_module
+from .rope_step import RopeStepper
 from .coupling import AnchorPoint, TipLink
 from .input import NO_INPUT, Stroke, TickInput
 from .level import SUBSTEPS, TICK, Level
@@ -106,6 +107,7 @@ class World:
         self.attempt_tick = 0
         self._time = 0.0
         self._snapped: list[int] = []
+        self._stepper = RopeStepper()
 
     def retry(self) -> None:
         """Start the level again (a fresh space; the tick counter goes on)."""
@@ -209,24 +211,15 @@ class World:
         self._move_anchors(h)
         if self.rules.grip:
             self._feet(h, walk)
-        ropes = list(self.ropes.values())
-        for link in self.links.values():
-            link.preload()
-        for rope in ropes:
-            rope.apply_clamp_reaction()
-        self.space.step(h)
+        self._stepper.substep(self.space, list(self.ropes.values()), list(self.links.values()), h)
         self._time += h
-        if ropes:
-            rope_module.step_ropes(ropes, h)
-            for key in [k for k, rope in self.ropes.items() if rope.snapped]:
-                self._snapped.append(key)
-                self.ropes[key].snapped = False
-                link = self.links.pop(key, None)
-                if link is not None:
-                    link.release()
-                    link.rope.held = False
-            for link in self.links.values():
-                link.solve(h)
+        for key in [k for k, rope in self.ropes.items() if rope.snapped]:
+            self._snapped.append(key)
+            self.ropes[key].snapped = False
+            link = self.links.pop(key, None)
+            if link is not None:
+                link.release()
+                link.rope.held = False
 
     def _move_anchors(self, h: float) -> None:
         # Velocity chosen so the body lands exactly on the motion law at the

@@ -1,0 +1,207 @@
+"""One substep of a world's ropes and pymunk space together, through the rope engine.
+
+:class:`RopeStepper` advances every rope of the world (one call of
+:func:`game.solver.engine.step`) and the pymunk space, in this order:
+
+1. the clamps at the substep's start (as the ropes last saw them) and end
+   (predicted from the anchor bodies' velocities: exact for static and
+   kinematic bodies); the hands' bodies' inverse effective masses, their
+   velocities if only gravity and the constraint forces found so far acted,
+   and the hand-tip position errors;
+2. the engine step: each rope's linearly implicit step with every hand
+   constraint solved in it (a Schur complement over the held tips), so a
+   held rope and its body share one implicit step;
+3. each body feels minus the constraint force of its hands over the substep
+   (the force found so far plus the step's impulse, per second) and pymunk
+   steps;
+4. whatever pymunk changed beyond that (contacts of the body) leaves a small
+   relative velocity at the hand; one more impulse through the same matrices
+   removes it (a perfectly inelastic projection);
+5. **energy guarantee**: a body and the ropes it holds, on still anchors, end
+   the substep with at most the energy they had at its start (after the
+   feet's walking impulse, which is the player's work): where they would have
+   more (the position correction, the explicit centripetal terms, pymunk's
+   own symplectic-Euler creep), every velocity of the cluster is scaled by one
+   factor (:func:`game.solver.engine.scale_to_budget`), which keeps the hand
+   constraint.
+
+A rope the engine cannot follow is put back at rest in its drawn shape and
+its hand lets go (``Rope.snapped``).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pymunk
+
+from game.solver import engine
+from game.solver.dynamics import RopeState, clamp_reaction
+
+from .coupling import TipLink, hand_coupling
+from .rope import Rope, clamp_of
+
+def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
+    """(potential, kinetic) of a dynamic body (mass px^2/s^2) in uniform ``gravity``."""
+    v = body.velocity
+    spin = 0.5 * body.moment * body.angular_velocity**2 if math.isfinite(body.moment) else 0.0
+    kinetic = 0.5 * body.mass * (v.x * v.x + v.y * v.y) + spin
+    return -body.mass * (gravity[0] * body.position.x + gravity[1] * body.position.y), kinetic
+
+
+class RopeStepper:
+    """Steps a world's ropes with its space. Holds only what the engine returns for the next substep.
+
+    Parameters
+    ----------
+    settings : game.solver.engine.EngineSettings
+    """
+
+    def __init__(self, settings: engine.EngineSettings = engine.DEFAULT_SETTINGS):
+        self.settings = settings
+        self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
+        self._set: engine.RopeSet | None = None
+        self._reuse = engine.NO_REUSE
+
+    def _rope_set(self, ropes: list[Rope]) -> engine.RopeSet:
+        if self._set is None or len(ropes) != len(self._ropes) or any(a is not b for a, b in zip(ropes, self._ropes)):
+            # a new set of ropes: nothing of the last substep's applies
+            self._set = engine.RopeSet.of([rope.model for rope in ropes], [rope.rod.curve.curvatures for rope in ropes])
+            self._ropes = tuple(ropes)
+            self._reuse = engine.NO_REUSE
+        return self._set
+
+    def substep(self, space: pymunk.Space, ropes: list[Rope], links: list[TipLink], h: float) -> list[Rope]:
+        """Advance ``ropes``, the hands ``links`` and ``space`` by ``h`` s; returns the ropes that snapped."""
+        if not ropes:
+            space.step(h)
+            return []
+        rope_set = self._rope_set(ropes)
+        index = {id(rope): k for k, rope in enumerate(ropes)}
+        starts = [rope.motion for rope in ropes]
+        ends = [rope.clamp.predicted(h) for rope in ropes]
+        gravity = space.gravity
+        forces = np.zeros((len(ropes), 2))
+        holds = None
+        budgets = {}
+        if links:
+            for link in links:
+                forces[index[id(link.rope)]] = link.force
+            holds = self._holds(links, index, gravity, h)
+            budgets = self._bodies(links, gravity)
+        state = engine.EngineState(
+            tuple(rope.state.curvatures[0] for rope in ropes),
+            tuple(rope.state.rates[0] for rope in ropes),
+            tuple(rope.calm for rope in ropes),
+            tuple(rope.asleep for rope in ropes),
+        )
+        drive = engine.Drive(clamp_of(starts), clamp_of(ends), forces if links else None, holds)
+        with np.errstate(all="ignore"):
+            result = engine.step(rope_set, state, drive, h, settings=self.settings, reuse=self._reuse)
+        self._reuse = result.reuse
+        new = result.state
+        for rope, start, end in zip(ropes, starts, ends):
+            if rope.clamp.dynamic:
+                k = index[id(rope)]
+                accelerations = (new.rates[k] - rope.state.rates[0])[None] / h
+                rope.clamp.apply_reaction(*self._reaction(rope, RopeState(new.curvatures[k][None], new.rates[k][None]), end, accelerations, forces[k]))
+        for k, rope in enumerate(ropes):
+            rope.state = RopeState(new.curvatures[k][None], new.rates[k][None])
+            rope.calm, rope.asleep = new.calm[k], new.asleep[k]
+            rope.snapped = bool(result.snapped[k])
+        if links:
+            for hand, link in enumerate(links):
+                link.force = link.force + result.held.impulse[hand] / h
+                if link.body.body_type == pymunk.Body.DYNAMIC:
+                    force = link.force
+                    link.body.apply_force_at_world_point((-float(force[0]), -float(force[1])), tuple(link.hand()))
+        space.step(h)
+        for rope in ropes:
+            rope.motion = rope.clamp.motion(h)
+        if links:
+            self._project(links, index, result.held, h)
+            self._guard(links, budgets, result.held, gravity, rope_set, index)
+        return [rope for rope in ropes if rope.snapped]
+
+    # ------------------------------------------------------------ the hands
+    def _holds(self, links: list[TipLink], index: dict, gravity, h: float) -> engine.Holds:
+        hands = [(link.body, link.hand()) for link in links]
+        coupling = hand_coupling(hands)
+        forces = np.array([link.force for link in links])
+        velocity = np.array([link.hand_velocity() for link in links])
+        dynamic = np.array([link.body.body_type == pymunk.Body.DYNAMIC for link in links])
+        # what gravity and the forces found so far (minus on the body) will do over the substep
+        velocity = velocity + h * dynamic[:, None] * np.array((gravity[0], gravity[1]))
+        velocity -= h * np.einsum("abij,bj->ai", coupling, forces)
+        ropes = np.array([index[id(link.rope)] for link in links])
+        return engine.Holds(ropes, coupling, np.array([hand for _, hand in hands]), velocity)
+
+    def _bodies(self, links: list[TipLink], gravity) -> dict:
+        """Per dynamic body holding ropes: [body, its hands (indices), its energy now, all its anchors still]."""
+        bodies: dict = {}
+        for hand, link in enumerate(links):
+            body = link.body
+            if body.body_type != pymunk.Body.DYNAMIC:
+                continue
+            entry = bodies.setdefault(id(body), [body, [], sum(body_energy(body, gravity)), True])
+            entry[1].append(hand)
+            entry[3] = entry[3] and link.rope.motion.still and not link.rope.clamp.dynamic
+        return bodies
+
+    def _project(self, links: list[TipLink], index: dict, held: engine.HeldTips, h: float) -> None:
+        """Remove the relative velocity pymunk's contacts left at the hands (one inelastic impulse)."""
+        rates = [link.rope.state.rates[0] for link in links]
+        tips = held.tip_velocity(rates)
+        hands = np.array([link.hand_velocity() for link in links])
+        relative = tips - hands
+        if not np.any(np.abs(relative) > 1e-12):
+            return
+        coupling = hand_coupling([(link.body, link.hand()) for link in links])
+        impulse = engine.solve_holds(held.inverse_mass, coupling, -relative)
+        if not np.all(np.isfinite(impulse)):
+            return
+        for k, link in enumerate(links):
+            rope = link.rope
+            rope.state = RopeState(rope.state.curvatures, (rates[k] + held.mobility[k] @ impulse[k])[None])
+            if link.body.body_type == pymunk.Body.DYNAMIC:
+                link.body.apply_impulse_at_world_point((-float(impulse[k][0]), -float(impulse[k][1])), tuple(link.hand()))
+            link.force = link.force + impulse[k] / h
+
+    def _guard(self, links, bodies: dict, held: engine.HeldTips, gravity, rope_set, index) -> None:
+        """Scale each still cluster's velocities down to its energy at the substep's start.
+
+        The held ropes' evaluations at their final states (with the hands'
+        forces for the next substep) give the energies, and are what the
+        next substep linearizes about, unless the velocities were scaled.
+        """
+        for body, hands, body_start, still in bodies.values():
+            if not still:
+                continue
+            budget = body_start + float(held.start_energy[hands].sum())
+            potential, kinetic = body_energy(body, gravity)
+            evaluations = []
+            for hand in hands:
+                link = links[hand]
+                rope = link.rope
+                k = index[id(rope)]
+                clamp = rope.clamp_now()
+                parts = engine.evaluate(rope.model, rope.state, clamp, link.force[None], gyroscopic=True)
+                evaluations.append(((k,), (rope.state.curvatures, rope.state.rates, clamp, link.force[None], parts)))
+                potential += float(parts.potential[0])
+                kinetic += float(parts.kinetic[0])
+            scale = float(engine.scale_to_budget(np.array([potential]), np.array([kinetic]), np.array([budget]))[0])
+            if scale >= 1.0:
+                self._reuse.groups.update(evaluations)
+                continue
+            body.velocity = (body.velocity.x * scale, body.velocity.y * scale)
+            body.angular_velocity = body.angular_velocity * scale
+            for hand in hands:
+                rope = links[hand].rope
+                rope.state = RopeState(rope.state.curvatures, rope.state.rates * scale)
+
+    @staticmethod
+    def _reaction(rope: Rope, state: RopeState, end, accelerations: np.ndarray, tip_force: np.ndarray):
+        """What the rope's clamp exerts on its dynamic anchor body over the substep: (force (2,), torque)."""
+        force, torque = clamp_reaction(rope.model, state, clamp_of([end]), accelerations, tip_force[None])
+        return -force[0], -float(torque[0])

@@ -1,0 +1,763 @@
+"""The rope engine: every rope of a scene advanced by one stateless call per step.
+
+:func:`step` takes the ropes (:class:`RopeSet`, fixed while the scene's ropes
+do not change), their state (:class:`EngineState`), what drives them over the
+step (:class:`Drive`: the clamps at the step's start and end, tip forces, and
+the hands holding tips, :class:`Holds`) and what the last step left to reuse
+(:class:`Reuse`), and returns a new state, what the next step may reuse, and
+the impulses the held tips took. Nothing is remembered between calls: a step
+with ``reuse=None`` gives the same result bit for bit (tested), only slower.
+
+One step, for the awake ropes, grouped by their number of elements N:
+
+- the linearly implicit Euler system of each group,
+  ``A q'_1 = (M + h (C - G)) q' + h f`` with ``A = M + h (C - G) + h^2 H``
+  (:func:`implicit_system`), assembled at the step's start (clamp at its end);
+- the held tips: one Schur-complement solve of every hand constraint at once,
+  ``(J A^-1 J^T + W_hands) P = u_hand - (J q'_free + c) + beta e / h``
+  (:func:`solve_holds`), so a rope and the body holding it move together in
+  the same implicit step, for any mass ratio (the body's part of ``W`` comes
+  from the caller: its inverse effective mass at the hand);
+- a free rope whose step fails (non-finite, turning faster than
+  :attr:`EngineSettings.max_turn_rate`, or turning an element by more than
+  :attr:`EngineSettings.rotation_limit` in one step) is stepped again in halves,
+  down to ``2^max_splits`` parts; one that still fails, and a held one that
+  fails, is put back at rest in its drawn shape (``snapped``, the last resort);
+- a free rope on a still clamp with no tip force never gains energy
+  (:func:`guard_energy`): the explicit velocity terms can add a little in
+  violent motion, and then its rates are scaled back to the old energy (and
+  should the new shape alone hold more, the step is shortened). The held
+  ropes' guard needs the bodies' energy after pymunk's step:
+  :func:`scale_to_budget` gives the caller the factor;
+- sleeping: a rope whose clamp is still, whose tip is free and whose shape
+  moves slower than :attr:`EngineSettings.sleep_rate` for
+  :attr:`EngineSettings.sleep_steps` steps sleeps (rates zero, not stepped,
+  no cost) until its clamp moves, a force acts on its tip, or the caller sets
+  its state.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from functools import cached_property
+from typing import Any, NamedTuple, Sequence
+
+import numpy as np
+
+from . import small_linalg
+from .dynamics import _kinetic, _potential, assemble, energy, tip_motion
+from .rope_model import Clamp, RopeModel, RopeState, frozen
+from .errors import SolverInputError
+
+_CLAMP_FIELDS = ("position", "angle", "velocity", "angular_velocity", "acceleration", "angular_acceleration")
+
+SPIN_LIMIT = 0.02
+"""rad per step: below this bound on ``h sum |l q'|`` the centripetal force's
+rate derivative changes a step by less than it costs to build, and is left out."""
+
+
+@dataclass(frozen=True)
+class EngineSettings:
+    """The engine's limits and sleep rule.
+
+    Attributes
+    ----------
+    rotation_limit : float
+        Largest turn (rad) of an element in one step of a free rope; beyond,
+        the step is split in halves (the linearization is only as good as the
+        step is small against the motion).
+    max_splits : int
+        Depth of the halving: at most ``2^max_splits`` parts.
+    max_turn_rate : float
+        Fastest element turn rate ``|l q'|`` (rad/s) of a healthy step.
+    sleep_rate : float
+        A rope whose ``max |q'| L`` (rad/s) stays below this ...
+    sleep_steps : int
+        ... for this many steps, on a still clamp with a free tip, sleeps.
+    energy_guard : bool
+        Free ropes on still clamps never gain energy.
+    """
+
+    rotation_limit: float = 0.5
+    max_splits: int = 3
+    max_turn_rate: float = 2000.0
+    sleep_rate: float = 1e-6
+    sleep_steps: int = 30
+    energy_guard: bool = True
+
+    def __post_init__(self) -> None:
+        if not (self.rotation_limit > 0.0 and self.max_turn_rate > 0.0 and self.sleep_rate >= 0.0):
+            raise SolverInputError("engine limits must be positive")
+        if self.max_splits < 0 or self.sleep_steps < 1:
+            raise SolverInputError("engine needs max_splits >= 0 and sleep_steps >= 1")
+
+
+DEFAULT_SETTINGS = EngineSettings()
+
+
+class Evaluation(NamedTuple):
+    """What a step needs at one state of B ropes of N elements (arrays not to be written).
+
+    Attributes
+    ----------
+    mass : (B, N, N) M
+    force : (B, N) f, every generalized force (tip forces included)
+    stiffness : (B, N, N) H, ``EI diag(l)`` plus the load Hessian
+    damping : (B, N, N) ``-df/dq'`` of friction and drag
+    gyroscopic : (B, N, N) or None, ``df/dq'`` of the centripetal force
+    momentum : (B, N) ``M q'``
+    potential, kinetic : (B,) energies (an external tip force is not in the potential)
+    tip_jacobian : (B, 2, N) ``dr(L)/dq``
+    tip_position : (B, 2) ``r(L)`` (px)
+    tip_velocity : (B, 2) ``r'(L)`` (px/s), the clamp's motion included
+    """
+
+    mass: np.ndarray
+    force: np.ndarray
+    stiffness: np.ndarray
+    damping: np.ndarray
+    gyroscopic: np.ndarray | None
+    momentum: np.ndarray
+    potential: np.ndarray
+    kinetic: np.ndarray
+    tip_jacobian: np.ndarray
+    tip_position: np.ndarray
+    tip_velocity: np.ndarray
+
+
+def evaluate(
+    model: RopeModel, state: RopeState, clamp: Clamp, tip_force: np.ndarray | None = None, *, gyroscopic: bool = False
+) -> Evaluation:
+    """The :class:`Evaluation` of B ropes at ``state`` with clamps ``clamp`` (B,) and tip forces (B, 2)."""
+    parts = assemble(model, state, clamp, tip_force, gyroscopic=gyroscopic)
+    geo = parts.geometry
+    v = state.rates
+    momentum = (parts.mass @ v[:, :, None])[:, :, 0]
+    jacobian = geo.tip_jacobian_pairs
+    velocity = (jacobian @ v[:, :, None])[:, :, 0]
+    if not clamp.all_still:
+        spin = clamp.angular_velocity[:, None] * geo.tip_pairs
+        velocity = velocity + clamp.velocity + np.stack((-spin[:, 1], spin[:, 0]), axis=1)
+    return Evaluation(
+        mass=parts.mass,
+        force=parts.force,
+        stiffness=parts.stiffness,
+        damping=parts.damping,
+        gyroscopic=parts.gyroscopic,
+        momentum=momentum,
+        potential=_potential(model, state, clamp, geo),
+        kinetic=_kinetic(model, state, clamp, geo),
+        tip_jacobian=jacobian,
+        tip_position=clamp.position + geo.tip_pairs,
+        tip_velocity=velocity,
+    )
+
+
+def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
+    """The stiffness (B, N, N) with its unstable modes (negative curvature) removed.
+
+    A linearly implicit step treats the modes it is given implicitly; on a mode
+    that falls (negative stiffness, a rope tipping over after leaving its
+    stable rest) that gains energy, while treating it explicitly loses some
+    (symplectic Euler on ``x'' = lambda x``: ``dE = -h^2 lambda (lambda x^2 + v1^2) / 2``).
+    So negative eigenvalues of ``H x = lambda M x`` are set to zero, in the
+    M-orthogonal modes. One batched Cholesky factorization finds the ropes
+    whose H is not positive definite (its factor is NaN); only those are
+    decomposed.
+    """
+    with np.errstate(invalid="ignore"):
+        last = small_linalg.cholesky(stiffness)[:, -1, -1]
+    bad = np.isnan(last)
+    if not bad.any():
+        return stiffness
+    fixed = stiffness.copy()
+    for b in np.flatnonzero(bad):
+        # H x = lambda M x with M = L L^T: the symmetric problem L^-1 H L^-T
+        factor = np.linalg.cholesky(mass[b])
+        inverse = np.linalg.inv(factor)
+        values, vectors = np.linalg.eigh(inverse @ stiffness[b] @ inverse.T)
+        back = factor @ vectors
+        fixed[b] = (back * np.maximum(values, 0.0)) @ back.T
+    return fixed
+
+
+class ImplicitSystem(NamedTuple):
+    """One linearly implicit step's system for B ropes: ``matrix q'_1 = rhs``."""
+
+    matrix: np.ndarray
+    rhs: np.ndarray
+
+
+def implicit_system(model: RopeModel, state: RopeState, parts: Evaluation, h: float) -> ImplicitSystem:
+    """``A = M + h (C - G) + h^2 H`` and ``(M + h (C - G)) q' + h f`` (B, N, N) and (B, N).
+
+    The unstable modes of H are explicit (:func:`stable_stiffness`).
+    """
+    v = state.rates
+    matrix = parts.mass + (h * h) * stable_stiffness(parts.stiffness, parts.mass)
+    rhs = parts.momentum + h * parts.force
+    if model.constants.damped or model.constants.drag:
+        matrix = matrix + h * parts.damping
+        rhs = rhs + h * (parts.damping @ v[:, :, None])[:, :, 0]
+    if parts.gyroscopic is not None:
+        matrix = matrix - h * parts.gyroscopic
+        rhs = rhs - h * (parts.gyroscopic @ v[:, :, None])[:, :, 0]
+    return ImplicitSystem(matrix, rhs)
+
+
+def spinning(model: RopeModel, state: RopeState, clamp: Clamp, h: float) -> bool:
+    """Whether any rope turns fast enough in one step (``h sum |l q'| > SPIN_LIMIT``) for ``G`` to matter."""
+    turn_rates = np.abs(state.rates * model.lengths).sum(axis=1) + np.abs(clamp.angular_velocity)
+    return bool(h * turn_rates.max() > SPIN_LIMIT)
+
+
+# ------------------------------------------------------------------ the ropes
+@dataclass(frozen=True, eq=False)
+class RopeSet:
+    """R ropes of any N: one :class:`RopeModel` of one rope each, and their drawn shapes.
+
+    Immutable; the stacked models of the groups a step forms (ropes of one N)
+    are a pure function of it, made when first needed and kept on it.
+
+    Attributes
+    ----------
+    models : tuple of RopeModel (one rope each)
+    rests : tuple of (N_i,) arrays, the drawn (rest) curvatures
+    """
+
+    models: tuple
+    rests: tuple
+    _stacked: dict = field(default_factory=dict, repr=False, compare=False)
+
+    @classmethod
+    def of(cls, models: Sequence[RopeModel], rests: Sequence[Any]) -> "RopeSet":
+        models = tuple(models)
+        if any(m.n_ropes != 1 for m in models):
+            raise SolverInputError("a RopeSet takes one RopeModel per rope")
+        rests = tuple(frozen(np.array(r, dtype=float).reshape(-1)) for r in rests)
+        if len(rests) != len(models) or any(r.shape != (m.n_arcs,) for r, m in zip(rests, models)):
+            raise SolverInputError("a RopeSet needs one rest shape of N curvatures per rope")
+        return cls(models, rests)
+
+    def __len__(self) -> int:
+        return len(self.models)
+
+    @cached_property
+    def sizes(self) -> np.ndarray:
+        """(R,) N of each rope."""
+        return np.array([m.n_arcs for m in self.models], dtype=int)
+
+    @cached_property
+    def total_lengths(self) -> np.ndarray:
+        """(R,) length of each rope (px)."""
+        return np.array([float(m.lengths.sum()) for m in self.models])
+
+    def stacked(self, members: tuple) -> RopeModel:
+        """The model of the ropes ``members`` (all of one N), built once per set of members."""
+        model = self._stacked.get(members)
+        if model is None:
+            if len(members) == 1:
+                model = self.models[members[0]]
+            else:
+                parts = [self.models[i] for i in members]
+                model = RopeModel(
+                    *(np.concatenate([getattr(p, name) for p in parts]) for name in RopeModel.__dataclass_fields__)
+                )
+            self._stacked[members] = model
+        return model
+
+
+@dataclass(frozen=True, eq=False)
+class EngineState:
+    """The state of the R ropes of a :class:`RopeSet`.
+
+    Attributes
+    ----------
+    curvatures : tuple of (N_i,) arrays (1/px)
+    rates : tuple of (N_i,) arrays (1/(px s))
+    calm : tuple of int, steps in a row each rope met the sleep rule
+    asleep : tuple of bool
+    """
+
+    curvatures: tuple
+    rates: tuple
+    calm: tuple
+    asleep: tuple
+
+    @classmethod
+    def at_rest(cls, ropes: RopeSet) -> "EngineState":
+        """Every rope at rest in its drawn shape, awake."""
+        r = len(ropes)
+        return cls(ropes.rests, tuple(np.zeros_like(q) for q in ropes.rests), (0,) * r, (False,) * r)
+
+    def rope(self, index: int) -> RopeState:
+        """Rope ``index``'s state (1, N)."""
+        return RopeState(self.curvatures[index][None], self.rates[index][None])
+
+    def with_rope(self, index: int, curvatures: Any, rates: Any = None) -> "EngineState":
+        """This state with rope ``index`` set (rates default zero), awake."""
+        q = frozen(np.array(curvatures, dtype=float).reshape(-1))
+        v = np.zeros_like(q) if rates is None else frozen(np.array(rates, dtype=float).reshape(-1))
+        return self._set({index: (q, v)})
+
+    def _set(self, rows: dict) -> "EngineState":
+        curvatures, rates, calm, asleep = list(self.curvatures), list(self.rates), list(self.calm), list(self.asleep)
+        for index, (q, v) in rows.items():
+            curvatures[index], rates[index], calm[index], asleep[index] = q, v, 0, False
+        return EngineState(tuple(curvatures), tuple(rates), tuple(calm), tuple(asleep))
+
+
+# ------------------------------------------------------------- what drives
+@dataclass(frozen=True, eq=False)
+class Holds:
+    """H hands holding rope tips over one step.
+
+    The step ends with every held tip exactly at its hand (to
+    :data:`HAND_TOLERANCE`): the hand constraint is solved at the level of
+    positions, by Newton iterations of the same Schur complement.
+
+    Attributes
+    ----------
+    ropes : (H,) int, the held rope of each hand (a rope is held by one hand at most)
+    coupling : (H, H, 2, 2) the bodies' inverse effective masses between the
+        hands: block (a, b) is the change of hand a's velocity per impulse at
+        hand b (zero for hands on different bodies; 1/mass times the identity
+        for a point mass)
+    position : (H, 2) each hand's position at the step's start (px)
+    velocity : (H, 2) each hand's velocity at the step's end if only the tip
+        forces of the :class:`Drive` (and whatever else the caller's body
+        feels: gravity) acted on its body (px/s); the hand moves at it over
+        the step (the body's position update is ``x += h v_end``, pymunk's)
+    """
+
+    ropes: np.ndarray
+    coupling: np.ndarray
+    position: np.ndarray
+    velocity: np.ndarray
+
+
+HAND_TOLERANCE = 1e-3
+"""px: a held tip ends a step at most this far from its hand (else more Newton iterations, up to :data:`HAND_ITERATIONS`)."""
+
+HAND_ITERATIONS = 4
+"""Newton iterations of the hand constraint after the linear solve."""
+
+HAND_LINE_SEARCH = 6
+"""Halvings of a Newton step of the hand constraint that does not lower the residual."""
+
+
+@dataclass(frozen=True, eq=False)
+class Drive:
+    """What moves the R ropes over one step.
+
+    Attributes
+    ----------
+    start, end : Clamp (R,), the clamps at the step's start and end
+        (linearly interpolated between, for split steps)
+    tip_force : (R, 2) or None, external forces at the tips held over the step
+        (a held tip's force found so far: the hand impulses then add to it)
+    holds : Holds or None
+    """
+
+    start: Clamp
+    end: Clamp
+    tip_force: np.ndarray | None = None
+    holds: Holds | None = None
+
+
+class Reuse(NamedTuple):
+    """What a step leaves for the next: per group of ropes, the evaluation of the state it returned.
+
+    ``groups`` maps a tuple of rope indices to ``(curvatures, rates, clamp,
+    tip forces, Evaluation)``; the next step uses an entry only where its
+    state, end clamp and tip forces are equal to these (by value).
+    """
+
+    groups: dict
+
+
+NO_REUSE = Reuse({})
+
+
+@dataclass(frozen=True, eq=False)
+class HeldTips:
+    """The held tips after a step, for the caller's coupling (one row per hand of :class:`Holds`).
+
+    Attributes
+    ----------
+    impulse : (H, 2) impulse the hands gave the tips in the step (force x s;
+        the bodies take minus this)
+    mobility : tuple of (N, 2) ``A^-1 J^T``: rate change per tip impulse
+    inverse_mass : (H, 2, 2) ``J A^-1 J^T`` of the step's linearization (symmetrized)
+    jacobian : tuple of (2, N) ``J(L)`` at the new state
+    position : (H, 2) tip positions at the new state (px)
+    clamp_velocity : (H, 2) the tip velocity the clamp's motion gives (px/s)
+    start_energy : (H,) each held rope's energy at the step's start
+    residual : float, largest hand-tip distance left (px)
+    """
+
+    impulse: np.ndarray
+    mobility: tuple
+    inverse_mass: np.ndarray
+    jacobian: tuple
+    position: np.ndarray
+    clamp_velocity: np.ndarray
+    start_energy: np.ndarray
+    residual: float
+
+    def tip_velocity(self, rates: Sequence[np.ndarray]) -> np.ndarray:
+        """(H, 2) tip velocities ``J q' + c`` for the held ropes' rates (in hand order)."""
+        return np.array([j @ v for j, v in zip(self.jacobian, rates)]).reshape(-1, 2) + self.clamp_velocity
+
+
+@dataclass(frozen=True, eq=False)
+class EngineStep:
+    """One step's result.
+
+    Attributes
+    ----------
+    state : EngineState
+    reuse : Reuse
+    held : HeldTips or None (None without holds)
+    snapped : (R,) bool, ropes put back at rest in their drawn shape (they let go of their hands)
+    stepped : int, ropes advanced (awake)
+    energy : (R,) float, each rope's energy at the new state where the step
+        knows it (free ropes on still clamps), else NaN
+    tips : (R, 2) tip positions at the new state where known, else NaN
+    """
+
+    state: EngineState
+    reuse: Reuse
+    held: HeldTips | None
+    snapped: np.ndarray
+    stepped: int
+    energy: np.ndarray
+    tips: np.ndarray
+
+
+# ------------------------------------------------------------------- stepping
+def _clamp_take(clamp: Clamp, index: Sequence[int]) -> Clamp:
+    index = np.asarray(index)
+    return Clamp._trusted(*(frozen(getattr(clamp, name)[index]) for name in _CLAMP_FIELDS))
+
+
+def _clamp_between(start: Clamp, end: Clamp, w: float) -> Clamp:
+    if w == 1.0:
+        return end
+    return Clamp._trusted(*((1.0 - w) * getattr(start, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
+
+
+def _same_clamp(a: Clamp, b: Clamp) -> bool:
+    return all(np.array_equal(getattr(a, f), getattr(b, f)) for f in _CLAMP_FIELDS)
+
+
+def _healthy(state: RopeState, lengths: np.ndarray, limit: float) -> np.ndarray:
+    """(B,) finite curvatures and turn rates no faster than ``limit`` (a NaN rate fails the comparison)."""
+    fastest = np.abs(state.rates * lengths).max(axis=1)
+    return np.isfinite(state.curvatures).all(axis=1) & (fastest <= limit)
+
+
+def _evaluation(model, state, clamp, forces, gyroscopic, known, members):
+    """The evaluation at the step's start: the last step's where it is the same, else a new one."""
+    entry = known.groups.get(members)
+    if entry is not None:
+        q, v, at, f, parts = entry
+        if (
+            (parts.gyroscopic is not None or not gyroscopic)
+            and np.array_equal(q, state.curvatures)
+            and np.array_equal(v, state.rates)
+            and _same_clamp(at, clamp)
+            and ((f is None and forces is None) or (f is not None and forces is not None and np.array_equal(f, forces)))
+        ):
+            return parts
+    return evaluate(model, state, clamp, forces, gyroscopic=gyroscopic)
+
+
+def guard_energy(
+    model: RopeModel, old: RopeState, new: RopeState, clamp: Clamp, budget: np.ndarray, parts: Evaluation
+) -> tuple[RopeState, np.ndarray, bool]:
+    """``new``, or where a rope gained energy over ``budget`` (B,), its rates scaled back.
+
+    ``parts`` is the evaluation of ``new``. Should the new shape alone hold
+    more than the budget, the step is shortened along its own direction
+    (bisection). Returns the state, its energies (B,) and whether it is
+    ``new`` unchanged (so that ``parts`` still describes it).
+    """
+    # round-off of an energy is a few ulps of its largest term; a gain below this is noise
+    slack = 1e-13 * np.abs(budget)
+    potential, kinetic = parts.potential, parts.kinetic
+    total = potential + kinetic
+    gaining = total > budget + slack
+    if not gaining.any():
+        return new, total, True
+    room = np.clip(budget - potential, 0.0, None)
+    scale = np.where(gaining, np.sqrt(room / np.maximum(kinetic, np.finfo(float).tiny)), 1.0)
+    scale = np.minimum(scale, 1.0)
+    rates = new.rates * scale[:, None]
+    curvatures = new.curvatures
+    stuck = gaining & (potential > budget + slack)
+    if stuck.any():
+        low, high = np.zeros(len(budget)), np.ones(len(budget))
+        for _ in range(30):
+            middle = 0.5 * (low + high)
+            trial = RopeState(
+                old.curvatures + middle[:, None] * (new.curvatures - old.curvatures), middle[:, None] * new.rates
+            )
+            over = energy(model, trial, clamp) > budget + slack
+            high = np.where(over, middle, high)
+            low = np.where(over, low, middle)
+        fraction = np.where(stuck, low, 1.0)[:, None]
+        curvatures = old.curvatures + fraction * (new.curvatures - old.curvatures)
+        rates = np.where(stuck[:, None], fraction * new.rates, rates)
+    guarded = RopeState(curvatures, rates)
+    return guarded, energy(model, guarded, clamp), False
+
+
+def scale_to_budget(potential: np.ndarray, kinetic: np.ndarray, budget: np.ndarray) -> np.ndarray:
+    """(C,) velocity scale factors in [0, 1] that bring ``potential + s^2 kinetic`` down to ``budget``.
+
+    For a system whose kinetic energy is a quadratic form of its velocities
+    (a held rope on a still clamp and the body holding it): scaling every
+    velocity by one factor keeps the hand constraint (homogeneous in the
+    velocities) and lowers the energy to the budget. 1 where nothing was gained.
+    """
+    slack = 1e-13 * np.abs(budget)
+    gaining = potential + kinetic > budget + slack
+    room = np.clip(budget - potential, 0.0, None)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        scale = np.sqrt(room / kinetic)
+    return np.where(gaining, np.clip(np.nan_to_num(scale, nan=0.0), 0.0, 1.0), 1.0)
+
+
+def _free_step(model, state, start, end, forces, h, settings, depth, known, members):
+    """A step of free ropes (B,), split in halves where it fails.
+
+    Returns the new state, which ropes are good (B,), and the evaluation of
+    the start state (for reuse by the caller when it did not split).
+    """
+    gyro = spinning(model, state, end, h)
+    with np.errstate(all="ignore"):
+        parts = _evaluation(model, state, end, forces, gyro, known, members)
+        system = implicit_system(model, state, parts, h)
+        rates = small_linalg.solve(system.matrix, system.rhs)
+        new = RopeState(state.curvatures + h * rates, rates)
+    ok = _healthy(new, model.lengths, settings.max_turn_rate)
+    turning = h * np.abs(new.rates * model.lengths).max(axis=1) <= settings.rotation_limit
+    if np.all(ok & turning) or depth >= settings.max_splits:
+        return new, ok, parts
+    middle_clamp = _clamp_between(start, end, 0.5)
+    middle, ok_first, _ = _free_step(model, state, start, middle_clamp, forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
+    last, ok_second, _ = _free_step(model, middle, middle_clamp, end, forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
+    return last, ok_first & ok_second, None
+
+
+def step(
+    ropes: RopeSet,
+    state: EngineState,
+    drive: Drive,
+    h: float,
+    *,
+    settings: EngineSettings = DEFAULT_SETTINGS,
+    reuse: Reuse = NO_REUSE,
+) -> EngineStep:
+    """Advance every awake rope of ``ropes`` by ``h`` seconds (see the module docstring).
+
+    Parameters
+    ----------
+    ropes : RopeSet of R ropes
+    state : EngineState at the step's start
+    drive : Drive (clamps (R,), tip forces (R, 2), holds)
+    h : float, the step (s), > 0
+    settings : EngineSettings
+    reuse : Reuse from the last step (or NO_REUSE: the same result, slower)
+    """
+    r = len(ropes)
+    forces = drive.tip_force
+    holds = drive.holds
+    held = np.zeros(r, dtype=bool)
+    if holds is not None:
+        held[holds.ropes] = True
+    pushed = np.zeros(r, dtype=bool) if forces is None else (forces != 0.0).any(axis=1)
+    start_still, end_still = drive.start.still, drive.end.still
+    still = start_still & end_still
+    moved = ~np.all([np.equal(getattr(drive.start, f), getattr(drive.end, f)).reshape(r, -1).all(axis=1) for f in _CLAMP_FIELDS], axis=0)
+    still &= ~moved
+    asleep = np.array(state.asleep, dtype=bool)
+    wake = held | pushed | ~still
+    awake = ~asleep | wake
+
+    new_q, new_v = list(state.curvatures), list(state.rates)
+    calm = list(state.calm)
+    sleeping = list(state.asleep)
+    energies = np.full(r, np.nan)
+    tips = np.full((r, 2), np.nan)
+    snapped = np.zeros(r, dtype=bool)
+    new_reuse: dict = {}
+    held_rows: dict[int, tuple] = {}  # rope -> (group members, row, system matrix, free rates, parts, group state)
+
+    sizes = ropes.sizes
+    for n in sorted(set(sizes[awake].tolist())):
+        index = np.flatnonzero(awake & (sizes == n))
+        members = tuple(index.tolist())
+        model = ropes.stacked(members)
+        group_state = RopeState(np.stack([state.curvatures[i] for i in members]), np.stack([state.rates[i] for i in members]))
+        start, end = _clamp_take(drive.start, index), _clamp_take(drive.end, index)
+        group_forces = None if forces is None or not pushed[index].any() else forces[index]
+        group_held = held[index]
+        if not group_held.any():
+            result, ok, parts = _free_step(model, group_state, start, end, group_forces, h, settings, 0, reuse, members)
+        else:
+            # held ropes are not split: their hands' solve spans every group
+            gyro = spinning(model, group_state, end, h)
+            with np.errstate(all="ignore"):
+                parts = _evaluation(model, group_state, end, group_forces, gyro, reuse, members)
+                system = implicit_system(model, group_state, parts, h)
+                columns = np.concatenate((system.rhs[:, :, None], np.swapaxes(parts.tip_jacobian, 1, 2)), axis=2)
+                solved = small_linalg.solve_columns(system.matrix, columns)
+            rates = solved[:, :, 0]
+            result = RopeState(group_state.curvatures + h * rates, rates)
+            ok = _healthy(result, model.lengths, settings.max_turn_rate)
+            for row, rope in enumerate(members):
+                if group_held[row]:
+                    held_rows[rope] = (row, rates[row], solved[row, :, 1:], parts, group_state, end)
+        guardable = settings.energy_guard & still[index] & ~pushed[index] & ~group_held & ok
+        if guardable.any():
+            with np.errstate(all="ignore"):
+                after = evaluate(model, result, end, group_forces, gyroscopic=spinning(model, result, end, h))
+                # the start evaluation was made with the end clamp, the same as the start's where guarded
+                start_energy = energy(model, group_state, end) if parts is None else parts.potential + parts.kinetic
+                budget = np.where(guardable, start_energy, np.inf)
+                guarded, total, unchanged = guard_energy(model, group_state, result, end, budget, after)
+            result = RopeState(np.where(guardable[:, None], guarded.curvatures, result.curvatures), np.where(guardable[:, None], guarded.rates, result.rates))
+            energies[index] = np.where(guardable, total, np.nan)
+            if unchanged:
+                tips[index] = after.tip_position
+                if group_forces is None:
+                    new_reuse[members] = (result.curvatures, result.rates, end, None, after)
+        for row, rope in enumerate(members):
+            if rope in held_rows:
+                continue
+            if ok[row]:
+                new_q[rope], new_v[rope] = frozen(result.curvatures[row].copy()), frozen(result.rates[row].copy())
+            else:
+                new_q[rope], new_v[rope] = ropes.rests[rope], frozen(np.zeros(n))
+                snapped[rope] = True
+
+    held_tips = None
+    if holds is not None:
+        held_tips = _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings)
+
+    for rope in np.flatnonzero(awake):
+        quiet = still[rope] and not held[rope] and not pushed[rope]
+        quiet = quiet and float(np.abs(new_v[rope]).max()) * ropes.total_lengths[rope] < settings.sleep_rate
+        calm[rope] = calm[rope] + 1 if quiet else 0
+        sleeping[rope] = calm[rope] >= settings.sleep_steps
+        if sleeping[rope] and new_v[rope].any():
+            new_v[rope] = frozen(np.zeros_like(new_v[rope]))
+    new_state = EngineState(tuple(new_q), tuple(new_v), tuple(calm), tuple(bool(s) for s in sleeping))
+    return EngineStep(new_state, Reuse(new_reuse), held_tips, snapped, int(awake.sum()), energies, tips)
+
+
+def solve_holds(inverse_masses: np.ndarray, coupling: np.ndarray, target: np.ndarray) -> np.ndarray:
+    """Impulses (H, 2) at the held tips: ``(blockdiag(W_rope) + coupling) P = target``.
+
+    ``inverse_masses`` (H, 2, 2) the tips' ``J A^-1 J^T``; ``coupling`` (H, H, 2, 2)
+    the bodies' part; ``target`` (H, 2) the relative velocity to remove.
+    """
+    count = len(target)
+    system = coupling.transpose(0, 2, 1, 3).reshape(2 * count, 2 * count).copy()
+    for k in range(count):
+        system[2 * k : 2 * k + 2, 2 * k : 2 * k + 2] += inverse_masses[k]
+    with np.errstate(all="ignore"):
+        return np.linalg.solve(system, target.reshape(-1)).reshape(count, 2)
+
+
+def _tips(ropes: RopeSet, holds: Holds, q: list, ends: list) -> tuple[np.ndarray, list]:
+    """Tip positions (H, 2) and Jacobians (list of (2, N)) of the held ropes at curvatures ``q``."""
+    positions, jacobians = np.zeros((len(q), 2)), []
+    for k, rope in enumerate(holds.ropes.tolist()):
+        motion = tip_motion(ropes.models[rope], RopeState(q[k][None], np.zeros((1, len(q[k])))), ends[k])
+        positions[k] = motion.position[0]
+        jacobians.append(motion.jacobian[0])
+    return positions, jacobians
+
+
+def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) -> HeldTips:
+    count = len(holds.ropes)
+    mobility = []
+    inverse_mass = np.zeros((count, 2, 2))
+    free_velocity = np.zeros((count, 2))
+    clamp_velocity = np.zeros((count, 2))
+    start_tip = np.zeros((count, 2))
+    start_energy = np.zeros(count)
+    free_rates, starts, ends = [], [], []
+    for k, rope in enumerate(holds.ropes.tolist()):
+        row, rates, mob, parts, group_state, end = held_rows[rope]
+        jac = parts.tip_jacobian[row]
+        mobility.append(mob)
+        inverse_mass[k] = jac @ mob
+        free_rates.append(rates)
+        starts.append(group_state.curvatures[row])
+        ends.append(_clamp_take(end, [row]))
+        start_tip[k] = parts.tip_position[row]
+        start_energy[k] = parts.potential[row] + parts.kinetic[row]
+        offset = start_tip[k] - end.position[row]
+        w = end.angular_velocity[row]
+        clamp_velocity[k] = end.velocity[row] + w * np.array((-offset[1], offset[0]))
+        free_velocity[k] = jac @ rates + clamp_velocity[k]
+    # the tip at the step's end, to first order, is where the hand will be
+    target = holds.velocity + (holds.position - start_tip) / h - free_velocity
+    impulse = solve_holds(inverse_mass, holds.coupling, target)
+    flat = holds.coupling.transpose(0, 2, 1, 3).reshape(2 * count, 2 * count)
+
+    def advanced(impulse):
+        rates = [free_rates[k] + mobility[k] @ impulse[k] for k in range(count)]
+        q = [starts[k] + h * rates[k] for k in range(count)]
+        hands = holds.position + h * (holds.velocity - (flat @ impulse.reshape(-1)).reshape(count, 2))
+        return rates, q, hands
+
+    def tried(impulse):
+        rates, q, hands = advanced(impulse)
+        tips, jacobians = _tips(ropes, holds, q, ends)
+        residual = hands - tips
+        size = float(np.abs(residual).max()) if np.all(np.isfinite(residual)) else np.inf
+        return size, impulse, rates, q, tips, jacobians, residual
+
+    best = tried(impulse)
+    for _ in range(HAND_ITERATIONS):
+        size, impulse, rates, q, tips, jacobians, residual = best
+        if size <= HAND_TOLERANCE or not np.isfinite(size):
+            break
+        # Newton on tip(q0 + h q'(P)) = hand(P): d tip / dP = h J(q) A^-1 J^T, d hand / dP = -h W_hands.
+        # Near a taut rope the constraint is nearly singular along the rope and a full step can
+        # overshoot: halve it until the residual falls, else keep the best so far.
+        slopes = np.array([jacobians[k] @ mobility[k] for k in range(count)])
+        change = solve_holds(slopes, holds.coupling, residual / h)
+        for _ in range(HAND_LINE_SEARCH):
+            trial = tried(impulse + change)
+            if trial[0] < size:
+                best = trial
+                break
+            change = 0.5 * change
+        else:
+            break
+    size, impulse, rates, q, tips, jacobians, residual = best
+    for k, rope in enumerate(holds.ropes.tolist()):
+        fastest = np.abs(rates[k] * ropes.models[rope].lengths[0]).max()
+        if np.all(np.isfinite(q[k])) and np.all(np.isfinite(residual[k])) and fastest <= settings.max_turn_rate:
+            new_q[rope], new_v[rope] = frozen(q[k]), frozen(rates[k])
+        else:
+            new_q[rope], new_v[rope] = ropes.rests[rope], frozen(np.zeros_like(q[k]))
+            snapped[rope] = True
+            impulse[k] = 0.0
+    distance = float(np.hypot(residual[:, 0], residual[:, 1]).max()) if np.all(np.isfinite(residual)) else np.inf
+    symmetric = 0.5 * (inverse_mass + inverse_mass.transpose(0, 2, 1))
+    return HeldTips(impulse, tuple(mobility), symmetric, tuple(jacobians), tips, clamp_velocity, start_energy, distance)
+
+
+def with_rates(state: EngineState, rows: dict) -> EngineState:
+    """``state`` with the rates of some ropes replaced (``{rope: (N,) rates}``), curvatures and sleep kept."""
+    rates = list(state.rates)
+    for rope, v in rows.items():
+        rates[rope] = frozen(np.array(v, dtype=float))
+    return replace(state, rates=tuple(rates))
