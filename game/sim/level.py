@@ -7,8 +7,9 @@ Units and frame (a project decision, shared by every ``game.sim`` module)
   counter-clockwise from ``+x``. Masses are in an arbitrary mass unit
   ("kg"); the rope's lineic mass ``rho_s`` is mass per pixel.
 - The world advances at a fixed step of 1/60 s (one *tick*), split into
-  :data:`SUBSTEPS` equal substeps of 1/240 s; pymunk and every rope advance
-  together on each substep. pymunk runs single-threaded.
+  substeps (a :class:`~game.sim.world.World` parameter, :data:`DEFAULT_SUBSTEPS`
+  = 4 of 1/240 s unless asked); pymunk and every rope advance together on each
+  substep. pymunk runs single-threaded.
 - The app layer draws through a camera transform (y flips there); nothing here
   knows about the screen.
 
@@ -52,7 +53,10 @@ from .json_file import load_json, parse_json
 
 FORMAT_NAME = "springline-level"
 FORMAT_VERSION = (1, 0)
-SUBSTEPS = 4
+#: substeps per tick of a World built without ``substeps``
+DEFAULT_SUBSTEPS = 4
+#: the sandbox's substep count (it has no parameter for it)
+SUBSTEPS = DEFAULT_SUBSTEPS
 TICK = 1.0 / 60.0
 
 _EMPTY = types.MappingProxyType({})

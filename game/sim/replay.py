@@ -6,7 +6,8 @@ File format (``"format": "springline-replay"``, ``"version": "1.0"``), JSON:
   ``name``, ``content_hash`` (:attr:`Level.content_hash`)}; a replay whose
   level has changed is refused;
 - ``pymunk``, ``game``, ``numpy``: versions it was recorded with;
-- ``fixed_step`` (s, 1/60), ``substeps`` (4), ``seed`` (the world's);
+- ``fixed_step`` (s, 1/60), ``substeps`` (the world's, 1 to
+  :data:`MAX_SUBSTEPS`; played back at that count), ``seed`` (the world's);
 - ``ticks``: how many ticks were recorded; ``outcome``: ``won`` | ``lost`` |
   ``unfinished`` at the end;
 - ``inputs``: a list of entries ``{tick, held, pressed, strokes}`` written only
@@ -44,12 +45,14 @@ import pymunk
 from .atomic_io import write_text_atomic
 from .json_file import load_json
 from .input import KEYS, InputError, Stroke, TickInput
-from .level import SUBSTEPS, TICK, Level, default_levels_dir, load_level
+from .level import DEFAULT_SUBSTEPS, TICK, Level, default_levels_dir, load_level
 from .world import World
 
 FORMAT_NAME = "springline-replay"
 FORMAT_VERSION = (1, 0)
 DEFAULT_EVERY = 60
+#: most substeps a replay may ask for (a bound on the work a file can demand)
+MAX_SUBSTEPS = 64
 
 #: largest departure a checkpoint may show from the recorded state:
 #: body positions (px), angles (rad), velocities (px/s, rad/s), rope curvatures (1/px)
@@ -88,7 +91,7 @@ class Replay:
     checkpoint_every: int = DEFAULT_EVERY
     seed: int = 0
     fixed_step: float = TICK
-    substeps: int = SUBSTEPS
+    substeps: int = DEFAULT_SUBSTEPS
     pymunk_version: str = pymunk.version
     game_version: str = field(default_factory=lambda: _version("springline"))
     numpy_version: str = np.__version__
@@ -330,14 +333,16 @@ class Recorder:
             checkpoints=tuple(self.checkpoints),
             checkpoint_every=self.every,
             seed=world.seed,
+            substeps=world.substeps,
         )
 
 
 def rerecord(replay: Replay, level: Level) -> Replay:
     """The same input recorded again on this machine and code (fresh hashes and states).
 
-    For when the simulation changed on purpose (the substep count included):
-    the new replay may end differently, which the caller must check.
+    For when the simulation changed on purpose (its default substep count
+    included: the new replay is recorded at :data:`DEFAULT_SUBSTEPS`, whatever
+    the old one's): the new replay may end differently, which the caller must check.
     """
     check_level(replay, level)
     recorder = Recorder(World(level, seed=replay.seed), replay.level_file, every=replay.checkpoint_every)
@@ -403,10 +408,11 @@ def state_departure(recorded: dict, state: dict) -> str:
 
 
 def check_step(replay: Replay) -> None:
-    """Refuse a replay recorded with another fixed step or substep count."""
-    if replay.fixed_step != TICK or replay.substeps != SUBSTEPS:
+    """Refuse a replay recorded with another fixed step or with substeps outside 1..:data:`MAX_SUBSTEPS`."""
+    if replay.fixed_step != TICK or not 1 <= replay.substeps <= MAX_SUBSTEPS:
         raise ReplayError(
-            f"replay uses a step of {replay.fixed_step:.6g} s x {replay.substeps}; this game steps {TICK:.6g} s x {SUBSTEPS}"
+            f"replay uses a step of {replay.fixed_step:.6g} s x {replay.substeps}; "
+            f"this game steps {TICK:.6g} s x 1 to {MAX_SUBSTEPS}"
         )
 
 
@@ -434,7 +440,7 @@ def play(replay: Replay, level: Level, *, exact: bool = False, on_tick: Callable
     """
     check_step(replay)
     check_level(replay, level)
-    world = World(level, seed=replay.seed)
+    world = World(level, seed=replay.seed, substeps=replay.substeps)
     input_at = replay.tick_inputs()
     checkpoints = {c.tick: c for c in replay.checkpoints}
     first_hash = first_fail = None

@@ -2,8 +2,9 @@
 
 One :meth:`World.step` is one tick of :data:`~game.sim.level.TICK` = 1/60 s:
 the tick's input is applied (strokes become ropes, keys move the phase
-machine of :mod:`game.sim.rules`), then :data:`~game.sim.level.SUBSTEPS`
-substeps of 1/240 s each advance, in this order, the kinematic anchors, the
+machine of :mod:`game.sim.rules`), then :attr:`World.substeps` equal
+substeps (:data:`~game.sim.level.DEFAULT_SUBSTEPS` = 4 of 1/240 s unless
+asked) each advance, in this order, the kinematic anchors, the
 character's feet, the tip-constraint forces found so far (onto the character
 here, onto the ropes inside their step), the clamp reactions onto dynamic
 anchors, the pymunk space, every awake rope (one batched solver call per arc
@@ -22,6 +23,7 @@ from __future__ import annotations
 
 import hashlib
 import math
+import operator
 import struct
 
 import numpy as np
@@ -30,7 +32,7 @@ import pymunk
 from . import rope as rope_module
 from .coupling import AnchorPoint, TipLink
 from .input import NO_INPUT, Stroke, TickInput
-from .level import SUBSTEPS, TICK, Level
+from .level import DEFAULT_SUBSTEPS, TICK, Level
 from .rope_maker import RopeRefused, make_rope
 from .rules import PULLED, Event, Rules
 
@@ -48,6 +50,8 @@ class World:
     level : Level
     seed : int
         Seed of :attr:`rng`.
+    substeps : int
+        Substeps per tick (at least 1), each of ``TICK / substeps``.
 
     Attributes
     ----------
@@ -61,9 +65,12 @@ class World:
         Events of the last tick.
     """
 
-    def __init__(self, level: Level, *, seed: int = 0):
+    def __init__(self, level: Level, *, seed: int = 0, substeps: int = DEFAULT_SUBSTEPS):
+        if operator.index(substeps) < 1:
+            raise ValueError(f"a world needs at least 1 substep per tick (got {substeps})")
         self.level = level
         self.seed = int(seed)
+        self.substeps = operator.index(substeps)
         self.rng = np.random.default_rng(self.seed)
         self.tick = 0
         self.attempt = 0
@@ -190,10 +197,10 @@ class World:
                     link.rope.held = False
                 self.links.clear()
             events += phase_events
-        h = TICK / SUBSTEPS
+        h = TICK / self.substeps
         walk = tick_input.walk if self.rules.grip else 0
         self._snapped = []
-        for _ in range(SUBSTEPS):
+        for _ in range(self.substeps):
             self._substep(h, walk)
         events += [
             Event("rope_snapped", self.tick, "the rope snapped back to its drawn shape", key) for key in self._snapped

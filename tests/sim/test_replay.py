@@ -25,8 +25,8 @@ from game.sim.world import World
 from .helpers import corrupted, item_paths, json_values, make_level
 
 
-def _walk_and_jump(level, ticks=150):
-    recorder = Recorder(World(level), "test.json", every=20)
+def _walk_and_jump(level, ticks=150, substeps=4):
+    recorder = Recorder(World(level, substeps=substeps), "test.json", every=20)
     for tick in range(ticks):
         held = frozenset({"left"}) if 10 <= tick < 40 else frozenset()
         pressed = frozenset({"action"}) if tick in (50, 51) else frozenset()
@@ -123,12 +123,25 @@ def test_bad_replays_get_one_line_errors(mutate, message):
     assert message in str(error.value) and "\n" not in str(error.value)
 
 
-def test_a_replay_of_another_step_loads_but_is_refused_when_played():
+@pytest.mark.parametrize("substeps", [4, 8])
+def test_a_replay_plays_back_at_its_own_substep_count(substeps):
+    level = make_level()
+    replay = _walk_and_jump(level, substeps=substeps)
+    assert replay.substeps == substeps == replay_from_dict(replay.to_dict()).substeps
+    result = play(replay, level, exact=True)
+    assert result.ok and result.exact and result.state_hash == replay.checkpoints[-1].hash
+    # Played at the other count it would end elsewhere: the count really is used.
+    other = _walk_and_jump(level, substeps=12 - substeps)
+    assert other.checkpoints[-1].hash != replay.checkpoints[-1].hash
+
+
+@pytest.mark.parametrize("substeps", [0, 65])
+def test_a_replay_of_too_few_or_too_many_substeps_loads_but_is_refused_when_played(substeps):
     level = make_level()
     data = _walk_and_jump(level, ticks=30).to_dict()
-    data["substeps"] = 8 if data["substeps"] != 8 else 4
+    data["substeps"] = substeps
     replay = replay_from_dict(data)
-    with pytest.raises(ReplayError, match=r"replay uses a step of 0.0166667 s x \d; this game steps") as error:
+    with pytest.raises(ReplayError, match=rf"replay uses a step of 0.0166667 s x {substeps}; this game steps") as error:
         play(replay, level)
     assert "\n" not in str(error.value)
 
