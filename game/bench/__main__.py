@@ -7,7 +7,7 @@ BENCHMARKS = {
     "fit": "stroke to arcs: error (Frechet, px) and time against N, ours against the paper's",
     "statics": "inverse statics plus stability, N = 10 and 30",
     "dynamics": "work-precision of the integrators, cost per rope-step, batched",
-    "world": "ticks per second with 0, 1 and 20 ropes",
+    "world": "ticks per second with 0, 1 and 20 ropes; rope costs against a pymunk chain",
     "frame": "frame time (update + draw) of the game, dummy video driver",
     "sandbox": "frame time with 10, 100 and 300 strands on a moving head",
 }
