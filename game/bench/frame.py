@@ -11,15 +11,15 @@ as a 60 fps frame runs them (one world tick, then drawing):
   while the frames go on, :mod:`game.app.background_fit`), then confirmed;
   every attempt starts with no fit remembered, as a redrawn stroke would;
 - ``20 ropes``: level 1 with 20 extra anchors along the top, each with a
-  hanging looped rope, all swinging (anchors shaken kinematically).
+  hanging wavy rope, all swinging (anchors shaken kinematically).
 
 Columns: median and 99th-percentile frame time (update + draw, wall
 clock), the medians of update (world tick + view capture) and draw alone,
 and the median and 99th percentile of the CPU time of a frame (this thread
 only: the wall clock also counts the time the process was not running at
 all, which on a shared or virtual machine puts stalls of 10 to 100 ms into
-a few frames of any loop, game or not). Goal for the typical case:
-median <= 4 ms, p99 <= 8 ms.
+a few frames of any loop, game or not). Goals (issue 14): median <= 3 ms
+for the typical case, <= 6 ms for 20 ropes; p99 <= 8 ms for the typical case.
 """
 
 from __future__ import annotations
@@ -229,7 +229,8 @@ def main(argv: list[str]) -> int:
         figure, axis = plt.subplots(figsize=(6, 3))
         for row in rows:
             axis.plot(np.sort(row["_total"]), np.linspace(0, 1, len(row["_total"])), label=row["case"])
-        axis.axvline(4.0, color="k", linestyle=":", label="goal: median 4 ms")
+        axis.axvline(3.0, color="k", linestyle=":", label="goal: median 3 ms (typical)")
+        axis.axvline(6.0, color="k", linestyle="-.", label="goal: median 6 ms (20 ropes)")
         axis.axvline(8.0, color="k", linestyle="--", label="goal: p99 8 ms")
         axis.set_xlabel("frame time, update + draw (ms)")
         axis.set_ylabel("fraction of frames")

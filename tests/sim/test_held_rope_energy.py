@@ -31,7 +31,7 @@ import sys
 import numpy as np
 import pytest
 
-from game.sim.level import Level, load_level
+from game.sim.level import TICK, Level, load_level
 from game.sim.replay import load_replay
 from game.sim.rules import PULLED
 from game.sim.world import World
@@ -107,7 +107,7 @@ def pull_energy(mass: float, rho_s: float, margin: float) -> PullEnergy:
     world = World(level, seed=replay.seed, substeps=SUBSTEPS)
     input_at = replay.tick_inputs()
     g = math.hypot(*level.gravity)
-    h = 1.0 / 60.0 / SUBSTEPS
+    h = TICK / SUBSTEPS
     scale = mass * g * (level.bounds[3] - level.bounds[1])
     allowed = SUBSTEPS * 0.5 * mass * (g * h) ** 2 + 1e-6 * scale
     rise, rise_tick, pull_ticks, snaps, finite = -math.inf, -1, 0, [], True
@@ -117,6 +117,8 @@ def pull_energy(mass: float, rho_s: float, margin: float) -> PullEnergy:
         after = world.energy()
         snapped = [e.tick for e in events if e.kind == "rope_snapped"]
         snaps += snapped
+        # The release tick counts from the energy before it: its action press
+        # takes the feet off before its first substep, so all of it is pull.
         if world.phase == PULLED:
             finite = finite and _finite(world)
             if world.links and not snapped:
