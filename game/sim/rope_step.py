@@ -121,7 +121,7 @@ class RopeStepper:
             rope.motion = rope.clamp.motion(h)
         if links:
             self._project(links, index, result.held, h)
-            self._guard(links, budgets, result.held, gravity, rope_set, index)
+            self._guard(links, budgets, result.held, gravity, index, h)
         return [rope for rope in ropes if rope.snapped]
 
     # ------------------------------------------------------------ the hands
@@ -168,7 +168,7 @@ class RopeStepper:
                 link.body.apply_impulse_at_world_point((-float(impulse[k][0]), -float(impulse[k][1])), tuple(link.hand()))
             link.force = link.force + impulse[k] / h
 
-    def _guard(self, links, bodies: dict, held: engine.HeldTips, gravity, rope_set, index) -> None:
+    def _guard(self, links, bodies: dict, held: engine.HeldTips, gravity, index, h: float) -> None:
         """Scale each still cluster's velocities down to its energy at the substep's start.
 
         The held ropes' evaluations at their final states (with the hands'
@@ -190,7 +190,9 @@ class RopeStepper:
                 evaluations.append(((k,), (rope.state.curvatures, rope.state.rates, clamp, link.force[None], parts)))
                 potential += float(parts.potential[0])
                 kinetic += float(parts.kinetic[0])
-            scale = float(engine.scale_to_budget(np.array([potential]), np.array([kinetic]), np.array([budget]))[0])
+            # pymunk's symplectic Euler gains m g^2 h^2 / 2 per substep in free flight: tolerated, not corrected
+            creep = 0.5 * body.mass * (gravity[0] ** 2 + gravity[1] ** 2) * h * h
+            scale = float(engine.scale_to_budget(np.array([potential]), np.array([kinetic]), np.array([budget]), np.array([creep]))[0])
             if scale >= 1.0:
                 self._reuse.groups.update(evaluations)
                 continue

@@ -513,20 +513,25 @@ def guard_energy(
     return guarded, energy(model, guarded, clamp), False
 
 
-def scale_to_budget(potential: np.ndarray, kinetic: np.ndarray, budget: np.ndarray) -> np.ndarray:
+def scale_to_budget(potential: np.ndarray, kinetic: np.ndarray, budget: np.ndarray, slack: np.ndarray) -> np.ndarray:
     """(C,) velocity scale factors in [0, 1] that bring ``potential + s^2 kinetic`` down to ``budget``.
 
     For a system whose kinetic energy is a quadratic form of its velocities
     (a held rope on a still clamp and the body holding it): scaling every
     velocity by one factor keeps the hand constraint (homogeneous in the
-    velocities) and lowers the energy to the budget. 1 where nothing was gained.
+    velocities) and lowers the energy to the budget; 1 where nothing was
+    gained. Where the potential alone is above the budget (near rest, where
+    a position update moves it by about the body integrator's own error),
+    the velocities are only scaled down to ``budget + slack`` (C,): scaling
+    them to zero for a gain that small would freeze a swinging body.
     """
-    slack = 1e-13 * np.abs(budget)
-    gaining = potential + kinetic > budget + slack
-    room = np.clip(budget - potential, 0.0, None)
+    tiny = 1e-13 * np.abs(budget)
+    gaining = potential + kinetic > budget + tiny
+    allowed = np.where(potential > budget, budget + slack, budget)
+    room = np.clip(allowed - potential, 0.0, None)
     with np.errstate(divide="ignore", invalid="ignore"):
         scale = np.sqrt(room / kinetic)
-    return np.where(gaining, np.clip(np.nan_to_num(scale, nan=0.0), 0.0, 1.0), 1.0)
+    return np.where(gaining, np.clip(np.nan_to_num(scale, nan=0.0, posinf=1.0), 0.0, 1.0), 1.0)
 
 
 def _free_step(model, state, start, end, forces, h, settings, depth, known, members):

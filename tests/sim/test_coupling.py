@@ -73,7 +73,8 @@ def test_a_rope_built_for_the_load_holds_the_body_exactly_where_it_was_drawn():
     mass = 0.5
     rod = rest_rod(CURVE, RHO_S, G, tip_force=(0.0, -900.0 * mass))
     world, rope = _hanging(mass, rod, damping=0.2)
-    errors = _settle(world, 480)
+    # the body swings on the rope, damped only by the rope's internal friction: 15 s to settle
+    errors = _settle(world, 900)
     assert float(np.linalg.norm(rope.tip_position() - CURVE.tip)) < 0.01
     assert np.max(np.abs(rope.curvatures - CURVE.curvatures)) < 1e-5
     assert max(errors) < 0.25  # the position slop is 0.2 px
