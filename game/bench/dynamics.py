@@ -17,7 +17,7 @@ Tables:
   processes sharing the cores) of one step of the stable integrator at
   1/60 s for N = 10, 30, 50 alone (N = 10 is assembled from Gauss nodes,
   :mod:`game.solver.node_assembly`; N = 30 and 50 from the closed forms), 200 ropes of N = 10 batched
-  (:class:`~game.solver.batch.RopeBatch`, all awake; then all asleep), the
+  (one :func:`game.solver.engine.step`, all awake; then all asleep), the
   implicit midpoint for N = 10, and a pymunk chain of 30 bodies with pivot
   joints and damped rotary springs stepped at the same 1/60 s; the ratio
   column divides CPU times by the pymunk chain's, measured in the same run.
@@ -36,7 +36,7 @@ import time
 import numpy as np
 
 from game.bench import report
-from game.solver.batch import RopeBatch
+from game.solver import engine
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy, tip_motion
 from game.solver.integrators import INTEGRATORS
@@ -135,16 +135,27 @@ def _single(name: str, n: int):
 
 
 def _batched(count: int, asleep: bool):
+    """One engine step of ``count`` N = 10 ropes on still clamps (asleep: after they fell asleep)."""
     rods = [game_rod(10, shift=5.0 * k) for k in range(count)]
-    batch = RopeBatch(rods, sleep=asleep, sleep_steps=1)
-    if not asleep:
-        for k, rod in enumerate(rods):
-            batch.set_state(k, rod.curve.curvatures * 1.05)
+    ropes = engine.RopeSet.of([RopeModel.from_rods([rod]) for rod in rods], [rod.curve.curvatures for rod in rods])
+    clamp = Clamp.of_rods(rods)
+    drive = engine.Drive(clamp, clamp)
+    state = engine.EngineState.at_rest(ropes)
+    settings = engine.EngineSettings(sleep_steps=1)
+    if asleep:
+        for _ in range(2):
+            state = engine.step(ropes, state, drive, 1.0 / 60.0, settings=settings).state
+        assert all(state.asleep)
     else:
-        batch.step(1.0 / 60.0)
-        batch.step(1.0 / 60.0)
-        assert not np.any(batch.awake)
-    return lambda: batch.step(1.0 / 60.0)
+        for k, rod in enumerate(rods):
+            state = state.with_rope(k, rod.curve.curvatures * 1.05)
+    box = {"state": state, "reuse": engine.NO_REUSE}
+
+    def step():
+        done = engine.step(ropes, box["state"], drive, 1.0 / 60.0, settings=settings, reuse=box["reuse"])
+        box["state"], box["reuse"] = done.state, done.reuse
+
+    return step
 
 
 def _pymunk_chain(bodies: int = 30):

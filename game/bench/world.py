@@ -43,7 +43,7 @@ import numpy as np
 import pymunk
 
 from game.bench import report
-from game.sim import rope as rope_module
+from game.sim import rope_step as rope_step_module
 from game.sim.input import Stroke, TickInput
 from game.sim.level import DEFAULT_SUBSTEPS, TICK, level_from_dict
 from game.sim.replay import default_replays_dir, find_level, load_replay
@@ -121,26 +121,27 @@ def _world(case: str) -> tuple[World, list[TickInput]]:
 
 
 class _RopeClock:
-    """Times (by ``clock``) every batched rope step the world makes and counts the rope-steps in them."""
+    """Times (by ``clock``) every rope-engine step the world makes and counts the rope-steps (awake ropes) in them."""
 
     def __init__(self, clock=time.perf_counter):
         self.seconds = 0.0
         self.rope_steps = 0
         self._clock = clock
-        self._step = rope_module._step_group
+        self._step = rope_step_module.engine.step
 
     def __enter__(self):
-        def timed(members, h):
+        def timed(*args, **kwargs):
             start = self._clock()
-            self._step(members, h)
+            done = self._step(*args, **kwargs)
             self.seconds += self._clock() - start
-            self.rope_steps += len(members)
+            self.rope_steps += done.stepped
+            return done
 
-        rope_module._step_group = timed
+        rope_step_module.engine.step = timed
         return self
 
     def __exit__(self, *exc):
-        rope_module._step_group = self._step
+        rope_step_module.engine.step = self._step
 
 
 def measure(case: str, ticks: int) -> dict:
@@ -262,7 +263,7 @@ def asleep_seconds(ticks: int) -> tuple[float, float]:
     for with_ropes in (True, False):
         world = _twenty_ropes(False, _hanging_stroke, with_ropes)
         # resting in their drawn shapes, the ropes fall asleep after SLEEP_SUBSTEPS
-        for _ in range(rope_module.SLEEP_SUBSTEPS // world.substeps + 10):
+        for _ in range(rope_step_module.engine.DEFAULT_SETTINGS.sleep_steps // world.substeps + 10):
             world.step()
         times = []
         with _RopeClock(time.thread_time) as clock:

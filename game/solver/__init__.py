@@ -10,8 +10,8 @@ and each stage loads only when used:
   rests in a curve (one, or many batched); :func:`rho_s_limits`: the dual
   form (stable masses for a given stiffness); :class:`Rod` (``rod``);
 - :class:`RopeModel`, :class:`RopeState`, :class:`Clamp` (``dynamics``),
-  :func:`integrator` (``integrators``), :class:`RopeBatch` (``batch``): the
-  rope's motion, one rope or many batched;
+  :func:`integrator` (``integrators``), the rope engine (``engine``: every
+  rope of a scene, any N, one stateless step): the rope's motion;
 - :class:`SolverInputError` (``errors``): bad input, with a one-line message.
 """
 
@@ -22,7 +22,6 @@ _EXPORTS = {
     "SolverInputError": ".errors",
     "Clamp": ".dynamics",
     "Rod": ".rod",
-    "RopeBatch": ".batch",
     "RopeModel": ".dynamics",
     "RopeState": ".dynamics",
     "integrator": ".integrators",

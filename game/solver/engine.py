@@ -30,7 +30,7 @@ One step, for the awake ropes, grouped by their number of elements N:
   ropes' guard needs the bodies' energy after pymunk's step:
   :func:`scale_to_budget` gives the caller the factor;
 - sleeping: a rope whose clamp is still, whose tip is free and whose shape
-  moves slower than :attr:`EngineSettings.sleep_rate` for
+  moves slower than :attr:`EngineSettings.sleep_speed` for
   :attr:`EngineSettings.sleep_steps` steps sleeps (rates zero, not stepped,
   no cost) until its clamp moves, a force acts on its tip, or the caller sets
   its state.
@@ -70,8 +70,9 @@ class EngineSettings:
         Depth of the halving: at most ``2^max_splits`` parts.
     max_turn_rate : float
         Fastest element turn rate ``|l q'|`` (rad/s) of a healthy step.
-    sleep_rate : float
-        A rope whose ``max |q'| L`` (rad/s) stays below this ...
+    sleep_speed : float
+        A rope whose points all move slower than this (px/s) relative to its
+        clamp (:func:`shape_speed`) ...
     sleep_steps : int
         ... for this many steps, on a still clamp with a free tip, sleeps.
     energy_guard : bool
@@ -79,14 +80,14 @@ class EngineSettings:
     """
 
     rotation_limit: float = 0.5
-    max_splits: int = 3
+    max_splits: int = 6
     max_turn_rate: float = 2000.0
-    sleep_rate: float = 1e-6
+    sleep_speed: float = 0.02
     sleep_steps: int = 30
     energy_guard: bool = True
 
     def __post_init__(self) -> None:
-        if not (self.rotation_limit > 0.0 and self.max_turn_rate > 0.0 and self.sleep_rate >= 0.0):
+        if not (self.rotation_limit > 0.0 and self.max_turn_rate > 0.0 and self.sleep_speed >= 0.0):
             raise SolverInputError("engine limits must be positive")
         if self.max_splits < 0 or self.sleep_steps < 1:
             raise SolverInputError("engine needs max_splits >= 0 and sleep_steps >= 1")
@@ -246,11 +247,6 @@ class RopeSet:
     def sizes(self) -> np.ndarray:
         """(R,) N of each rope."""
         return np.array([m.n_arcs for m in self.models], dtype=int)
-
-    @cached_property
-    def total_lengths(self) -> np.ndarray:
-        """(R,) length of each rope (px)."""
-        return np.array([float(m.lengths.sum()) for m in self.models])
 
     def stacked(self, members: tuple) -> RopeModel:
         """The model of the ropes ``members`` (all of one N), built once per set of members."""
@@ -538,7 +534,7 @@ def _free_step(model, state, start, end, forces, h, settings, depth, known, memb
     """A step of free ropes (B,), split in halves where it fails.
 
     Returns the new state, which ropes are good (B,), and the evaluation of
-    the start state (for reuse by the caller when it did not split).
+    the start state (None where the step was split).
     """
     gyro = spinning(model, state, end, h)
     with np.errstate(all="ignore"):
@@ -554,6 +550,65 @@ def _free_step(model, state, start, end, forces, h, settings, depth, known, memb
     middle, ok_first, _ = _free_step(model, state, start, middle_clamp, forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
     last, ok_second, _ = _free_step(model, middle, middle_clamp, end, forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
     return last, ok_first & ok_second, None
+
+
+class GroupStep(NamedTuple):
+    """One implicit-Euler step of B free ropes of one N (:func:`step_group`).
+
+    Attributes
+    ----------
+    state : RopeState (B, N) after the step (failed ropes: as the solver left them)
+    ok : (B,) bool, healthy ropes
+    energy : (B,) energies after the step where guarded, else NaN
+    after : Evaluation of ``state`` where the guard made one and left the state as it was, else None
+    """
+
+    state: RopeState
+    ok: np.ndarray
+    energy: np.ndarray
+    after: Evaluation | None
+
+
+def step_group(
+    model: RopeModel,
+    state: RopeState,
+    start: Clamp,
+    end: Clamp,
+    h: float,
+    forces: np.ndarray | None,
+    guarded: np.ndarray,
+    settings: EngineSettings = DEFAULT_SETTINGS,
+    known: Reuse = NO_REUSE,
+    members: tuple | None = None,
+) -> GroupStep:
+    """The linearly implicit Euler step of B free ropes of one N, split where it fails, energy-guarded.
+
+    Parameters
+    ----------
+    model, state : B ropes and their state
+    start, end : Clamp (B,) at the step's start and end
+    h : float, s
+    forces : (B, 2) or None, external tip forces over the step
+    guarded : (B,) bool, ropes that must not gain energy (still clamps, no tip force)
+    settings : EngineSettings
+    known, members : a :class:`Reuse` and the key of this group in it
+    """
+    result, ok, parts = _free_step(model, state, start, end, forces, h, settings, 0, known, members)
+    energies = np.full(model.n_ropes, np.nan)
+    guardable = settings.energy_guard & guarded & ok
+    if not guardable.any():
+        return GroupStep(result, ok, energies, None)
+    with np.errstate(all="ignore"):
+        after = evaluate(model, result, end, forces, gyroscopic=spinning(model, result, end, h))
+        # the start evaluation was made with the end clamp, the same as the start's where guarded
+        start_energy = energy(model, state, end) if parts is None else parts.potential + parts.kinetic
+        budget = np.where(guardable, start_energy, np.inf)
+        guarded_state, total, unchanged = guard_energy(model, state, result, end, budget, after)
+    result = RopeState(
+        np.where(guardable[:, None], guarded_state.curvatures, result.curvatures),
+        np.where(guardable[:, None], guarded_state.rates, result.rates),
+    )
+    return GroupStep(result, ok, np.where(guardable, total, np.nan), after if unchanged else None)
 
 
 def step(
@@ -610,9 +665,17 @@ def step(
         group_forces = None if forces is None or not pushed[index].any() else forces[index]
         group_held = held[index]
         if not group_held.any():
-            result, ok, parts = _free_step(model, group_state, start, end, group_forces, h, settings, 0, reuse, members)
+            guarded = still[index] & ~pushed[index]
+            done = step_group(model, group_state, start, end, h, group_forces, guarded, settings, reuse, members)
+            result, ok = done.state, done.ok
+            energies[index] = done.energy
+            if done.after is not None:
+                tips[index] = done.after.tip_position
+                if group_forces is None:
+                    new_reuse[members] = (result.curvatures, result.rates, end, None, done.after)
         else:
-            # held ropes are not split: their hands' solve spans every group
+            # held ropes are not split: their hands' solve spans every group; a free rope
+            # sharing their N is stepped with them, unguarded
             gyro = spinning(model, group_state, end, h)
             with np.errstate(all="ignore"):
                 parts = _evaluation(model, group_state, end, group_forces, gyro, reuse, members)
@@ -625,20 +688,6 @@ def step(
             for row, rope in enumerate(members):
                 if group_held[row]:
                     held_rows[rope] = (row, rates[row], solved[row, :, 1:], parts, group_state, end)
-        guardable = settings.energy_guard & still[index] & ~pushed[index] & ~group_held & ok
-        if guardable.any():
-            with np.errstate(all="ignore"):
-                after = evaluate(model, result, end, group_forces, gyroscopic=spinning(model, result, end, h))
-                # the start evaluation was made with the end clamp, the same as the start's where guarded
-                start_energy = energy(model, group_state, end) if parts is None else parts.potential + parts.kinetic
-                budget = np.where(guardable, start_energy, np.inf)
-                guarded, total, unchanged = guard_energy(model, group_state, result, end, budget, after)
-            result = RopeState(np.where(guardable[:, None], guarded.curvatures, result.curvatures), np.where(guardable[:, None], guarded.rates, result.rates))
-            energies[index] = np.where(guardable, total, np.nan)
-            if unchanged:
-                tips[index] = after.tip_position
-                if group_forces is None:
-                    new_reuse[members] = (result.curvatures, result.rates, end, None, after)
         for row, rope in enumerate(members):
             if rope in held_rows:
                 continue
@@ -652,15 +701,40 @@ def step(
     if holds is not None:
         held_tips = _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings)
 
-    for rope in np.flatnonzero(awake):
-        quiet = still[rope] and not held[rope] and not pushed[rope]
-        quiet = quiet and float(np.abs(new_v[rope]).max()) * ropes.total_lengths[rope] < settings.sleep_rate
-        calm[rope] = calm[rope] + 1 if quiet else 0
-        sleeping[rope] = calm[rope] >= settings.sleep_steps
-        if sleeping[rope] and new_v[rope].any():
+    stepped = np.flatnonzero(awake)
+    speeds = np.array([float(shape_speed(ropes.models[rope].lengths, new_v[rope][None])[0]) for rope in stepped])
+    counts, now_asleep = sleep_rule(
+        np.array([calm[rope] for rope in stepped], dtype=int), speeds, (still & ~held & ~pushed)[stepped], settings
+    )
+    for rope, count, asleep_now in zip(stepped.tolist(), counts.tolist(), now_asleep.tolist()):
+        calm[rope], sleeping[rope] = count, asleep_now
+        if asleep_now and new_v[rope].any():
             new_v[rope] = frozen(np.zeros_like(new_v[rope]))
     new_state = EngineState(tuple(new_q), tuple(new_v), tuple(calm), tuple(bool(s) for s in sleeping))
     return EngineStep(new_state, Reuse(new_reuse), held_tips, snapped, int(awake.sum()), energies, tips)
+
+
+def shape_speed(lengths: np.ndarray, rates: np.ndarray) -> np.ndarray:
+    """(B,) a bound on the speed (px/s) of every point of B ropes relative to their clamps.
+
+    ``theta'`` is piecewise linear in s with the values ``cumsum(l q')`` at the
+    element ends, so ``L max |cumsum(l q')|`` bounds it; ``lengths`` and
+    ``rates`` are (B, N).
+    """
+    return np.abs(np.cumsum(lengths * rates, axis=1)).max(axis=1) * lengths.sum(axis=1)
+
+
+def sleep_rule(calm: np.ndarray, speed: np.ndarray, quiet: np.ndarray, settings: EngineSettings) -> tuple[np.ndarray, np.ndarray]:
+    """The engine's sleep rule for B ropes after a step: (calm counts (B,), asleep (B,)).
+
+    ``calm`` (B,) the counts before the step, ``speed`` (B,) the
+    :func:`shape_speed` after it (px/s), ``quiet`` (B,) whether the rope's
+    clamp was still and its tip free. A rope sleeps after
+    :attr:`EngineSettings.sleep_steps` calm steps in a row; a sleeping rope's
+    rates are zero.
+    """
+    counts = np.where(quiet & (speed < settings.sleep_speed), calm + 1, 0)
+    return counts, counts >= settings.sleep_steps
 
 
 def solve_holds(inverse_masses: np.ndarray, coupling: np.ndarray, target: np.ndarray) -> np.ndarray:

@@ -32,7 +32,6 @@ import numpy as np
 from .element_integrals import element_columns
 from .rope_model import RopeModel, frozen
 
-MEMORY = 16
 """Geometries :func:`geometry` keeps (most recently used first out last)."""
 
 # columns of the centripetal table: per k, I_k(1), J_k, int conj(I0) I_k dx and
@@ -214,27 +213,9 @@ def complex_rows(values: np.ndarray) -> np.ndarray:
     return frozen(np.array((values.real, values.imag)).transpose(1, 0, 2))
 
 
-_MEMORY: OrderedDict = OrderedDict()
-
-
 def geometry(model: RopeModel, curvatures: np.ndarray, angle: np.ndarray) -> Geometry:
-    """The :class:`Geometry` of B ropes with curvatures ``q`` (B, N) and clamp angles (B,).
-
-    A pure function of its inputs, remembered (:data:`MEMORY` entries) by the
-    model's identity and the bytes of the arrays.
-    """
-    curvatures = np.asarray(curvatures, dtype=float)
-    angle = np.asarray(angle, dtype=float)
-    key = (id(model), curvatures.tobytes(), angle.tobytes())
-    found = _MEMORY.get(key)
-    if found is not None and found.model is model:
-        _MEMORY.move_to_end(key)
-        return found
-    made = _build(model, frozen(curvatures.copy()), frozen(angle.copy()))
-    _MEMORY[key] = made
-    if len(_MEMORY) > MEMORY:
-        _MEMORY.popitem(last=False)
-    return made
+    """The :class:`Geometry` of B ropes with curvatures ``q`` (B, N) and clamp angles (B,): a pure function."""
+    return _build(model, frozen(np.array(curvatures, dtype=float)), frozen(np.array(angle, dtype=float)))
 
 
 def _build(model: RopeModel, q: np.ndarray, angle: np.ndarray) -> Geometry:

@@ -132,11 +132,8 @@ def pull_energy(mass: float, rho_s: float, margin: float) -> PullEnergy:
 
 
 GRID = [(m, r, k) for m in MASSES for r in RHO_S for k in MARGINS]
-_ISSUE = "issue 14: a held rope gains energy on the current engine (energy guard off under a tip force)"
-
-
 def _case(cell):
-    marks = [pytest.mark.xfail(strict=False, reason=_ISSUE)]
+    marks = []
     if cell not in QUICK:
         marks += [pytest.mark.slow, pytest.mark.skipif(not LONG, reason="the whole grid: CI=true or SPRINGLINE_LONG_TESTS=1")]
     return pytest.param(*cell, marks=marks, id=f"m{cell[0]:g}-rho{cell[1]:g}-margin{cell[2]:g}")

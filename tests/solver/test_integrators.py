@@ -173,26 +173,3 @@ def test_integrators_by_name():
         integrator("rk4")
     with pytest.raises(SolverInputError):
         ImplicitMidpoint(tolerance=0.0)
-
-
-def test_a_guarded_step_leaves_the_geometry_of_its_new_state_remembered_and_exact():
-    # two ropes: a lone rope's step is assembled from Gauss nodes, without the closed-form geometry
-    rod = game_rope(6)
-    model, clamp = RopeModel.from_rods([rod, rod]), Clamp.of_rods([rod, rod])
-    state = RopeState(RopeState.at_rest([rod, rod]).curvatures * 1.1, np.zeros((2, 6)))
-    result = LinearlyImplicitEuler().step(model, state, 1.0 / 60.0, clamp)
-    key = (id(model), result.state.curvatures.tobytes(), clamp.angle.tobytes())
-    remembered = geometry_module._MEMORY[key]
-    # the same bytes in another array find it; a fresh build gives the same values
-    assert geometry_module.geometry(model, result.state.curvatures.copy(), clamp.angle.copy()) is remembered
-    fresh = geometry_module._build(model, result.state.curvatures, clamp.angle)
-    for name in ("mass", "tip_jacobian", "tip", "swing", "mean_jacobian", "columns"):
-        assert np.array_equal(getattr(remembered, name), getattr(fresh, name)), name
-        assert not getattr(remembered, name).flags.writeable, name
-    # another model with the same shape arrays is not confused with it
-    other = RopeModel.from_rods([rod, rod], damping=0.5)
-    assert geometry_module.geometry(other, result.state.curvatures, clamp.angle).model is other
-    assert np.array_equal(
-        tip_coupling(model, result.state, clamp).inverse_mass,
-        tip_coupling(other, result.state, clamp).inverse_mass,
-    )

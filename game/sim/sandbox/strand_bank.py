@@ -1,26 +1,29 @@
-"""Every strand's dynamics, batched: one solver step per number of arcs and tick.
+"""Every strand's dynamics, batched: one rope-engine step per number of arcs and tick.
 
 Strands of the same N live in one :class:`_Group` of arrays (model, state,
 clamp in the body frame, the body's index). Each tick the bodies are read once
 (:class:`BodyMotion`: pose, velocity and acceleration of every body), every
 awake strand's clamp is computed from its body in one array operation, and
-each group advances by one call of the solver's linearly implicit Euler step
-(:class:`game.solver.integrators.LinearlyImplicitEuler`), unconditionally
-stable at the game's 1/60 s. The world's per-rope coupling
-(:class:`game.sim.coupling.AnchorPoint`) reads each clamp from pymunk one rope
-at a time; a head of hair has hundreds of strands on one body, so here the
-clamps are read per body and spread over the strands in bulk.
+each group advances by one call of the rope engine's group step
+(:func:`game.solver.engine.step_group`: the linearly implicit Euler step,
+split where it fails, energy-guarded on still clamps), unconditionally
+stable at the game's 1/60 s. The world steps its ropes through
+:func:`game.solver.engine.step`, reading each clamp from pymunk one rope at a
+time; a head of hair has hundreds of strands on one body, so here the clamps
+are read per body and spread over the strands in bulk.
 
 Two-way coupling: the clamp reactions of the awake strands on two-way bodies
 (:func:`game.solver.dynamics.clamp_reaction`) are summed per body into one
 force at the body's centre of gravity and one torque, applied over the next
 tick; a sleeping strand keeps weighing on its body with its last reaction.
 
-Sleeping: a strand whose body is still (:data:`STILL_SPEED`) and whose shape
-moves and accelerates slower than :data:`SLEEP_SPEED` and
-:data:`SLEEP_ACCELERATION` everywhere sleeps: its rates
-are zeroed and it is left out of the step, so a still scene costs no rope
-work at all. It wakes when its body moves, or when its settings change.
+Sleeping is the engine's rule (:func:`game.solver.engine.sleep_rule`): a
+strand whose body is still (:data:`STILL_SPEED`, :data:`STILL_ACCELERATION`
+at its clamp) and whose shape has moved slower than the engine's sleep rate
+for its sleep steps sleeps: its rates are zeroed and it is left out of the
+step, so a still scene costs no rope work at all. It wakes when its body
+moves, or when its settings change. A strand the engine cannot follow even
+in split steps is put back at rest (:attr:`StrandBank.resets` counts them).
 """
 
 from __future__ import annotations
@@ -29,26 +32,13 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from game.solver import engine
 from game.solver.dynamics import Clamp, RopeModel, RopeState, clamp_reaction
-from game.solver.integrators import LinearlyImplicitEuler
 
 #: a body slower than this (px/s at its farthest strand clamp) is still
 STILL_SPEED = 0.05
 #: nor accelerating faster than this (px/s^2)
 STILL_ACCELERATION = 0.5
-#: a strand whose points all move slower than this (px/s) relative to its clamp may sleep
-SLEEP_SPEED = 0.02
-#: and accelerate slower than this (px/s^2): not merely at a turning point
-SLEEP_ACCELERATION = 0.05
-
-#: Runaway guard: a strand whose element turn rate ``|l_i q'_i|`` exceeds this
-#: (rad/s) is put back at rest. A very soft strand held out sideways by a
-#: strong natural curl (stiffness near its threshold) can be thrown out of its
-#: basin by a violent clamp acceleration and coil up faster than the step can
-#: follow; the guard keeps the scene alive, and :attr:`StrandBank.resets` counts it.
-RUNAWAY_RATE = 2000.0
-
-
 @dataclass(frozen=True, eq=False)
 class BodyMotion:
     """Pose and motion of the K bodies strands hang on, at one instant.
@@ -125,6 +115,10 @@ class _Group:
         self.curvatures = np.zeros((0, n_arcs))
         self.rates = np.zeros((0, n_arcs))
         self.asleep = np.zeros(0, dtype=bool)
+        self.calm = np.zeros(0, dtype=int)
+        # the clamp of each strand's last step (position, angle, velocity, spin, acceleration,
+        # angular acceleration); NaN before its first
+        self.last_clamp = np.zeros((0, 9))
         self.reaction = np.zeros((0, 3))
         self.model: RopeModel | None = None
         self._sub: tuple[bytes, RopeModel] | None = None
@@ -138,6 +132,19 @@ class _Group:
         if self._sub is None or self._sub[0] != key:
             self._sub = (key, self.model if len(index) == len(self.ids) else self.model.take(index))
         return self._sub[1]
+
+    def previous_clamp(self, index: np.ndarray, now: Clamp) -> Clamp:
+        """The clamps (B,) of the strands' last steps, ``now`` for those that have none."""
+        rows = self.last_clamp[index]
+        fresh = np.isnan(rows[:, 0])
+        if fresh.all():
+            return now
+        rows = rows.copy()
+        rows[fresh] = np.concatenate(
+            (now.position, now.angle[:, None], now.velocity, now.angular_velocity[:, None],
+             now.acceleration, now.angular_acceleration[:, None]), axis=1,
+        )[fresh]
+        return Clamp(rows[:, 0:2], rows[:, 2], rows[:, 3:5], rows[:, 5], rows[:, 6:8], rows[:, 8])
 
     def clamp(self, motion: BodyMotion, index: np.ndarray) -> Clamp:
         b = self.body[index]
@@ -159,11 +166,11 @@ class StrandBank:
         the torque the strands exerted over the last tick (zero for
         kinematic bodies)
     stepped : int, strands advanced in the last tick
-    resets : int, strands put back at rest by the runaway guard so far
+    resets : int, strands put back at rest by the engine so far
     """
 
     def __init__(self) -> None:
-        self.integrator = LinearlyImplicitEuler()
+        self.settings = engine.DEFAULT_SETTINGS
         self.groups: dict[int, _Group] = {}
         self.where: dict[int, tuple[int, int]] = {}
         self.reactions = np.zeros((0, 3))
@@ -193,6 +200,8 @@ class StrandBank:
         group.curvatures = np.vstack((group.curvatures, rest))
         group.rates = np.vstack((group.rates, np.zeros(n)))
         group.asleep = np.append(group.asleep, False)
+        group.calm = np.append(group.calm, 0)
+        group.last_clamp = np.vstack((group.last_clamp, np.full(9, np.nan)))
         group.reaction = np.vstack((group.reaction, np.zeros(3)))
         group.rebuild()
         self.where[strand.id] = (n, len(group.ids) - 1)
@@ -205,7 +214,7 @@ class StrandBank:
         group = self.groups[n]
         keep = np.arange(len(group.ids)) != row
         del group.ids[row], group.rods[row], group.damping[row]
-        for name in ("body", "local_point", "local_angle", "curvatures", "rates", "asleep", "reaction"):
+        for name in ("body", "local_point", "local_angle", "curvatures", "rates", "asleep", "calm", "last_clamp", "reaction"):
             setattr(group, name, getattr(group, name)[keep])
         if not group.ids:
             del self.groups[n]
@@ -248,6 +257,7 @@ class StrandBank:
             moving = speed[b] + np.abs(motion.angular_velocity[b]) * reach > STILL_SPEED
             moving |= accel[b] + np.abs(motion.angular_acceleration[b]) * reach > STILL_ACCELERATION
             group.asleep &= ~moving
+            group.calm[moving] = 0
             index = np.flatnonzero(~group.asleep)
             if index.size == 0:
                 continue
@@ -255,37 +265,37 @@ class StrandBank:
             model = group.submodel(index)
             clamp = group.clamp(motion, index)
             state = RopeState(group.curvatures[index], group.rates[index])
-            result = self.integrator.step(model, state, h, clamp)
-            new = self._guarded(group, index, result.state)
+            # the clamp moved from where the body was: the engine interpolates within split steps
+            start = group.previous_clamp(index, clamp)
+            done = engine.step_group(model, state, start, clamp, h, None, ~moving[index], self.settings)
+            new = self._reset(group, index, done)
             group.curvatures[index] = new.curvatures
             group.rates[index] = new.rates
-            group.reaction[index] = self._react(group, model, new, clamp, result.accelerations, index, motion)
-            # theta' is piecewise linear in s with the values cumsum(l q') at the element
-            # ends, so L max|cumsum(l q')| bounds every point's speed relative to the clamp
-            reach_l = model.lengths.sum(axis=1)
-            spin = np.abs(np.cumsum(model.lengths * new.rates, axis=1)).max(axis=1) * reach_l
-            swing = np.abs(np.cumsum(model.lengths * result.accelerations, axis=1)).max(axis=1) * reach_l
-            quiet = ~moving[index] & (spin < SLEEP_SPEED) & (swing < SLEEP_ACCELERATION)
-            if np.any(quiet):
-                rows = index[quiet]
-                group.asleep[rows] = True
-                group.rates[rows] = 0.0
+            accelerations = (new.rates - state.rates) / h
+            group.reaction[index] = self._react(group, model, new, clamp, accelerations, index, motion)
+            calm, asleep = engine.sleep_rule(
+                group.calm[index], engine.shape_speed(model.lengths, new.rates), ~moving[index], self.settings
+            )
+            group.calm[index] = calm
+            group.asleep[index] = asleep
+            group.rates[index[asleep]] = 0.0
+            group.last_clamp[index] = np.concatenate(
+                (clamp.position, clamp.angle[:, None], clamp.velocity, clamp.angular_velocity[:, None],
+                 clamp.acceleration, clamp.angular_acceleration[:, None]), axis=1,
+            )
         for group in self.groups.values():
             # a sleeping strand still weighs on its body: its last reaction stands
             np.add.at(reactions, group.body, group.reaction)
         self.reactions = reactions
 
-    def _guarded(self, group: _Group, index: np.ndarray, state: RopeState) -> RopeState:
-        """The step's state, with any strand that ran away put back at rest (counted in :attr:`resets`)."""
-        lengths = group.model.lengths[index]
-        wild = ~np.all(np.isfinite(state.curvatures) & np.isfinite(state.rates), axis=1)
-        with np.errstate(invalid="ignore"):
-            wild |= np.nan_to_num(np.abs(state.rates * lengths), nan=np.inf).max(axis=1) > RUNAWAY_RATE
+    def _reset(self, group: _Group, index: np.ndarray, done) -> RopeState:
+        """The step's state, with any strand the engine could not follow put back at rest (counted in :attr:`resets`)."""
+        wild = ~done.ok
         if not np.any(wild):
-            return state
+            return done.state
         self.resets += int(np.count_nonzero(wild))
         rest = np.stack([group.rods[i].curve.curvatures for i in index[wild]])
-        curvatures, rates = state.curvatures.copy(), state.rates.copy()
+        curvatures, rates = done.state.curvatures.copy(), done.state.rates.copy()
         curvatures[wild], rates[wild] = rest, 0.0
         return RopeState(curvatures, rates)
 
