@@ -751,14 +751,33 @@ def solve_holds(inverse_masses: np.ndarray, coupling: np.ndarray, target: np.nda
         return np.linalg.solve(system, target.reshape(-1)).reshape(count, 2)
 
 
-def _tips(ropes: RopeSet, holds: Holds, q: list, ends: list) -> tuple[np.ndarray, list]:
-    """Tip positions (H, 2) and Jacobians (list of (2, N)) of the held ropes at curvatures ``q``."""
-    positions, jacobians = np.zeros((len(q), 2)), []
-    for k, rope in enumerate(holds.ropes.tolist()):
-        motion = tip_motion(ropes.models[rope], RopeState(q[k][None], np.zeros((1, len(q[k])))), ends[k])
-        positions[k] = motion.position[0]
-        jacobians.append(motion.jacobian[0])
-    return positions, jacobians
+def tip_positions(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: np.ndarray) -> np.ndarray:
+    """(B, 2) tip positions of B ropes (lengths, curvatures (B, N); clamp positions (B, 2), angles (B,)).
+
+    The chord of element e is ``l_e sinc(Y_e / 2) exp(i (theta_e + Y_e / 2))``,
+    ``Y_e = q_e l_e`` its turn and ``theta_e`` its start angle: a few array
+    operations, without the Jacobian or the mass matrix.
+    """
+    turn = curvatures * lengths
+    middle = np.cumsum(turn, axis=1) - 0.5 * turn + angle[:, None]
+    chord = lengths * np.sinc(turn / (2.0 * np.pi))
+    return position + np.stack(((chord * np.cos(middle)).sum(axis=1), (chord * np.sin(middle)).sum(axis=1)), axis=1)
+
+
+def _tips(ropes: RopeSet, holds: Holds, q: list, ends: list) -> np.ndarray:
+    """Tip positions (H, 2) of the held ropes at curvatures ``q`` (list of (N,))."""
+    return np.concatenate([
+        tip_positions(ropes.models[rope].lengths, q[k][None], ends[k].position, ends[k].angle)
+        for k, rope in enumerate(holds.ropes.tolist())
+    ])
+
+
+def _tip_jacobians(ropes: RopeSet, holds: Holds, q: list, ends: list) -> list:
+    """The held ropes' ``J(L)`` (list of (2, N)) at curvatures ``q``."""
+    return [
+        tip_motion(ropes.models[rope], RopeState(q[k][None], np.zeros((1, len(q[k])))), ends[k]).jacobian[0]
+        for k, rope in enumerate(holds.ropes.tolist())
+    ]
 
 
 def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) -> HeldTips:
@@ -797,19 +816,19 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
 
     def tried(impulse):
         rates, q, hands = advanced(impulse)
-        tips, jacobians = _tips(ropes, holds, q, ends)
-        residual = hands - tips
+        residual = hands - _tips(ropes, holds, q, ends)
         size = float(np.abs(residual).max()) if np.all(np.isfinite(residual)) else np.inf
-        return size, impulse, rates, q, tips, jacobians, residual
+        return size, impulse, rates, q, residual
 
     best = tried(impulse)
     for _ in range(HAND_ITERATIONS):
-        size, impulse, rates, q, tips, jacobians, residual = best
+        size, impulse, rates, q, residual = best
         if size <= HAND_TOLERANCE or not np.isfinite(size):
             break
         # Newton on tip(q0 + h q'(P)) = hand(P): d tip / dP = h J(q) A^-1 J^T, d hand / dP = -h W_hands.
         # Near a taut rope the constraint is nearly singular along the rope and a full step can
         # overshoot: halve it until the residual falls, else keep the best so far.
+        jacobians = _tip_jacobians(ropes, holds, q, ends)
         slopes = np.array([jacobians[k] @ mobility[k] for k in range(count)])
         change = solve_holds(slopes, holds.coupling, residual / h)
         for _ in range(HAND_LINE_SEARCH):
@@ -820,7 +839,8 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
             change = 0.5 * change
         else:
             break
-    size, impulse, rates, q, tips, jacobians, residual = best
+    size, impulse, rates, q, residual = best
+    tips = holds.position + h * (holds.velocity - (flat @ impulse.reshape(-1)).reshape(count, 2)) - residual
     for k, rope in enumerate(holds.ropes.tolist()):
         fastest = np.abs(rates[k] * ropes.models[rope].lengths[0]).max()
         if np.all(np.isfinite(q[k])) and np.all(np.isfinite(residual[k])) and fastest <= settings.max_turn_rate:
@@ -831,6 +851,7 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
             impulse[k] = 0.0
     distance = float(np.hypot(residual[:, 0], residual[:, 1]).max()) if np.all(np.isfinite(residual)) else np.inf
     symmetric = 0.5 * (inverse_mass + inverse_mass.transpose(0, 2, 1))
+    jacobians = _tip_jacobians(ropes, holds, [new_q[rope] for rope in holds.ropes.tolist()], ends)
     return HeldTips(impulse, tuple(mobility), symmetric, tuple(jacobians), tips, clamp_velocity, start_energy, distance)
 
 
