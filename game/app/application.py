@@ -140,7 +140,7 @@ class App:
     # ------------------------------------------------------------- window
     def resize(self, size) -> None:
         """The window is now ``size``: every scene re-frames its camera."""
-        size = (max(320, int(size[0])), max(240, int(size[1])))
+        size = (max(MIN_WINDOW[0], int(size[0])), max(MIN_WINDOW[1], int(size[1])))
         if self.screen is not None:
             current = pygame.display.get_surface()
             if current is not None:
@@ -205,3 +205,5 @@ class App:
 
 
 WINDOW_SIZE = (1280, 720)
+#: the smallest window the game supports: its HUD still leaves every level object clear (tested)
+MIN_WINDOW = (960, 540)

@@ -12,10 +12,12 @@ from __future__ import annotations
 
 import argparse
 import sys
+import warnings
 from typing import Callable
 
 import pygame
 
+from .application import MIN_WINDOW
 from .assets import ASSET_DIR, AssetError
 
 
@@ -26,8 +28,8 @@ class OneLineParser(argparse.ArgumentParser):
         self.exit(2, f"error: {self.prog}: {message}\n")
 
 
-def window_size(minimum: tuple[int, int] = (320, 240)) -> Callable[[str], tuple[int, int]]:
-    """An argparse type for ``WxH`` window sizes of at least ``minimum`` pixels."""
+def window_size(minimum: tuple[int, int] = MIN_WINDOW) -> Callable[[str], tuple[int, int]]:
+    """An argparse type for ``WxH`` window sizes of at least ``minimum`` pixels (default: the game's smallest)."""
 
     def parse(text: str) -> tuple[int, int]:
         try:
@@ -63,6 +65,11 @@ def launch(build, *, size, fullscreen: bool, caption: str, loop, expected: tuple
         pygame.display.set_caption(caption)
         flags = pygame.FULLSCREEN if fullscreen else pygame.RESIZABLE
         screen = pygame.display.set_mode((0, 0) if fullscreen else size, flags)
+        # the window cannot be dragged smaller than the HUD layout is made (and tested) for;
+        # pygame-ce warns that this handle is not for drawing, which it is not used for
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", DeprecationWarning)
+            pygame.Window.from_display_module().minimum_size = MIN_WINDOW
     except pygame.error as error:
         print(f"error: cannot open a window ({error})", file=sys.stderr)
         return 2

@@ -15,14 +15,10 @@ from pathlib import Path
 
 from game.sim.level import Level, LevelError, default_levels_dir, load_level
 
-from ..application import WINDOW_SIZE, App, load_entries
+from ..application import MIN_WINDOW, WINDOW_SIZE, App, load_entries
 from ..assets import Assets
 from ..launch import OneLineParser, launch, window_size
 from ..loop import run
-
-#: the tool bar and the property panel need at least this window (px)
-MIN_WINDOW = (640, 400)
-
 
 def find_level_path(name: str) -> Path:
     """The file meant by ``name``: a path as given, else a level of ``levels/`` (``.json`` optional)."""

@@ -78,26 +78,13 @@ def preview_lines(draft: StrokeDraft) -> list[tuple[str, tuple]]:
     return lines
 
 
-def draw_preview_panel(surface, assets, draft: StrokeDraft, avoid=()) -> None:
-    """The preview's text in a panel, in the screen corner that covers least of ``avoid`` (rects)."""
-    lines = preview_lines(draft)
-    if not lines:
-        return
-    font = assets.font(24)
-    width = max(font.size(text)[0] for text, _ in lines) + 36
-    height = 28 * len(lines) + 20
-    rect = pygame.Rect(0, 0, width, height)
-    w, h = surface.get_size()
-    corners = [("topright", (w - 12, 12)), ("bottomright", (w - 12, h - 12)), ("bottomleft", (12, h - 12)),
-               ("topleft", (12, 120))]
+def draw_preview_panel(surface, assets, draft: StrokeDraft, rect, size: int, step: int) -> None:
+    """The preview's text (``size`` px, a line every ``step`` px) in the panel ``rect``.
 
-    def covered(corner) -> int:
-        setattr(rect, *corner)
-        return sum(rect.clip(other).width * rect.clip(other).height for other in avoid)
-
-    setattr(rect, *min(corners, key=covered))
+    ``rect`` comes from :func:`game.app.render.hud_layout.play_hud`, which keeps it off the level.
+    """
     ui.panel(surface, rect, radius=12)
     y = rect.top + 12
-    for text, colour in lines:
-        ui.text(surface, assets, text, (rect.left + 18, y), 24, colour)
-        y += 28
+    for text, colour in preview_lines(draft):
+        ui.text(surface, assets, text, (rect.left + 18, y), size, colour)
+        y += step

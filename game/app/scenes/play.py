@@ -22,8 +22,10 @@ from game.sim.world import World
 from ..camera import Camera
 from ..controls import TickInputBuilder
 from ..render import ui
+from ..render.hud_layout import (HINT_SIZE, KEYS_SIZE, LINE_SIZE, MESSAGE_SIZE, PREVIEW_SIZE, TITLE_SIZE, PlayHud,
+                                 level_rects, play_hud)
 from ..render.level_view import LevelLayer
-from ..render.stroke_view import draw_preview_panel, draw_stroke
+from ..render.stroke_view import draw_preview_panel, draw_stroke, preview_lines
 from ..render.world_view import blend, capture, draw_view
 from ..stroke import StrokeDraft
 from .base import Scene
@@ -185,6 +187,8 @@ class PlayScene(Scene):
         elif event.kind == "retry":
             self.message = None
             self.previous = self.current
+        elif event.kind == "let_go":
+            self.message = None  # what the rope was is old news once the climber flies
         elif event.kind == "won":
             ticks = self.world.attempt_tick
             best = self.app.record_win(self.entry.id, ticks)
@@ -214,8 +218,31 @@ class PlayScene(Scene):
             self.draw_snap_rings(surface, view, alpha)
         draw_stroke(surface, self.app.assets, self.camera, self.draft)
         self.draw_hud(surface, view)
-        if self.draft.state == "preview":
-            draw_preview_panel(surface, self.app.assets, self.draft, self.busy_rects(view))
+
+    def hud(self, view, size) -> PlayHud:
+        """Where this frame's panels go (they never cover the level: :mod:`game.app.render.hud_layout`)."""
+        showing = self.message is not None and self.message[2] > self.world.tick
+        preview = [text for text, _ in preview_lines(self.draft)] if self.draft.state == "preview" else None
+        return play_hud(self.app.assets, size, level_rects(self.level, self.camera),
+                        title=self.title(), lines=self.hud_lines(view),
+                        keys=KEYS if self.draft.state == "empty" else None,
+                        message=self.message[0] if showing else None, hint=self.hint() or None,
+                        preview=preview, preview_avoid=self.busy_rects(view) if preview else ())
+
+    def title(self) -> str:
+        return f"{self.index + 1}. {self.level.name}"
+
+    def hud_lines(self, view) -> list[str]:
+        """The lines under the level's name: the time, then each rope."""
+        time_text = ui.format_ticks(view.attempt_tick, TICK)
+        best = self.app.progress.best_ticks.get(self.entry.id)
+        if best is not None:
+            time_text += f"    best {ui.format_ticks(best, TICK)}"
+        shown = view.ropes if len(view.ropes) <= ROPE_LINES else view.ropes[: ROPE_LINES - 1]
+        lines = [time_text] + [rope_line(rope) for rope in shown]
+        if len(shown) < len(view.ropes):
+            lines.append(f"and {len(view.ropes) - len(shown)} more ropes")
+        return lines
 
     def busy_rects(self, view) -> list[pygame.Rect]:
         """Screen rectangles of the stroke, the anchors and the character (for placing panels)."""
@@ -237,38 +264,32 @@ class PlayScene(Scene):
 
     def draw_hud(self, surface, view) -> None:
         assets = self.app.assets
-        width, height = surface.get_size()
-        rect = pygame.Rect(12, 12, 360, 64)
+        hud = self.hud(view, surface.get_size())
+        rect, step = hud.title, hud.size(24)
         ui.panel(surface, rect, radius=12)
-        ui.text(surface, assets, f"{self.index + 1}. {self.level.name}", (rect.left + 14, rect.top + 10), 28,
+        ui.text(surface, assets, self.title(), (rect.left + 14, rect.top + hud.size(10)), hud.size(TITLE_SIZE),
                 bold=True)
-        time_text = ui.format_ticks(view.attempt_tick, TICK)
-        best = self.app.progress.best_ticks.get(self.entry.id)
-        if best is not None:
-            time_text += f"    best {ui.format_ticks(best, TICK)}"
-        ui.text(surface, assets, time_text, (rect.left + 14, rect.top + 38), 24, ui.MUTED)
-        shown = view.ropes if len(view.ropes) <= ROPE_LINES else view.ropes[: ROPE_LINES - 1]
-        for k, rope in enumerate(shown):
-            label = f"rope {rope.anchor + 1}: EI = {rope.stiffness:.2f} x threshold" + ("  held" if rope.held else "")
-            ui.text(surface, assets, label, (rect.left + 4, rect.bottom + 10 + 24 * k), 22, ui.INK)
-        if len(shown) < len(view.ropes):
-            ui.text(surface, assets, f"and {len(view.ropes) - len(shown)} more ropes",
-                    (rect.left + 4, rect.bottom + 10 + 24 * len(shown)), 22, ui.MUTED)
-        hint = self.hint()
-        if hint:
-            font = assets.font(28)
-            pill = pygame.Rect(0, 0, font.size(hint)[0] + 40, 44)
-            pill.midbottom = (width // 2, height - 14)
-            ui.panel(surface, pill, radius=22)
-            ui.text(surface, assets, hint, pill.center, 28, anchor="center")
-        if self.message is not None and self.message[2] > self.world.tick:
-            font = assets.font(26)
-            box = pygame.Rect(0, 0, font.size(self.message[0])[0] + 36, 38)
-            box.midtop = (width // 2, 14)
-            ui.panel(surface, box, radius=12, border=self.message[1])
-            ui.text(surface, assets, self.message[0], box.center, 26, self.message[1], anchor="center")
-        if self.draft.state == "empty":
-            keys = pygame.Rect(0, 0, 330, 34)
-            keys.topright = (width - 12, 12)
-            ui.panel(surface, keys, radius=12)
-            ui.text(surface, assets, "H help   Esc pause   R retry   G ghosts", keys.center, 22, anchor="center")
+        for k, line in enumerate(self.hud_lines(view)):
+            ui.text(surface, assets, line, (rect.left + 14, rect.top + hud.size(40) + step * k), hud.size(LINE_SIZE),
+                    ui.MUTED if k == 0 else ui.INK)
+        if hud.hint is not None:
+            ui.panel(surface, hud.hint, radius=22)
+            ui.text(surface, assets, self.hint(), hud.hint.center, hud.size(HINT_SIZE), anchor="center")
+        if hud.message is not None:
+            ui.panel(surface, hud.message, radius=12, border=self.message[1])
+            ui.text(surface, assets, self.message[0], hud.message.center, hud.size(MESSAGE_SIZE), self.message[1],
+                    anchor="center")
+        if hud.keys is not None:
+            ui.panel(surface, hud.keys, radius=12)
+            ui.text(surface, assets, KEYS, hud.keys.center, hud.size(KEYS_SIZE), anchor="center")
+        if hud.preview is not None:
+            draw_preview_panel(surface, assets, self.draft, hud.preview, hud.size(PREVIEW_SIZE), hud.size(28))
+
+
+KEYS = "H help   Esc pause   R retry   G ghosts"
+
+
+def rope_line(rope) -> str:
+    """One rope's readout; a straight rope rests with no bending, so any stiffness holds it."""
+    ratio = "any stiffness is stable" if rope.stiffness == float("inf") else f"EI = {rope.stiffness:.2f} x threshold"
+    return f"rope {rope.anchor + 1}: {ratio}" + ("  held" if rope.held else "")

@@ -90,4 +90,4 @@ def test_window_size_argument(capsys):
         with pytest.raises(SystemExit) as stop:
             editor_main.parse(["--size", bad])
         assert stop.value.code == 2
-    assert "at least 640x400" in capsys.readouterr().err
+    assert "at least 960x540" in capsys.readouterr().err
