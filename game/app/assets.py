@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pygame
 
+from .render.font import Font
+
 ASSET_DIR = Path(__file__).resolve().parents[2] / "assets"
 
 IMAGES = ("character", "block", "grass", "anchor", "goal", "icon", "hills")
@@ -48,7 +50,7 @@ class Assets:
         self.images: dict[str, pygame.Surface] = {}
         self.sounds: dict[str, object] = {}
         self._scaled: dict[tuple, pygame.Surface] = {}
-        self._fonts: dict[tuple[int, bool], pygame.font.Font] = {}
+        self._fonts: dict[tuple[int, bool], Font] = {}
         self.audio = audio and _open_mixer()
         self.muted = False
 
@@ -105,15 +107,11 @@ class Assets:
             sound = self.sounds[name] = self._load_sound(name) if self.audio else _Silent()
         sound.play()
 
-    def font(self, size: int, bold: bool = False) -> pygame.font.Font:
-        """pygame's bundled font at ``size`` px (cached)."""
+    def font(self, size: int, bold: bool = False) -> Font:
+        """pygame's bundled face at ``size`` px, kerned (:mod:`game.app.render.font`; cached)."""
         key = (int(size), bold)
         if key not in self._fonts:
-            if not pygame.font.get_init():
-                pygame.font.init()
-            font = pygame.font.Font(None, int(size))
-            font.set_bold(bold)
-            self._fonts[key] = font
+            self._fonts[key] = Font(int(size), bold)
         return self._fonts[key]
 
 

@@ -38,7 +38,12 @@ def strip_outline(points: np.ndarray, width_start: float, width_end: float) -> t
 
 def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.ndarray, right: np.ndarray,
                width_start: float) -> None:
-    """Fill one strip from its edges (see :func:`strip_outline`), with a round cap at the start."""
+    """Fill one strip from its edges (see :func:`strip_outline`), with a round cap at the start.
+
+    The fill alone has stair-stepped edges; both edges, the tip and the cap
+    are then drawn again antialiased in the same colour, so the strip's
+    outline is smooth and a loop crossing itself shows two smooth strips.
+    """
     if not (np.all(np.isfinite(left)) and np.all(np.isfinite(right))):
         return
     count = len(points)
@@ -46,7 +51,10 @@ def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.nda
         stop = min(start + CHUNK, count - 1) + 1
         polygon = np.concatenate((left[start:stop], right[start:stop][::-1]))
         pygame.draw.polygon(surface, colour, polygon.tolist())
-    pygame.draw.circle(surface, colour, (int(points[0, 0]), int(points[0, 1])), max(1, int(width_start / 2)))
+    pygame.draw.aalines(surface, colour, False, left.tolist())
+    pygame.draw.aalines(surface, colour, False, right.tolist())
+    pygame.draw.aaline(surface, colour, left[-1].tolist(), right[-1].tolist())
+    pygame.draw.aacircle(surface, colour, points[0].tolist(), max(1.0, width_start / 2.0))
 
 
 def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start: float, width_end: float) -> None:

@@ -35,7 +35,7 @@ def rendered(assets, message: str, size: int, colour, bold: bool = False, alpha:
     if image is None:
         if len(_TEXT_CACHE) > 512:
             _TEXT_CACHE.clear()
-        image = assets.font(size, bold).render(message, True, colour)
+        image = assets.font(size, bold).render(message, colour)
         if alpha != 255:
             image.set_alpha(alpha)
         _TEXT_CACHE[key] = image
@@ -88,7 +88,7 @@ def button(surface, assets, rect, label: str, *, hot: bool = False, enabled: boo
 def key_cap(surface, assets, label: str, pos, size: int = 20) -> pygame.Rect:
     """A keyboard key drawn as a small cap, its left-centre at ``pos``; returns its rect."""
     font = assets.font(size, True)
-    image = font.render(label, True, INK)
+    image = font.render(label, INK)
     rect = pygame.Rect(0, 0, max(image.get_width() + 14, 28), image.get_height() + 8)
     rect.midleft = (int(pos[0]), int(pos[1]))
     pygame.draw.rect(surface, (200, 192, 186), rect.move(0, 3), border_radius=6)
