@@ -93,6 +93,17 @@ def _polygon(shape, body) -> list[tuple[float, float]]:
     return [tuple(body.local_to_world(v)) for v in shape.get_vertices()]
 
 
+def body_rects(camera: Camera, sandbox) -> list[pygame.Rect]:
+    """Screen rectangles of every body's shapes (what the help bar keeps clear of)."""
+    rects = []
+    for built in sandbox.bodies:
+        for shape in built.shapes:
+            bb = shape.bb
+            (left, top), (right, bottom) = camera.to_screen(np.array(((bb.left, bb.top), (bb.right, bb.bottom))))
+            rects.append(pygame.Rect(int(left), int(top), int(np.ceil(right - left)), int(np.ceil(bottom - top))))
+    return rects
+
+
 def draw_floor(surface, camera: Camera) -> None:
     w, h = surface.get_size()
     top = camera.point((0.0, FLOOR_Y))[1]

@@ -5,7 +5,8 @@ strand selects it; right drag (or Ctrl + left drag) grabs a body and throws it
 on release. ``[`` / ``]`` arcs, ``-`` / ``=`` stiffness margin, ``,`` / ``.``
 damping (of the selected strand, else of the next one), Delete removes the
 selected strand, C clears every strand, G shows the rest-shape ghosts, M plays
-the head motion, H grows a head of hair, S saves, L loads, Esc quits.
+the head motion, H grows a head of hair, S saves, L loads, Esc quits (asking
+first, with a second Esc, when strands were changed since the last save).
 """
 
 from __future__ import annotations
@@ -17,14 +18,15 @@ import pygame
 
 from game.sim.atomic_io import AtomicWriteError
 from game.sim.sandbox.hairdo import hair_strokes
-from game.sim.sandbox.sandbox import BOUNDS, Sandbox, SandboxInput
+from game.sim.sandbox.sandbox import BOUNDS, FLOOR_Y, Sandbox, SandboxInput
 from game.sim.sandbox.scene_file import SceneFileError, load_scene, save_scene
 from game.sim.sandbox.strand import StrandRefused, StrandSettings
 
 from ..camera import Camera
 from ..render import ui
+from ..render.hud_layout import place
 from ..scenes.base import Scene
-from .draw import draw_bodies, draw_floor, draw_strands
+from .draw import body_rects, draw_bodies, draw_floor, draw_strands
 
 MESSAGE_TICKS = 180
 HAIR_COUNT = 40
@@ -65,6 +67,9 @@ class SandboxScene(Scene):
         self._strokes: list = []
         self.message: tuple[str, tuple, int] | None = None
         self.drawn = 0
+        #: strands changed since the scene was loaded or saved (Esc then asks first)
+        self.unsaved = False
+        self._quit_asked = False
 
     # -------------------------------------------------------------- input
     def world(self, pos) -> tuple[float, float]:
@@ -102,19 +107,27 @@ class SandboxScene(Scene):
                 self.say(self.describe(self.selected))
             return
         self._strokes.append((tuple(points), self.settings))
+        self.unsaved = True
 
     def key_down(self, key: int) -> None:
+        asked, self._quit_asked = self._quit_asked, False
         if key == pygame.K_ESCAPE:
-            self.app.quit()
+            if self.unsaved and not asked:
+                self._quit_asked = True
+                self.say("unsaved strands: S saves, Esc again quits without saving", ui.BAD)
+            else:
+                self.app.quit()
         elif key in KEYS:
             name, sign = KEYS[key]
             self.adjust(name, sign * STEPS[name])
         elif key in (pygame.K_DELETE, pygame.K_BACKSPACE) and self.selected is not None:
             self.sandbox.delete_strand(self.selected)
+            self.unsaved = True
             self.say(f"strand {self.selected} deleted")
             self.selected = None
         elif key == pygame.K_c:
             self.sandbox.clear()
+            self.unsaved = True
             self.selected = None
             self.say("every strand cleared")
         elif key == pygame.K_g:
@@ -137,6 +150,7 @@ class SandboxScene(Scene):
         strand = self.sandbox.strands[self.selected]
         try:
             self.sandbox.set_settings(strand.id, strand.settings.with_(**{name: getattr(strand.settings, name) + delta}))
+            self.unsaved = True
             self.say(self.describe(strand.id))
         except StrandRefused as refusal:
             self.say(str(refusal), ui.BAD)
@@ -146,6 +160,7 @@ class SandboxScene(Scene):
         if head is None:
             return
         x, y, _ = head.pose()
+        self.unsaved = True
         for points in hair_strokes((x, y), head.spec.radius, HAIR_COUNT):
             try:
                 self.sandbox.add_stroke(points, self.settings)
@@ -157,6 +172,7 @@ class SandboxScene(Scene):
         try:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             save_scene(self.sandbox, self.path)
+            self.unsaved = False
             self.say(f"saved {self.path.name}", ui.GOOD)
         except (AtomicWriteError, OSError) as error:
             self.say(f"not saved: {error}", ui.BAD)
@@ -164,6 +180,7 @@ class SandboxScene(Scene):
     def load(self) -> None:
         try:
             self.sandbox = load_scene(self.path)
+            self.unsaved = False
             self.selected = None
             self.say(f"loaded {self.path.name}", ui.GOOD)
         except SceneFileError as error:
@@ -213,6 +230,15 @@ class SandboxScene(Scene):
             pygame.draw.lines(surface, (255, 255, 255), False, points, 2)
         self.draw_hud(surface)
 
+    def help_rect(self, size, info: pygame.Rect) -> pygame.Rect:
+        """The help bar: just above the floor, moved where it covers neither the floor, a body nor ``info``."""
+        w, _ = size
+        help_size = (min(w - 24, self.app.assets.font(16).size(HELP)[0] + 24), 30)
+        floor = self.camera.point((0.0, FLOOR_Y))[1]
+        avoid = [pygame.Rect(0, floor - 2, w, size[1]), info, *body_rects(self.camera, self.sandbox)]
+        return place(help_size, ((w - help_size[0]) // 2, floor - 10 - help_size[1]), size, avoid) or \
+            pygame.Rect(((w - help_size[0]) // 2, 12), help_size)
+
     def draw_hud(self, surface) -> None:
         assets = self.app.assets
         w, h = surface.get_size()
@@ -227,8 +253,7 @@ class SandboxScene(Scene):
         ui.panel(surface, rect, radius=10)
         for k, text in enumerate(lines):
             ui.text(surface, assets, text, (rect.left + 14, rect.top + 8 + 24 * k), 20)
-        help_rect = pygame.Rect(0, 0, min(w - 24, assets.font(16).size(HELP)[0] + 24), 30)
-        help_rect.midbottom = (w // 2, h - 8)
+        help_rect = self.help_rect((w, h), rect)
         ui.panel(surface, help_rect, radius=10)
         ui.text(surface, assets, HELP, help_rect.center, 16, ui.MUTED, anchor="center")
         if self.message is not None and self.message[2] > self.sandbox.tick:
