@@ -17,14 +17,22 @@ COMMANDS = {
     "replay": ("game.sim.replay_cli", "verify a replay: replay FILE --headless"),
 }
 
+HELP = """Springline: draw a rope, let it spring, land on the flag.
+
+usage: python -m game [COMMAND] [OPTIONS]   (no command: play; COMMAND --help for its options)
+
+commands:"""
+
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m game`` and of the ``springline`` script."""
     args = list(sys.argv[1:] if argv is None else argv)
     if args and args[0] in ("-h", "--help", "help"):
-        print(__doc__.strip().splitlines()[0])
+        print(HELP)
         for name, (_, text) in COMMANDS.items():
             print(f"  {name:<8} {text}")
+        # with no command the game plays: its options are the ones a player needs first
+        print("\n" + import_module(COMMANDS["play"][0]).parser().format_help().rstrip())
         return 0
     command = args.pop(0) if args and args[0] in COMMANDS else "play"
     module_name, _ = COMMANDS[command]

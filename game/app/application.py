@@ -21,6 +21,7 @@ from . import progress as progress_store
 from .background_fit import BackgroundFits
 from .loop import FixedClock
 from .render.backdrop import Backdrop
+from .scenes import registry
 from .scenes.base import Scene, SceneStack
 
 TOAST_TICKS = 240
@@ -95,6 +96,16 @@ class App:
     def level_ids(self) -> list[str]:
         return [entry.id for entry in self.levels]
 
+    def next_to_play(self) -> int | None:
+        """Index of the level to play next: the first unlocked, unsolved, loadable one (else the first loadable).
+
+        None when no level loads.
+        """
+        ids = self.level_ids
+        playable = [i for i, entry in enumerate(self.levels) if entry.level is not None]
+        unsolved = [i for i in playable if not self.progress.solved(ids[i]) and self.progress.unlocked(ids, i)]
+        return unsolved[0] if unsolved else playable[0] if playable else None
+
     # --------------------------------------------------------------- frame
     def frame(self, events, elapsed: float) -> int:
         """Handle ``events``, run the ticks ``elapsed`` seconds are worth, draw; return the ticks run."""
@@ -165,6 +176,18 @@ class App:
     def push(self, scene: Scene) -> Scene:
         scene.resize(self.size)
         return self.scenes.push(scene)
+
+    def push_scene(self, name: str, *args, **kwargs) -> Scene:
+        """Make the scene ``name`` (see :mod:`game.app.scenes.registry`) with these arguments and push it."""
+        return self.push(registry.make(name, self, *args, **kwargs))
+
+    def replace_scene(self, name: str, *args, **kwargs) -> Scene:
+        """Make the scene ``name`` and swap it for the top scene."""
+        return self.replace(registry.make(name, self, *args, **kwargs))
+
+    def reset_scene(self, name: str, *args, **kwargs) -> Scene:
+        """Drop every scene and start again from a new scene ``name``."""
+        return self.reset(registry.make(name, self, *args, **kwargs))
 
     def replace(self, scene: Scene) -> Scene:
         scene.resize(self.size)

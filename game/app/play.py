@@ -17,26 +17,28 @@ from .loop import run
 
 
 def parse(argv: list[str]) -> argparse.Namespace:
+    return parser().parse_args(argv)
+
+
+def parser() -> OneLineParser:
+    """The options of ``python -m game play`` (also listed by ``python -m game --help``)."""
     parser = OneLineParser(prog="python -m game play", description="Springline, the rope-jump game.")
     parser.add_argument("--level", type=int, default=None, help="start on level N (1 = first); default: the first")
     parser.add_argument("--title", action="store_true", help="start on the title screen instead of a level")
     parser.add_argument("--fullscreen", action="store_true", help="start fullscreen (F11 toggles)")
     parser.add_argument("--size", type=window_size(), default=WINDOW_SIZE, help="window size, e.g. 1280x720")
     parser.add_argument("--mute", action="store_true", help="no sound")
-    return parser.parse_args(argv)
+    return parser
 
 
 def build_app(args: argparse.Namespace, screen) -> App:
     """The App on the chosen first scene (title underneath, so Esc > Title works)."""
-    from .scenes.play import PlayScene
-    from .scenes.title import TitleScene
-
     assets = Assets(audio=not args.mute).load_all()
     levels = load_entries()
     size = screen.get_size() if screen is not None else args.size
     app = App(assets, levels, size, screen=screen, background_fits=True)
     app.fullscreen = args.fullscreen
-    app.reset(TitleScene(app))
+    app.reset_scene("title")
     if not levels:
         raise SystemExit("error: no levels found in levels/")
     if not args.title:
@@ -45,7 +47,7 @@ def build_app(args: argparse.Namespace, screen) -> App:
             raise SystemExit(f"error: there is no level {index + 1} (levels 1 to {len(levels)})")
         if levels[index].level is None:
             raise SystemExit(f"error: {levels[index].problem}")
-        app.push(PlayScene(app, index))
+        app.push_scene("play", index)
     return app
 
 

@@ -90,9 +90,9 @@ def test_broken_level_file_is_shown_not_fatal(make_app):
 def test_resize_reframes_every_scene(make_app):
     app = make_app(False, fake_levels())
     app.reset(TitleScene(app))
-    app.frame([pygame.event.Event(pygame.VIDEORESIZE, w=800, h=600, size=(800, 600))], FRAME)
-    assert app.size == (800, 600)
-    assert app.scenes.top.menu.center[0] == 400
+    app.frame([pygame.event.Event(pygame.VIDEORESIZE, w=1000, h=600, size=(1000, 600))], FRAME)
+    assert app.size == (1000, 600)
+    assert app.scenes.top.menu.center[0] == 500
 
 
 def test_title_frame_is_drawn(make_app, display):

@@ -21,7 +21,7 @@ class LevelSelectScene(Scene):
 
     def __init__(self, app) -> None:
         super().__init__(app)
-        self.selected = 0
+        self.selected = app.next_to_play() or 0
         self.size = app.size
         #: the levels folder to reload when the editor returns (False: not editing)
         self.editing_folder = False
@@ -50,11 +50,9 @@ class LevelSelectScene(Scene):
         return entry.level is not None and self.app.progress.unlocked(self.app.level_ids, index)
 
     def open(self, index: int) -> None:
-        from .play import PlayScene
-
         if self.playable(index):
             self.app.assets.play("click")
-            self.app.push(PlayScene(self.app, index))
+            self.app.push_scene("play", index)
         else:
             entry = self.app.levels[index]
             self.app.assets.play("fail")

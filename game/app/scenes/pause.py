@@ -36,21 +36,14 @@ class PauseScene(Scene):
         self.play.retry()
 
     def help(self) -> None:
-        from .help import HelpScene
-
-        self.app.push(HelpScene(self.app))
+        self.app.push_scene("help")
 
     def levels(self) -> None:
-        from .level_select import LevelSelectScene
-        from .title import TitleScene
-
-        self.app.reset(TitleScene(self.app))
-        self.app.push(LevelSelectScene(self.app))
+        self.app.reset_scene("title")
+        self.app.push_scene("levels")
 
     def title(self) -> None:
-        from .title import TitleScene
-
-        self.app.reset(TitleScene(self.app))
+        self.app.reset_scene("title")
 
     def process_event(self, event) -> None:
         self.menu.process_event(event)

@@ -29,9 +29,6 @@ from ..render.stroke_view import draw_preview_panel, draw_stroke, preview_lines
 from ..render.world_view import blend, capture, draw_view
 from ..stroke import StrokeDraft
 from .base import Scene
-from .help import HelpScene
-from .pause import PauseScene
-from .result import ResultScene
 
 MESSAGE_TICKS = 200
 #: most lines of rope readouts under the level's name
@@ -125,9 +122,9 @@ class PlayScene(Scene):
 
     def key_down(self, key: int) -> None:
         if key == pygame.K_ESCAPE:
-            self.app.push(PauseScene(self.app, self))
+            self.app.push_scene("pause", self)
         elif key in (pygame.K_h, pygame.K_F1):
-            self.app.push(HelpScene(self.app))
+            self.app.push_scene("help")
         elif key == pygame.K_r:
             self.retry()
         elif key == pygame.K_g:
@@ -192,9 +189,9 @@ class PlayScene(Scene):
         elif event.kind == "won":
             ticks = self.world.attempt_tick
             best = self.app.record_win(self.entry.id, ticks)
-            self.app.push(ResultScene(self.app, self, won=True, ticks=ticks, best=best))
+            self.app.push_scene("result", self, won=True, ticks=ticks, best=best)
         elif event.kind == "lost":
-            self.app.push(ResultScene(self.app, self, won=False, detail=event.detail))
+            self.app.push_scene("result", self, won=False, detail=event.detail)
 
     def pause(self) -> None:
         self.input.release_all()

@@ -39,21 +39,16 @@ class ResultScene(Scene):
         self.menu.center = (size[0] // 2, size[1] // 2 + 80)
 
     def next_level(self) -> None:
-        from .play import PlayScene
-
         self.app.scenes.pop()
-        self.app.replace(PlayScene(self.app, self.next_index()))
+        self.app.replace_scene("play", self.next_index())
 
     def retry(self) -> None:
         self.app.scenes.pop()
         self.play.retry()
 
     def levels(self) -> None:
-        from .level_select import LevelSelectScene
-        from .title import TitleScene
-
-        self.app.reset(TitleScene(self.app))
-        self.app.push(LevelSelectScene(self.app))
+        self.app.reset_scene("title")
+        self.app.push_scene("levels")
 
     def process_event(self, event) -> None:
         if event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE:

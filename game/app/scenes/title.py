@@ -29,25 +29,17 @@ class TitleScene(Scene):
         ], app.assets)
 
     def play(self) -> None:
-        from .play import PlayScene
-
-        ids = self.app.level_ids
-        playable = [i for i, e in enumerate(self.app.levels) if e.level is not None]
-        if not playable:
+        index = self.app.next_to_play()
+        if index is None:
             self.app.notify("no playable level found in levels/")
             return
-        unsolved = [i for i in playable if not self.app.progress.solved(ids[i]) and self.app.progress.unlocked(ids, i)]
-        self.app.push(PlayScene(self.app, unsolved[0] if unsolved else playable[0]))
+        self.app.push_scene("play", index)
 
     def levels(self) -> None:
-        from .level_select import LevelSelectScene
-
-        self.app.push(LevelSelectScene(self.app))
+        self.app.push_scene("levels")
 
     def help(self) -> None:
-        from .help import HelpScene
-
-        self.app.push(HelpScene(self.app))
+        self.app.push_scene("help")
 
     def process_event(self, event) -> None:
         if event.type == pygame.KEYDOWN and event.key == pygame.K_ESCAPE:

@@ -1,4 +1,4 @@
-"""``python -m game.app.editor.bench [--quick] [--out DIR]``: how fast the editor responds, by level size.
+"""``python -m game.bench editor [--quick] [--out DIR]``: how fast the editor responds, by level size.
 
 For levels of N blocks (a grid of boxes and triangles, one anchor per 10
 blocks), median wall times of:
@@ -28,14 +28,13 @@ os.environ.setdefault("SDL_VIDEODRIVER", "dummy")
 os.environ.setdefault("SDL_AUDIODRIVER", "dummy")
 import pygame  # noqa: E402
 
+from game.app.application import App  # noqa: E402
+from game.app.assets import Assets  # noqa: E402
+from game.app.editor import autosave, validation  # noqa: E402
+from game.app.editor.model import BLOCK, Move, Ref  # noqa: E402
+from game.app.editor.scene import EditorScene, new_level  # noqa: E402
 from game.bench import report  # noqa: E402
 from game.sim.level import Anchor, Block  # noqa: E402
-
-from ..application import App  # noqa: E402
-from ..assets import Assets  # noqa: E402
-from . import autosave, validation  # noqa: E402
-from .model import BLOCK, Move, Ref  # noqa: E402
-from .scene import EditorScene, new_level  # noqa: E402
 
 SIZES = (10, 50, 200)
 QUICK_SIZES = (10,)
@@ -79,7 +78,7 @@ def measure(n: int, app, folder: Path, repeat: int) -> list[float]:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m game.app.editor.bench", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m game.bench editor", description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=report.DEFAULT_OUT)
     parser.add_argument("--quick", action="store_true", help="one small level, few repeats (smoke test)")
     args = parser.parse_args(argv)
@@ -110,7 +109,3 @@ def main(argv: list[str] | None = None) -> int:
         axes.legend(fontsize=8)
         report.save_figure(figure, args.out, "editor_bench.png")
     return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())
