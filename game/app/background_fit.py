@@ -36,6 +36,12 @@ PATIENCE = 1.5
 (a worker still starting up, or stuck): a preview never stays "fitting" for long."""
 
 
+JOIN_SECONDS = 1.0
+"""Seconds :meth:`BackgroundFits.close` lets the worker finish before it is terminated."""
+STOP_SECONDS = 1.0
+"""Seconds given to a terminated (then a killed) worker to go."""
+
+
 def _fit(points: np.ndarray, n_arcs: int) -> tuple:
     """The worker's job: the fit's fields (plain arrays pickle; an ArcCurve is rebuilt by the caller)."""
     from game.solver import fit_arcs
@@ -123,8 +129,24 @@ class BackgroundFits:
             fit_memory.remember(points, n_arcs, ArcCurve(origin, theta0, curvatures, lengths))
 
     def close(self) -> None:
-        """Stop the worker (pending fits are dropped; later fits happen in this process)."""
+        """Stop the worker (pending fits are dropped; later fits happen in this process).
+
+        Never waits long: a worker still busy after :data:`JOIN_SECONDS` is
+        terminated, then killed. Without that, a stuck fit would hang the
+        interpreter's exit, which joins every worker of an executor.
+        """
         pool, self._pool = self._pool, None
         self._pending.clear()
-        if pool is not None:
-            pool.shutdown(wait=False, cancel_futures=True)
+        if pool is None:
+            return
+        # private, but the executor has no public way to stop a worker that does not return
+        processes = list((getattr(pool, "_processes", None) or {}).values())
+        pool.shutdown(wait=False, cancel_futures=True)
+        deadline = time.monotonic() + JOIN_SECONDS
+        for process in processes:
+            process.join(max(0.0, deadline - time.monotonic()))
+        for process in processes:
+            for stop in (process.terminate, process.kill):
+                if process.is_alive():
+                    stop()
+                    process.join(STOP_SECONDS)
