@@ -4,8 +4,10 @@ from __future__ import annotations
 
 #: heights of the title bar and status line, widths of the tool bar and property panel (screen px)
 TOP, BOTTOM, LEFT, RIGHT = 44, 34, 150, 310
-#: height of one property row (screen px)
-ROW = 25
+#: height of one property row, and the least it closes up to in a short window (screen px)
+ROW, MIN_ROW = 25, 17
+#: room kept under the property rows for the checks' heading and first lines (screen px)
+CHECKS_ROOM = 70
 #: half size of a square handle (screen px)
 HANDLE = 6
 

@@ -19,7 +19,7 @@ import math
 from dataclasses import dataclass, replace
 from typing import Iterable
 
-from game.sim.level import Anchor, Block, Level, level_from_dict
+from game.sim.level import Anchor, AnchorMotion, Block, Level, level_from_dict
 
 BLOCK, ANCHOR, CHARACTER, GOAL = "block", "anchor", "character", "goal"
 KINDS = (BLOCK, ANCHOR, CHARACTER, GOAL)
@@ -307,6 +307,21 @@ class SetAnchorAngle(Command):
 
 
 @dataclass(frozen=True)
+class SetAnchorMotion(Command):
+    """Move anchor ``index`` by ``motion`` (an :class:`AnchorMotion`), or hold it still (None)."""
+
+    index: int
+    motion: AnchorMotion | None
+
+    @property
+    def label(self) -> str:
+        return "stopped the anchor" if self.motion is None else "set the anchor's motion"
+
+    def change(self, level: Level) -> Level:
+        return _with_anchor(level, self.index, replace(_anchor_at(level, self.index), motion=self.motion))
+
+
+@dataclass(frozen=True)
 class PlaceCharacter(Command):
     start: Point
 
@@ -340,6 +355,9 @@ SETTINGS = {
     "arcs": "arcs allowed",
     "margin": "stiffness margin",
     "max_length": "longest rope",
+    "rho_s": "rope density",
+    "damping": "rope damping",
+    "mass": "climber's mass",
 }
 
 
@@ -347,8 +365,9 @@ SETTINGS = {
 class SetSetting(Command):
     """Change one level setting (see :data:`SETTINGS`).
 
-    ``arcs`` takes ``(min, max, default)``; ``margin`` and ``max_length``
-    live in the level's rope settings; ``par_time`` and ``max_length`` accept None.
+    ``arcs`` takes ``(min, max, default)``; ``margin``, ``max_length``,
+    ``rho_s`` and ``damping`` live in the level's rope settings, ``mass`` in
+    its character; ``par_time`` and ``max_length`` accept None.
     """
 
     key: str
@@ -363,8 +382,10 @@ class SetSetting(Command):
         if key == "arcs":
             low, high, default = value
             return replace(level, min_arcs=low, max_arcs=high, default_arcs=default)
-        if key in ("margin", "max_length"):
+        if key in ("margin", "max_length", "rho_s", "damping"):
             return replace(level, rope=replace(level.rope, **{key: value}))
+        if key == "mass":
+            return replace(level, character=replace(level.character, mass=value))
         if key in ("name", "gravity", "bounds", "par_time"):
             return replace(level, **{key: value})
         raise ValueError(f"unknown setting {key!r}")

@@ -21,14 +21,14 @@ from pathlib import Path
 import numpy as np
 import pygame
 
-from game.sim.level import Character, Goal, Level, LevelError, default_levels_dir, save_level
+from game.sim.level import Character, Goal, Level, LevelError, RopeSettings, default_levels_dir, save_level
 from game.sim.replay import ReplayError, load_replay, save_replay
 
 from ..camera import Camera
 from ..render import ui
 from ..scenes.base import Scene
 from . import autosave, geometry as geo, validation
-from .layout import BOTTOM, HANDLE, LEFT, RIGHT, ROW, TOOL_HINTS, TOOL_LABELS, TOP
+from .layout import BOTTOM, CHECKS_ROOM, HANDLE, LEFT, MIN_ROW, RIGHT, ROW, TOOL_HINTS, TOOL_LABELS, TOP
 from .fields import Field, level_fields, selection_fields
 from .model import (
     ANCHOR, BLOCK, CHARACTER_REF, Delete, Duplicate, History, Move, Ref, Rotate, Scale, SetAnchorAngle,
@@ -49,11 +49,19 @@ TOOL_KEYS = {
     pygame.K_o: "goal", pygame.K_6: "goal",
 }
 
+#: a new level's rope and climber: the shipped levels' (level 1's) settings, which play well (a test compares)
+NEW_ROPE = RopeSettings(rho_s=0.0002, margin=7.5, damping=0.02)
+NEW_ARCS = (1, 24, 8)
+NEW_MASS = 0.1
+
+
 def new_level() -> Level:
-    """The level a new file starts from: empty, with the character left and the goal right."""
+    """The level a new file starts from: empty, the character left and the goal right, level 1's settings."""
     return Level(
         name="New level",
-        character=Character(start=(200.0, 300.0)),
+        min_arcs=NEW_ARCS[0], max_arcs=NEW_ARCS[1], default_arcs=NEW_ARCS[2],
+        rope=NEW_ROPE,
+        character=Character(start=(200.0, 300.0), mass=NEW_MASS),
         goal=Goal(min=(1040.0, 200.0), max=(1180.0, 340.0)),
     )
 
@@ -123,6 +131,8 @@ class EditorScene(Scene):
         self.status = ("", ui.INK)
         self.confirm_hash: str | None = None
         self.confirm_leave: int | None = None
+        #: the existing file a first Enter in the save-as prompt was told about (a second replaces it)
+        self.confirm_overwrite: Path | None = None
         self.autosaved = self.history.revision
         self.replay_saved: Path | None = None
         self.replay = self._existing_replay()
@@ -474,12 +484,17 @@ class EditorScene(Scene):
         rows = []
         left = self.size[0] - RIGHT + 10
         y = TOP + 8
-        for heading, fields in self.panel_fields():
-            rows.append((pygame.Rect(left, y, RIGHT - 20, ROW), None, heading))
-            y += ROW + 2
+        groups = self.panel_fields()
+        # rows close up in a short window so that every field, and the checks under them, stay on screen
+        count = len(groups) + sum(len(fields) for _, fields in groups)
+        room = self.size[1] - TOP - BOTTOM - 10 * len(groups) - CHECKS_ROOM
+        row = max(MIN_ROW, min(ROW, room // max(1, count)))
+        for heading, fields in groups:
+            rows.append((pygame.Rect(left, y, RIGHT - 20, row), None, heading))
+            y += row + 2
             for field in fields:
-                rows.append((pygame.Rect(left, y, RIGHT - 20, ROW - 2), field, ""))
-                y += ROW
+                rows.append((pygame.Rect(left, y, RIGHT - 20, row - 2), field, ""))
+                y += row
             y += 8
         return rows
 
@@ -576,6 +591,8 @@ class EditorScene(Scene):
         self.say("save as: type a path or a name for levels/, Enter saves, Esc cancels")
 
     def prompt_key(self, key: int, text: str) -> None:
+        if key not in (pygame.K_RETURN, pygame.K_KP_ENTER):
+            self.confirm_overwrite = None  # the name changes, or the save is cancelled: ask again
         if key == pygame.K_ESCAPE:
             self.prompt = None
             self.say("not saved")
@@ -586,6 +603,12 @@ class EditorScene(Scene):
             except ValueError as error:
                 self.say(str(error), ui.BAD)
                 return
+            if path.exists() and path != self.path and self.confirm_overwrite != path:
+                # another file is there: the prompt stays open and a second Enter replaces it
+                self.prompt, self.confirm_overwrite = typed, path
+                self.say(f"{path.name} exists: Enter again replaces it, Esc cancels", ui.BAD)
+                return
+            self.confirm_overwrite = None
             self.save(path)
         elif key == pygame.K_BACKSPACE:
             self.prompt = self.prompt[:-1]

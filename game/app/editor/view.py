@@ -16,7 +16,7 @@ from ..render.strip import draw_dashed
 from ..render.world_view import draw_clamp_arrow
 from . import geometry as geo
 from .fields import fmt
-from .layout import BOTTOM, HANDLE, KEY_HELP, RIGHT, TOOL_LABELS, TOP
+from .layout import BOTTOM, HANDLE, KEY_HELP, RIGHT, ROW, TOOL_LABELS, TOP
 from .model import ANCHOR, BLOCK
 from .tools import TOOLS
 from .validation import hand_start, reachable_anchors
@@ -239,7 +239,9 @@ def _panel(surface, scene) -> None:
     bottom = area.top
     for rect, field, heading in scene.field_rows():
         if field is None:
-            ui.text(surface, assets, heading, (rect.left, rect.top + 4), 26, ui.INK, bold=True)
+            roomy = rect.height >= ROW  # closed-up rows (a short window) take a smaller heading
+            ui.text(surface, assets, heading, (rect.left, rect.top + (4 if roomy else 0)), 26 if roomy else 19,
+                    ui.INK, bold=True)
             pygame.draw.line(surface, ui.MUTED, (rect.left, rect.bottom - 2), (rect.right, rect.bottom - 2), 1)
         else:
             ui.text(surface, assets, field.label, (rect.left + 4, rect.centery), 21, ui.MUTED, anchor="midleft")

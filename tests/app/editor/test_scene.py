@@ -342,7 +342,7 @@ def test_bad_field_entry_is_a_message_and_changes_nothing(editor):
     assert "type a number" in d.scene.status[0] and d.scene.level is level
     d.click_screen(_field_pos(d, "margin"))
     d.type("0.5")
-    assert d.scene.status[0].startswith("not done") and d.scene.level is level
+    assert "is outside 1.05 to 100" in d.scene.status[0] and d.scene.level is level
 
 
 def test_resolve_save_path(tmp_path):
