@@ -177,6 +177,8 @@ class PlayScene(Scene):
     def on_event(self, event) -> None:
         if event.kind in SOUNDS:
             self.app.assets.play(SOUNDS[event.kind])
+        if event.kind in ("let_go", "won", "lost"):
+            self.message = None  # what the rope was is old news once the climber flies, and on the result screen
         if event.kind == "rope_refused":
             self.say(f"no rope: {event.detail}", ui.BAD)
         elif event.kind == "rope_made":
@@ -184,8 +186,6 @@ class PlayScene(Scene):
         elif event.kind == "retry":
             self.message = None
             self.previous = self.current
-        elif event.kind == "let_go":
-            self.message = None  # what the rope was is old news once the climber flies
         elif event.kind == "won":
             ticks = self.world.attempt_tick
             best = self.app.record_win(self.entry.id, ticks)
