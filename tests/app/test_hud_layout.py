@@ -9,6 +9,7 @@ from game.app.application import MIN_WINDOW, WINDOW_SIZE, load_entries
 from game.app.camera import Camera
 from game.app.render.hud_layout import level_rects, place, play_hud
 from game.app.render.stroke_view import preview_lines
+from game.app.editor.testplay import TEST_PLAY_HINT
 from game.app.scenes.play import HINTS, KEYS, ROPE_LINES
 from game.app.stroke import Preview
 
@@ -41,7 +42,7 @@ def test_no_panel_covers_the_level(assets, entry, size):
     title = f"{len(ENTRIES)}. {level.name}"
     lines = ["0:12.34    best 0:09.87"] + [ROPE] * ROPE_LINES
     for message in MESSAGES:
-        for hint in HINTS.values():
+        for hint in (*HINTS.values(), TEST_PLAY_HINT):
             hud = play_hud(assets, size, objects, title=title, lines=lines, keys=KEYS, message=message, hint=hint)
             drawing = play_hud(assets, size, objects, title=title, lines=lines, message=message,
                                preview=longest_preview())

@@ -22,6 +22,8 @@ from ..render import ui
 from ..scenes.play import PlayScene
 
 BACK_KEYS = (pygame.K_ESCAPE, pygame.K_t)
+#: the hint when the play scene has none
+TEST_PLAY_HINT = "Test play: T or Esc back to the editor"
 
 
 class PlayApp:
@@ -111,4 +113,4 @@ class TestPlayScene(PlayScene):
 
     def hint(self) -> str:
         text = super().hint()
-        return text or "Test play: T or Esc back to the editor"
+        return text or TEST_PLAY_HINT

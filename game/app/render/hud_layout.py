@@ -20,7 +20,7 @@ import pygame
 #: free space kept between a panel and the window edge (px)
 EDGE = 12
 #: free space kept around level objects (px)
-PAD = 4
+PAD = 8
 #: candidate positions are tried on a grid this fine (px)
 STEP = 4
 
