@@ -1,4 +1,4 @@
-"""``python -m game --help`` reads as plain text with the play options; ``python -m game.bench`` names unknown benchmarks."""
+"""`python -m game --help` is plain text with the play options; `python -m game.bench` names unknown benchmarks."""
 
 import os
 import subprocess

@@ -48,7 +48,7 @@ def level_rects(level, camera) -> list[pygame.Rect]:
     return rects
 
 
-def place(size, preferred, screen_size, avoid=()) -> pygame.Rect:
+def place(size, preferred, screen_size, avoid=()) -> pygame.Rect | None:
     """A ``size`` rectangle on screen, meeting none of ``avoid``, its top-left nearest ``preferred``.
 
     Parameters
@@ -116,6 +116,9 @@ class PlayHud:
 TITLE_SIZE, LINE_SIZE, KEYS_SIZE, MESSAGE_SIZE, HINT_SIZE, PREVIEW_SIZE = 28, 22, 22, 26, 28, 24
 #: text scales tried in turn until every panel finds a free place (small windows need the smaller)
 SCALES = (1.0, 0.85, 0.72)
+#: in the title panel: where the first line under the name starts, and the step between lines;
+#: in the preview panel: the step between lines (px at scale 1)
+LINES_TOP, LINE_STEP, PREVIEW_STEP = 40, 24, 28
 
 
 def play_hud(assets, screen_size, avoid, *, title: str, lines, keys: str | None = None, message: str | None = None,
@@ -171,10 +174,9 @@ def _play_hud(assets, screen_size, avoid, scale, title, lines, keys, message, hi
         taken.append(rect)
         return rect
 
-    step = round(24 * scale)
     text_width = max([font(TITLE_SIZE, True).size(title)[0]] + [font(LINE_SIZE).size(t)[0] for t in lines])
-    title_rect = put((max(round(240 * scale), text_width + 28), round(40 * scale) + step * len(lines) + 6),
-                     (EDGE, EDGE))
+    title_rect = put((max(round(240 * scale), text_width + 28),
+                      round(LINES_TOP * scale) + round(LINE_STEP * scale) * len(lines) + 6), (EDGE, EDGE))
     keys_rect = message_rect = hint_rect = preview_rect = None
     if keys:
         size = (font(KEYS_SIZE).size(keys)[0] + 28, round(34 * scale))
@@ -186,7 +188,8 @@ def _play_hud(assets, screen_size, avoid, scale, title, lines, keys, message, hi
         size = (font(HINT_SIZE).size(hint)[0] + 40, round(44 * scale))
         hint_rect = put(size, ((width - size[0]) // 2, height - 14 - size[1]))
     if preview:
-        size = (max(font(PREVIEW_SIZE).size(t)[0] for t in preview) + 36, round(28 * scale) * len(preview) + 20)
+        size = (max(font(PREVIEW_SIZE).size(t)[0] for t in preview) + 36,
+                round(PREVIEW_STEP * scale) * len(preview) + 20)
         taken.extend(preview_avoid)
         preview_rect = put(size, (width - EDGE - size[0], height - EDGE - size[1]))
     return PlayHud(title_rect, keys_rect, message_rect, hint_rect, preview_rect, scale), not missing

@@ -22,8 +22,8 @@ from game.sim.world import World
 from ..camera import Camera
 from ..controls import TickInputBuilder
 from ..render import ui
-from ..render.hud_layout import (HINT_SIZE, KEYS_SIZE, LINE_SIZE, MESSAGE_SIZE, PREVIEW_SIZE, TITLE_SIZE, PlayHud,
-                                 level_rects, play_hud)
+from ..render.hud_layout import (HINT_SIZE, KEYS_SIZE, LINE_SIZE, LINE_STEP, LINES_TOP, MESSAGE_SIZE, PREVIEW_SIZE,
+                                 PREVIEW_STEP, TITLE_SIZE, PlayHud, level_rects, play_hud)
 from ..render.level_view import LevelLayer
 from ..render.stroke_view import draw_preview_panel, draw_stroke, preview_lines
 from ..render.world_view import blend, capture, draw_view
@@ -262,12 +262,12 @@ class PlayScene(Scene):
     def draw_hud(self, surface, view) -> None:
         assets = self.app.assets
         hud = self.hud(view, surface.get_size())
-        rect, step = hud.title, hud.size(24)
+        rect, top, step = hud.title, hud.size(LINES_TOP), hud.size(LINE_STEP)
         ui.panel(surface, rect, radius=12)
         ui.text(surface, assets, self.title(), (rect.left + 14, rect.top + hud.size(10)), hud.size(TITLE_SIZE),
                 bold=True)
         for k, line in enumerate(self.hud_lines(view)):
-            ui.text(surface, assets, line, (rect.left + 14, rect.top + hud.size(40) + step * k), hud.size(LINE_SIZE),
+            ui.text(surface, assets, line, (rect.left + 14, rect.top + top + step * k), hud.size(LINE_SIZE),
                     ui.MUTED if k == 0 else ui.INK)
         if hud.hint is not None:
             ui.panel(surface, hud.hint, radius=22)
@@ -280,7 +280,8 @@ class PlayScene(Scene):
             ui.panel(surface, hud.keys, radius=12)
             ui.text(surface, assets, KEYS, hud.keys.center, hud.size(KEYS_SIZE), anchor="center")
         if hud.preview is not None:
-            draw_preview_panel(surface, assets, self.draft, hud.preview, hud.size(PREVIEW_SIZE), hud.size(28))
+            draw_preview_panel(surface, assets, self.draft, hud.preview, hud.size(PREVIEW_SIZE),
+                               hud.size(PREVIEW_STEP))
 
 
 KEYS = "H help   Esc pause   R retry   G ghosts"
