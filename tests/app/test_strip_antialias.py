@@ -20,3 +20,23 @@ def test_strip_edges_are_blended(display):
     # the two edges run about 2 x 170 px; without antialiasing none is blended
     assert blended.sum() > 170, f"only {blended.sum()} blended pixels"
     assert (inked & ~blended).sum() > 600, "the strip is still filled"
+
+
+
+def segments(*corners, per=24):
+    """A polyline through ``corners``, each stretch cut into ``per`` points."""
+    runs = [np.linspace(a, b, per, endpoint=False) for a, b in zip(corners[:-1], corners[1:])]
+    return np.concatenate(runs + [np.array(corners[-1:], dtype=float)])
+
+
+def test_where_a_strip_crosses_itself_the_later_strand_passes_over(display):
+    surface = pygame.Surface((200, 200))
+    surface.fill(BACK)
+    # right along y = 100, up, left, then down across the first stretch at x = 100
+    path = segments((20, 100), (150, 100), (150, 40), (100, 40), (100, 180))
+    draw_strip(surface, ROPE, path, 9.0, 9.0)
+    pixels = pygame.surfarray.array3d(surface).astype(int)  # [x, y]
+    core = pixels.sum(axis=2) > sum(ROPE) + 60
+    assert core[58:63, 99:102].any(), "away from the crossing the first stretch shows its lighter core"
+    assert core[99:102, 99:102].any(), "the later strand's core runs on across the crossing"
+    assert not core[96, 98:103].any() and not core[104, 98:103].any(), "the first stretch's core is hidden there"

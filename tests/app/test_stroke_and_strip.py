@@ -105,9 +105,9 @@ def test_a_looping_strip_is_filled_where_it_crosses_itself(display):
     t = np.linspace(-1.0, 2 * math.pi + 1.0, 200)
     loop = np.c_[100 + 60 * np.sin(t) + 12 * t, 100 - 60 * np.cos(t)] - [40, 0]
     draw_strip(surface, (0, 0, 0), loop, 12.0, 12.0)
-    # sample along the whole centre line: every point of the rope is inked
+    # sample along the whole centre line: every point of the rope is inked (its core is a lighter ink)
     for x, y in loop[5:-5:7]:
-        assert surface.get_at((int(round(x)), int(round(y))))[:3] == (0, 0, 0)
+        assert max(surface.get_at((int(round(x)), int(round(y))))[:3]) < 128
 
 
 def test_non_finite_strip_draws_nothing(display):

@@ -11,6 +11,8 @@ import numpy as np
 import pygame
 
 CHUNK = 8
+#: the core line is the strip's colour this far towards white, drawn where the strip is this wide (px)
+CORE_LIGHTEN, CORE_MIN_WIDTH = 0.3, 5.0
 
 
 def strip_outline(points: np.ndarray, width_start: float, width_end: float) -> tuple[np.ndarray, np.ndarray]:
@@ -40,21 +42,30 @@ def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.nda
                width_start: float) -> None:
     """Fill one strip from its edges (see :func:`strip_outline`), with a round cap at the start.
 
-    The fill alone has stair-stepped edges; both edges, the tip and the cap
-    are then drawn again antialiased in the same colour, so the strip's
-    outline is smooth and a loop crossing itself shows two smooth strips.
+    Chunk by chunk from the start: the fill, its edges again antialiased (the
+    fill alone is stair-stepped) and a lighter core line where the strip is
+    wide. A later chunk covers the earlier ones, core included, so where a
+    loop crosses itself one strand passes cleanly over the other instead of
+    the two merging into one dark blob.
     """
     if not (np.all(np.isfinite(left)) and np.all(np.isfinite(right))):
         return
+    core = tuple(int(c + (255 - c) * CORE_LIGHTEN) for c in colour[:3])
+    wide = np.hypot(*(left - right).T) >= CORE_MIN_WIDTH
+    pygame.draw.aacircle(surface, colour, points[0].tolist(), max(1.0, width_start / 2.0))
     count = len(points)
     for start in range(0, count - 1, CHUNK):
         stop = min(start + CHUNK, count - 1) + 1
         polygon = np.concatenate((left[start:stop], right[start:stop][::-1]))
         pygame.draw.polygon(surface, colour, polygon.tolist())
-    pygame.draw.aalines(surface, colour, False, left.tolist())
-    pygame.draw.aalines(surface, colour, False, right.tolist())
+        pygame.draw.aalines(surface, colour, False, left[start:stop].tolist())
+        pygame.draw.aalines(surface, colour, False, right[start:stop].tolist())
+        # from one point back: the chunk's fill covered the end of the previous core, which this redraws
+        back = max(0, start - 1)
+        shown = np.flatnonzero(wide[back:stop])
+        if len(shown) >= 2:
+            pygame.draw.aalines(surface, core, False, points[back:stop][shown].tolist())
     pygame.draw.aaline(surface, colour, left[-1].tolist(), right[-1].tolist())
-    pygame.draw.aacircle(surface, colour, points[0].tolist(), max(1.0, width_start / 2.0))
 
 
 def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start: float, width_end: float) -> None:
