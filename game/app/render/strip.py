@@ -39,19 +39,20 @@ def strip_outline(points: np.ndarray, width_start: float, width_end: float) -> t
 
 
 def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.ndarray, right: np.ndarray,
-               width_start: float) -> None:
+               width_start: float, *, core: bool = True) -> None:
     """Fill one strip from its edges (see :func:`strip_outline`), with a round cap at the start.
 
     Chunk by chunk from the start: the fill, its edges again antialiased (the
     fill alone is stair-stepped) and a lighter core line where the strip is
     wide. A later chunk covers the earlier ones, core included, so where a
     loop crosses itself one strand passes cleanly over the other instead of
-    the two merging into one dark blob.
+    the two merging into one dark blob. ``core`` False leaves the core out
+    (flat bands such as the stroke preview's arcs).
     """
     if not (np.all(np.isfinite(left)) and np.all(np.isfinite(right))):
         return
-    core = tuple(int(c + (255 - c) * CORE_LIGHTEN) for c in colour[:3])
-    wide = np.hypot(*(left - right).T) >= CORE_MIN_WIDTH
+    lighter = tuple(int(c + (255 - c) * CORE_LIGHTEN) for c in colour[:3])
+    wide = np.hypot(*(left - right).T) >= (CORE_MIN_WIDTH if core else np.inf)
     pygame.draw.aacircle(surface, colour, points[0].tolist(), max(1.0, width_start / 2.0))
     count = len(points)
     for start in range(0, count - 1, CHUNK):
@@ -64,17 +65,21 @@ def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.nda
         back = max(0, start - 1)
         shown = np.flatnonzero(wide[back:stop])
         if len(shown) >= 2:
-            pygame.draw.aalines(surface, core, False, points[back:stop][shown].tolist())
+            pygame.draw.aalines(surface, lighter, False, points[back:stop][shown].tolist())
     pygame.draw.aaline(surface, colour, left[-1].tolist(), right[-1].tolist())
 
 
-def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start: float, width_end: float) -> None:
-    """Fill a tapered strip along ``points`` (k, 2) (screen px), with a round cap at the start."""
+def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start: float, width_end: float, *,
+               core: bool = True) -> None:
+    """Fill a tapered strip along ``points`` (k, 2) (screen px), with a round cap at the start.
+
+    See :func:`fill_strip` for the antialiased edges and the ``core`` line.
+    """
     p = np.asarray(points, dtype=float)
     if len(p) < 2 or not np.all(np.isfinite(p)):
         return
     left, right = strip_outline(p, width_start, width_end)
-    fill_strip(surface, colour, p, left, right, width_start)
+    fill_strip(surface, colour, p, left, right, width_start, core=core)
 
 
 def draw_dashed(surface: pygame.Surface, colour, points: np.ndarray, width: int = 2, dash: int = 3) -> None:

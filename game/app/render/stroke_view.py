@@ -8,6 +8,7 @@ import pygame
 from ..camera import Camera
 from ..stroke import Preview, StrokeDraft
 from . import ui
+from .strip import draw_strip
 
 LIVE = (255, 255, 255)
 LIVE_EDGE = (38, 30, 44)
@@ -21,8 +22,8 @@ def draw_stroke(surface, assets, camera: Camera, draft: StrokeDraft) -> None:
         return
     points = camera.to_screen(np.asarray(draft.points, dtype=float))
     if draft.state == "drawing":
-        pygame.draw.lines(surface, LIVE_EDGE, False, points.tolist(), 7)
-        pygame.draw.lines(surface, LIVE, False, points.tolist(), 3)
+        draw_strip(surface, LIVE_EDGE, points, 7.0, 7.0, core=False)
+        draw_strip(surface, LIVE, points, 3.0, 3.0, core=False)
         return
     corner = points.min(axis=0) - 8
     size = np.ceil(points.max(axis=0) - corner + 8).astype(int)
@@ -43,14 +44,14 @@ def draw_arcs(surface, camera: Camera, preview: Preview) -> None:
     # every arc's samples in one evaluation of the curve (row i: arc i, ends included)
     fraction = np.linspace(0.0, 1.0, SAMPLES_PER_ARC)
     s = gates[:-1, None] + (gates[1:] - gates[:-1])[:, None] * fraction
-    arcs = camera.to_screen(curve.points_at(s.ravel())).reshape(curve.n_arcs, SAMPLES_PER_ARC, 2).tolist()
+    arcs = camera.to_screen(curve.points_at(s.ravel())).reshape(curve.n_arcs, SAMPLES_PER_ARC, 2)
     for i, arc in enumerate(arcs):
-        pygame.draw.lines(surface, ui.INK, False, arc, width + 4)
-        pygame.draw.lines(surface, ARC_COLOURS[i % 2], False, arc, width)
+        draw_strip(surface, ui.INK, arc, width + 4, width + 4, core=False)
+        draw_strip(surface, ARC_COLOURS[i % 2], arc, width, width, core=False)
     radius = max(3, int(5 * camera.scale))
     for gate in camera.to_screen(curve.gate_points):
-        pygame.draw.circle(surface, ui.INK, gate.astype(int), radius + 2)
-        pygame.draw.circle(surface, (255, 255, 255), gate.astype(int), radius)
+        pygame.draw.aacircle(surface, ui.INK, gate.tolist(), radius + 2)
+        pygame.draw.aacircle(surface, (255, 255, 255), gate.tolist(), radius)
 
 
 def preview_lines(draft: StrokeDraft) -> list[tuple[str, tuple]]:
