@@ -87,8 +87,7 @@ def button(surface, assets, rect, label: str, *, hot: bool = False, enabled: boo
 
 def key_cap(surface, assets, label: str, pos, size: int = 20) -> pygame.Rect:
     """A keyboard key drawn as a small cap, its left-centre at ``pos``; returns its rect."""
-    font = assets.font(size, True)
-    image = font.render(label, INK)
+    image = rendered(assets, label, size, INK, True)
     rect = pygame.Rect(0, 0, max(image.get_width() + 14, 28), image.get_height() + 8)
     rect.midleft = (int(pos[0]), int(pos[1]))
     pygame.draw.rect(surface, (200, 192, 186), rect.move(0, 3), border_radius=6)
