@@ -90,6 +90,17 @@ class Rope:
         """Velocity of the tip (2,), px/s."""
         return tip_motion(self.model, self.state, self.clamp_now()).velocity[0]
 
+    @property
+    def dormant(self) -> bool:
+        """Asleep, free and on a clamp that does not move: a substep has nothing to do for it."""
+        if not self.asleep or self.held:
+            return False
+        body = self.clamp.body
+        if self.clamp.static:
+            return True
+        v = body.velocity
+        return v.x == 0.0 and v.y == 0.0 and body.angular_velocity == 0.0 and self.motion.still
+
     # ------------------------------------------------------------- writing
     def set_state(self, state: RopeState, *, wake: bool = True) -> None:
         self.state = state

@@ -74,6 +74,8 @@ class RopeStepper:
 
     def substep(self, space: pymunk.Space, ropes: list[Rope], links: list[TipLink], h: float) -> list[Rope]:
         """Advance ``ropes``, the hands ``links`` and ``space`` by ``h`` s; returns the ropes that snapped."""
+        # a sleeping rope on a clamp that does not move costs nothing, not even a look at its clamp
+        ropes = [rope for rope in ropes if not rope.dormant]
         if not ropes:
             space.step(h)
             return []
@@ -151,10 +153,11 @@ class RopeStepper:
 
     def _project(self, links: list[TipLink], index: dict, held: engine.HeldTips, h: float) -> None:
         """Remove the relative velocity pymunk's contacts left at the hands (one inelastic impulse)."""
-        rates = [link.rope.state.rates[0] for link in links]
-        tips = held.tip_velocity(rates)
         hands = np.array([link.hand_velocity() for link in links])
-        relative = tips - hands
+        if np.all(np.abs(hands - held.hand_velocity) <= 1e-9 * (1.0 + np.abs(hands))):
+            return  # the bodies moved as the engine's solve assumed: the hands and tips agree
+        rates = [link.rope.state.rates[0] for link in links]
+        relative = held.tip_velocity(rates) - hands
         if not np.any(np.abs(relative) > 1e-12):
             return
         coupling = hand_coupling([(link.body, link.hand()) for link in links])

@@ -338,6 +338,9 @@ HAND_TOLERANCE = 1e-3
 HAND_ITERATIONS = 4
 """Newton iterations of the hand constraint after the linear solve."""
 
+HAND_CHORD_LIMIT = 0.1
+"""px: a miss up to this is iterated first with the step's own Jacobian (chord steps), a larger one with Newton's."""
+
 HAND_LINE_SEARCH = 6
 """Halvings of a Newton step of the hand constraint that does not lower the residual."""
 
@@ -385,21 +388,35 @@ class HeldTips:
         the bodies take minus this)
     mobility : tuple of (N, 2) ``A^-1 J^T``: rate change per tip impulse
     inverse_mass : (H, 2, 2) ``J A^-1 J^T`` of the step's linearization (symmetrized)
-    jacobian : tuple of (2, N) ``J(L)`` at the new state
     position : (H, 2) tip positions at the new state (px)
     clamp_velocity : (H, 2) the tip velocity the clamp's motion gives (px/s)
     start_energy : (H,) each held rope's energy at the step's start
     residual : float, largest hand-tip distance left (px)
+    hand_velocity : (H, 2) the hands' velocity at the step's end the solve
+        assumed: where the bodies end with it (no contact acted), nothing is
+        left to project
+    models, curvatures, ends : the held ropes' models, new curvatures (N,) and clamps (1,)
     """
 
     impulse: np.ndarray
     mobility: tuple
     inverse_mass: np.ndarray
-    jacobian: tuple
     position: np.ndarray
     clamp_velocity: np.ndarray
     start_energy: np.ndarray
     residual: float
+    hand_velocity: np.ndarray
+    models: tuple
+    curvatures: tuple
+    ends: tuple
+
+    @cached_property
+    def jacobian(self) -> tuple:
+        """(2, N) ``J(L)`` of each held rope at its new state (built when asked)."""
+        return tuple(
+            tip_motion(model, RopeState(q[None], np.zeros((1, len(q)))), end).jacobian[0]
+            for model, q, end in zip(self.models, self.curvatures, self.ends)
+        )
 
     def tip_velocity(self, rates: Sequence[np.ndarray]) -> np.ndarray:
         """(H, 2) tip velocities ``J q' + c`` for the held ropes' rates (in hand order)."""
@@ -821,15 +838,21 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
         return size, impulse, rates, q, residual
 
     best = tried(impulse)
+    # a large miss (a rope going taut) needs the true Jacobian from the start
+    exact = best[0] > HAND_CHORD_LIMIT
     for _ in range(HAND_ITERATIONS):
         size, impulse, rates, q, residual = best
         if size <= HAND_TOLERANCE or not np.isfinite(size):
             break
-        # Newton on tip(q0 + h q'(P)) = hand(P): d tip / dP = h J(q) A^-1 J^T, d hand / dP = -h W_hands.
+        # Newton on tip(q0 + h q'(P)) = hand(P): d tip / dP = h J(q) A^-1 J^T, d hand / dP = -h W_hands,
+        # first with the step's own J (a chord step: no new Jacobian), then with J at the iterate.
         # Near a taut rope the constraint is nearly singular along the rope and a full step can
         # overshoot: halve it until the residual falls, else keep the best so far.
-        jacobians = _tip_jacobians(ropes, holds, q, ends)
-        slopes = np.array([jacobians[k] @ mobility[k] for k in range(count)])
+        if exact:
+            jacobians = _tip_jacobians(ropes, holds, q, ends)
+            slopes = np.array([jacobians[k] @ mobility[k] for k in range(count)])
+        else:
+            slopes = inverse_mass
         change = solve_holds(slopes, holds.coupling, residual / h)
         for _ in range(HAND_LINE_SEARCH):
             trial = tried(impulse + change)
@@ -838,7 +861,9 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
                 break
             change = 0.5 * change
         else:
-            break
+            if exact:
+                break
+            exact = True
     size, impulse, rates, q, residual = best
     tips = holds.position + h * (holds.velocity - (flat @ impulse.reshape(-1)).reshape(count, 2)) - residual
     for k, rope in enumerate(holds.ropes.tolist()):
@@ -851,8 +876,13 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
             impulse[k] = 0.0
     distance = float(np.hypot(residual[:, 0], residual[:, 1]).max()) if np.all(np.isfinite(residual)) else np.inf
     symmetric = 0.5 * (inverse_mass + inverse_mass.transpose(0, 2, 1))
-    jacobians = _tip_jacobians(ropes, holds, [new_q[rope] for rope in holds.ropes.tolist()], ends)
-    return HeldTips(impulse, tuple(mobility), symmetric, tuple(jacobians), tips, clamp_velocity, start_energy, distance)
+    hand_velocity = holds.velocity - (flat @ impulse.reshape(-1)).reshape(count, 2)
+    models = tuple(ropes.models[rope] for rope in holds.ropes.tolist())
+    curvatures = tuple(new_q[rope] for rope in holds.ropes.tolist())
+    return HeldTips(
+        impulse, tuple(mobility), symmetric, tips, clamp_velocity, start_energy, distance, hand_velocity,
+        models, curvatures, tuple(ends),
+    )
 
 
 def with_rates(state: EngineState, rows: dict) -> EngineState:
