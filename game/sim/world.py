@@ -43,6 +43,13 @@ CHARACTER_CATEGORY = 0b10
 CHARACTER_FRICTION = 0.9
 
 
+def _on_law(anchor, t: float) -> tuple[float, float]:
+    """Where a moving anchor is ``t`` s into an attempt (px): its position plus amplitude x sin(2 pi t / period + phase)."""
+    motion = anchor.motion
+    s = math.sin(2.0 * math.pi * t / motion.period + motion.phase)
+    return (anchor.position[0] + motion.amplitude[0] * s, anchor.position[1] + motion.amplitude[1] * s)
+
+
 class World:
     """A running level.
 
@@ -95,7 +102,12 @@ class World:
                 body = space.static_body
             else:
                 body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-                body.position = anchor.position
+                # on its motion law from the start, already moving as over the first substep:
+                # a body started at rest elsewhere would jerk every rope on it
+                h = TICK / self.substeps
+                body.position = _on_law(anchor, 0.0)
+                later = _on_law(anchor, h)
+                body.velocity = ((later[0] - body.position.x) / h, (later[1] - body.position.y) / h)
                 space.add(body)
             self.anchor_bodies.append(body)
         c = level.character
@@ -233,11 +245,9 @@ class World:
         # end of the substep: no drift however long the level runs.
         t_next = self._time + h
         for anchor, body in zip(self.level.anchors, self.anchor_bodies):
-            motion = anchor.motion
-            if motion is None:
+            if anchor.motion is None:
                 continue
-            s = math.sin(2.0 * math.pi * t_next / motion.period + motion.phase)
-            target = (anchor.position[0] + motion.amplitude[0] * s, anchor.position[1] + motion.amplitude[1] * s)
+            target = _on_law(anchor, t_next)
             body.velocity = ((target[0] - body.position.x) / h, (target[1] - body.position.y) / h)
 
     def _on_ground(self) -> bool:
