@@ -96,7 +96,7 @@ def _twenty_ropes(moving: bool, stroke, with_ropes: bool = True) -> World:
     """The 20-anchor level, anchors shaken or still, each with a rope drawn by ``stroke(x, y)`` (or none)."""
     world = World(level_from_dict(_level(20, moving)))
     for i in range(20 if with_ropes else 0):
-        event = world.add_stroke(stroke(100.0 + 50.0 * i, 600.0))
+        event = world.add_stroke(stroke(*world.anchor_point(i)))
         if event.kind != "rope_made":
             raise SystemExit(f"bench rope refused: {event.detail}")
     return world

@@ -12,14 +12,22 @@ import numpy as np
 
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, energy, tip_motion
+from game.solver.rope_model import frozen
 
 from .coupling import AnchorPoint, ClampMotion
 
 
 def clamp_of(motions: list[ClampMotion]) -> Clamp:
-    """The solver's clamps (B,) of clamp motions."""
+    """The solver's clamps (B,) of clamp motions.
+
+    Every substep builds a few: the values go into one array checked at once
+    (a non-finite one gets the validating constructor and its one-line error).
+    """
     values = np.array([motion.as_row() for motion in motions], dtype=float)
-    return Clamp(values[:, 0:2], values[:, 2], values[:, 3:5], values[:, 5], values[:, 6:8], values[:, 8])
+    columns = (values[:, 0:2], values[:, 2], values[:, 3:5], values[:, 5], values[:, 6:8], values[:, 8])
+    if not np.isfinite(values).all():
+        return Clamp(*columns)
+    return Clamp._trusted(*(frozen(column.copy()) for column in columns))
 
 
 class Rope:
@@ -41,6 +49,7 @@ class Rope:
     asleep : bool
     calm : int, substeps in a row the rope met the engine's sleep rule
     snapped : bool, set when the engine put the rope back at rest (the world reads and clears it)
+    reaction : (force (2,), torque) or None, what the rope's last step exerts on a dynamic anchor body
     """
 
     def __init__(self, rod, clamp: AnchorPoint, *, damping: float = 0.0):
@@ -58,6 +67,7 @@ class Rope:
         self.asleep = False
         self.calm = 0
         self.snapped = False
+        self.reaction: tuple[np.ndarray, float] | None = None
 
     # ------------------------------------------------------------- reading
     @property

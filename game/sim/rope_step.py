@@ -74,6 +74,10 @@ class RopeStepper:
 
     def substep(self, space: pymunk.Space, ropes: list[Rope], links: list[TipLink], h: float) -> list[Rope]:
         """Advance ``ropes``, the hands ``links`` and ``space`` by ``h`` s; returns the ropes that snapped."""
+        for rope in ropes:
+            # a rope weighs on a dynamic anchor with its last reaction, asleep or not
+            if rope.reaction is not None:
+                rope.clamp.apply_reaction(*rope.reaction)
         # a sleeping rope on a clamp that does not move costs nothing, not even a look at its clamp
         ropes = [rope for rope in ropes if not rope.dormant]
         if not ropes:
@@ -107,7 +111,8 @@ class RopeStepper:
             if rope.clamp.dynamic:
                 k = index[id(rope)]
                 accelerations = (new.rates[k] - rope.state.rates[0])[None] / h
-                rope.clamp.apply_reaction(*self._reaction(rope, RopeState(new.curvatures[k][None], new.rates[k][None]), end, accelerations, forces[k]))
+                # found after the step, felt from the next substep on (pymunk has stepped the body with the last one)
+                rope.reaction = self._reaction(rope, RopeState(new.curvatures[k][None], new.rates[k][None]), end, accelerations, forces[k])
         for k, rope in enumerate(ropes):
             rope.state = RopeState(new.curvatures[k][None], new.rates[k][None])
             rope.calm, rope.asleep = new.calm[k], new.asleep[k]

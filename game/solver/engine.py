@@ -761,6 +761,13 @@ def solve_holds(inverse_masses: np.ndarray, coupling: np.ndarray, target: np.nda
     the bodies' part; ``target`` (H, 2) the relative velocity to remove.
     """
     count = len(target)
+    if count == 1:
+        # one hand: Cramer's rule on the 2 x 2 system (numpy's solve costs several microseconds of checks)
+        (a, b), (c, d) = (inverse_masses[0] + coupling[0, 0]).tolist()
+        x, y = target[0].tolist()
+        determinant = a * d - b * c
+        inverse = 1.0 / determinant if determinant != 0.0 else np.nan
+        return np.array((((d * x - b * y) * inverse, (a * y - c * x) * inverse),))
     system = coupling.transpose(0, 2, 1, 3).reshape(2 * count, 2 * count).copy()
     for k in range(count):
         system[2 * k : 2 * k + 2, 2 * k : 2 * k + 2] += inverse_masses[k]
