@@ -48,7 +48,7 @@ def _warm_up() -> None:
     """Load the solver in the worker before the first stroke needs it."""
     import importlib
 
-    importlib.import_module("game.solver.fit")
+    importlib.import_module("game.solver.fitting.fit")
 
 
 class BackgroundFits:

@@ -166,7 +166,7 @@ class StrokeDraft:
     def suggested(self) -> int:
         """The solver's suggested minimum N, clamped to the level's range."""
         if self._suggested is None:
-            from game.solver.fit import suggest_min_arcs
+            from game.solver.fitting.fit import suggest_min_arcs
 
             try:
                 value = int(suggest_min_arcs(np.asarray(self.points)))

@@ -1,7 +1,7 @@
 """``python -m game.bench fit``: stroke to arcs, error and time against N, ours against the paper's.
 
 For every N in 4, 8, 12, 16, 20 and every stroke of
-:func:`game.solver.stroke_corpus.corpus` (synthetic pointer strokes with
+:func:`game.bench.stroke_corpus.corpus` (synthetic pointer strokes with
 loops, spirals, S-curves, hooks, near-straight lines, fast 15-30 point
 variants, and Hershey font glyphs), both methods fit the same points:
 
@@ -30,11 +30,11 @@ import time
 import numpy as np
 
 from game.bench import report
-from game.solver.fit import count_self_crossings, fit_arcs
-from game.solver.frechet import discrete_frechet
-from game.solver.paper_fit import paper_fit
-from game.solver.stroke import resample_polyline
-from game.solver.stroke_corpus import clean_shapes, corpus, pointer_samples
+from game.solver.fitting.fit import count_self_crossings, fit_arcs
+from game.bench.frechet import discrete_frechet
+from game.bench.paper_fit import paper_fit
+from game.solver.fitting.stroke import resample_polyline
+from game.bench.stroke_corpus import clean_shapes, corpus, pointer_samples
 
 ARC_COUNTS = (4, 8, 12, 16, 20)
 SAMPLES = 300

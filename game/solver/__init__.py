@@ -4,8 +4,8 @@ Public names are imported lazily so that ``import game.solver`` stays cheap
 and each stage loads only when used:
 
 - :class:`ArcCurve` (``curve``): the G1 curve of N circular arcs;
-- :func:`fit_arcs` (``fit``): a stroke to a curve of exactly N arcs;
-- :func:`suggest_min_arcs` (``fit``): a sensible smallest N for a stroke;
+- :func:`fit_arcs` (``fitting.fit``): a stroke to a curve of exactly N arcs;
+- :func:`suggest_min_arcs` (``fitting.fit``): a sensible smallest N for a stroke;
 - :func:`rest_rod`, :func:`rest_rods` (``statics``): the stable rod that
   rests in a curve (one, or many batched); :func:`rho_s_limits`: the dual
   form (stable masses for a given stiffness); :class:`Rod` (``rod``);
@@ -26,8 +26,8 @@ _EXPORTS = {
     "RopeModel": ".dynamics",
     "RopeState": ".dynamics",
     "integrator": ".integrators",
-    "fit_arcs": ".fit",
-    "suggest_min_arcs": ".fit",
+    "fit_arcs": ".fitting.fit",
+    "suggest_min_arcs": ".fitting.fit",
     "rest_rod": ".statics",
     "rest_rods": ".statics",
     "rho_s_limits": ".statics",

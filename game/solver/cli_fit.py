@@ -15,8 +15,8 @@ from collections.abc import Mapping
 
 from .cli import load_json
 from .errors import SolverInputError
-from .fit import fit_stroke, suggest_min_arcs
-from .stroke import prepare_stroke
+from .fitting.fit import fit_stroke, suggest_min_arcs
+from .fitting.stroke import prepare_stroke
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 from scipy.optimize import nnls
 
-from game.solver import refine as refine_module
+from game.solver.fitting import refine as refine_module
 from game.solver.curve import ArcCurve
-from game.solver.fit import fit_stroke
-from game.solver.paper_fit import arcs_through, lemma_tangents
-from game.solver.reconstruct import floating_tangents, nonnegative_least_squares
+from game.solver.fitting.fit import fit_stroke
+from game.bench.paper_fit import arcs_through, lemma_tangents
+from game.solver.fitting.reconstruct import floating_tangents, nonnegative_least_squares
 
 KNOWN = {
     "one arc": ArcCurve([100.0, 50.0], 0.4, [1 / 120.0], [300.0]),
@@ -79,7 +79,7 @@ def test_nonnegative_least_squares_agrees_with_scipy(seed):
 
 @pytest.mark.parametrize("seed", range(40))
 def test_warm_started_nonnegative_least_squares_agrees_with_lawson_hanson(seed, monkeypatch):
-    from game.solver import reconstruct
+    from game.solver.fitting import reconstruct
 
     rng = np.random.default_rng(100 + seed)
     n = int(rng.integers(2, 16))
@@ -182,7 +182,7 @@ def _crossings_by_loops(points):
 
 @pytest.mark.parametrize("seed", range(5))
 def test_self_crossing_count_matches_the_pairwise_definition(seed):
-    from game.solver.fit import count_self_crossings
+    from game.solver.fitting.fit import count_self_crossings
 
     points = np.random.default_rng(seed).normal(size=(25, 2))
     assert count_self_crossings(points) == _crossings_by_loops(points)
@@ -192,7 +192,7 @@ def test_self_crossing_count_matches_the_pairwise_definition(seed):
 
 
 def test_a_prepared_stroke_fits_exactly_like_its_raw_points():
-    from game.solver.stroke import prepare_stroke
+    from game.solver.fitting.stroke import prepare_stroke
 
     points = np.round(KNOWN["five arcs"].sample(150))
     prepared = prepare_stroke(points)

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from game.solver import fit_arcs
 from game.solver.errors import SolverInputError
-from game.solver.fit import MAX_ARCS, max_arcs, suggest_min_arcs
+from game.solver.fitting.fit import MAX_ARCS, max_arcs, suggest_min_arcs
 
 STROKES = pathlib.Path(__file__).resolve().parents[1] / "data" / "strokes"
 

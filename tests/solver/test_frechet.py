@@ -9,7 +9,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from game.solver.errors import SolverInputError
-from game.solver.frechet import discrete_frechet
+from game.bench.frechet import discrete_frechet
 
 
 def _recursive(p, q):

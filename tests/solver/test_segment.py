@@ -8,7 +8,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from game.solver.errors import SolverInputError
-from game.solver.segment import ours_costs, paper_costs, segment
+from game.solver.fitting.segment import ours_costs, paper_costs, segment
 
 
 def _brute_force(costs, n_pieces):

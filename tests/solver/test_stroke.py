@@ -5,9 +5,9 @@ import math
 import numpy as np
 import pytest
 
-from game.solver import stroke
+from game.solver.fitting import stroke
 from game.solver.errors import SolverInputError
-from game.solver.stroke import prepare_stroke, resample_polyline, validate_points
+from game.solver.fitting.stroke import prepare_stroke, resample_polyline, validate_points
 
 
 @pytest.mark.parametrize(

@@ -2,13 +2,13 @@
 
 Pipeline (each stage its own module):
 
-1. :func:`~game.solver.stroke.prepare_stroke`: smooth curve, unwrapped
+1. :func:`~game.solver.fitting.stroke.prepare_stroke`: smooth curve, unwrapped
    tangent angle and curvature, evenly sampled in arclength;
-2. :func:`~game.solver.segment.segment`: exactly N pieces by dynamic
+2. :func:`~game.solver.fitting.segment.segment`: exactly N pieces by dynamic
    programming on the curvature profile, with a short-piece penalty;
-3. :func:`~game.solver.reconstruct.floating_tangents`: arcs through the gate
+3. :func:`~game.solver.fitting.reconstruct.floating_tangents`: arcs through the gate
    tangents, lengths by bounded least squares (all >= ``l_min > 0``);
-4. :func:`~game.solver.refine.refine`: every parameter fitted to the whole
+4. :func:`~game.solver.fitting.refine.refine`: every parameter fitted to the whole
    stroke by Levenberg-Marquardt on point-to-curve distances, from the best
    of four starts; should the result cross itself more often than the stroke
    does (a loop the player did not draw), the next start is refined too, and
@@ -27,8 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .curve import ArcCurve
-from .errors import SolverInputError
+from ..curve import ArcCurve
+from ..errors import SolverInputError
 from .reconstruct import floating_tangents
 from .refine import refine, target_rms
 from .segment import ours_costs, segment
@@ -195,7 +195,7 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
     Raises
     ------
     SolverInputError
-        Bad points (see :func:`~game.solver.stroke.validate_points`) or N out of range.
+        Bad points (see :func:`~game.solver.fitting.stroke.validate_points`) or N out of range.
     """
     prepared = as_prepared(points)
     raw = prepared.raw

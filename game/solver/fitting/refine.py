@@ -43,7 +43,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .curve import ArcCurve
+from ..curve import ArcCurve
 
 #: Largest turning of one arc (rad): just short of a full circle, so that no
 #: single arc can overlap itself and draw a loop the stroke does not have.

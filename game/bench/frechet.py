@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import SolverInputError
+from game.solver.errors import SolverInputError
 
 
 def _as_polyline(points, name: str) -> np.ndarray:

@@ -25,7 +25,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .curve import ArcCurve
+from ..curve import ArcCurve
 
 #: Weight of the pull towards the stroke's gate-to-gate arclengths (dimensionless).
 LENGTH_PRIOR = 0.05

@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import SolverInputError
+from ..errors import SolverInputError
 
 #: Weight of the short-piece penalty in :func:`ours_costs`.
 SHORT_PIECE_PENALTY = 0.05

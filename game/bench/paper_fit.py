@@ -6,7 +6,7 @@ Thollot, ACM TOG 2010):
 1. segmentation by the dynamic program ``M(i, m) = min_k M(k, m-1) + E_fit(k, i)``
    with ``E_fit`` the least-squares misfit of a constant to the sample
    curvatures and the short-piece term ``exp(-l / L)``
-   (:func:`~game.solver.segment.paper_costs`);
+   (:func:`~game.solver.fitting.segment.paper_costs`);
 2. floating tangents by Lemma 5.1: ``p'_{k+1} = p'_k + alpha_k d_k`` with
    ``d_k = rot90(t_{k+1}) - rot90(t_k)``, and ``(p'_0, alpha)`` minimizing
    ``sum_i |p'_i - p_i|^2`` over all N+1 gates, unconstrained (eq. 4);
@@ -27,9 +27,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from .curve import ArcCurve
-from .fit import DP_SAMPLES, as_prepared, check_arcs
-from .segment import paper_costs, segment
+from game.solver.curve import ArcCurve
+from game.solver.fitting.fit import DP_SAMPLES, as_prepared, check_arcs
+from game.solver.fitting.segment import paper_costs, segment
 
 #: Length given to an arc whose chord vanished (fraction of L).
 DEGENERATE_LENGTH = 1e-9

@@ -38,7 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .errors import SolverInputError
+from ..errors import SolverInputError
 
 #: Smallest smoothing bandwidth (Gaussian sigma, px): covers integer rounding
 #: (0.29 px rms) and about 1 px of hand jitter.
