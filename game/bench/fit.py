@@ -30,11 +30,11 @@ import time
 import numpy as np
 
 from game.bench import report
-from game.solver.fitting.fit import count_self_crossings, fit_arcs
 from game.bench.frechet import discrete_frechet
 from game.bench.paper_fit import paper_fit
-from game.solver.fitting.stroke import resample_polyline
 from game.bench.stroke_corpus import clean_shapes, corpus, pointer_samples
+from game.solver.fitting.fit import count_self_crossings, fit_arcs
+from game.solver.fitting.stroke import resample_polyline
 
 ARC_COUNTS = (4, 8, 12, 16, 20)
 SAMPLES = 300

@@ -1,93 +1,16 @@
 """The paper's fitting method exactly as published: the baseline to beat.
 
-Section 5 of "Stable Inverse Dynamic Curves" (Derouet-Jourdan, Bertails-Descoubes,
-Thollot, ACM TOG 2010):
-
-1. segmentation by the dynamic program ``M(i, m) = min_k M(k, m-1) + E_fit(k, i)``
-   with ``E_fit`` the least-squares misfit of a constant to the sample
-   curvatures and the short-piece term ``exp(-l / L)``
-   (:func:`~game.solver.fitting.segment.paper_costs`);
-2. floating tangents by Lemma 5.1: ``p'_{k+1} = p'_k + alpha_k d_k`` with
-   ``d_k = rot90(t_{k+1}) - rot90(t_k)``, and ``(p'_0, alpha)`` minimizing
-   ``sum_i |p'_i - p_i|^2`` over all N+1 gates, unconstrained (eq. 4);
-3. each arc is the circle arc from ``p'_k`` with tangent ``t_k`` through
-   ``p'_{k+1}``. Where ``alpha_k`` has the wrong sign the chord points
-   backwards and that arc goes the long way round: the loops of the paper's
-   Figure 5, reproduced on purpose.
-
-Only what the paper leaves open is decided here: it gets the same prepared
-stroke as ours (its Potrace spline is not available), its curvatures are made
-dimensionless by the total length (see :func:`paper_costs`), ``alpha`` is the
-minimum-norm solution when a ``d_k`` vanishes (a straight piece, where the
-paper's system is singular), and an arc with a zero chord gets a length of
-``1e-9 L`` so that it is still a valid curve. Its start floats (``p'_0``).
+The method itself (DP segmentation, Lemma 5.1 floating tangents, arcs
+through the new gates) is :mod:`game.solver.fitting.paper`, since the fit
+refines it as one of its starts; here it is called from raw points as the
+benchmark and the tests compare against it.
 """
 
 from __future__ import annotations
 
-import numpy as np
-
 from game.solver.curve import ArcCurve
 from game.solver.fitting.fit import DP_SAMPLES, as_prepared, check_arcs
-from game.solver.fitting.segment import paper_costs, segment
-
-#: Length given to an arc whose chord vanished (fraction of L).
-DEGENERATE_LENGTH = 1e-9
-
-
-def lemma_tangents(gate_points: np.ndarray, gate_angles: np.ndarray) -> tuple[complex, np.ndarray]:
-    """Least-squares floating tangents of eq. (4): ``p'_0`` and the gate positions ``p'``.
-
-    Parameters
-    ----------
-    gate_points : ndarray, shape (N+1, 2)
-    gate_angles : ndarray, shape (N+1,)
-
-    Returns
-    -------
-    (complex start ``p'_0``, complex ndarray (N+1,) of the new gates ``p'_i``)
-    """
-    t = np.exp(1j * gate_angles)
-    d = 1j * t[1:] - 1j * t[:-1]
-    n = len(d)
-    p = gate_points[:, 0] + 1j * gate_points[:, 1]
-    # unknowns (p'_0x, p'_0y, alpha_0..alpha_{N-1}); row i is gate i
-    design = np.zeros((n + 1, n + 2), dtype=complex)
-    design[:, 0] = 1.0
-    design[:, 1] = 1j
-    design[:, 2:] = np.tril(np.ones((n + 1, n)), k=-1) * d[None, :]
-    real = np.vstack((design.real, design.imag))
-    solution = np.linalg.lstsq(real, np.concatenate((p.real, p.imag)), rcond=None)[0]
-    start = complex(solution[0], solution[1])
-    return start, start + np.concatenate(([0.0], np.cumsum(solution[2:] * d)))
-
-
-def arcs_through(new_gates: np.ndarray, gate_angles: np.ndarray, total_length: float) -> ArcCurve:
-    """The G1 chain of arcs, each leaving ``p'_k`` along ``t_k`` and passing through ``p'_{k+1}``.
-
-    The arc's turning is twice the angle from the tangent to the chord, wrapped
-    to (-pi, pi]: a backward chord gives a turning near +-2 pi, a loop.
-    """
-    chord = np.diff(new_gates)
-    start_angle = gate_angles[0]
-    curvatures, lengths = [], []
-    angle = start_angle
-    for c in chord:
-        size = abs(c)
-        if size <= DEGENERATE_LENGTH * total_length:
-            curvatures.append(0.0)
-            lengths.append(DEGENERATE_LENGTH * total_length)
-            continue
-        beta = (np.angle(c) - angle + np.pi) % (2.0 * np.pi) - np.pi
-        # an exactly backward chord would be a full circle of infinite radius
-        beta = float(np.clip(beta, -np.pi + 1e-9, np.pi - 1e-9))
-        length = size if beta == 0.0 else size * beta / np.sin(beta)
-        turning = 2.0 * beta
-        curvatures.append(turning / length)
-        lengths.append(length)
-        angle += turning
-    origin = np.array([new_gates[0].real, new_gates[0].imag])
-    return ArcCurve(origin, float(start_angle), curvatures, lengths)
+from game.solver.fitting.paper import paper_reconstruction
 
 
 def paper_fit(points, n_arcs: int) -> ArcCurve:
@@ -104,7 +27,4 @@ def paper_fit(points, n_arcs: int) -> ArcCurve:
     """
     prepared = as_prepared(points)
     n = check_arcs(n_arcs, prepared)
-    s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
-    gates = segment(paper_costs(curvatures, s), n)
-    _, new_gates = lemma_tangents(smooth[gates], angles[gates])
-    return arcs_through(new_gates, angles[gates], prepared.length)
+    return paper_reconstruction(prepared, n, max(DP_SAMPLES, 3 * n + 1))

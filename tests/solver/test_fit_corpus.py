@@ -14,11 +14,11 @@ import pathlib
 import numpy as np
 import pytest
 
-from game.solver.fitting.fit import count_self_crossings, fit_arcs
 from game.bench.frechet import discrete_frechet
 from game.bench.paper_fit import paper_fit
-from game.solver.fitting.stroke import resample_polyline
 from game.bench.stroke_corpus import synthetic_strokes
+from game.solver.fitting.fit import count_self_crossings, fit_arcs
+from game.solver.fitting.stroke import resample_polyline
 
 STROKES = sorted((pathlib.Path(__file__).resolve().parents[1] / "data" / "strokes").glob("*.json"))
 ARC_COUNTS = (4, 8, 12, 16, 20)
@@ -34,7 +34,7 @@ def _error(curve, reference, samples=300):
     return discrete_frechet(curve.sample(samples), reference)
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def _errors():
     ours, paper = np.empty((len(STROKES), len(ARC_COUNTS))), np.empty((len(STROKES), len(ARC_COUNTS)))
     for i, path in enumerate(STROKES):

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from scipy.optimize import nnls
 
-from game.solver.fitting import refine as refine_module
 from game.solver.curve import ArcCurve
+from game.solver.fitting import refine as refine_module
 from game.solver.fitting.fit import fit_stroke
-from game.bench.paper_fit import arcs_through, lemma_tangents
+from game.solver.fitting.paper import arcs_through, lemma_tangents
 from game.solver.fitting.reconstruct import floating_tangents, nonnegative_least_squares
 
 KNOWN = {
@@ -122,12 +122,12 @@ def test_lemma_tangents_cannot_carry_a_straight_piece_but_the_length_form_can():
     assert ours.lengths[3] == pytest.approx(60.0)
 
 
-def _residual_with_fixed_feet(shape_x, z0, n, element, fraction, direction, q):
+def _residual_with_fixed_feet(shape_x, z0, n, element, fraction, direction, foot):
+    """Both sides' residuals with every curve point at a fixed fraction of its element and a fixed foot."""
     shape = refine_module._Shape(z0, shape_x, n)
-    u = fraction * shape.lengths[element]
-    point, _, _ = shape.at(element, u)
-    distance = ((point - q) * np.conj(direction)).real
-    end = refine_module.TIP_WEIGHT * (shape.gates[-1] - q[-1])
+    point, _, _ = shape.at(element, fraction * shape.lengths[element])
+    distance = ((point - foot[:-1]) * np.conj(direction)).real
+    end = refine_module.TIP_WEIGHT * (shape.gates[-1] - foot[-1])
     return np.concatenate((distance, [end.real, end.imag]))
 
 
@@ -140,22 +140,29 @@ def test_refinement_jacobian_matches_finite_differences(seed):
         x[1] = 0.0  # a straight element
     z0 = complex(*rng.normal(size=2))
     shape = refine_module._Shape(z0, x, n)
-    q = rng.uniform(-100, 100, 30) + 1j * rng.uniform(-100, 100, 30)
+    targets = rng.uniform(-100, 100, (30, 2))
+    stroke = refine_module._Stroke(targets, None)
     sigma = np.sort(rng.uniform(0.0, shape.total, 30))
     sigma[-3:] = shape.total  # feet held at the tip use the full distance
     element, u = shape.locate(sigma)
     point, tangent, _ = shape.at(element, u)
-    _, feet = refine_module._residuals(shape, q, q[-1], (sigma, element, u, point, tangent))
-    jac = refine_module.jacobian(shape, z0, *feet)
-    element, u = feet[0], feet[1]
+    r, rows = refine_module._residuals(shape, stroke, (sigma, element, u, point, tangent),
+                                       refine_module._samples(shape))
+    jac = refine_module.jacobian(shape, z0, *rows)
+    element, u, point, _, direction = rows
     fraction = u / shape.lengths[element]
+    # the curve side's foot is the nearest stroke point, held fixed (the envelope theorem)
+    weight = stroke.curve_weight
+    sample_foot = point[30:] - stroke.nearest(point[30:])
+    foot = np.concatenate((stroke.q, sample_foot, [stroke.tip]))
+    assert np.allclose(r[30:-2], weight * np.abs(point[30:] - sample_foot))
     numeric = np.empty_like(jac)
     h = 1e-6
     for k in range(x.size):
         step = np.zeros_like(x)
         step[k] = h
-        plus = _residual_with_fixed_feet(x + step, z0, n, element, fraction, feet[4], q)
-        minus = _residual_with_fixed_feet(x - step, z0, n, element, fraction, feet[4], q)
+        plus = _residual_with_fixed_feet(x + step, z0, n, element, fraction, direction, foot)
+        minus = _residual_with_fixed_feet(x - step, z0, n, element, fraction, direction, foot)
         numeric[:, k] = (plus - minus) / (2 * h)
     assert np.allclose(jac, numeric, rtol=1e-6, atol=1e-6 * np.abs(jac).max())
 

@@ -55,10 +55,13 @@ def test_rigid_motions_move_the_fit_with_the_stroke(name, n_arcs):
     points = _points(name)
     length = float(np.sum(np.hypot(*np.diff(points, axis=0).T)))
     base = fit_arcs(points, n_arcs)
+    # rigid motions change only the rounding, but the refinement stops where a step gains less
+    # than 3e-6 of the length (and the nearest stroke segment of a curve point is discrete):
+    # two fits of the same stroke may stop 1e-5 L apart, far below the 0.1 px of exact recovery
     for angle, offset, scale, tolerance in [
-        (0.0, (37.5, -12.25), 1.0, 1e-5),
-        (0.7, (0.0, 0.0), 1.0, 1e-5),
-        (2.5, (100.0, 50.0), 1.0, 1e-5),
+        (0.0, (37.5, -12.25), 1.0, 1e-4),
+        (0.7, (0.0, 0.0), 1.0, 1e-4),
+        (2.5, (100.0, 50.0), 1.0, 1e-4),
         # the smoother's noise floor is in pixels, so scaling is invariant only nearly
         (0.0, (0.0, 0.0), 2.0, 0.02),
         (1.1, (5.0, 5.0), 0.5, 0.02),

@@ -9,10 +9,18 @@ Pipeline (each stage its own module):
 3. :func:`~game.solver.fitting.reconstruct.floating_tangents`: arcs through the gate
    tangents, lengths by bounded least squares (all >= ``l_min > 0``);
 4. :func:`~game.solver.fitting.refine.refine`: every parameter fitted to the whole
-   stroke by Levenberg-Marquardt on point-to-curve distances, from the best
-   of four starts; should the result cross itself more often than the stroke
-   does (a loop the player did not draw), the next start is refined too, and
-   a fit without an added loop wins over a closer one with it.
+   stroke by Levenberg-Marquardt on both sides of the distance, from the
+   best of several starts by the same objective: the two reconstructions
+   above on the segmentation's and on even gates, the paper's own
+   reconstruction (:mod:`~game.solver.fitting.paper`, moved to the stroke's
+   start) and any curves the caller passes (fits at other N, brought to N by
+   :mod:`~game.solver.fitting.neighbours`). Should the result cross itself
+   more often than the stroke does (a loop the player did not draw), the
+   next start is refined too, and a fit without an added loop wins over a
+   closer one with it.
+
+:func:`fit_series` fits several N of one stroke and passes each fit to its
+neighbours as a start, so that the objective never rises with N.
 
 The curve starts at the stroke's first point. A :class:`PreparedStroke` can
 be passed instead of raw points, so that a game previewing several N for one
@@ -21,6 +29,7 @@ stroke smooths it only once.
 
 from __future__ import annotations
 
+import itertools
 import math
 import numbers
 from dataclasses import dataclass
@@ -29,8 +38,10 @@ import numpy as np
 
 from ..curve import ArcCurve
 from ..errors import SolverInputError
+from .neighbours import adapted
+from .paper import paper_reconstruction
 from .reconstruct import floating_tangents
-from .refine import refine, target_rms
+from .refine import objective, refine
 from .segment import ours_costs, segment
 from .stroke import PreparedStroke, prepare_stroke, resample_polyline
 
@@ -42,12 +53,10 @@ MIN_ARC_LENGTH = 2.0
 DP_SAMPLES = 120
 #: Targets along the stroke for the refinement.
 TARGETS = 160
+#: Most points of the polyline the curve's own points are measured against (the raw stroke, or it resampled).
+POLYLINE_POINTS = 320
 #: Samples of the fitted curve and of the stroke for counting self-crossings.
 LOOP_SAMPLES = 100
-#: Every how many targets are used to rank the starting curves.
-RANKING_STRIDE = 4
-#: A first start this close to the stroke (fraction of its length, rms) is refined without ranking others.
-GOOD_START = 0.005
 #: Shortest arc, as a fraction of the mean arc length L / N: shorter arcs add
 #: nothing a player can see, slow the refinement down, and stiffen the rope
 #: (the stability threshold grows as the shortest element shrinks).
@@ -65,14 +74,18 @@ class FitResult:
     curve : ArcCurve
         The G1 curve of exactly ``n_arcs`` arcs, starting at the stroke's start.
     initial : ArcCurve
-        The start the refinement began from: the best of the four candidate
-        starts (floating tangents or intrinsic lengths, on the segmentation's
-        or on even gates) by distance to the stroke.
+        The start the kept refinement began from (see :func:`_candidates`).
     gates : ndarray of int, shape (N+1,)
         Gate sample indices chosen by the segmentation (of ``DP_SAMPLES`` or more).
     rms : float
         Root mean square distance from the stroke's targets to the curve
         (unit; NaN when refinement is off).
+    cost : float
+        The refinement's objective per target (unit squared; see
+        :class:`~game.solver.fitting.refine.RefineResult`), before any step
+        when refinement is off.
+    added_loop : bool
+        The curve crosses itself more often than the stroke does.
     iterations : int
         Refinement iterations (0 when refinement is off).
     """
@@ -81,7 +94,13 @@ class FitResult:
     initial: ArcCurve
     gates: np.ndarray
     rms: float
+    cost: float
+    added_loop: bool
     iterations: int
+
+    def better_than(self, other: FitResult) -> bool:
+        """No added loop first, then the lower objective."""
+        return (self.added_loop, self.cost) < (other.added_loop, other.cost)
 
 
 def as_prepared(points) -> PreparedStroke:
@@ -146,35 +165,35 @@ def count_self_crossings(points: np.ndarray) -> int:
     return int(np.count_nonzero(straddle & straddle.T)) // 2
 
 
-def _candidates(origin, s, smooth, angles, gates, min_length, targets):
-    """Starts for the refinement, best first by distance to the targets (a generator).
+def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
+    """Starts for the refinement, best first by the refinement's objective: (objective, curve) pairs.
 
     For the gates of the segmentation and for evenly spaced gates, two
     curves each: the floating-tangents reconstruction (gates matched in the
     least-squares sense) and the one keeping the stroke's own piece lengths and
     turnings (``kappa_k = Delta_k / l_k``), which never distorts the lengths
-    when a piece is badly matched by one arc, as happens at small N. Ranking
-    costs one projection of every ``RANKING_STRIDE``-th target per candidate.
-    The first, floating tangents on the segmentation's gates, is the best in
-    three cases out of four: when it is already within ``GOOD_START`` of the
-    stroke's length it is yielded before the others are even built.
+    when a piece is badly matched by one arc, as happens at small N. Then the
+    paper's reconstruction moved to the stroke's first point, so that the fit
+    is never worse than the paper's by the objective, and the caller's curves
+    (fits at other N) brought to N arcs.
     """
-    coarse = targets[::RANKING_STRIDE]
-    floating, intrinsic = _starts(origin, s, smooth, angles, gates, min_length)
-    first = target_rms(floating, coarse)
-    length = float(s[-1])
-    if first <= GOOD_START * length:
-        yield floating
-    even = np.round(np.linspace(0, len(s) - 1, len(gates))).astype(np.intp)
-    others = [intrinsic, *_starts(origin, s, smooth, angles, even, min_length)]
-    ranked = sorted([(first, 0, floating)] + [(target_rms(c, coarse), k + 1, c) for k, c in enumerate(others)],
+    raw = prepared.raw
+    s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
+    gates = segment(ours_costs(curvatures, s, n), n)
+    even = np.round(np.linspace(0, len(s) - 1, n + 1)).astype(np.intp)
+    paper = paper_reconstruction(prepared, n, len(s))
+    curves = [
+        *_starts(raw[0], s, smooth, angles, gates, problem.min_length),
+        *_starts(raw[0], s, smooth, angles, even, problem.min_length),
+        ArcCurve(raw[0], paper.theta0, paper.curvatures, paper.lengths),
+        *(adapted(curve, n) for curve in extra),
+    ]
+    ranked = sorted(((objective(curve, problem.targets, problem.polyline), k, curve) for k, curve in enumerate(curves)),
                     key=lambda item: item[:2])
-    for _, _, curve in ranked:
-        if curve is not floating or first > GOOD_START * length:
-            yield curve
+    return gates, [(cost, curve) for cost, _, curve in ranked]
 
 
-def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
+def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitResult:
     """Fit exactly ``n_arcs`` circular arcs, G1, to a stroke; with diagnostics.
 
     Parameters
@@ -185,8 +204,11 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
         Number of arcs N, ``1 <= N <= max_arcs(points)``.
     refined : bool
         Run the refinement against the whole stroke (default). Without it the
-        result is the best starting curve (see :func:`_candidates`), usually
-        the floating-tangents reconstruction on the segmentation's gates.
+        result is the best starting curve by the objective (see :func:`_candidates`).
+    starts : iterable of ArcCurve
+        More starting curves, of any arc count (fits of the same stroke at
+        other N): their longest arcs are split or their most alike neighbours
+        merged until they have N arcs. They should start at the stroke's first point.
 
     Returns
     -------
@@ -198,27 +220,71 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True) -> FitResult:
         Bad points (see :func:`~game.solver.fitting.stroke.validate_points`) or N out of range.
     """
     prepared = as_prepared(points)
-    raw = prepared.raw
     n = check_arcs(n_arcs, prepared)
-    s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
-    gates = segment(ours_costs(curvatures, s, n), n)
-    min_length = MIN_LENGTH_FRACTION * prepared.length / n
-    targets = resample_polyline(raw, TARGETS)
-    starts = _candidates(raw[0], s, smooth, angles, gates, min_length, targets)
+    problem = _Problem(prepared, n)
+    gates, ranked = _candidates(prepared, n, problem, tuple(starts))
     if not refined:
-        first = next(starts)
-        return FitResult(first, first, gates, math.nan, 0)
-    stroke_loops = count_self_crossings(resample_polyline(raw, LOOP_SAMPLES))
-    fits = []
-    for start in starts:
-        result = refine(start, targets, min_length=min_length)
-        loops = count_self_crossings(result.curve.sample(LOOP_SAMPLES))
-        fits.append((loops > stroke_loops, result.rms, start, result))
-        if loops <= stroke_loops:
+        cost, first = ranked[0]
+        return FitResult(first, first, gates, math.nan, cost, problem.adds_loop(first), 0)
+    best = None
+    for _, start in ranked:
+        fit = problem.refined(start, gates)
+        if best is None or fit.better_than(best):
+            best = fit
+        # the other starts only run after an added loop
+        if not fit.added_loop:
             break
-    # no added loop first, then the closest; the other starts only run after an added loop
-    _, _, start, result = min(fits, key=lambda fit: fit[:2])
-    return FitResult(result.curve, start, gates, result.rms, result.iterations)
+    return best
+
+
+class _Problem:
+    """What every start of one stroke at one N is refined against."""
+
+    def __init__(self, prepared: PreparedStroke, n: int):
+        self.targets = resample_polyline(prepared.raw, TARGETS)
+        raw = prepared.raw
+        self.polyline = raw if len(raw) <= POLYLINE_POINTS else resample_polyline(raw, POLYLINE_POINTS)
+        self.min_length = MIN_LENGTH_FRACTION * prepared.length / n
+        self.stroke_loops = count_self_crossings(resample_polyline(prepared.raw, LOOP_SAMPLES))
+
+    def adds_loop(self, curve: ArcCurve) -> bool:
+        return count_self_crossings(curve.sample(LOOP_SAMPLES)) > self.stroke_loops
+
+    def refined(self, start: ArcCurve, gates: np.ndarray) -> FitResult:
+        result = refine(start, self.targets, polyline=self.polyline, min_length=self.min_length)
+        return FitResult(result.curve, start, gates, result.rms, result.cost, self.adds_loop(result.curve),
+                         result.iterations)
+
+
+def fit_series(points, arc_counts) -> dict[int, FitResult]:
+    """Fits of one stroke at several N, each a start for its neighbours: the objective falls with N.
+
+    Every N is first fitted on its own; then, from the largest N down, the
+    next larger fit with its most alike arcs merged is tried as a start, and
+    from the smallest up, the next smaller fit with its longest arcs split.
+    A refit is kept when it is better (:meth:`FitResult.better_than`). The
+    last pass starts each N from the same curve as the N below it, so the
+    objective never rises with N (among fits without an added loop).
+
+    Parameters
+    ----------
+    points : array-like, shape (n, 2), or PreparedStroke
+    arc_counts : iterable of int, each ``1 <= N <= max_arcs(points)``
+
+    Returns
+    -------
+    dict from N to FitResult, in increasing N.
+    """
+    prepared = as_prepared(points)
+    counts = sorted({check_arcs(n, prepared) for n in arc_counts})
+    fits = {n: fit_stroke(prepared, n) for n in counts}
+    problems = {n: _Problem(prepared, n) for n in counts}
+    for order in (counts[::-1], counts):
+        for previous, n in itertools.pairwise(order):
+            refit = problems[n].refined(adapted(fits[previous].curve, n), fits[n].gates)
+            if refit.better_than(fits[n]):
+                fits[n] = refit
+    return {n: fits[n] for n in counts}
 
 
 def fit_arcs(points, n_arcs: int) -> ArcCurve:

@@ -14,7 +14,11 @@ targets ``q_j`` spread evenly along the stroke:
   step (an active set): projecting a step that moves it would ruin the step;
 - residuals: the signed normal distance ``n_j . (C(sigma_j) - q_j)`` from each
   target to its foot point ``sigma_j`` on the curve, plus the tip against the
-  stroke's last point (weighted, both components). By the envelope theorem
+  stroke's last point (weighted, both components), plus the other side: the
+  distance from points spread along the curve to the nearest point of the
+  stroke's polyline (``CURVE_SAMPLES`` points, weighted so that both sides
+  count alike per unit length). Without it a curve may overshoot a sharp
+  U-turn, where no target lies to pull it back; By the envelope theorem
   the gradient of a point-to-curve distance is ``n . dC/dx`` at the foot point,
   so this is true Gauss-Newton on the squared distances (not the slow
   point-to-point iteration of ICP);
@@ -58,6 +62,10 @@ MAX_STEP = 0.5
 DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
 #: Newton steps on the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
+#: Points along the curve measured against the stroke (the curve-to-stroke side of the objective).
+CURVE_SAMPLES = 48
+#: Weight of the curve-to-stroke side relative to the stroke-to-curve side, per unit length.
+CURVE_SIDE = 0.5
 
 
 @dataclass(frozen=True)
@@ -69,12 +77,16 @@ class RefineResult:
     curve : ArcCurve
     rms : float
         Root mean square target-to-curve distance (unit).
+    cost : float
+        The objective the refinement lowered, per target (unit squared): both
+        sides of the distance and the tip; what candidates are compared by.
     iterations : int
         Levenberg-Marquardt iterations taken.
     """
 
     curve: ArcCurve
     rms: float
+    cost: float
     iterations: int
 
 
@@ -236,17 +248,57 @@ def _held(x: np.ndarray, gradient: np.ndarray, n: int, log_min_length: float) ->
     return held
 
 
-def _residuals(shape: _Shape, q: np.ndarray, tip: complex, foot):
-    """Distances from the targets to their foot points, and the weighted tip offset.
+class _Stroke:
+    """The targets, the stroke's polyline and the tip (complex), for both sides."""
 
-    Inside the curve the foot point is a perpendicular one and the residual is
-    the signed normal distance; a foot point held at either end is not
-    perpendicular, and there the residual is the full distance, along the
-    unit vector from the target to the end. Either way ``direction . dC/dx``
-    is the residual's gradient.
+    def __init__(self, targets: np.ndarray, polyline: np.ndarray | None):
+        self.q = targets[:, 0] + 1j * targets[:, 1]
+        self.tip = self.q[-1]
+        line = self.q if polyline is None else polyline[:, 0] + 1j * polyline[:, 1]
+        self.start = line[:-1]
+        self.step = np.diff(line)
+        self.step_squared = np.maximum(np.abs(self.step) ** 2, 1e-300)
+        self.length = float(np.sum(np.abs(self.step)))
+        # per sample, so that a unit of curve weighs as much as a unit of stroke
+        self.curve_weight = math.sqrt(CURVE_SIDE * len(self.q) / CURVE_SAMPLES)
+
+    def nearest(self, point: np.ndarray) -> np.ndarray:
+        """Offsets from each point to its nearest point on the polyline, complex (K,)."""
+        offset = point[:, None] - self.start[None, :]
+        along = np.clip((offset * np.conj(self.step)[None, :]).real / self.step_squared, 0.0, 1.0)
+        offset -= along * self.step[None, :]
+        best = np.argmin(offset.real**2 + offset.imag**2, axis=1)
+        return offset[np.arange(len(point)), best]
+
+
+def _samples(shape: _Shape) -> tuple[np.ndarray, np.ndarray]:
+    """Curve points for the curve-to-stroke side: element and fraction of it, evenly in arclength.
+
+    They stay at their fraction of their element while the refinement runs, so
+    that the side's Jacobian is the one :func:`jacobian` gives for fixed ``u / l_e``.
+    """
+    sigma = (np.arange(CURVE_SAMPLES) + 0.5) * (shape.total / CURVE_SAMPLES)
+    element, u = shape.locate(sigma)
+    return element, u / shape.lengths[element]
+
+
+def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
+    """Both sides of the distance and the weighted tip offset, with the rows' Jacobian inputs.
+
+    Target side: inside the curve the foot point is a perpendicular one and
+    the residual is the signed normal distance; a foot point held at either
+    end is not perpendicular, and there the residual is the full distance,
+    along the unit vector from the target to the end. Curve side: the distance
+    from each curve sample to its nearest stroke point, along the unit vector
+    between them (weighted). Either way ``direction . dC/dx`` is the
+    residual's gradient (by the envelope theorem for the nearest point).
+
+    Returns
+    -------
+    (residuals (T + K + 2,), (element, u, point, tangent, direction) of the T + K rows)
     """
     sigma, element, u, point, tangent = foot
-    offset = point - q
+    offset = point - stroke.q
     direction = 1j * tangent
     at_end = (sigma <= 0.0) | (sigma >= shape.total)
     if at_end.any():
@@ -254,8 +306,23 @@ def _residuals(shape: _Shape, q: np.ndarray, tip: complex, foot):
         direction[at_end] = np.where(size > 0.0, offset[at_end] / np.where(size > 0.0, size, 1.0),
                                      direction[at_end])
     distance = (offset * np.conj(direction)).real
-    end = TIP_WEIGHT * (shape.gates[-1] - tip)
-    return np.concatenate((distance, [end.real, end.imag])), (element, u, point, tangent, direction)
+    sample_element, fraction = samples
+    sample_u = fraction * shape.lengths[sample_element]
+    sample_point, sample_tangent, _ = shape.at(sample_element, sample_u)
+    gap = stroke.nearest(sample_point)
+    size = np.abs(gap)
+    sample_direction = stroke.curve_weight * np.where(size > 0.0, gap / np.where(size > 0.0, size, 1.0),
+                                                      1j * sample_tangent)
+    end = TIP_WEIGHT * (shape.gates[-1] - stroke.tip)
+    r = np.concatenate((distance, stroke.curve_weight * size, [end.real, end.imag]))
+    rows = (
+        np.concatenate((element, sample_element)),
+        np.concatenate((u, sample_u)),
+        np.concatenate((point, sample_point)),
+        np.concatenate((tangent, sample_tangent)),
+        np.concatenate((direction, sample_direction)),
+    )
+    return r, rows
 
 
 def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, point: np.ndarray,
@@ -307,22 +374,24 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     return jac
 
 
-def target_rms(curve: ArcCurve, targets: np.ndarray) -> float:
-    """Root mean square distance from the targets to their foot points on ``curve`` (unit).
+def objective(curve: ArcCurve, targets: np.ndarray, polyline: np.ndarray | None = None) -> float:
+    """The objective :func:`refine` lowers, per target, for ``curve`` before any step (unit squared).
 
-    The same distances :func:`refine` minimizes, before any step: a cheap way
-    to rank starting curves.
+    Both sides of the distance and the tip, with fresh foot points: a cheap
+    way to rank starting curves. ``targets`` and ``polyline`` as in :func:`refine`.
     """
+    stroke = _Stroke(targets, polyline)
     z0 = complex(curve.origin[0], curve.origin[1])
-    q = targets[:, 0] + 1j * targets[:, 1]
     x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
     shape = _Shape(z0, x, curve.n_arcs)
-    r, _ = _residuals(shape, q, q[-1], _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS + 2))
-    return float(np.sqrt(np.mean(r[:-2] ** 2)))
+    foot = _project(shape, stroke.q, np.linspace(0.0, shape.total, len(stroke.q)), FOOT_STEPS + 2)
+    with np.errstate(over="ignore", invalid="ignore"):
+        r, _ = _residuals(shape, stroke, foot, _samples(shape))
+    return float(r @ r) / len(stroke.q)
 
 
-def refine(curve: ArcCurve, targets: np.ndarray, *, min_length: float = 0.0, max_iter: int = 20,
-           tol: float = 3e-6) -> RefineResult:
+def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None = None,
+           min_length: float = 0.0, max_iter: int = 20, tol: float = 3e-6) -> RefineResult:
     """Fit all of ``curve``'s parameters to the targets, keeping its origin and N.
 
     Parameters
@@ -332,6 +401,11 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, min_length: float = 0.0, max
     targets : ndarray, shape (T, 2)
         Points along the stroke in drawing order, evenly spaced in arclength;
         the last one is where the tip should end.
+    polyline : ndarray, shape (P, 2), optional
+        The stroke the curve's own points are measured against (default: the
+        targets' polyline). Denser than the targets where it matters: on a
+        curved stroke the chords between targets lie inside the curve, and a
+        curve pulled onto them shrinks.
     min_length : float
         Lower bound of every arc length (unit). Without one, an arc the stroke
         does not need (at a sharp corner, say) shrinks towards zero length a
@@ -348,27 +422,25 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, min_length: float = 0.0, max
     RefineResult
     """
     with np.errstate(over="ignore", invalid="ignore"):
-        return _refine(curve, targets, min_length, max_iter, tol)
+        return _refine(curve, _Stroke(targets, polyline), min_length, max_iter, tol)
 
 
-def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: int, tol: float) -> RefineResult:
+def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, tol: float) -> RefineResult:
     n = curve.n_arcs
     z0 = complex(curve.origin[0], curve.origin[1])
-    q = targets[:, 0] + 1j * targets[:, 1]
-    tip = q[-1]
+    q = stroke.q
     log_min = math.log(min_length) if min_length > 0.0 else -np.inf
-    stroke_length = float(np.sum(np.abs(np.diff(q))))
     x = _feasible(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n, log_min)
     shape = _Shape(z0, x, n)
-    fraction = np.linspace(0.0, 1.0, len(q))
-    foot = _project(shape, q, fraction * shape.total, FOOT_STEPS + 2)
-    r, feet = _residuals(shape, q, tip, foot)
+    samples = _samples(shape)
+    foot = _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS + 2)
+    r, feet = _residuals(shape, stroke, foot, samples)
     cost = float(r @ r)
     damping = DAMPING_START
     iterations = slow = 0
     for iterations in range(1, max_iter + 1):
         jac = jacobian(shape, z0, *feet)
-        element, u = feet[0], feet[1]
+        element, u = foot[1], foot[2]
         normal = jac.T @ jac
         gradient = jac.T @ r
         diag = normal.diagonal().copy()
@@ -403,7 +475,7 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
             # keep each foot point at the same fraction of its element, then re-project
             trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
             trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS, element)
-            trial_r, trial_feet = _residuals(trial, q, tip, trial_foot)
+            trial_r, trial_feet = _residuals(trial, stroke, trial_foot, samples)
             trial_cost = float(trial_r @ trial_r)
             if np.isfinite(trial_cost) and trial_cost <= cost:
                 accepted = True
@@ -413,12 +485,12 @@ def _refine(curve: ArcCurve, targets: np.ndarray, min_length: float, max_iter: i
             break
         decrease = math.sqrt(cost / len(q)) - math.sqrt(trial_cost / len(q))
         x, shape, cost = trial_x, trial, trial_cost
-        r, feet = trial_r, trial_feet
+        r, feet, foot = trial_r, trial_feet, trial_foot
         damping = max(damping * DAMPING_DOWN, 1e-9)
         # one small decrease can be a step the damping held back: stop after two in a row
-        slow = slow + 1 if decrease < tol * stroke_length else 0
+        slow = slow + 1 if decrease < tol * stroke.length else 0
         if slow == 2:
             break
     rms = float(np.sqrt(np.mean(r[: len(q)] ** 2)))
     result = ArcCurve(curve.origin, float(x[0]), x[1 : n + 1], np.exp(x[n + 1 :]))
-    return RefineResult(result, rms, iterations)
+    return RefineResult(result, rms, cost / len(q), iterations)
