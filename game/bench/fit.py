@@ -3,19 +3,30 @@
 For every N in 4, 8, 12, 16, 20 and every stroke of
 :func:`game.bench.stroke_corpus.corpus` (synthetic pointer strokes with
 loops, spirals, S-curves, hooks, near-straight lines, fast 15-30 point
-variants, and Hershey font glyphs), both methods fit the same points:
+variants, Hershey font glyphs), the methods fit the same points:
+
+- ours alone: :func:`~game.solver.fitting.fit.fit_arcs`, each N on its own
+  (what one preview costs);
+- ours in a series: :func:`~game.solver.fitting.fit.fit_series` over all five
+  N, each fit a start for its neighbours (what a game that keeps the
+  neighbouring N ready shows);
+- the paper's method (:func:`~game.bench.paper_fit.paper_fit`);
 
 - error: discrete Frechet distance (px) between the fitted curve sampled at
   300 points evenly in arclength and the stroke polyline resampled at 300
   points evenly in arclength;
+- worse than the paper: strokes where ours is worse than the paper's method
+  by more than ``NOISE`` px (goal 0 at every N);
+- rises with N: strokes where ours is worse than at the previous N of the
+  table by more than ``NOISE`` px (goal 0);
 - added loops: fits with more self-crossings than the stroke polyline;
 - time: median wall time of one whole fit from raw points (smoothing,
   segmentation, reconstruction and, for ours, refinement), the median over
-  strokes of per-stroke medians.
+  strokes of per-stroke medians, and processor time for ours.
 
-Then the speed goal: a 300-point stroke at N = 18, median of many fits, in
-wall time and in processor time (the machine is shared; the load average is
-printed with it).
+Then the speed goal at N = 18: the median processor time over the
+benchmark's strokes and over 150 to 300-point hand strokes (the load average
+is printed with it, the machine is shared).
 Prints Markdown tables on stdout, progress on stderr, and writes
 ``fit_error_time.png`` into ``--out``.
 """
@@ -33,11 +44,15 @@ from game.bench import report
 from game.bench.frechet import discrete_frechet
 from game.bench.paper_fit import paper_fit
 from game.bench.stroke_corpus import clean_shapes, corpus, pointer_samples
-from game.solver.fitting.fit import count_self_crossings, fit_arcs
+from game.solver.fitting.fit import count_self_crossings, fit_arcs, fit_series
 from game.solver.fitting.stroke import resample_polyline
 
 ARC_COUNTS = (4, 8, 12, 16, 20)
 SAMPLES = 300
+#: Differences in error below this (px) are noise, not a worse fit.
+NOISE = 0.5
+#: N of the speed goal, and its goal (ms, median processor time).
+SPEED_ARCS, SPEED_GOAL_MS = 18, 5.0
 
 
 def frechet_error(curve, points: np.ndarray) -> float:
@@ -68,13 +83,26 @@ def load_average() -> str:
         return "n/a"
 
 
-def speed_stroke(count: int = 300) -> np.ndarray:
-    """A 300-point pointer stroke (the loop shape), as the speed goal asks."""
-    clean = clean_shapes()["loop"]
+def speed_stroke(count: int = 300, shape: str = "loop", seed: int = 7) -> np.ndarray:
+    """A ``count``-point pointer stroke with 1 px jitter (the loop shape by default), as the speed goal asks."""
+    clean = clean_shapes()[shape]
     length = float(np.sum(np.hypot(*np.diff(clean, axis=0).T)))
-    rng = np.random.default_rng(7)
-    points = pointer_samples(clean, rng, mean_step=length / count, rest=0)
+    rng = np.random.default_rng(seed)
+    points = pointer_samples(clean, rng, mean_step=length / count, jitter=1.0, rest=0)
     return points[:count]
+
+
+def hand_strokes() -> list[np.ndarray]:
+    """150 to 300-point hand strokes of every synthetic shape, for the speed goal."""
+    return [speed_stroke(count, shape, seed) for seed, shape in enumerate(clean_shapes())
+            for count in (150, 300)]
+
+
+def _counts(errors: np.ndarray, paper: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Per N: strokes worse than the paper by more than NOISE, and strokes worse than at the previous N."""
+    worse = np.count_nonzero(errors > paper + NOISE, axis=0)
+    rises = np.concatenate(([0], np.count_nonzero(errors[:, 1:] > errors[:, :-1] + NOISE, axis=0)))
+    return worse, rises
 
 
 def main(argv: list[str]) -> int:
@@ -86,62 +114,79 @@ def main(argv: list[str]) -> int:
 
     strokes = corpus(args.seed)
     arc_counts = ARC_COUNTS
-    repeat, speed_repeat = 5, 200
+    repeat, speed_repeat = 5, 15
     if args.quick:
-        strokes, arc_counts, repeat, speed_repeat = strokes[::6], (4, 12), 1, 10
+        strokes, arc_counts, repeat, speed_repeat = strokes[::6], (4, 12), 1, 3
 
     stroke_loops = [count_self_crossings(resample_polyline(s.points, SAMPLES)) for s in strokes]
-    rows, summary = [], []
+    shape = (len(strokes), len(arc_counts))
+    alone, series, paper = np.empty(shape), np.empty(shape), np.empty(shape)
+    alone_loops, series_loops, paper_loops = np.zeros(shape, bool), np.zeros(shape, bool), np.zeros(shape, bool)
+    alone_t, alone_cpu, series_t, paper_t = (np.empty(shape) for _ in range(4))
     started = time.perf_counter()
-    for n in arc_counts:
-        ours_err, paper_err, ours_t, paper_t, ours_cpu_t = [], [], [], [], []
-        ours_loops = paper_loops = 0
-        for stroke, loops in zip(report.progress(strokes, f"N = {n}"), stroke_loops):
-            ours = fit_arcs(stroke.points, n)
-            paper = paper_fit(stroke.points, n)
-            ours_err.append(frechet_error(ours, stroke.points))
-            paper_err.append(frechet_error(paper, stroke.points))
-            ours_loops += count_self_crossings(ours.sample(SAMPLES)) > loops
-            paper_loops += count_self_crossings(paper.sample(SAMPLES)) > loops
-            ours_t.append(_time(lambda: fit_arcs(stroke.points, n), repeat))
-            ours_cpu_t.append(median_cpu_time(lambda: fit_arcs(stroke.points, n), repeat))
-            paper_t.append(_time(lambda: paper_fit(stroke.points, n), repeat))
-        mean_ours, mean_paper = float(np.mean(ours_err)), float(np.mean(paper_err))
-        summary.append((n, mean_ours, mean_paper, statistics.median(ours_t), statistics.median(paper_t)))
-        rows.append((n, mean_ours, mean_paper, f"{100.0 * (1.0 - mean_ours / mean_paper):.0f}%",
-                     float(np.max(ours_err)), float(np.max(paper_err)),
-                     1e3 * statistics.median(ours_t), 1e3 * statistics.median(ours_cpu_t),
-                     1e3 * statistics.median(paper_t),
-                     f"{ours_loops}/{len(strokes)}", f"{paper_loops}/{len(strokes)}"))
+    for i, (stroke, loops) in enumerate(zip(report.progress(strokes, "strokes"), stroke_loops, strict=True)):
+        points = stroke.points
+        fits = fit_series(points, arc_counts)
+        series_time = _time(lambda points=points: fit_series(points, arc_counts), repeat) / len(arc_counts)
+        for j, n in enumerate(arc_counts):
+            ours, theirs = fit_arcs(points, n), paper_fit(points, n)
+            alone[i, j], paper[i, j] = frechet_error(ours, points), frechet_error(theirs, points)
+            series[i, j] = frechet_error(fits[n].curve, points)
+            alone_loops[i, j] = count_self_crossings(ours.sample(SAMPLES)) > loops
+            series_loops[i, j] = count_self_crossings(fits[n].curve.sample(SAMPLES)) > loops
+            paper_loops[i, j] = count_self_crossings(theirs.sample(SAMPLES)) > loops
+            alone_t[i, j] = _time(lambda points=points, n=n: fit_arcs(points, n), repeat)
+            alone_cpu[i, j] = median_cpu_time(lambda points=points, n=n: fit_arcs(points, n), repeat)
+            paper_t[i, j] = _time(lambda points=points, n=n: paper_fit(points, n), repeat)
+            series_t[i, j] = series_time
 
+    alone_worse, alone_rises = _counts(alone, paper)
+    series_worse, series_rises = _counts(series, paper)
+    rows = []
+    for j, n in enumerate(arc_counts):
+        rows.append((n, float(alone[:, j].mean()), float(series[:, j].mean()), float(paper[:, j].mean()),
+                     f"{alone_worse[j]}/{series_worse[j]}", f"{alone_rises[j]}/{series_rises[j]}",
+                     float(series[:, j].max()), float(paper[:, j].max()),
+                     1e3 * float(np.median(alone_t[:, j])), 1e3 * float(np.median(alone_cpu[:, j])),
+                     1e3 * float(np.median(series_t[:, j])), 1e3 * float(np.median(paper_t[:, j])),
+                     f"{alone_loops[:, j].sum()}/{series_loops[:, j].sum()}/{paper_loops[:, j].sum()}"))
     print(f"Fit of {len(strokes)} strokes (seed {args.seed}); Frechet error in px, "
-          f"{SAMPLES} samples each side; time of one whole fit from raw points "
-          f"(wall, and processor time for ours; load average {load_average()}).\n")
+          f"{SAMPLES} samples each side; 'alone' fits each N on its own, 'series' fits all N "
+          f"together (fit_series); worse / rises: strokes more than {NOISE:g} px worse than the paper / "
+          f"than at the previous N (alone/series); time of one whole fit from raw points "
+          f"(wall, and processor time for ours alone; series: its time over N; load average {load_average()}).\n")
     report.print_table(
-        ("N", "ours mean px", "paper mean px", "ours below paper", "ours max px", "paper max px",
-         "ours median ms", "ours CPU ms", "paper median ms", "ours added loops", "paper added loops"),
+        ("N", "alone mean px", "series mean px", "paper mean px", "worse than paper", "rises with N",
+         "series max px", "paper max px", "alone median ms", "alone CPU ms", "series ms per N",
+         "paper median ms", "added loops alone/series/paper"),
         rows,
     )
 
-    points = speed_stroke()
-    for _ in report.progress([0], "speed goal"):
-        ours_ms = 1e3 * report.median_time(lambda: fit_arcs(points, 18), repeat=speed_repeat)
-        paper_ms = 1e3 * report.median_time(lambda: paper_fit(points, 18), repeat=speed_repeat)
-        ours_cpu = 1e3 * median_cpu_time(lambda: fit_arcs(points, 18), speed_repeat)
-        paper_cpu = 1e3 * median_cpu_time(lambda: paper_fit(points, 18), speed_repeat)
-    print(f"\nSpeed goal: {len(points)}-point stroke, N = 18, median of {speed_repeat} fits "
+    corpus_points = [s.points for s in strokes if len(s.points) >= 2 * SPEED_ARCS]
+    hand = hand_strokes()
+    speed_rows = []
+    for label, group in (("benchmark strokes", corpus_points), ("150-300 point hand strokes", hand)):
+        cpu, wall = [], []
+        for points in report.progress(group, f"speed, {label}"):
+            cpu.append(median_cpu_time(lambda points=points: fit_arcs(points, SPEED_ARCS), speed_repeat))
+            wall.append(_time(lambda points=points: fit_arcs(points, SPEED_ARCS), speed_repeat))
+        speed_rows.append((label, len(group), 1e3 * statistics.median(wall), 1e3 * statistics.median(cpu),
+                           1e3 * max(cpu), SPEED_GOAL_MS))
+    print(f"\nSpeed goal: N = {SPEED_ARCS}, median over strokes of the median of {speed_repeat} fits each "
           f"(load average {load_average()} on {os.cpu_count()} cores).\n")
     report.print_table(
-        ("method", "median wall ms", "median CPU ms", "goal ms"),
-        [("ours (refinement included)", ours_ms, ours_cpu, 8.0), ("paper (no refinement)", paper_ms, paper_cpu, "")],
+        ("strokes", "count", "median wall ms", "median CPU ms", "slowest stroke CPU ms", "goal ms"),
+        speed_rows,
     )
+    summary = [(n, float(series[:, j].mean()), float(paper[:, j].mean()), float(np.median(alone_t[:, j])),
+                float(np.median(paper_t[:, j]))) for j, n in enumerate(arc_counts)]
     print(f"\ntotal bench time {time.perf_counter() - started:.1f} s")
 
     plt = report.pyplot()
     if plt is not None:
         n_values = [row[0] for row in summary]
         figure, (left, right) = plt.subplots(1, 2, figsize=(10, 4))
-        left.semilogy(n_values, [row[1] for row in summary], "o-", label="ours (refined)")
+        left.semilogy(n_values, [row[1] for row in summary], "o-", label="ours (series)")
         left.semilogy(n_values, [row[2] for row in summary], "s--", label="paper (DP + Lemma 5.1)")
         left.set_xlabel("N arcs")
         left.set_ylabel("mean discrete Frechet error (px)")
@@ -149,7 +194,7 @@ def main(argv: list[str]) -> int:
         left.grid(True, which="both", alpha=0.3)
         right.plot(n_values, [1e3 * row[3] for row in summary], "o-", label="ours")
         right.plot(n_values, [1e3 * row[4] for row in summary], "s--", label="paper")
-        right.axhline(8.0, color="grey", lw=0.8, ls=":", label="goal 8 ms (300 points, N = 18)")
+        right.axhline(SPEED_GOAL_MS, color="grey", lw=0.8, ls=":", label=f"goal {SPEED_GOAL_MS:g} ms (N = 18)")
         right.set_xlabel("N arcs")
         right.set_ylabel("median time per fit (ms)")
         right.legend()

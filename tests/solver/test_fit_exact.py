@@ -147,13 +147,13 @@ def test_refinement_jacobian_matches_finite_differences(seed):
     element, u = shape.locate(sigma)
     point, tangent, _ = shape.at(element, u)
     r, rows = refine_module._residuals(shape, stroke, (sigma, element, u, point, tangent),
-                                       refine_module._samples(shape))
+                                       refine_module._samples(shape, stroke))
     jac = refine_module.jacobian(shape, z0, *rows)
     element, u, point, _, direction = rows
     fraction = u / shape.lengths[element]
     # the curve side's foot is the nearest stroke point, held fixed (the envelope theorem)
     weight = stroke.curve_weight
-    sample_foot = point[30:] - stroke.nearest(point[30:])
+    sample_foot = point[30:] - stroke.nearest(point[30:], refine_module._samples(shape, stroke)[2])
     foot = np.concatenate((stroke.q, sample_foot, [stroke.tip]))
     assert np.allclose(r[30:-2], weight * np.abs(point[30:] - sample_foot))
     numeric = np.empty_like(jac)

@@ -53,6 +53,8 @@ MIN_ARC_LENGTH = 2.0
 DP_SAMPLES = 120
 #: Targets along the stroke for the refinement.
 TARGETS = 160
+#: Every how many targets are used to rank the starting curves.
+RANKING_STRIDE = 4
 #: Most points of the polyline the curve's own points are measured against (the raw stroke, or it resampled).
 POLYLINE_POINTS = 320
 #: Samples of the fitted curve and of the stroke for counting self-crossings.
@@ -175,7 +177,8 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
     when a piece is badly matched by one arc, as happens at small N. Then the
     paper's reconstruction moved to the stroke's first point, so that the fit
     is never worse than the paper's by the objective, and the caller's curves
-    (fits at other N) brought to N arcs.
+    (fits at other N) brought to N arcs. Ranking uses every
+    ``RANKING_STRIDE``-th target only.
     """
     raw = prepared.raw
     s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
@@ -188,7 +191,8 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
         ArcCurve(raw[0], paper.theta0, paper.curvatures, paper.lengths),
         *(adapted(curve, n) for curve in extra),
     ]
-    ranked = sorted(((objective(curve, problem.targets, problem.polyline), k, curve) for k, curve in enumerate(curves)),
+    coarse = problem.targets[::RANKING_STRIDE]
+    ranked = sorted(((objective(curve, coarse, problem.polyline), k, curve) for k, curve in enumerate(curves)),
                     key=lambda item: item[:2])
     return gates, [(cost, curve) for cost, _, curve in ranked]
 

@@ -66,6 +66,8 @@ FOOT_STEPS = 1
 CURVE_SAMPLES = 48
 #: Weight of the curve-to-stroke side relative to the stroke-to-curve side, per unit length.
 CURVE_SIDE = 0.5
+#: Half-width of the stroke segments searched for a curve point's nearest: this fraction of them, at least ``WINDOW_MIN``.
+WINDOW_FRACTION, WINDOW_MIN = 0.125, 8
 
 
 @dataclass(frozen=True)
@@ -254,32 +256,53 @@ class _Stroke:
     def __init__(self, targets: np.ndarray, polyline: np.ndarray | None):
         self.q = targets[:, 0] + 1j * targets[:, 1]
         self.tip = self.q[-1]
-        line = self.q if polyline is None else polyline[:, 0] + 1j * polyline[:, 1]
-        self.start = line[:-1]
-        self.step = np.diff(line)
-        self.step_squared = np.maximum(np.abs(self.step) ** 2, 1e-300)
-        self.length = float(np.sum(np.abs(self.step)))
+        line = targets if polyline is None else polyline
+        self.ax, self.ay = line[:-1, 0], line[:-1, 1]
+        self.dx, self.dy = np.diff(line[:, 0]), np.diff(line[:, 1])
+        squared = self.dx**2 + self.dy**2
+        self.inverse = 1.0 / np.maximum(squared, 1e-300)
+        self.arclength = np.concatenate(([0.0], np.cumsum(np.sqrt(squared))))
+        self.length = float(self.arclength[-1])
         # per sample, so that a unit of curve weighs as much as a unit of stroke
         self.curve_weight = math.sqrt(CURVE_SIDE * len(self.q) / CURVE_SAMPLES)
 
-    def nearest(self, point: np.ndarray) -> np.ndarray:
-        """Offsets from each point to its nearest point on the polyline, complex (K,)."""
-        offset = point[:, None] - self.start[None, :]
-        along = np.clip((offset * np.conj(self.step)[None, :]).real / self.step_squared, 0.0, 1.0)
-        offset -= along * self.step[None, :]
-        best = np.argmin(offset.real**2 + offset.imag**2, axis=1)
-        return offset[np.arange(len(point)), best]
+    def windows(self, fraction: np.ndarray) -> np.ndarray:
+        """Segments searched for curve points at these fractions of the curve's length, int (K, W).
+
+        A curve that follows the stroke in drawing order is near the same
+        fraction of the stroke's length; a window of a quarter of the stroke
+        around it costs a quarter of the full search, and a curve point is
+        never matched to another branch of a loop far along the stroke.
+        """
+        segments = len(self.dx)
+        width = min(segments, 2 * max(WINDOW_MIN, int(WINDOW_FRACTION * segments)) + 1)
+        centre = np.searchsorted(self.arclength, fraction * self.length) - 1
+        first = np.clip(centre - width // 2, 0, segments - width)
+        return first[:, None] + np.arange(width)[None, :]
+
+    def nearest(self, point: np.ndarray, window: np.ndarray) -> np.ndarray:
+        """Offsets from each point to its nearest point on the polyline within its window, complex (K,)."""
+        dx, dy = self.dx[window], self.dy[window]
+        ox = point.real[:, None] - self.ax[window]
+        oy = point.imag[:, None] - self.ay[window]
+        along = np.clip((ox * dx + oy * dy) * self.inverse[window], 0.0, 1.0)
+        ox -= along * dx
+        oy -= along * dy
+        rows = np.arange(len(point))
+        best = np.argmin(ox * ox + oy * oy, axis=1)
+        return ox[rows, best] + 1j * oy[rows, best]
 
 
-def _samples(shape: _Shape) -> tuple[np.ndarray, np.ndarray]:
-    """Curve points for the curve-to-stroke side: element and fraction of it, evenly in arclength.
+def _samples(shape: _Shape, stroke: _Stroke):
+    """Curve points for the curve-to-stroke side: element, fraction of it and search window.
 
-    They stay at their fraction of their element while the refinement runs, so
-    that the side's Jacobian is the one :func:`jacobian` gives for fixed ``u / l_e``.
+    Evenly in arclength. They stay at their fraction of their element while
+    the refinement runs, so that the side's Jacobian is the one
+    :func:`jacobian` gives for fixed ``u / l_e``.
     """
-    sigma = (np.arange(CURVE_SAMPLES) + 0.5) * (shape.total / CURVE_SAMPLES)
-    element, u = shape.locate(sigma)
-    return element, u / shape.lengths[element]
+    fraction = (np.arange(CURVE_SAMPLES) + 0.5) / CURVE_SAMPLES
+    element, u = shape.locate(fraction * shape.total)
+    return element, u / shape.lengths[element], stroke.windows(fraction)
 
 
 def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
@@ -306,10 +329,10 @@ def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
         direction[at_end] = np.where(size > 0.0, offset[at_end] / np.where(size > 0.0, size, 1.0),
                                      direction[at_end])
     distance = (offset * np.conj(direction)).real
-    sample_element, fraction = samples
+    sample_element, fraction, window = samples
     sample_u = fraction * shape.lengths[sample_element]
     sample_point, sample_tangent, _ = shape.at(sample_element, sample_u)
-    gap = stroke.nearest(sample_point)
+    gap = stroke.nearest(sample_point, window)
     size = np.abs(gap)
     sample_direction = stroke.curve_weight * np.where(size > 0.0, gap / np.where(size > 0.0, size, 1.0),
                                                       1j * sample_tangent)
@@ -386,7 +409,7 @@ def objective(curve: ArcCurve, targets: np.ndarray, polyline: np.ndarray | None 
     shape = _Shape(z0, x, curve.n_arcs)
     foot = _project(shape, stroke.q, np.linspace(0.0, shape.total, len(stroke.q)), FOOT_STEPS + 2)
     with np.errstate(over="ignore", invalid="ignore"):
-        r, _ = _residuals(shape, stroke, foot, _samples(shape))
+        r, _ = _residuals(shape, stroke, foot, _samples(shape, stroke))
     return float(r @ r) / len(stroke.q)
 
 
@@ -432,7 +455,7 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
     log_min = math.log(min_length) if min_length > 0.0 else -np.inf
     x = _feasible(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n, log_min)
     shape = _Shape(z0, x, n)
-    samples = _samples(shape)
+    samples = _samples(shape, stroke)
     foot = _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS + 2)
     r, feet = _residuals(shape, stroke, foot, samples)
     cost = float(r @ r)
