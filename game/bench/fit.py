@@ -114,7 +114,7 @@ def main(argv: list[str]) -> int:
 
     strokes = corpus(args.seed)
     arc_counts = ARC_COUNTS
-    repeat, speed_repeat = 5, 15
+    repeat, speed_repeat = 3, 15
     if args.quick:
         strokes, arc_counts, repeat, speed_repeat = strokes[::6], (4, 12), 1, 3
 

@@ -48,6 +48,34 @@ HERSHEY_SIMPLEX = {
           (20, 19), (18, 20), (15, 21), (12, 21), (9, 20), (7, 19), (5, 17), (4, 15), (3, 12), (3, 9),
           (4, 6), (5, 4), (7, 2), (9, 1), (12, 0), (15, 0), (18, 1), (20, 2), (21, 3)],
 }
+#: More Hershey Simplex glyphs, never used while tuning the fit (held out): single strokes, or the
+#: named stroke of a glyph of several. Read from the Simplex table as distributed by James Hurt,
+#: in a public repository's copy (a Rust source listing all 95 glyphs), y up.
+HERSHEY_HELD_OUT = {
+    "0": [(9, 21), (6, 20), (4, 17), (3, 12), (3, 9), (4, 4), (6, 1), (9, 0), (11, 0), (14, 1), (16, 4),
+          (17, 9), (17, 12), (16, 17), (14, 20), (11, 21), (9, 21)],
+    "3": [(5, 21), (16, 21), (10, 13), (13, 13), (15, 12), (16, 11), (17, 8), (17, 6), (16, 3), (14, 1),
+          (11, 0), (8, 0), (5, 1), (4, 2), (3, 4)],
+    "5": [(15, 21), (5, 21), (4, 12), (5, 13), (8, 14), (11, 14), (14, 13), (16, 11), (17, 8), (17, 6),
+          (16, 3), (14, 1), (11, 0), (8, 0), (5, 1), (4, 2), (3, 4)],
+    "O": [(9, 21), (7, 20), (5, 18), (4, 16), (3, 13), (3, 8), (4, 5), (5, 3), (7, 1), (9, 0), (13, 0),
+          (15, 1), (17, 3), (18, 5), (19, 8), (19, 13), (18, 16), (17, 18), (15, 20), (13, 21), (9, 21)],
+    "U": [(4, 21), (4, 6), (5, 3), (7, 1), (10, 0), (12, 0), (15, 1), (17, 3), (18, 6), (18, 21)],
+    "G_bowl": [(18, 16), (17, 18), (15, 20), (13, 21), (9, 21), (7, 20), (5, 18), (4, 16), (3, 13), (3, 8),
+               (4, 5), (5, 3), (7, 1), (9, 0), (13, 0), (15, 1), (17, 3), (18, 5), (18, 8)],
+    "c_lower": [(15, 11), (13, 13), (11, 14), (8, 14), (6, 13), (4, 11), (3, 8), (3, 6), (4, 3), (6, 1),
+                (8, 0), (11, 0), (13, 1), (15, 3)],
+    "o_lower": [(8, 14), (6, 13), (4, 11), (3, 8), (3, 6), (4, 3), (6, 1), (8, 0), (11, 0), (13, 1), (15, 3),
+                (16, 6), (16, 8), (15, 11), (13, 13), (11, 14), (8, 14)],
+    "ampersand": [(23, 12), (23, 13), (22, 14), (21, 14), (20, 13), (19, 11), (17, 6), (15, 3), (13, 1),
+                  (11, 0), (7, 0), (5, 1), (4, 2), (3, 4), (3, 6), (4, 8), (5, 9), (12, 13), (13, 14),
+                  (14, 16), (14, 18), (13, 20), (11, 21), (9, 20), (8, 18), (8, 16), (9, 13), (11, 10),
+                  (16, 3), (18, 1), (20, 0), (22, 0), (23, 1), (23, 2)],
+    "paren": [(11, 25), (9, 23), (7, 20), (5, 16), (4, 11), (4, 7), (5, 2), (7, -2), (9, -5), (11, -7)],
+    "tilde": [(3, 6), (3, 8), (4, 11), (6, 12), (8, 12), (10, 11), (14, 8), (16, 7), (18, 7), (20, 8),
+              (21, 10)],
+    "j_tail": [(6, 14), (6, -3), (5, -6), (3, -7), (1, -7)],
+}
 HERSHEY_SCALE = 12.0
 HERSHEY_SOURCE = (
     "Hershey Simplex font (A. V. Hershey, U.S. National Bureau of Standards, 1967), "
@@ -149,20 +177,35 @@ def clean_shapes() -> dict[str, np.ndarray]:
     return shapes
 
 
-def hershey_strokes() -> list[CorpusStroke]:
-    """The Hershey glyphs as strokes: their own vertices, scaled to px and rounded."""
+def extra_shapes() -> dict[str, np.ndarray]:
+    """More shapes, added after the fit was tuned: a ruler line, a slight bow, a curl and a figure eight (px)."""
+    t = np.linspace(0.0, 1.0, 4001)
+    shapes = {}
+    shapes["ruler_line"] = _dense(120 + 430 * t, 380 - 160 * t)
+    shapes["slight_bow"] = _dense(100 + 500 * t, 250 + 9 * np.sin(np.pi * t))
+    # one turn of a 28 px circle on a straight line, eased in and out: a loop, continuous at both ends
+    ramp = np.clip((t - 0.4) / 0.2, 0.0, 1.0)
+    phi = 2.0 * np.pi * ramp * ramp * (3.0 - 2.0 * ramp)
+    shapes["curl"] = _dense(100 + 420 * t - 28 * np.sin(phi), 300 + 28 * (1 - np.cos(phi)))
+    theta = t * 2.0 * np.pi
+    shapes["figure_eight"] = _dense(350 + 150 * np.sin(theta), 300 + 90 * np.sin(2.0 * theta))
+    return shapes
+
+
+def hershey_strokes(glyphs: dict | None = None) -> list[CorpusStroke]:
+    """Hershey glyphs (default: the tuning set) as strokes: their own vertices, scaled to px and rounded."""
     strokes = []
-    for glyph, vertices in HERSHEY_SIMPLEX.items():
+    for glyph, vertices in (HERSHEY_SIMPLEX if glyphs is None else glyphs).items():
         points = np.round(np.asarray(vertices, dtype=float) * HERSHEY_SCALE + 50.0)
         strokes.append(CorpusStroke(f"hershey_{glyph}", points, points.copy(), HERSHEY_SOURCE))
     return strokes
 
 
-def synthetic_strokes(seed: int = 0, *, jitter: float = 0.0) -> list[CorpusStroke]:
-    """Every synthetic shape as a slow stroke (2 to 6 px apart) and a fast one (15 to 30 points)."""
+def synthetic_strokes(seed: int = 0, *, jitter: float = 0.0, shapes: dict | None = None) -> list[CorpusStroke]:
+    """Every synthetic shape (default :func:`clean_shapes`) as a slow stroke (2 to 6 px apart) and a fast one (15 to 30 points)."""
     rng = np.random.default_rng(seed)
     strokes = []
-    for name, clean in clean_shapes().items():
+    for name, clean in (clean_shapes() if shapes is None else shapes).items():
         length = _arclength(clean)[-1]
         slow = pointer_samples(clean, rng, mean_step=rng.uniform(2.0, 6.0), jitter=jitter)
         fast = pointer_samples(clean, rng, mean_step=length / rng.integers(15, 31), jitter=jitter, rest=1)
@@ -173,5 +216,7 @@ def synthetic_strokes(seed: int = 0, *, jitter: float = 0.0) -> list[CorpusStrok
 
 
 def corpus(seed: int = 0) -> list[CorpusStroke]:
-    """The benchmark's stroke set: all synthetic strokes and the Hershey glyphs."""
-    return synthetic_strokes(seed) + hershey_strokes()
+    """The benchmark's stroke set: the synthetic strokes and the Hershey glyphs the fit was tuned on,
+    then the held-out ones: more shapes (1 px jitter), fast ones among them, and more glyphs."""
+    held_out = synthetic_strokes(seed + 1, jitter=1.0, shapes=extra_shapes())
+    return synthetic_strokes(seed) + hershey_strokes() + held_out + hershey_strokes(HERSHEY_HELD_OUT)

@@ -1,5 +1,6 @@
 """Fits passed between N: split and merge of arcs, the series' monotone objective, exact recovery."""
 
+import itertools
 import math
 
 import numpy as np
@@ -60,7 +61,7 @@ def test_the_series_objective_never_rises_with_n(index):
     costs = [fits[n].cost for n in sorted(fits) if not fits[n].added_loop]
     # each N is refined from the one below with its longest arc split: the same curve, so no
     # rise beyond the difference of fresh and slid foot points
-    assert all(b <= a * (1 + 1e-3) + 1e-9 for a, b in zip(costs, costs[1:], strict=False))
+    assert all(b <= a * (1 + 1e-3) + 1e-9 for a, b in itertools.pairwise(costs))
 
 
 def _random_exact_curve(seed):

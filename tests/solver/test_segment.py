@@ -70,3 +70,35 @@ def test_too_many_pieces_is_an_input_error():
     s = np.linspace(0.0, 10.0, 5)
     with pytest.raises(SolverInputError):
         segment(paper_costs(np.zeros(5), s), 5)
+
+
+def _ramped_profile(values, counts, width):
+    """A piecewise constant curvature blurred by a Gaussian of ``width`` samples, as the smoother does."""
+    c = np.repeat(values, counts).astype(float)
+    kernel = np.exp(-0.5 * (np.arange(-4 * width, 4 * width + 1) / width) ** 2)
+    padded = np.concatenate((np.full(4 * width, c[0]), c, np.full(4 * width, c[-1])))
+    return np.convolve(padded, kernel / kernel.sum(), mode="valid")
+
+
+def test_the_misfit_without_the_ramps_finds_a_small_jump_beside_a_large_one():
+    # an inflection (-0.0184 to 0.0134) and two small jumps (0.0026 and 0.0021), as in issue 18
+    counts = [20, 32, 30, 38]
+    c = _ramped_profile([-0.0184, 0.0134, 0.0108, 0.0129], counts, 2)
+    s = np.linspace(0.0, 480.0, len(c))
+    true = np.cumsum([0, *counts])
+    true[-1] -= 1
+    gates = segment(ours_costs(c, s, 4, margin=3), 4)
+    assert np.abs(gates - true).max() <= 2
+
+
+@given(st.integers(0, 10_000), st.integers(0, 4))
+@settings(max_examples=30, deadline=None)
+def test_a_margin_only_removes_misfit_from_the_ends(seed, margin):
+    rng = np.random.default_rng(seed)
+    c = rng.normal(size=40)
+    s = np.linspace(0.0, 100.0, 40)
+    pieces = np.triu(np.ones((40, 40), dtype=bool), k=1)  # k < i: the entries segment() reads
+    plain, trimmed = ours_costs(c, s, 3)[pieces], ours_costs(c, s, 3, margin=margin)[pieces]
+    # a sub-interval's least-squares misfit to its own mean is never larger
+    assert np.all(trimmed <= plain + 1e-12)
+    assert np.allclose(trimmed, plain) == (margin == 0)

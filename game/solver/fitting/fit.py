@@ -55,6 +55,8 @@ DP_SAMPLES = 120
 TARGETS = 160
 #: Every how many targets are used to rank the starting curves.
 RANKING_STRIDE = 4
+#: Best-ranked starts screened by a few coarse refinement steps, and those steps.
+SCREENED, SCREENING_STEPS = 2, 2
 #: Most points of the polyline the curve's own points are measured against (the raw stroke, or it resampled).
 POLYLINE_POINTS = 320
 #: Samples of the fitted curve and of the stroke for counting self-crossings.
@@ -174,7 +176,11 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
     curves each: the floating-tangents reconstruction (gates matched in the
     least-squares sense) and the one keeping the stroke's own piece lengths and
     turnings (``kappa_k = Delta_k / l_k``), which never distorts the lengths
-    when a piece is badly matched by one arc, as happens at small N. Then the
+    when a piece is badly matched by one arc, as happens at small N. Then
+    floating tangents on the gates of a segmentation that leaves the
+    smoother's ramps at the pieces' ends out of their misfit (a bandwidth on
+    either side; see :func:`~game.solver.fitting.segment.ours_costs`), which
+    finds small curvature jumps beside large ones. Then the
     paper's reconstruction moved to the stroke's first point, so that the fit
     is never worse than the paper's by the objective, and the caller's curves
     (fits at other N) brought to N arcs. Ranking uses every
@@ -183,11 +189,15 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
     raw = prepared.raw
     s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
     gates = segment(ours_costs(curvatures, s, n), n)
+    ramp = max(1, int(round(prepared.bandwidth / (s[1] - s[0]))))
+    ramp_gates = segment(ours_costs(curvatures, s, n, margin=ramp), n)
     even = np.round(np.linspace(0, len(s) - 1, n + 1)).astype(np.intp)
     paper = paper_reconstruction(prepared, n, len(s))
     curves = [
         *_starts(raw[0], s, smooth, angles, gates, problem.min_length),
         *_starts(raw[0], s, smooth, angles, even, problem.min_length),
+        floating_tangents(raw[0], smooth[ramp_gates], angles[ramp_gates], s[ramp_gates],
+                          min_length=problem.min_length),
         ArcCurve(raw[0], paper.theta0, paper.curvatures, paper.lengths),
         *(adapted(curve, n) for curve in extra),
     ]
@@ -231,7 +241,7 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitRe
         cost, first = ranked[0]
         return FitResult(first, first, gates, math.nan, cost, problem.adds_loop(first), 0)
     best = None
-    for _, start in ranked:
+    for start in problem.screened([curve for _, curve in ranked[:SCREENED]]) + [c for _, c in ranked[SCREENED:]]:
         fit = problem.refined(start, gates)
         if best is None or fit.better_than(best):
             best = fit
@@ -253,6 +263,19 @@ class _Problem:
 
     def adds_loop(self, curve: ArcCurve) -> bool:
         return count_self_crossings(curve.sample(LOOP_SAMPLES)) > self.stroke_loops
+
+    def screened(self, starts: list[ArcCurve]) -> list[ArcCurve]:
+        """``starts`` after a few refinement steps on every ``RANKING_STRIDE``-th target, best first.
+
+        The best start is not always the one that refines best (a gate on the
+        wrong side of a small curvature jump is a local minimum); a few cheap
+        steps tell them apart.
+        """
+        coarse = self.targets[::RANKING_STRIDE]
+        results = [refine(start, coarse, polyline=self.polyline, min_length=self.min_length,
+                          max_iter=SCREENING_STEPS) for start in starts]
+        order = sorted(range(len(starts)), key=lambda k: (results[k].cost, k))
+        return [results[k].curve for k in order]
 
     def refined(self, start: ArcCurve, gates: np.ndarray) -> FitResult:
         result = refine(start, self.targets, polyline=self.polyline, min_length=self.min_length)

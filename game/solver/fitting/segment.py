@@ -60,11 +60,15 @@ def paper_costs(curvatures: np.ndarray, arclengths: np.ndarray) -> np.ndarray:
 
 
 def ours_costs(curvatures: np.ndarray, arclengths: np.ndarray, n_pieces: int,
-               penalty: float = SHORT_PIECE_PENALTY) -> np.ndarray:
+               penalty: float = SHORT_PIECE_PENALTY, margin: int = 0) -> np.ndarray:
     """Arclength-weighted misfit plus a scaled short-piece penalty, shape (m, m).
 
-    The misfit is ``int (c L - mean)^2 ds / L`` over the piece (dimensionless);
-    the penalty is ``penalty * V * exp(-l N / L)`` with ``V`` the misfit of the
+    The misfit is ``int (c L - mean)^2 ds / L`` over the piece (dimensionless),
+    leaving out ``margin`` samples at either end if asked: the smoother turns a
+    jump of the curvature into a ramp about a bandwidth wide, and a piece that
+    has to fit the ramp of a large jump may rather spend a gate on the ramp
+    (two gates around an inflection) than on a small jump elsewhere. The
+    penalty is ``penalty * V * exp(-l N / L)`` with ``V`` the misfit of the
     whole curve as a single piece, so the balance does not change with the
     stroke's size, its sampling or N.
     """
@@ -73,8 +77,15 @@ def ours_costs(curvatures: np.ndarray, arclengths: np.ndarray, n_pieces: int,
     misfit, _ = _misfits(np.asarray(curvatures, dtype=float) * length)
     misfit *= ds / length
     scale = max(float(misfit[0, -1]), 1e-12)
-    # evenly spaced samples: the penalty depends on |i - k| only, a Toeplitz view of one row
     m = len(arclengths)
+    margin = min(int(margin), (m - 1) // 4)
+    if margin > 0:
+        # the misfit of k..i becomes that of k+margin..i-margin (nothing for pieces shorter than that)
+        inner = np.zeros_like(misfit)
+        inner[: m - margin, margin:] = misfit[margin:, : m - margin]
+        inner[_lags(m) < 2 * margin] = 0.0
+        misfit = inner
+    # evenly spaced samples: the penalty depends on |i - k| only, a Toeplitz view of one row
     shape = penalty * scale * np.exp(-np.abs(np.arange(-(m - 1), m)) * ds * n_pieces / length)
     return misfit + np.lib.stride_tricks.sliding_window_view(shape, m)[::-1]
 
