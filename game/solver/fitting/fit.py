@@ -189,7 +189,7 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
     raw = prepared.raw
     s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
     gates = segment(ours_costs(curvatures, s, n), n)
-    ramp = max(1, int(round(prepared.bandwidth / (s[1] - s[0]))))
+    ramp = max(1, round(prepared.bandwidth / (s[1] - s[0])))
     ramp_gates = segment(ours_costs(curvatures, s, n, margin=ramp), n)
     even = np.round(np.linspace(0, len(s) - 1, n + 1)).astype(np.intp)
     paper = paper_reconstruction(prepared, n, len(s))
