@@ -44,7 +44,7 @@ from game.bench import report
 from game.bench.frechet import discrete_frechet
 from game.bench.paper_fit import paper_fit
 from game.bench.stroke_corpus import clean_shapes, corpus, pointer_samples
-from game.solver.fitting.fit import count_self_crossings, fit_arcs, fit_series
+from game.solver.fitting.fit import count_self_crossings, fit_arcs, fit_series, max_arcs
 from game.solver.fitting.stroke import resample_polyline
 
 ARC_COUNTS = (4, 8, 12, 16, 20)
@@ -162,7 +162,7 @@ def main(argv: list[str]) -> int:
         rows,
     )
 
-    corpus_points = [s.points for s in strokes if len(s.points) >= 2 * SPEED_ARCS]
+    corpus_points = [s.points for s in strokes if max_arcs(s.points) >= SPEED_ARCS]
     hand = hand_strokes()
     speed_rows = []
     for label, group in (("benchmark strokes", corpus_points), ("150-300 point hand strokes", hand)):

@@ -55,8 +55,6 @@ DP_SAMPLES = 120
 TARGETS = 160
 #: Every how many targets are used to rank the starting curves.
 RANKING_STRIDE = 4
-#: Best-ranked starts screened by a few coarse refinement steps, and those steps.
-SCREENED, SCREENING_STEPS = 2, 2
 #: Most points of the polyline the curve's own points are measured against (the raw stroke, or it resampled).
 POLYLINE_POINTS = 320
 #: Samples of the fitted curve and of the stroke for counting self-crossings.
@@ -241,7 +239,7 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitRe
         cost, first = ranked[0]
         return FitResult(first, first, gates, math.nan, cost, problem.adds_loop(first), 0)
     best = None
-    for start in problem.screened([curve for _, curve in ranked[:SCREENED]]) + [c for _, c in ranked[SCREENED:]]:
+    for _, start in ranked:
         fit = problem.refined(start, gates)
         if best is None or fit.better_than(best):
             best = fit
@@ -263,19 +261,6 @@ class _Problem:
 
     def adds_loop(self, curve: ArcCurve) -> bool:
         return count_self_crossings(curve.sample(LOOP_SAMPLES)) > self.stroke_loops
-
-    def screened(self, starts: list[ArcCurve]) -> list[ArcCurve]:
-        """``starts`` after a few refinement steps on every ``RANKING_STRIDE``-th target, best first.
-
-        The best start is not always the one that refines best (a gate on the
-        wrong side of a small curvature jump is a local minimum); a few cheap
-        steps tell them apart.
-        """
-        coarse = self.targets[::RANKING_STRIDE]
-        results = [refine(start, coarse, polyline=self.polyline, min_length=self.min_length,
-                          max_iter=SCREENING_STEPS) for start in starts]
-        order = sorted(range(len(starts)), key=lambda k: (results[k].cost, k))
-        return [results[k].curve for k in order]
 
     def refined(self, start: ArcCurve, gates: np.ndarray) -> FitResult:
         result = refine(start, self.targets, polyline=self.polyline, min_length=self.min_length)

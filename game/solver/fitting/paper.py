@@ -29,6 +29,8 @@ worse than the paper's answer by that objective.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..curve import ArcCurve
@@ -74,17 +76,19 @@ def arcs_through(new_gates: np.ndarray, gate_angles: np.ndarray, total_length: f
     """
     chord = np.diff(new_gates)
     size = np.abs(chord)
+    direction = np.angle(chord)
     degenerate = size <= DEGENERATE_LENGTH * total_length
-    # the tangent at each gate is the previous one turned by twice the tangent-chord angle:
-    # a running sum, but the wrap of each angle depends on the tangent before it
     curvatures, lengths = np.zeros(len(chord)), np.full(len(chord), DEGENERATE_LENGTH * total_length)
+    # the tangent at each gate is the previous one turned by twice the tangent-chord angle: a
+    # running sum, but the wrap of each angle depends on the tangent before it (a loop on floats)
     angle = float(gate_angles[0])
-    for k in np.flatnonzero(~degenerate):
-        beta = (np.angle(chord[k]) - angle + np.pi) % (2.0 * np.pi) - np.pi
+    for k in np.flatnonzero(~degenerate).tolist():
+        beta = (float(direction[k]) - angle + math.pi) % (2.0 * math.pi) - math.pi
         # an exactly backward chord would be a full circle of infinite radius
-        beta = float(np.clip(beta, -np.pi + 1e-9, np.pi - 1e-9))
-        lengths[k] = size[k] if beta == 0.0 else size[k] * beta / np.sin(beta)
-        curvatures[k] = 2.0 * beta / lengths[k]
+        beta = min(max(beta, -math.pi + 1e-9), math.pi - 1e-9)
+        length = float(size[k]) if beta == 0.0 else float(size[k]) * beta / math.sin(beta)
+        lengths[k] = length
+        curvatures[k] = 2.0 * beta / length
         angle += 2.0 * beta
     origin = np.array([new_gates[0].real, new_gates[0].imag])
     return ArcCurve(origin, float(gate_angles[0]), curvatures, lengths)

@@ -55,8 +55,10 @@ def paper_costs(curvatures: np.ndarray, arclengths: np.ndarray) -> np.ndarray:
     """The paper's piece cost ``E_fit(k, i) + exp(-l_ki / L)``, shape (m, m), row k, column i."""
     length = float(arclengths[-1])
     misfit, _ = _misfits(np.asarray(curvatures, dtype=float) * length)
-    piece = arclengths[None, :] - arclengths[:, None]
-    return misfit + np.exp(-piece / length)
+    # evenly spaced samples: exp(-l / L) depends on i - k only, a Toeplitz view of one row
+    m = len(arclengths)
+    lag = np.arange(-(m - 1), m) * (length / (m - 1))
+    return misfit + np.lib.stride_tricks.sliding_window_view(np.exp(-lag / length), m)[::-1]
 
 
 def ours_costs(curvatures: np.ndarray, arclengths: np.ndarray, n_pieces: int,
