@@ -1,4 +1,4 @@
-"""The paper's fitting method exactly as published: the baseline to beat.
+"""The paper's reconstruction (section 5): a start the fit always tries, and the benchmark's baseline.
 
 Section 5 of "Stable Inverse Dynamic Curves" (Derouet-Jourdan, Bertails-Descoubes,
 Thollot, ACM TOG 2010):
@@ -6,7 +6,7 @@ Thollot, ACM TOG 2010):
 1. segmentation by the dynamic program ``M(i, m) = min_k M(k, m-1) + E_fit(k, i)``
    with ``E_fit`` the least-squares misfit of a constant to the sample
    curvatures and the short-piece term ``exp(-l / L)``
-   (:func:`~game.solver.segment.paper_costs`);
+   (:func:`~game.solver.fitting.segment.paper_costs`);
 2. floating tangents by Lemma 5.1: ``p'_{k+1} = p'_k + alpha_k d_k`` with
    ``d_k = rot90(t_{k+1}) - rot90(t_k)``, and ``(p'_0, alpha)`` minimizing
    ``sum_i |p'_i - p_i|^2`` over all N+1 gates, unconstrained (eq. 4);
@@ -21,15 +21,21 @@ dimensionless by the total length (see :func:`paper_costs`), ``alpha`` is the
 minimum-norm solution when a ``d_k`` vanishes (a straight piece, where the
 paper's system is singular), and an arc with a zero chord gets a length of
 ``1e-9 L`` so that it is still a valid curve. Its start floats (``p'_0``).
+
+The fit refines this curve, moved to the stroke's first point, as one of its
+starts: a refinement only lowers the fit's objective, so the fit is never
+worse than the paper's answer by that objective.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from .curve import ArcCurve
-from .fit import DP_SAMPLES, as_prepared, check_arcs
+from ..curve import ArcCurve
 from .segment import paper_costs, segment
+from .stroke import PreparedStroke
 
 #: Length given to an arc whose chord vanished (fraction of L).
 DEGENERATE_LENGTH = 1e-9
@@ -69,42 +75,40 @@ def arcs_through(new_gates: np.ndarray, gate_angles: np.ndarray, total_length: f
     to (-pi, pi]: a backward chord gives a turning near +-2 pi, a loop.
     """
     chord = np.diff(new_gates)
-    start_angle = gate_angles[0]
-    curvatures, lengths = [], []
-    angle = start_angle
-    for c in chord:
-        size = abs(c)
-        if size <= DEGENERATE_LENGTH * total_length:
-            curvatures.append(0.0)
-            lengths.append(DEGENERATE_LENGTH * total_length)
-            continue
-        beta = (np.angle(c) - angle + np.pi) % (2.0 * np.pi) - np.pi
+    size = np.abs(chord)
+    direction = np.angle(chord)
+    degenerate = size <= DEGENERATE_LENGTH * total_length
+    curvatures, lengths = np.zeros(len(chord)), np.full(len(chord), DEGENERATE_LENGTH * total_length)
+    # the tangent at each gate is the previous one turned by twice the tangent-chord angle: a
+    # running sum, but the wrap of each angle depends on the tangent before it (a loop on floats)
+    angle = float(gate_angles[0])
+    for k in np.flatnonzero(~degenerate).tolist():
+        beta = (float(direction[k]) - angle + math.pi) % (2.0 * math.pi) - math.pi
         # an exactly backward chord would be a full circle of infinite radius
-        beta = float(np.clip(beta, -np.pi + 1e-9, np.pi - 1e-9))
-        length = size if beta == 0.0 else size * beta / np.sin(beta)
-        turning = 2.0 * beta
-        curvatures.append(turning / length)
-        lengths.append(length)
-        angle += turning
+        beta = min(max(beta, -math.pi + 1e-9), math.pi - 1e-9)
+        length = float(size[k]) if beta == 0.0 else float(size[k]) * beta / math.sin(beta)
+        lengths[k] = length
+        curvatures[k] = 2.0 * beta / length
+        angle += 2.0 * beta
     origin = np.array([new_gates[0].real, new_gates[0].imag])
-    return ArcCurve(origin, float(start_angle), curvatures, lengths)
+    return ArcCurve(origin, float(gate_angles[0]), curvatures, lengths)
 
 
-def paper_fit(points, n_arcs: int) -> ArcCurve:
+def paper_reconstruction(prepared: PreparedStroke, n_arcs: int, samples: int) -> ArcCurve:
     """The paper's DP segmentation plus Lemma 5.1 floating tangents, without refinement.
 
     Parameters
     ----------
-    points : array-like, shape (n, 2), or PreparedStroke
-    n_arcs : int, ``1 <= N <= fit.max_arcs(points)``
+    prepared : PreparedStroke
+    n_arcs : int, already checked against the stroke's capacity
+    samples : int
+        Samples of the curvature profile for the dynamic program (at least ``3 N + 1``).
 
     Returns
     -------
     ArcCurve of N arcs; its origin is the floating ``p'_0``, not the stroke's start.
     """
-    prepared = as_prepared(points)
-    n = check_arcs(n_arcs, prepared)
-    s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
-    gates = segment(paper_costs(curvatures, s), n)
+    s, smooth, angles, curvatures = prepared.resampled(samples)
+    gates = segment(paper_costs(curvatures, s), n_arcs)
     _, new_gates = lemma_tangents(smooth[gates], angles[gates])
     return arcs_through(new_gates, angles[gates], prepared.length)
