@@ -15,8 +15,7 @@ Tables:
   time of a step over the run (CPU, not wall: the machine is shared);
 - cost per rope-step: wall and CPU time (CPU time is blind to other
   processes sharing the cores) of one step of the stable integrator at
-  1/60 s for N = 10, 30, 50 alone (N = 10 is assembled from Gauss nodes,
-  :mod:`game.solver.node_assembly`; N = 30 and 50 from the closed forms), 200 ropes of N = 10 batched
+  1/60 s for N = 10, 30, 50 alone (closed forms), 200 ropes of N = 10 batched
   (one :func:`game.solver.engine.step`, all awake; then all asleep), the
   implicit midpoint for N = 10, and a pymunk chain of 30 bodies with pivot
   joints and damped rotary springs stepped at the same 1/60 s; the ratio

@@ -31,7 +31,7 @@ from functools import cached_property
 import numpy as np
 
 from . import small_linalg
-from .geometry import Geometry, complex_rows, geometry
+from .geometry import Geometry, geometry
 from .rod import load_hessian
 from .rope_model import Clamp, ClampPath, ModelConstants, RopeModel, RopeState, clamp_at
 
@@ -74,9 +74,8 @@ def _as_complex(pairs: np.ndarray) -> np.ndarray:
 class Assembly:
     """Everything one step needs at one configuration of B ropes.
 
-    Built by :func:`assemble` from the closed forms, or for a lone rope from
-    Gauss nodes (:mod:`game.solver.node_assembly`); both give the same
-    values to round-off.
+    Built by :func:`assemble` from the closed forms, for every rope the
+    engine steps (loops, moving clamps, drag, any N, batches).
 
     Attributes
     ----------
@@ -94,8 +93,7 @@ class Assembly:
     mass : (B, N, N) M, symmetric positive definite, read-only
     rates : (B, N) q' of the state
     clamp_spin : (B,) theta0' of the clamp
-    tip_jacobian_complex : (B, N) complex ``J(L)``, or None to read it from the geometry
-    known_geometry : Geometry of the shape, or None to look it up (:func:`~game.solver.geometry.geometry`) when asked
+    geometry : Geometry of the shape (chain, mass matrix, per-element integrals)
     """
 
     model: RopeModel
@@ -108,15 +106,7 @@ class Assembly:
     mass: np.ndarray
     rates: np.ndarray
     clamp_spin: np.ndarray
-    tip_jacobian_complex: np.ndarray | None = None
-    known_geometry: Geometry | None = None
-
-    @property
-    def geometry(self) -> Geometry:
-        """The :class:`~game.solver.geometry.Geometry` of the shape (chain, mass matrix, per-element integrals)."""
-        if self.known_geometry is not None:
-            return self.known_geometry
-        return geometry(self.model, self.curvatures, self.angle)
+    geometry: Geometry
 
     @cached_property
     def swept_sums(self) -> tuple[np.ndarray, np.ndarray]:
@@ -127,12 +117,10 @@ class Assembly:
         _, sigma_e, rho_x_sigma_e = _swept_field(self.geometry, self.model.constants, self.rates, self.clamp_spin)
         return sigma_e.sum(axis=1), rho_x_sigma_e.sum(axis=1)
 
-    @cached_property
+    @property
     def tip_jacobian(self) -> np.ndarray:
         """(B, 2, N) ``dr(L)/dq``, read-only."""
-        if self.tip_jacobian_complex is None:
-            return self.geometry.tip_jacobian_pairs
-        return complex_rows(self.tip_jacobian_complex)
+        return self.geometry.tip_jacobian_pairs
 
     @property
     def tip_offset(self) -> np.ndarray:
@@ -336,7 +324,7 @@ def assemble(
         mass=geo.mass,
         rates=v,
         clamp_spin=w0,
-        known_geometry=geo,
+        geometry=geo,
     )
 
 

@@ -30,7 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import engine
-from .dynamics import Clamp, ClampPath, RopeModel, RopeState, assemble, clamp_at
+from .dynamics import ClampPath, RopeModel, RopeState, assemble, clamp_at
 from .errors import SolverInputError
 
 
