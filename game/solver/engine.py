@@ -189,10 +189,12 @@ class ImplicitSystem(NamedTuple):
     rhs: np.ndarray
 
 
-def implicit_system(model: RopeModel, state: RopeState, parts: Evaluation, h: float) -> ImplicitSystem:
+def implicit_system(model: RopeModel, state: RopeState, parts: Evaluation, h: float, clamp: Clamp) -> ImplicitSystem:
     """``A = M + h (C - G) + h^2 H`` and ``(M + h (C - G)) q' + h f`` (B, N, N) and (B, N).
 
-    The unstable modes of H are explicit (:func:`stable_stiffness`).
+    The unstable modes of H are explicit (:func:`stable_stiffness`); ``G``
+    only for the ropes that spin (:func:`spinning`), so that a rope's step
+    does not depend on the ropes batched with it.
     """
     v = state.rates
     matrix = parts.mass + (h * h) * stable_stiffness(parts.stiffness, parts.mass)
@@ -201,15 +203,23 @@ def implicit_system(model: RopeModel, state: RopeState, parts: Evaluation, h: fl
         matrix = matrix + h * parts.damping
         rhs = rhs + h * (parts.damping @ v[:, :, None])[:, :, 0]
     if parts.gyroscopic is not None:
-        matrix = matrix - h * parts.gyroscopic
-        rhs = rhs - h * (parts.gyroscopic @ v[:, :, None])[:, :, 0]
+        gyroscopic = parts.gyroscopic * spins(model, state, h, clamp)[:, None, None]
+        matrix = matrix - h * gyroscopic
+        rhs = rhs - h * (gyroscopic @ v[:, :, None])[:, :, 0]
     return ImplicitSystem(matrix, rhs)
 
 
+def spins(model: RopeModel, state: RopeState, h: float, clamp: Clamp | None = None) -> np.ndarray:
+    """(B,) bool, the ropes that turn fast enough in one step (``h sum |l q'| > SPIN_LIMIT``) for ``G`` to matter."""
+    turn_rates = np.abs(state.rates * model.lengths).sum(axis=1)
+    if clamp is not None:
+        turn_rates = turn_rates + np.abs(clamp.angular_velocity)
+    return h * turn_rates > SPIN_LIMIT
+
+
 def spinning(model: RopeModel, state: RopeState, clamp: Clamp, h: float) -> bool:
-    """Whether any rope turns fast enough in one step (``h sum |l q'| > SPIN_LIMIT``) for ``G`` to matter."""
-    turn_rates = np.abs(state.rates * model.lengths).sum(axis=1) + np.abs(clamp.angular_velocity)
-    return bool(h * turn_rates.max() > SPIN_LIMIT)
+    """Whether any rope :func:`spins` (then the evaluation builds ``G``)."""
+    return bool(spins(model, state, h, clamp).any())
 
 
 # ------------------------------------------------------------------ the ropes
@@ -542,31 +552,40 @@ def scale_to_budget(potential: np.ndarray, kinetic: np.ndarray, budget: np.ndarr
     gaining = potential + kinetic > budget + tiny
     allowed = np.where(potential > budget, budget + slack, budget)
     room = np.clip(allowed - potential, 0.0, None)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         scale = np.sqrt(room / kinetic)
     return np.where(gaining, np.clip(np.nan_to_num(scale, nan=0.0, posinf=1.0), 0.0, 1.0), 1.0)
 
 
 def _free_step(model, state, start, end, forces, h, settings, depth, known, members):
-    """A step of free ropes (B,), split in halves where it fails.
+    """A step of free ropes (B,); the ropes where it fails are stepped again in halves.
 
     Returns the new state, which ropes are good (B,), and the evaluation of
-    the start state (None where the step was split).
+    the start state.
     """
     gyro = spinning(model, state, end, h)
     with np.errstate(all="ignore"):
         parts = _evaluation(model, state, end, forces, gyro, known, members)
-        system = implicit_system(model, state, parts, h)
+        system = implicit_system(model, state, parts, h, end)
         rates = small_linalg.solve(system.matrix, system.rhs)
         new = RopeState(state.curvatures + h * rates, rates)
     ok = _healthy(new, model.lengths, settings.max_turn_rate)
     turning = h * np.abs(new.rates * model.lengths).max(axis=1) <= settings.rotation_limit
-    if np.all(ok & turning) or depth >= settings.max_splits:
+    again = ~(ok & turning)
+    if not again.any() or depth >= settings.max_splits:
         return new, ok, parts
-    middle_clamp = _clamp_between(start, end, 0.5)
-    middle, ok_first, _ = _free_step(model, state, start, middle_clamp, forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
-    last, ok_second, _ = _free_step(model, middle, middle_clamp, end, forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
-    return last, ok_first & ok_second, None
+    rows = np.flatnonzero(again)
+    sub_model, sub_state = model.take(rows), state.take(rows)
+    sub_start, sub_end = _clamp_take(start, rows), _clamp_take(end, rows)
+    sub_forces = None if forces is None else forces[rows]
+    middle_clamp = _clamp_between(sub_start, sub_end, 0.5)
+    middle, ok_first, _ = _free_step(sub_model, sub_state, sub_start, middle_clamp, sub_forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
+    last, ok_second, _ = _free_step(sub_model, middle, middle_clamp, sub_end, sub_forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
+    curvatures, rates = new.curvatures.copy(), new.rates.copy()
+    curvatures[rows], rates[rows] = last.curvatures, last.rates
+    ok = ok.copy()
+    ok[rows] = ok_first & ok_second
+    return RopeState(curvatures, rates), ok, parts
 
 
 class GroupStep(NamedTuple):
@@ -618,8 +637,7 @@ def step_group(
     with np.errstate(all="ignore"):
         after = evaluate(model, result, end, forces, gyroscopic=spinning(model, result, end, h))
         # the start evaluation was made with the end clamp, the same as the start's where guarded
-        start_energy = energy(model, state, end) if parts is None else parts.potential + parts.kinetic
-        budget = np.where(guardable, start_energy, np.inf)
+        budget = np.where(guardable, parts.potential + parts.kinetic, np.inf)
         guarded_state, total, unchanged = guard_energy(model, state, result, end, budget, after)
     result = RopeState(
         np.where(guardable[:, None], guarded_state.curvatures, result.curvatures),
@@ -696,7 +714,7 @@ def step(
             gyro = spinning(model, group_state, end, h)
             with np.errstate(all="ignore"):
                 parts = _evaluation(model, group_state, end, group_forces, gyro, reuse, members)
-                system = implicit_system(model, group_state, parts, h)
+                system = implicit_system(model, group_state, parts, h, end)
                 columns = np.concatenate((system.rhs[:, :, None], np.swapaxes(parts.tip_jacobian, 1, 2)), axis=2)
                 solved = small_linalg.solve_columns(system.matrix, columns)
             rates = solved[:, :, 0]
@@ -841,7 +859,7 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
     def tried(impulse):
         rates, q, hands = advanced(impulse)
         residual = hands - _tips(ropes, holds, q, ends)
-        size = float(np.abs(residual).max()) if np.all(np.isfinite(residual)) else np.inf
+        size = float(np.hypot(residual[:, 0], residual[:, 1]).max()) if np.all(np.isfinite(residual)) else np.inf
         return size, impulse, rates, q, residual
 
     best = tried(impulse)

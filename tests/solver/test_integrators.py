@@ -8,8 +8,7 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from game.solver.curve import ArcCurve
-from game.solver import geometry as geometry_module
-from game.solver.dynamics import Clamp, RopeModel, RopeState, energy, tip_coupling
+from game.solver.dynamics import Clamp, RopeModel, RopeState, energy
 from game.solver.errors import SolverInputError
 from game.solver.integrators import INTEGRATORS, ImplicitMidpoint, LinearlyImplicitEuler, integrator
 from game.solver.statics import rest_rod
