@@ -13,7 +13,9 @@ from pathlib import Path
 
 import pygame
 
-ASSET_DIR = Path(__file__).resolve().parents[2] / "assets"
+from ..resources import data_dir
+
+ASSET_DIR = data_dir("assets")
 
 IMAGES = ("character", "block", "grass", "anchor", "goal", "icon", "hills")
 SOUNDS = ("click", "rope", "release", "letgo", "win", "lose", "fail")

@@ -16,14 +16,8 @@ from typing import Callable
 
 import pygame
 
+from ..cli_support import OneLineParser as OneLineParser  # the commands' parser, one for the game
 from .assets import ASSET_DIR, AssetError
-
-
-class OneLineParser(argparse.ArgumentParser):
-    """Argument errors are one line (``error: ...``, exit 2), like every other error of the game."""
-
-    def error(self, message: str):  # noqa: D401 - argparse hook
-        self.exit(2, f"error: {self.prog}: {message}\n")
 
 
 def window_size(minimum: tuple[int, int] = (320, 240)) -> Callable[[str], tuple[int, int]]:

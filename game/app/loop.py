@@ -57,17 +57,20 @@ class FixedClock:
         return self._accumulator / self.dt
 
 
-def run(app, clock=None) -> None:
+def run(app, clock=None, frames: int | None = None) -> None:
     """Run ``app`` (see :class:`game.app.application.App`) until it asks to quit.
 
     Each frame: gather events, let the app run its ticks and draw, flip, then
-    wait for the next frame at :data:`FRAME_RATE`.
+    wait for the next frame at :data:`FRAME_RATE`. ``frames`` stops after that
+    many frames (a smoke test of an install).
     """
     import pygame
 
     clock = clock or pygame.time.Clock()
     elapsed = 0.0
-    while app.running:
+    done = 0
+    while app.running and (frames is None or done < frames):
+        done += 1
         app.frame(pygame.event.get(), elapsed)
         pygame.display.flip()
         elapsed = clock.tick(FRAME_RATE) / 1000.0

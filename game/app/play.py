@@ -1,4 +1,4 @@
-"""``python -m game play [--level N] [--fullscreen] [--size WxH] [--mute]``: the rope-jump game.
+"""``python -m game play [--level N] [--fullscreen] [--size WxH] [--mute] [--frames N]``: the rope-jump game.
 
 With no arguments the window opens on the first level (the title screen
 comes back with Esc, then Title). Errors a player can meet before the game
@@ -8,8 +8,10 @@ starts (missing assets, no levels, no display) print one line and exit 2.
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 
+from ..cli_support import bounded_int
 from .application import WINDOW_SIZE, App, load_entries
 from .assets import Assets
 from .launch import OneLineParser, launch, window_size
@@ -23,6 +25,9 @@ def parse(argv: list[str]) -> argparse.Namespace:
     parser.add_argument("--fullscreen", action="store_true", help="start fullscreen (F11 toggles)")
     parser.add_argument("--size", type=window_size(), default=WINDOW_SIZE, help="window size, e.g. 1280x720")
     parser.add_argument("--mute", action="store_true", help="no sound")
+    parser.add_argument(
+        "--frames", type=bounded_int(1, 1_000_000), default=None, help="run N frames, then exit 0 (a smoke test)"
+    )
     return parser.parse_args(argv)
 
 
@@ -52,5 +57,6 @@ def build_app(args: argparse.Namespace, screen) -> App:
 def main(argv: list[str] | None = None) -> int:
     """Open the game window and play; returns the exit status."""
     args = parse(list(sys.argv[1:] if argv is None else argv))
+    loop = run if args.frames is None else functools.partial(run, frames=args.frames)
     return launch(lambda screen: build_app(args, screen), size=args.size, fullscreen=args.fullscreen,
-                  caption="Springline", loop=run)
+                  caption="Springline", loop=loop)

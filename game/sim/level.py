@@ -47,8 +47,9 @@ import types
 from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
+from ..resources import data_dir
 from .atomic_io import write_text_atomic
-from .json_file import load_json, parse_json
+from ..json_file import load_json, parse_json
 
 FORMAT_NAME = "springline-level"
 FORMAT_VERSION = (1, 0)
@@ -520,8 +521,8 @@ def save_level(level: Level, path: str | os.PathLike) -> None:
 
 
 def default_levels_dir() -> pathlib.Path:
-    """The repository's ``levels/`` folder."""
-    return pathlib.Path(__file__).resolve().parents[2] / "levels"
+    """The game's ``levels/`` folder (the repository's, or the installed package's)."""
+    return data_dir("levels")
 
 
 def list_levels(folder: str | os.PathLike | None = None) -> list[pathlib.Path]:

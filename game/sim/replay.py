@@ -42,7 +42,7 @@ import numpy as np
 import pymunk
 
 from .atomic_io import write_text_atomic
-from .json_file import load_json
+from ..json_file import load_json
 from .input import KEYS, InputError, Stroke, TickInput
 from .level import SUBSTEPS, TICK, Level, default_levels_dir, load_level
 from .world import World

@@ -16,12 +16,13 @@ import argparse
 import json
 import sys
 
+from ..cli_support import OneLineParser
 from .level import LevelError
 from .replay import ReplayError, find_level, load_replay, play
 
 
 def _parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="python -m game replay", description="verify a replay headless")
+    parser = OneLineParser(prog="python -m game replay", description="verify a replay headless")
     parser.add_argument("file", help="replay file (JSON)")
     parser.add_argument("--headless", action="store_true", help="no window (the only mode of this command)")
     parser.add_argument("--exact", action="store_true", help="demand bit-exact state hashes at every checkpoint")

@@ -9,13 +9,13 @@ single line ``error: ...`` on standard error, never a traceback.
 
 from __future__ import annotations
 
-import argparse
 import json
-import math
 import sys
 from importlib import import_module
 from typing import Any, Sequence
 
+from .. import json_file
+from ..cli_support import OneLineParser
 from .errors import SolverInputError
 
 SUBCOMMANDS = {
@@ -25,50 +25,9 @@ SUBCOMMANDS = {
 }
 
 
-class OneLineParser(argparse.ArgumentParser):
-    """An argument parser whose errors are one line, like every other error here."""
-
-    def error(self, message: str):  # noqa: D401 - argparse hook
-        raise SolverInputError(f"{self.prog}: {message}")
-
-
 def load_json(path: str) -> Any:
-    """The JSON document in ``path`` (``-`` reads standard input).
-
-    Raises
-    ------
-    SolverInputError
-        When the file cannot be read or is not JSON (NaN and Infinity included).
-    """
-    try:
-        if path == "-":
-            text = sys.stdin.read()
-        else:
-            with open(path, encoding="utf-8") as handle:
-                text = handle.read()
-    except OSError as error:
-        raise SolverInputError(f"cannot read {path}: {error.strerror or error}") from None
-    except UnicodeDecodeError:
-        raise SolverInputError(f"{path} is not UTF-8 text") from None
-
-    def no_constants(name: str):
-        raise SolverInputError(f"{path}: {name} is not a finite number")
-
-    try:
-        return json.loads(text, parse_constant=no_constants)
-    except json.JSONDecodeError as error:
-        raise SolverInputError(f"{path} is not JSON: {error.msg} at line {error.lineno}") from None
-
-
-def finite_float(text: str) -> float:
-    """argparse type: a finite float."""
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
-    if not math.isfinite(value):
-        raise argparse.ArgumentTypeError(f"not a finite number: {text!r}")
-    return value
+    """The JSON document in ``path`` (``-`` reads standard input); SolverInputError when unusable."""
+    return json_file.load_json(path, SolverInputError, "input", lambda value: value)
 
 
 def build_parser() -> OneLineParser:
@@ -84,6 +43,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     """Run one subcommand; returns the process exit status."""
     try:
         args = build_parser().parse_args(argv)
+    except SystemExit as stop:
+        # argparse's own exits: --help (0) and one-line argument errors (2)
+        return int(stop.code or 0)
+    try:
         result = import_module(f"{__package__}.cli_{args.command}").run(args)
         print(json.dumps(result, allow_nan=False))
     except SolverInputError as error:

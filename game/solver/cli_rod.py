@@ -15,7 +15,8 @@ from __future__ import annotations
 import argparse
 import math
 
-from .cli import finite_float, load_json
+from ..cli_support import finite_float
+from .cli import load_json
 from .curve import ArcCurve
 from .statics import BOUNDS, rest_rod, rho_s_limits
 

@@ -24,7 +24,8 @@ import math
 
 import numpy as np
 
-from .cli import finite_float, load_json
+from ..cli_support import finite_float
+from .cli import load_json
 from .dynamics import Clamp, RopeModel, RopeState, energy, tip_motion
 from .errors import SolverInputError
 from .integrators import DEFAULT_INTEGRATOR, INTEGRATORS, integrator

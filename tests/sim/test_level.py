@@ -91,7 +91,7 @@ def test_newer_minor_version_keeps_unknown_keys_at_every_depth(tmp_path):
         ("", "not valid JSON"),
         ('{"format": "springline-level", "version": "1.0", "name"', "not valid JSON"),
         ("[1, 2]", "a level must be a JSON object"),
-        ('{"format": "springline-level", "version": "1.0", "gravity": [NaN, 0]}', "NaN is not a number"),
+        ('{"format": "springline-level", "version": "1.0", "gravity": [NaN, 0]}', "NaN is not a finite number"),
     ],
 )
 def test_corrupted_and_truncated_files_get_one_line_errors(tmp_path, text, message):

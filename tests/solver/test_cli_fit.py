@@ -55,7 +55,7 @@ def test_standard_input_is_read_for_a_dash(capsys, monkeypatch, fit_only):
 @pytest.mark.parametrize(
     "text, arcs, words",
     [
-        ("this is not json", "3", "not JSON"),
+        ("this is not json", "3", "not valid JSON"),
         ('{"stroke": [[0, 0], [1, 1]]}', "3", 'no "points"'),
         ('{"points": []}', "3", "non-empty"),
         ('{"points": "abc"}', "3", "non-empty list"),

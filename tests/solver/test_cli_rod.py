@@ -79,7 +79,7 @@ def test_unbounded_mass_is_null(rod_only, tmp_path, capsys):
         ({**CURVE, "curvatures": [], "lengths": []}, [], "at least one element"),
         ('{"origin": [0, 0], "theta0": NaN, "curvatures": [1], "lengths": [1]}', [], "NaN"),
         ("[1, 2]", [], "JSON object"),
-        ("{", [], "not JSON"),
+        ("{", [], "not valid JSON"),
         (CURVE, ["--rho-s", "0"], "rho_s must be"),
         (CURVE, ["--rho-s", "-2"], "rho_s must be"),
         (CURVE, ["--rho-s", "nan"], "not a finite number"),
@@ -103,7 +103,8 @@ def test_bad_input_exits_2_with_one_line(rod_only, tmp_path, capsys, curve, opti
 
 def test_missing_file_is_one_line(rod_only, capsys):
     assert cli.main(["rod", "/nonexistent/curve.json", "--rho-s", "1", "--gravity", "0", "-1"]) == 2
-    assert capsys.readouterr().err.startswith("error: cannot read")
+    err = capsys.readouterr().err
+    assert err.startswith("error: ") and "cannot read" in err and err.count("\n") == 1
 
 
 def test_module_entry_point_reads_stdin():

@@ -48,4 +48,4 @@ def hair_strokes(centre, radius: float, count: int, *, spread=(0.9, math.pi - 0.
     roots = np.linspace(spread[0], spread[1], count) + rng.uniform(-0.02, 0.02, count)
     lengths = rng.uniform(length[0], length[1], count)
     droops = rng.uniform(0.8, 1.0, count)
-    return [hair_stroke(centre, radius + 0.5, a, l, d, lean) for a, l, d in zip(roots, lengths, droops)]
+    return [hair_stroke(centre, radius + 0.5, a, span, d, lean) for a, span, d in zip(roots, lengths, droops)]

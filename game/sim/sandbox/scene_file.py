@@ -30,7 +30,7 @@ from typing import Any
 import numpy as np
 
 from game.sim.atomic_io import write_text_atomic
-from game.sim.json_file import load_json
+from game.json_file import load_json
 from game.solver import SolverInputError
 from game.solver.curve import ArcCurve
 

@@ -68,7 +68,7 @@ def test_bad_files_get_one_line(tmp_path):
         load_scene(tmp_path / "missing.json")
     broken = tmp_path / "broken.json"
     broken.write_text('{"format": "' + FORMAT_NAME + '", "version": [1, 0], "gravity": [0, NaN]}')
-    with pytest.raises(SceneFileError, match="NaN is not a number"):
+    with pytest.raises(SceneFileError, match="NaN is not a finite number"):
         load_scene(broken)
     broken.write_text('{"format": ')
     with pytest.raises(SceneFileError, match="not valid JSON"):
