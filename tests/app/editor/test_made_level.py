@@ -4,7 +4,7 @@ passes the editor's checks, and its solution replay (recorded by the editor's te
 import pygame
 
 from game.sim.level import default_levels_dir, list_levels, load_level
-from game.sim.replay import find_level, load_replay, play
+from game.sim.replay import find_level, load_replay, play, state_departure
 from game.app.application import load_entries
 from game.app.editor import validation
 from game.app.editor.driver import Driver
@@ -39,6 +39,21 @@ def test_the_solution_replay_verifies():
     assert result.ok and result.outcome == "won", result.reason
 
 
+def assert_records_the_same_play(again, recorded):
+    """``again`` (recorded during the test) wins like ``recorded`` (committed), its states within tolerance.
+
+    Bit for bit, the new replay is checked only against a run of this machine:
+    played headless here, it reproduces every checkpoint hash the editor's
+    test-play wrote.
+    """
+    assert again.ticks == recorded.ticks and again.outcome == "won"
+    assert [c.tick for c in again.checkpoints] == [c.tick for c in recorded.checkpoints]
+    for now, then in zip(again.checkpoints, recorded.checkpoints):
+        assert state_departure(then.state, now.state) == "", f"tick {now.tick}"
+    headless = play(again, find_level(again), exact=True)
+    assert headless.ok and headless.exact and headless.outcome == "won", headless.reason
+
+
 def test_test_play_records_the_same_replay_from_the_same_play(make_app, tmp_path):
     """The committed replay's input, played into the editor's test-play, wins and is recorded again."""
     recorded = load_replay(REPLAY)
@@ -57,9 +72,7 @@ def test_test_play_records_the_same_replay_from_the_same_play(make_app, tmp_path
         if app.scenes.top is not play_scene:
             break
     assert app.scenes.top is d.scene, "the win brings the editor back"
-    again = load_replay(out)
-    assert again.ticks == recorded.ticks and again.outcome == "won"
-    assert [c.hash for c in again.checkpoints] == [c.hash for c in recorded.checkpoints]
+    assert_records_the_same_play(load_replay(out), recorded)
     assert d.scene.status[0].startswith("solved in")
 
 
@@ -97,6 +110,4 @@ def test_test_play_by_key_and_mouse_events_wins_and_records_the_solution(make_ap
     d = Driver(app, app.reset(EditorScene(app, copy, load_level(copy), replay_path=out)))
     play_scene = draw_rope(d)
     assert play_plan(d, play_scene, *plan_of(recorded)) is not None
-    again = load_replay(out)
-    assert again.outcome == "won" and again.ticks == recorded.ticks
-    assert [c.hash for c in again.checkpoints] == [c.hash for c in recorded.checkpoints]
+    assert_records_the_same_play(load_replay(out), recorded)
