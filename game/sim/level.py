@@ -33,6 +33,11 @@ not}], each with an optional ``friction``; ``anchors`` [{``position``,
 (offset of the hand from the centre), ``walk_speed`` px/s, ``grip`` (largest
 horizontal force of the feet, in units of the character's weight)};
 ``goal`` {``min`` [x, y], ``max`` [x, y]}; ``par_time`` (s or null).
+
+Every number must lie in its range of :data:`RANGES` (inclusive; the editor's
+fields use the same table): a level that parses but holds, say, a gravity of
+1e308 or a ``rho_s`` of 1e-300 is refused instead of blowing up the physics.
+The number of arcs is at most :data:`MAX_ARCS`.
 """
 
 from __future__ import annotations
@@ -43,11 +48,13 @@ import json
 import math
 import os
 import pathlib
+import re
 import types
 from dataclasses import dataclass, field, replace
 from typing import Any, Mapping
 
 from ..resources import data_dir
+from ..solver.limits import MAX_ARCS
 from .atomic_io import write_text_atomic
 from ..json_file import load_json, parse_json
 
@@ -55,6 +62,30 @@ FORMAT_NAME = "springline-level"
 FORMAT_VERSION = (1, 0)
 SUBSTEPS = 4
 TICK = 1.0 / 60.0
+
+#: most vertices of a polygon block
+MAX_POLYGON_POINTS = 64
+
+#: (low, high) of every number of a level, inclusive; several times what a
+#: playable level uses, far from where the physics loses its precision
+RANGES: Mapping[str, tuple[float, float]] = types.MappingProxyType({
+    "coordinate": (-100_000.0, 100_000.0),  # px: bounds, positions, polygon points, goal corners
+    "gravity": (-10_000.0, 10_000.0),  # px/s^2, each component (levels use 900)
+    "size": (1.0, 10_000.0),  # px: box and character sizes
+    "angle": (-1_000.0, 1_000.0),  # rad: block and clamp angles, motion phase
+    "friction": (0.0, 10.0),
+    "amplitude": (-2_000.0, 2_000.0),  # px: anchor motion, each component
+    "period": (0.1, 600.0),  # s: anchor motion
+    "rho_s": (1e-6, 10.0),  # mass/px: the rope's lineic mass
+    "margin": (1.0, 1_000.0),  # stiffness over the stability threshold (> 1 strictly)
+    "damping": (0.0, 100.0),  # the rope's internal friction
+    "max_length": (1.0, 100_000.0),  # px
+    "mass": (0.001, 1_000.0),  # the character's
+    "hand": (-1_000.0, 1_000.0),  # px: the hand's offset from the character's centre
+    "walk_speed": (0.0, 5_000.0),  # px/s
+    "grip": (0.0, 100.0),  # in units of the character's weight
+    "par_time": (0.1, 3_600.0),  # s
+})
 
 _EMPTY = types.MappingProxyType({})
 
@@ -273,15 +304,15 @@ class _Reader:
             return default
         return self.data.pop(key)
 
-    def number(self, key: str, default: Any = ..., *, positive: bool = False, nonneg: bool = False) -> Any:
+    def number(self, key: str, default: Any = ..., *, within: str) -> Any:
         value = self.raw(key, default)
         if value is None and default is None:
             return None
-        return _number(value, self._name(key), positive=positive, nonneg=nonneg)
+        return _number(value, self._name(key), within=within)
 
-    def vector(self, key: str, default: Any = ..., *, positive: bool = False, size: int = 2) -> tuple:
+    def vector(self, key: str, default: Any = ..., *, within: str, size: int = 2) -> tuple:
         value = self.raw(key, default)
-        return _vector(value, self._name(key), positive=positive, size=size)
+        return _vector(value, self._name(key), within=within, size=size)
 
     def integer(self, key: str, default: Any = ...) -> int:
         value = self.raw(key, default)
@@ -312,31 +343,28 @@ class _Reader:
         return _frozen_extra(self.data)
 
 
-def _number(value: Any, name: str, *, positive: bool = False, nonneg: bool = False) -> float:
+def _number(value: Any, name: str, *, within: str) -> float:
+    """``value`` as a float in ``RANGES[within]``."""
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise LevelError(f"{name} must be a number")
-    value = float(value)
-    if not math.isfinite(value):
-        raise LevelError(f"{name} must be a finite number")
-    if positive and value <= 0.0:
-        raise LevelError(f"{name} must be > 0")
-    if nonneg and value < 0.0:
-        raise LevelError(f"{name} must be >= 0")
-    return value
+    low, high = RANGES[within]
+    # compared before float(): an integer too large for a float is out of range, not an OverflowError
+    if not low <= value <= high:
+        raise LevelError(f"{name} must be from {low:g} to {high:g}")
+    return float(value)
 
 
-def _vector(value: Any, name: str, *, positive: bool = False, size: int = 2) -> tuple:
+def _vector(value: Any, name: str, *, within: str, size: int = 2) -> tuple:
     if not isinstance(value, (list, tuple)) or len(value) != size:
         raise LevelError(f"{name} must be a list of {size} numbers")
-    return tuple(_number(v, f"{name}[{i}]", positive=positive) for i, v in enumerate(value))
+    return tuple(_number(v, f"{name}[{i}]", within=within) for i, v in enumerate(value))
 
 
 def _parse_version(value: Any) -> tuple[int, int]:
-    if not isinstance(value, str) or value.count(".") != 1:
+    # ASCII digits only: str.isdigit() also accepts "¹", which int() refuses
+    if not isinstance(value, str) or not re.fullmatch(r"[0-9]{1,6}\.[0-9]{1,6}", value):
         raise LevelError('version must be text like "1.0"')
     major, minor = value.split(".")
-    if not (major.isdigit() and minor.isdigit()):
-        raise LevelError('version must be text like "1.0"')
     version = (int(major), int(minor))
     if version[0] != FORMAT_VERSION[0]:
         raise LevelError(
@@ -374,16 +402,19 @@ def _inside_convex(vertices, point) -> bool:
 
 def _read_block(r: _Reader) -> Block:
     shape = r.text("shape", "box")
-    friction = r.number("friction", 0.9, nonneg=True)
+    friction = r.number("friction", 0.9, within="friction")
     if shape == "box":
         block = Block(
-            "box", r.vector("center"), r.vector("size", positive=True), r.number("angle", 0.0), (), friction, r.rest()
+            "box", r.vector("center", within="coordinate"), r.vector("size", within="size"),
+            r.number("angle", 0.0, within="angle"), (), friction, r.rest(),
         )
     elif shape == "polygon":
         raw = r.raw("points")
         if not isinstance(raw, list) or len(raw) < 3:
             raise LevelError(f"{r.where}.points must list at least 3 points")
-        points = tuple(_vector(p, f"{r.where}.points[{i}]") for i, p in enumerate(raw))
+        if len(raw) > MAX_POLYGON_POINTS:
+            raise LevelError(f"{r.where}.points must list at most {MAX_POLYGON_POINTS} points")
+        points = tuple(_vector(p, f"{r.where}.points[{i}]", within="coordinate") for i, p in enumerate(raw))
         if not _is_convex(points) or abs(_polygon_area(points)) < 1.0:
             raise LevelError(f"{r.where}.points must form a convex polygon with some area")
         block = Block("polygon", (0.0, 0.0), (0.0, 0.0), 0.0, points, friction, r.rest())
@@ -393,13 +424,16 @@ def _read_block(r: _Reader) -> Block:
 
 
 def _read_anchor(r: _Reader) -> Anchor:
-    position = r.vector("position")
-    angle = r.number("angle", None)
+    position = r.vector("position", within="coordinate")
+    angle = r.number("angle", None, within="angle")
     motion = None
     raw_motion = r.raw("motion", None)
     if raw_motion is not None:
         m = _Reader(raw_motion, f"{r.where}.motion", r.keep_unknown)
-        motion = AnchorMotion(m.vector("amplitude"), m.number("period", positive=True), m.number("phase", 0.0), m.rest())
+        motion = AnchorMotion(
+            m.vector("amplitude", within="amplitude"), m.number("period", within="period"),
+            m.number("phase", 0.0, within="angle"), m.rest(),
+        )
     return Anchor(position, angle, motion, r.rest())
 
 
@@ -422,26 +456,26 @@ def level_from_dict(data: Any) -> Level:
     name = r.text("name")
     if not name.strip():
         raise LevelError("name must not be empty")
-    gravity = r.vector("gravity")
-    bounds = r.vector("bounds", size=4)
+    gravity = r.vector("gravity", within="gravity")
+    bounds = r.vector("bounds", within="coordinate", size=4)
     if not (bounds[0] < bounds[2] and bounds[1] < bounds[3]):
         raise LevelError("bounds must be [xmin, ymin, xmax, ymax] with xmin < xmax and ymin < ymax")
     arcs = r.child("arcs")
     min_arcs, max_arcs = arcs.integer("min"), arcs.integer("max")
     default_arcs = arcs.integer("default", min_arcs)
-    if not 1 <= min_arcs <= default_arcs <= max_arcs <= 200:
-        raise LevelError("arcs must satisfy 1 <= min <= default <= max <= 200")
+    if not 1 <= min_arcs <= default_arcs <= max_arcs <= MAX_ARCS:
+        raise LevelError(f"arcs must satisfy 1 <= min <= default <= max <= {MAX_ARCS}")
     arcs_extra = arcs.rest()
     rr = r.child("rope", {})
     bound = rr.text("bound", "exact")
     if bound not in ("exact", "paper"):
         raise LevelError(f'rope.bound must be "exact" or "paper", not {bound!r}')
     rope = RopeSettings(
-        rho_s=rr.number("rho_s", RopeSettings.rho_s, positive=True),
-        margin=rr.number("margin", RopeSettings.margin, positive=True),
+        rho_s=rr.number("rho_s", RopeSettings.rho_s, within="rho_s"),
+        margin=rr.number("margin", RopeSettings.margin, within="margin"),
         bound=bound,
-        damping=rr.number("damping", RopeSettings.damping, nonneg=True),
-        max_length=rr.number("max_length", None, positive=True),
+        damping=rr.number("damping", RopeSettings.damping, within="damping"),
+        max_length=rr.number("max_length", None, within="max_length"),
     )
     if rope.margin <= 1.0:
         raise LevelError("rope.margin must be > 1 (a margin of 1 is only marginally stable)")
@@ -450,20 +484,20 @@ def level_from_dict(data: Any) -> Level:
     anchors = tuple(_read_anchor(item) for item in r.items("anchors"))
     cr = r.child("character")
     character = Character(
-        start=cr.vector("start"),
-        size=cr.vector("size", Character.size, positive=True),
-        mass=cr.number("mass", Character.mass, positive=True),
-        hand=cr.vector("hand", Character.hand),
-        walk_speed=cr.number("walk_speed", Character.walk_speed, nonneg=True),
-        grip=cr.number("grip", Character.grip, nonneg=True),
+        start=cr.vector("start", within="coordinate"),
+        size=cr.vector("size", Character.size, within="size"),
+        mass=cr.number("mass", Character.mass, within="mass"),
+        hand=cr.vector("hand", Character.hand, within="hand"),
+        walk_speed=cr.number("walk_speed", Character.walk_speed, within="walk_speed"),
+        grip=cr.number("grip", Character.grip, within="grip"),
     )
     character = replace(character, extra=cr.rest())
     gr = r.child("goal")
-    goal_min, goal_max = gr.vector("min"), gr.vector("max")
+    goal_min, goal_max = gr.vector("min", within="coordinate"), gr.vector("max", within="coordinate")
     if not (goal_min[0] < goal_max[0] and goal_min[1] < goal_max[1]):
         raise LevelError("goal.min must be below and left of goal.max")
     goal = Goal(goal_min, goal_max, gr.rest())
-    par_time = r.number("par_time", None, positive=True)
+    par_time = r.number("par_time", None, within="par_time")
     return Level(
         name, gravity, bounds, min_arcs, max_arcs, default_arcs, rope, blocks, anchors, character, goal, par_time,
         version, r.rest(), arcs_extra,

@@ -20,6 +20,15 @@ File format (``"format": "springline-replay"``, ``"version": "1.0"``), JSON:
   and its toleranced :meth:`World.snapshot` (phase, each body's x, y, angle,
   vx, vy, angular velocity, each rope's curvatures).
 
+What a replay may hold (anything else is refused with one line, before a
+tick is played): ``level.file`` is a plain file name ending in ``.json``
+(no folder, no ``..``): a replay names a level of the levels folder and
+nothing else; ``seed`` from 0 to 2**63 - 1; ``checkpoint_every`` at least 1;
+``ticks`` at most :data:`MAX_IDLE_TICKS` after the tick of its last input
+(a replay cannot make the player wait for days); stroke points within the
+level format's ``coordinate`` range, at most :data:`MAX_STROKE_POINTS` of
+them, and ``n_arcs`` from 1 to :data:`~game.sim.level.MAX_ARCS`.
+
 What is exact and what is toleranced: on one machine with the same pymunk and
 numpy a replay reproduces every hash bit for bit (``--exact`` demands it).
 Elsewhere rounding in numpy's kernels may differ, so by default a checkpoint
@@ -34,6 +43,7 @@ import json
 import math
 import os
 import pathlib
+import re
 from dataclasses import dataclass, field
 from importlib import metadata
 from typing import Any, Callable
@@ -44,12 +54,17 @@ import pymunk
 from .atomic_io import write_text_atomic
 from ..json_file import load_json
 from .input import KEYS, InputError, Stroke, TickInput
-from .level import SUBSTEPS, TICK, Level, default_levels_dir, load_level
+from .level import MAX_ARCS, RANGES, SUBSTEPS, TICK, Level, default_levels_dir, load_level
 from .world import World
 
 FORMAT_NAME = "springline-replay"
 FORMAT_VERSION = (1, 0)
 DEFAULT_EVERY = 60
+#: most ticks a replay may run after its last input: one minute of play
+MAX_IDLE_TICKS = 3600
+#: most points of one stroke (a mouse stroke of a few seconds has a few hundred)
+MAX_STROKE_POINTS = 10_000
+_LEVEL_FILE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}\.json")
 
 #: largest departure a checkpoint may show from the recorded state:
 #: body positions (px), angles (rad), velocities (px/s, rad/s), rope curvatures (1/px)
@@ -169,6 +184,23 @@ def _check_state(state: dict, where: str) -> None:
         raise ReplayError(f"replay {where}.ropes must map anchors to lists of curvatures")
 
 
+def _stroke(raw: dict) -> Stroke:
+    """The stroke of a replay entry; InputError (one line) for anything the game would not have recorded."""
+    if len(raw["points"]) > MAX_STROKE_POINTS:
+        raise InputError(f"a stroke has at most {MAX_STROKE_POINTS} points")
+    low, high = RANGES["coordinate"]
+    points = tuple((p[0], p[1]) for p in raw["points"])
+    for p in points:
+        if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p):
+            raise InputError("stroke points must be numbers")
+        if not all(low <= v <= high for v in p):
+            raise InputError(f"stroke points must lie from {low:g} to {high:g} px")
+    n_arcs = raw.get("n_arcs")
+    if n_arcs is not None and (isinstance(n_arcs, bool) or not isinstance(n_arcs, int) or not 1 <= n_arcs <= MAX_ARCS):
+        raise InputError(f"a stroke's n_arcs must be a whole number from 1 to {MAX_ARCS}")
+    return Stroke(points, n_arcs)
+
+
 def replay_from_dict(data: Any) -> Replay:
     """Validate a parsed replay; raises :class:`ReplayError` naming the first problem."""
     if not isinstance(data, dict) or data.get("format") != FORMAT_NAME:
@@ -195,10 +227,7 @@ def replay_from_dict(data: Any) -> Replay:
             if not isinstance(raw, dict) or not isinstance(raw.get("points"), list):
                 raise ReplayError(f"replay {where}strokes[{j}] must hold a list of points")
             try:
-                points = tuple((p[0], p[1]) for p in raw["points"])
-                if not all(isinstance(v, (int, float)) and not isinstance(v, bool) for p in points for v in p):
-                    raise InputError("stroke points must be numbers")
-                strokes.append(Stroke(points, raw.get("n_arcs")))
+                strokes.append(_stroke(raw))
             except (InputError, TypeError, IndexError, KeyError) as error:
                 raise ReplayError(f"replay {where}strokes[{j}]: {error}") from None
         try:
@@ -235,6 +264,17 @@ def replay_from_dict(data: Any) -> Replay:
         game_version=str(data.get("game", "unknown")),
         numpy_version=str(data.get("numpy", "unknown")),
     )
+    if not _LEVEL_FILE.fullmatch(replay.level_file) or ".." in replay.level_file:
+        raise ReplayError("replay level.file must be the file name of a level (like 01_first_swing.json), no folder")
+    if not 0 <= replay.seed < 2**63:
+        raise ReplayError("replay seed must be from 0 to 2**63 - 1")
+    if replay.checkpoint_every < 1:
+        raise ReplayError("replay checkpoint_every must be at least 1")
+    last_input = replay.inputs[-1][0] if replay.inputs else 0
+    if replay.ticks > last_input + 1 + MAX_IDLE_TICKS:
+        raise ReplayError(
+            f"replay ticks must be at most {MAX_IDLE_TICKS} past its last input (tick {last_input})"
+        )
     ticks = [c.tick for c in replay.checkpoints]
     if replay.ticks < 0 or any(t > replay.ticks for t in ticks):
         raise ReplayError("replay checkpoints lie beyond its last tick")
@@ -377,6 +417,12 @@ class Verification:
     reason: str
 
 
+def _gap(now, then) -> float:
+    # a hostile recorded state may hold 1e308: its gap is inf (a failure), not an overflow warning
+    with np.errstate(over="ignore"):
+        return float(np.max(np.abs(np.subtract(now, then))))
+
+
 def state_departure(recorded: dict, state: dict) -> str:
     """``""`` when ``state`` is within :data:`TOLERANCE` of ``recorded``, else which quantity departs and by how much."""
     if recorded.get("phase") != state["phase"]:
@@ -387,7 +433,7 @@ def state_departure(recorded: dict, state: dict) -> str:
     limits = [("position", 0, 2), ("angle", 2, 3), ("velocity", 3, 5), ("angular_velocity", 5, 6)]
     for index, (now, then) in enumerate(zip(bodies, was)):
         for name, lo, hi in limits:
-            gap = float(np.max(np.abs(np.subtract(now[lo:hi], then[lo:hi]))))
+            gap = _gap(now[lo:hi], then[lo:hi])
             if not gap <= TOLERANCE[name]:
                 return f"body {index} {name} departs by {gap:.3g} (tolerance {TOLERANCE[name]:g})"
     ropes, were = state["ropes"], recorded["ropes"]
@@ -396,7 +442,7 @@ def state_departure(recorded: dict, state: dict) -> str:
     for key in ropes:
         if len(ropes[key]) != len(were[key]):
             return f"rope {key} has {len(ropes[key])} arcs, recorded {len(were[key])}"
-        gap = float(np.max(np.abs(np.subtract(ropes[key], were[key])))) if ropes[key] else 0.0
+        gap = _gap(ropes[key], were[key]) if ropes[key] else 0.0
         if not gap <= TOLERANCE["curvature"]:
             return f"rope {key} curvature departs by {gap:.3g} 1/px (tolerance {TOLERANCE['curvature']:g})"
     return ""
@@ -422,6 +468,8 @@ def check_level(replay: Replay, level: Level) -> None:
 def find_level(replay: Replay, levels_dir: str | os.PathLike | None = None) -> Level:
     """Load the replay's level from ``levels_dir`` (default ``levels/``) and check it is unchanged."""
     folder = pathlib.Path(levels_dir) if levels_dir is not None else default_levels_dir()
+    if not _LEVEL_FILE.fullmatch(replay.level_file) or ".." in replay.level_file:
+        raise ReplayError(f"{replay.level_file[:40]!r} is not the file name of a level")
     level = load_level(folder / replay.level_file)
     check_level(replay, level)
     return level

@@ -16,12 +16,13 @@ from collections.abc import Mapping
 from .cli import load_json
 from .errors import SolverInputError
 from .fit import fit_stroke, suggest_min_arcs
+from .limits import MAX_ARCS
 from .stroke import prepare_stroke
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("stroke", help='JSON file {"points": [[x, y], ...]}, or - for standard input')
-    parser.add_argument("--arcs", type=int, required=True, metavar="N", help="number of arcs (>= 1)")
+    parser.add_argument("--arcs", type=int, required=True, metavar="N", help=f"number of arcs (1 to {MAX_ARCS})")
 
 
 def read_points(document) -> list:
@@ -41,8 +42,8 @@ def read_points(document) -> list:
 
 
 def run(args: argparse.Namespace) -> dict:
-    if args.arcs < 1:
-        raise SolverInputError(f"--arcs must be at least 1, not {args.arcs}")
+    if not 1 <= args.arcs <= MAX_ARCS:
+        raise SolverInputError(f"--arcs must be at least 1 and at most {MAX_ARCS}, not {args.arcs}"[:120])
     prepared = prepare_stroke(read_points(load_json(args.stroke)))
     result = fit_stroke(prepared, args.arcs)
     output = result.curve.to_dict()

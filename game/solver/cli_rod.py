@@ -16,7 +16,7 @@ import argparse
 import math
 
 from ..cli_support import finite_float
-from .cli import load_json
+from .cli import check_arcs, load_json
 from .curve import ArcCurve
 from .statics import BOUNDS, rest_rod, rho_s_limits
 
@@ -42,6 +42,7 @@ def _finite_or_none(value: float) -> float | None:
 
 def run(args: argparse.Namespace) -> dict:
     curve = ArcCurve.from_dict(load_json(args.curve))
+    check_arcs(curve.n_arcs)
     rod = rest_rod(
         curve,
         args.rho_s,

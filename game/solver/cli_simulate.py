@@ -25,13 +25,19 @@ import math
 import numpy as np
 
 from ..cli_support import finite_float
-from .cli import load_json
+from .cli import check_arcs, load_json
 from .dynamics import Clamp, RopeModel, RopeState, energy, tip_motion
 from .errors import SolverInputError
 from .integrators import DEFAULT_INTEGRATOR, INTEGRATORS, integrator
 from .rod import Rod
 
-MAX_STEPS = 10_000_000
+#: most work one run may ask for, in units of one step of a one-arc rod: a step
+#: of N arcs costs 1 + (N / 16)**4 units (measured 2026-12-16, implicit Euler,
+#: one core: 0.17 ms a step at N = 1, 0.34 ms at 16, 0.44 ms at 32, 54 ms at 64),
+#: so that a run stays under about a minute of work
+MAX_WORK = 300_000
+#: most numbers one run may print (the kept steps times N + 4)
+MAX_OUTPUT = 2_000_000
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -70,13 +76,20 @@ def _check(args: argparse.Namespace, rod: Rod) -> int:
             f"--start-curvatures needs {rod.n_arcs} numbers (one per arc), not {len(args.start_curvatures)}"
         )
     steps = args.duration / args.dt
-    if steps > MAX_STEPS:
-        raise SolverInputError(f"--duration / --dt is {steps:.3g} steps, more than {MAX_STEPS}")
+    cost = 1.0 + (rod.n_arcs / 16.0) ** 4
+    if steps * cost > MAX_WORK:
+        raise SolverInputError(
+            f"--duration / --dt is {steps:.3g} steps of {rod.n_arcs} arcs: more than about a minute of work "
+            f"(at most {MAX_WORK / cost:.0f} steps for this rod)"
+        )
+    if (steps / args.every + 1) * (rod.n_arcs + 4) > MAX_OUTPUT:
+        raise SolverInputError(f"the output would exceed {MAX_OUTPUT} numbers; keep fewer steps with a larger --every")
     return int(round(steps))
 
 
 def run(args: argparse.Namespace) -> dict:
     rod = Rod.from_dict(load_json(args.rod))
+    check_arcs(rod.n_arcs)
     steps = _check(args, rod)
     stepper = integrator(args.integrator)
     model = RopeModel.from_rods([rod], damping=args.damping, drag=args.drag)

@@ -44,7 +44,7 @@ def test_box_vertices_are_counter_clockwise_and_rotate():
         ({"bounds": [10, 0, 5, 720]}, "bounds must be"),
         ({"arcs": {"min": 3, "max": 2}}, "arcs must satisfy"),
         ({"blocks": [{"shape": "circle"}]}, 'blocks[0].shape must be "box" or "polygon"'),
-        ({"blocks": [{"shape": "box", "center": [0, 0], "size": [-1, 2]}]}, "blocks[0].size[0] must be > 0"),
+        ({"blocks": [{"shape": "box", "center": [0, 0], "size": [-1, 2]}]}, "blocks[0].size[0] must be from 1 to 10000"),
         ({"blocks": [{"shape": "polygon", "points": [[0, 0], [10, 0], [0, 10], [10, 10]]}]}, "convex"),
         ({"anchors": [{"angle": 0.0}]}, "anchors[0].position is missing"),
         ({"rope": {"margin": 1.0}}, "rope.margin must be > 1"),

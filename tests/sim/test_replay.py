@@ -111,7 +111,8 @@ def test_changed_outcome_fails():
         (lambda d: d["checkpoints"][0]["state"]["bodies"][0].pop(), "bodies must list [x, y, angle, vx, vy, w]"),
         (lambda d: d["checkpoints"][0]["state"].update(ropes={"0": ["x"]}), "ropes must map anchors to lists"),
         (lambda d: d.update(outcome="draw"), "outcome must be won, lost or unfinished"),
-        (lambda d: d.update(ticks=10**6), "checkpoints must increase and end at its last tick"),
+        (lambda d: d.update(ticks=100), "checkpoints must increase and end at its last tick"),
+        (lambda d: d.update(ticks=10**6), "ticks must be at most 3600 past its last input"),
         (lambda d: d["inputs"][0].update(strokes=[{"points": [[0, "a"]]}]), "stroke points must be numbers"),
     ],
 )
