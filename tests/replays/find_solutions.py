@@ -1,6 +1,6 @@
 """Find a winning input for a level by scripted search, headless, and record it as a replay.
 
-``python tests/replays/find_solutions.py levels/01_first_swing.json [--straight] [--budget S]``
+``python tests/replays/find_solutions.py levels/01_first_swing.json [--straight] [--budget N]``
 
 Candidates: a stroke from an anchor to the character's hand (straight, or a
 prolate cycloid with 1 to 3 loops of a few radii, to either side), then a
@@ -25,7 +25,6 @@ import copy
 import itertools
 import pathlib
 import sys
-import time
 
 from game.sim.input import Stroke, TickInput
 from game.sim.level import load_level
@@ -77,23 +76,26 @@ def _copy(world: World) -> World:
 
 
 class BudgetExceeded(RuntimeError):
-    """The search ran out of time before trying every candidate."""
+    """The search reached its budget of candidates before trying every candidate."""
 
 
-def search(path: pathlib.Path, straight: bool, budget: float, *, let_go_after=LET_GO_AFTER):
+def search(path: pathlib.Path, straight: bool, budget: int, *, let_go_after=LET_GO_AFTER):
     """The first winning replay and its candidate, or None when no candidate wins.
+
+    ``budget`` is the most candidates (a stroke and a plan) tried: a count,
+    not seconds, so that the search does the same work on any machine.
 
     Raises
     ------
     BudgetExceeded
-        When ``budget`` seconds pass before every candidate was tried.
+        When there are more than ``budget`` candidates and none of the first ``budget`` won.
     """
     level = load_level(path)
-    started = time.time()
     probe = World(level)
-    for (anchor, stroke), (walk, direction) in itertools.product(list(strokes(level, probe, straight)), list(plans())):
-        if time.time() - started > budget:
-            raise BudgetExceeded(f"{path.name}: search budget of {budget:.0f} s spent")
+    candidates = itertools.product(list(strokes(level, probe, straight)), list(plans()))
+    for tried, ((anchor, stroke), (walk, direction)) in enumerate(candidates):
+        if tried == budget:
+            raise BudgetExceeded(f"{path.name}: search budget of {budget} candidates spent")
         world = World(level)
         event = world.step(inputs_for(stroke, walk, direction, -1, -1)(0))[0]
         if event.kind != "rope_made":
@@ -157,7 +159,7 @@ def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("level", type=pathlib.Path)
     parser.add_argument("--straight", action="store_true", help="straight ropes only; report whether any wins")
-    parser.add_argument("--budget", type=float, default=900.0, help="seconds of search at most")
+    parser.add_argument("--budget", type=int, default=10_000, help="candidates tried at most")
     args = parser.parse_args(argv)
     try:
         found = search(args.level, args.straight, args.budget)

@@ -16,7 +16,7 @@ import sys
 
 import pytest
 
-from game.sim.level import list_levels
+from game.sim.level import list_levels, load_level
 from game.sim.replay import find_level, load_replay, play
 from tests.replays.find_solutions import search
 
@@ -90,8 +90,12 @@ def test_another_process_ends_in_the_same_states(other_process):
 @pytest.mark.slow
 @pytest.mark.parametrize("name", LOOP_LEVELS)
 def test_a_straight_rope_cannot_win_a_loop_level(name):
-    # every walk and direction of the search, letting go every 6 ticks for 1.5 s
-    assert search(ROOT / "levels" / name, straight=True, budget=1800.0, let_go_after=range(4, 94, 6)) is None
+    # every walk and direction of the search, letting go every 6 ticks for 1.5 s; a
+    # straight search tries one stroke per anchor with each of its 9 plans (5 walks
+    # either way, standing still once)
+    level = load_level(ROOT / "levels" / name)
+    budget = 9 * len(level.anchors)
+    assert search(ROOT / "levels" / name, straight=True, budget=budget, let_go_after=range(4, 94, 6)) is None
 
 
 def test_a_replay_travels_rounding_differences_stay_within_tolerance():
