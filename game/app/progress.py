@@ -19,10 +19,11 @@ from __future__ import annotations
 import json
 import os
 import sys
-import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from game.sim.atomic_io import write_text_atomic
 
 VERSION = 1
 FILE_NAME = "progress.json"
@@ -122,16 +123,7 @@ def load(path: Path | None = None) -> LoadResult:
 
 
 def save(progress: Progress, path: Path | None = None) -> None:
-    """Write the progress atomically (temporary file, fsync, rename)."""
+    """Write the progress atomically (:func:`game.sim.atomic_io.write_text_atomic`)."""
     path = Path(path) if path is not None else data_dir() / FILE_NAME
     path.parent.mkdir(parents=True, exist_ok=True)
-    handle, temporary = tempfile.mkstemp(prefix=".progress-", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(handle, "w", encoding="utf-8") as stream:
-            json.dump(progress.to_dict(), stream, indent=1)
-            stream.flush()
-            os.fsync(stream.fileno())
-        os.replace(temporary, path)
-    except BaseException:
-        Path(temporary).unlink(missing_ok=True)
-        raise
+    write_text_atomic(path, json.dumps(progress.to_dict(), indent=1))
