@@ -22,8 +22,8 @@ File format (``"format": "springline-replay"``, ``"version": "1.0"``), JSON:
 
 What a replay may hold (anything else is refused with one line, before a
 tick is played): ``level.file`` is a plain file name ending in ``.json``
-(no folder, no ``..``): a replay names a level of the levels folder and
-nothing else; ``seed`` from 0 to 2**63 - 1; ``checkpoint_every`` at least 1;
+(no folder, not hidden: :func:`is_level_file_name`): a replay names a level
+of the levels folder and nothing else; ``seed`` from 0 to 2**63 - 1; ``checkpoint_every`` at least 1;
 ``ticks`` at most :data:`MAX_IDLE_TICKS` after the tick of its last input
 (a replay cannot make the player wait for days); stroke points within the
 level format's ``coordinate`` range, at most :data:`MAX_STROKE_POINTS` of
@@ -43,7 +43,6 @@ import json
 import math
 import os
 import pathlib
-import re
 from dataclasses import dataclass, field
 from importlib import metadata
 from typing import Any, Callable
@@ -64,7 +63,6 @@ DEFAULT_EVERY = 60
 MAX_IDLE_TICKS = 3600
 #: most points of one stroke (a mouse stroke of a few seconds has a few hundred)
 MAX_STROKE_POINTS = 10_000
-_LEVEL_FILE = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]{0,99}\.json")
 
 #: largest departure a checkpoint may show from the recorded state:
 #: body positions (px), angles (rad), velocities (px/s, rad/s), rope curvatures (1/px)
@@ -184,6 +182,14 @@ def _check_state(state: dict, where: str) -> None:
         raise ReplayError(f"replay {where}.ropes must map anchors to lists of curvatures")
 
 
+def is_level_file_name(name: str) -> bool:
+    """Whether ``name`` names a file of the levels folder: a plain ``*.json`` name, no folder, not hidden."""
+    return (
+        0 < len(name) <= 255 and name.endswith(".json") and not name.startswith(".")
+        and not any(c in name for c in "/\\\0")
+    )
+
+
 def _stroke(raw: dict) -> Stroke:
     """The stroke of a replay entry; InputError (one line) for anything the game would not have recorded."""
     if len(raw["points"]) > MAX_STROKE_POINTS:
@@ -264,7 +270,7 @@ def replay_from_dict(data: Any) -> Replay:
         game_version=str(data.get("game", "unknown")),
         numpy_version=str(data.get("numpy", "unknown")),
     )
-    if not _LEVEL_FILE.fullmatch(replay.level_file) or ".." in replay.level_file:
+    if not is_level_file_name(replay.level_file):
         raise ReplayError("replay level.file must be the file name of a level (like 01_first_swing.json), no folder")
     if not 0 <= replay.seed < 2**63:
         raise ReplayError("replay seed must be from 0 to 2**63 - 1")
@@ -468,7 +474,7 @@ def check_level(replay: Replay, level: Level) -> None:
 def find_level(replay: Replay, levels_dir: str | os.PathLike | None = None) -> Level:
     """Load the replay's level from ``levels_dir`` (default ``levels/``) and check it is unchanged."""
     folder = pathlib.Path(levels_dir) if levels_dir is not None else default_levels_dir()
-    if not _LEVEL_FILE.fullmatch(replay.level_file) or ".." in replay.level_file:
+    if not is_level_file_name(replay.level_file):
         raise ReplayError(f"{replay.level_file[:40]!r} is not the file name of a level")
     level = load_level(folder / replay.level_file)
     check_level(replay, level)

@@ -9,7 +9,9 @@ import pytest
 
 from game.sim.input import Stroke, TickInput
 from game.sim.level import MAX_ARCS, RANGES, LevelError, level_from_dict, load_level, save_level
-from game.sim.replay import MAX_IDLE_TICKS, Recorder, ReplayError, load_replay, replay_from_dict, save_replay
+from game.sim.replay import (
+    MAX_IDLE_TICKS, Recorder, ReplayError, is_level_file_name, load_replay, replay_from_dict, save_replay,
+)
 from game.sim.world import World
 
 from .helpers import level_dict, make_level
@@ -158,3 +160,9 @@ def test_a_recorded_replay_is_within_every_cap(tmp_path):
     path = tmp_path / "ok.replay.json"
     save_replay(replay_from_dict(_replay_dict()), path)
     assert load_replay(path).ticks == 40
+
+
+def test_level_file_names_are_plain_names_of_the_levels_folder():
+    assert all(map(is_level_file_name, ["01_first_swing.json", "My level \u00e9.json", "a..json"]))
+    bad = ["../x.json", "/dev/zero", "sub/x.json", "sub\\x.json", ".hidden.json", "x.txt", "", "x\0.json"]
+    assert not any(map(is_level_file_name, bad))
