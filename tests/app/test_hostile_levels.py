@@ -27,3 +27,16 @@ def test_start_up_skips_each_broken_level_with_one_line(tmp_path):
         entry = entries[name]
         assert entry.level is None and entry.problem.startswith(f"{name}: ") and "\n" not in entry.problem
         assert (tmp_path / name).read_bytes() == BROKEN[name].encode("utf-8", "surrogateescape")
+
+
+def test_the_editor_refuses_an_absurd_gravity_and_keeps_the_level(make_app):
+    from game.app.editor.driver import Driver
+    from game.app.editor.scene import EditorScene
+
+    app = make_app(False, levels=[])
+    d = Driver(app, app.reset(EditorScene(app, None, None)))
+    level = d.scene.level
+    row = next(rect for rect, field, _ in d.scene.field_rows() if field is not None and field.key == "gravity.y")
+    d.click_screen((row.right - 20, row.centery))
+    d.type("-1e308")
+    assert d.scene.level is level and "gravity[1] must be from -10000 to 10000" in d.scene.status[0]
