@@ -43,6 +43,7 @@ import json
 import math
 import os
 import pathlib
+import sys
 from dataclasses import dataclass, field
 from importlib import metadata
 from typing import Any, Callable
@@ -151,13 +152,20 @@ def _input_dict(tick: int, value: TickInput) -> dict:
 
 
 # ------------------------------------------------------------------ read
+def _finite(value: Any) -> bool:
+    """A JSON number that is a finite float (an integer too large for a float is not)."""
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        return False
+    return abs(value) <= sys.float_info.max if isinstance(value, int) else math.isfinite(value)
+
+
 def _need(data: dict, key: str, kind, where: str = "") -> Any:
     if key not in data:
         raise ReplayError(f"replay is missing {where}{key}")
     value = data[key]
     if kind is int and (isinstance(value, bool) or not isinstance(value, int)):
         raise ReplayError(f"replay {where}{key} must be a whole number")
-    if kind is float and (isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value)):
+    if kind is float and not _finite(value):
         raise ReplayError(f"replay {where}{key} must be a number")
     if kind in (str, list, dict) and not isinstance(value, kind):
         raise ReplayError(f"replay {where}{key} must be a {kind.__name__}")
@@ -168,7 +176,7 @@ def _numbers(values: Any, size: int | None = None) -> bool:
     return (
         isinstance(values, list)
         and (size is None or len(values) == size)
-        and all(isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) for v in values)
+        and all(_finite(v) for v in values)
     )
 
 
