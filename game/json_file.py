@@ -16,7 +16,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import pathlib
 import sys
 from typing import Any, Callable, TypeVar
 
@@ -26,6 +25,9 @@ T = TypeVar("T")
 #: than ten levels, and code walking the values recursively stays far from
 #: Python's recursion limit
 MAX_DEPTH = 64
+#: largest file read (bytes): the game's files are kilobytes, and a path such as
+#: /dev/zero must end in one line, not in an endless read
+MAX_BYTES = 32 * 1024 * 1024
 
 
 def _depth_within(value: Any, limit: int) -> bool:
@@ -80,10 +82,18 @@ def parse_json(text: str, error: type[Exception]) -> Any:
 def read_text(path: str | os.PathLike, error: type[Exception], kind: str) -> str:
     """The UTF-8 text of the file at ``path`` (``"-"``: standard input); ``error`` with one line when it cannot be read."""
     name = os.path.basename(os.fspath(path))
+    too_large = error(f"{name}: larger than {MAX_BYTES // (1024 * 1024)} MB, not a file of the game")
     try:
         if os.fspath(path) == "-":
-            return sys.stdin.read()
-        return pathlib.Path(path).read_text(encoding="utf-8")
+            text = sys.stdin.read(MAX_BYTES + 1)
+            if len(text) > MAX_BYTES:
+                raise too_large
+            return text
+        with open(path, "rb") as handle:
+            data = handle.read(MAX_BYTES + 1)
+        if len(data) > MAX_BYTES:
+            raise too_large
+        return data.decode("utf-8")
     except FileNotFoundError:
         raise error(f"{name}: cannot read (no such {kind} file)") from None
     except UnicodeDecodeError:

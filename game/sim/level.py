@@ -37,7 +37,9 @@ horizontal force of the feet, in units of the character's weight)};
 Every number must lie in its range of :data:`RANGES` (inclusive; the editor's
 fields use the same table): a level that parses but holds, say, a gravity of
 1e308 or a ``rho_s`` of 1e-300 is refused instead of blowing up the physics.
-The number of arcs is at most :data:`MAX_ARCS`.
+The number of arcs is at most :data:`MAX_ARCS`; a level has at most
+:data:`MAX_BLOCKS` blocks and :data:`MAX_ANCHORS` anchors, a polygon at most
+:data:`MAX_POLYGON_POINTS` points.
 """
 
 from __future__ import annotations
@@ -63,8 +65,10 @@ FORMAT_VERSION = (1, 0)
 SUBSTEPS = 4
 TICK = 1.0 / 60.0
 
-#: most vertices of a polygon block
+#: most vertices of a polygon block, most blocks and most anchors of a level
 MAX_POLYGON_POINTS = 64
+MAX_BLOCKS = 1000
+MAX_ANCHORS = 100
 
 #: (low, high) of every number of a level, inclusive; several times what a
 #: playable level uses, far from where the physics loses its precision
@@ -329,10 +333,12 @@ class _Reader:
     def child(self, key: str, default: Any = ...) -> "_Reader":
         return _Reader(self.raw(key, default), self._name(key), self.keep_unknown)
 
-    def items(self, key: str) -> list["_Reader"]:
+    def items(self, key: str, most: int) -> list["_Reader"]:
         value = self.raw(key, [])
         if not isinstance(value, list):
             raise LevelError(f"{self._name(key)} must be a list")
+        if len(value) > most:
+            raise LevelError(f"{self._name(key)} must list at most {most} items")
         return [_Reader(item, f"{self._name(key)}[{i}]", self.keep_unknown) for i, item in enumerate(value)]
 
     def rest(self) -> Mapping[str, Any]:
@@ -480,8 +486,8 @@ def level_from_dict(data: Any) -> Level:
     if rope.margin <= 1.0:
         raise LevelError("rope.margin must be > 1 (a margin of 1 is only marginally stable)")
     rope = replace(rope, extra=rr.rest())
-    blocks = tuple(_read_block(item) for item in r.items("blocks"))
-    anchors = tuple(_read_anchor(item) for item in r.items("anchors"))
+    blocks = tuple(_read_block(item) for item in r.items("blocks", MAX_BLOCKS))
+    anchors = tuple(_read_anchor(item) for item in r.items("anchors", MAX_ANCHORS))
     cr = r.child("character")
     character = Character(
         start=cr.vector("start", within="coordinate"),

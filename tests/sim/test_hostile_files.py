@@ -66,6 +66,9 @@ def test_unparseable_level_files_are_one_line(tmp_path, text, match):
         ({"bounds": [0, 0, 1e308, 720]}, "bounds[2] must be from"),
         ({"par_time": 1e300}, "par_time must be from"),
         ({"arcs": {"min": 1, "max": MAX_ARCS + 1}}, f"max <= {MAX_ARCS}"),
+        ({"anchors": [{"position": [800, 500]}] * 101}, "anchors must list at most 100 items"),
+        ({"blocks": [{"shape": "box", "center": [0, 0], "size": [9, 9]}] * 1001}, "blocks must list at most 1000"),
+        ({"blocks": [{"shape": "polygon", "points": [[0, 0], [1, 0], [0, 1]] * 30}]}, "at most 64 points"),
     ],
 )
 def test_levels_of_absurd_magnitudes_are_refused(change, match):
@@ -166,3 +169,9 @@ def test_level_file_names_are_plain_names_of_the_levels_folder():
     assert all(map(is_level_file_name, ["01_first_swing.json", "My level \u00e9.json", "a..json"]))
     bad = ["../x.json", "/dev/zero", "sub/x.json", "sub\\x.json", ".hidden.json", "x.txt", "", "x\0.json"]
     assert not any(map(is_level_file_name, bad))
+
+
+def test_an_endless_file_named_on_the_command_line_is_one_line():
+    done = subprocess.run([sys.executable, "-m", "game", "replay", "/dev/zero", "--headless"],
+                          capture_output=True, text=True, timeout=120)
+    assert done.returncode == 2 and done.stderr.count("\n") == 1 and "larger than 32 MB" in done.stderr, done.stderr
