@@ -7,8 +7,9 @@ Units and frame (a project decision, shared by every ``game.sim`` module)
   counter-clockwise from ``+x``. Masses are in an arbitrary mass unit
   ("kg"); the rope's lineic mass ``rho_s`` is mass per pixel.
 - The world advances at a fixed step of 1/60 s (one *tick*), split into
-  :data:`SUBSTEPS` equal substeps of 1/240 s; pymunk and every rope advance
-  together on each substep. pymunk runs single-threaded.
+  substeps (a :class:`~game.sim.world.World` parameter, :data:`DEFAULT_SUBSTEPS`
+  = 4 of 1/240 s unless asked); pymunk and every rope advance together on each
+  substep. pymunk runs single-threaded.
 - The app layer draws through a camera transform (y flips there); nothing here
   knows about the screen.
 
@@ -62,7 +63,10 @@ from ..json_file import load_json, parse_json
 
 FORMAT_NAME = "springline-level"
 FORMAT_VERSION = (1, 0)
-SUBSTEPS = 4
+#: substeps per tick of a World built without ``substeps``
+DEFAULT_SUBSTEPS = 4
+#: the sandbox's substep count (it has no parameter for it)
+SUBSTEPS = DEFAULT_SUBSTEPS
 TICK = 1.0 / 60.0
 
 #: most vertices of a polygon block, most blocks and most anchors of a level
@@ -75,7 +79,7 @@ MAX_ANCHORS = 100
 RANGES: Mapping[str, tuple[float, float]] = types.MappingProxyType({
     "coordinate": (-100_000.0, 100_000.0),  # px: bounds, positions, polygon points, goal corners
     "gravity": (-10_000.0, 10_000.0),  # px/s^2, each component (levels use 900)
-    "size": (1.0, 10_000.0),  # px: box and character sizes
+    "size": (1.0, 20_000.0),  # px: box and character sizes
     "angle": (-1_000.0, 1_000.0),  # rad: block and clamp angles, motion phase
     "friction": (0.0, 10.0),
     "amplitude": (-2_000.0, 2_000.0),  # px: anchor motion, each component

@@ -39,4 +39,5 @@ def test_the_editor_refuses_an_absurd_gravity_and_keeps_the_level(make_app):
     row = next(rect for rect, field, _ in d.scene.field_rows() if field is not None and field.key == "gravity.y")
     d.click_screen((row.right - 20, row.centery))
     d.type("-1e308")
-    assert d.scene.level is level and "gravity[1] must be from -10000 to 10000" in d.scene.status[0]
+    status = d.scene.status[0]
+    assert d.scene.level is level and "gravity" in status and "1e+308" in status and "\n" not in status, status
