@@ -13,9 +13,10 @@ from pathlib import Path
 
 import pygame
 
+from ..resources import data_dir
 from .render.font import Font
 
-ASSET_DIR = Path(__file__).resolve().parents[2] / "assets"
+ASSET_DIR = data_dir("assets")
 
 IMAGES = ("character", "block", "grass", "anchor", "goal", "icon", "hills")
 SOUNDS = ("click", "rope", "release", "letgo", "win", "lose", "fail")
