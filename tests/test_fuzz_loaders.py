@@ -22,8 +22,8 @@ from game.sim.world import World
 from game.solver import cli
 from game.solver.cli_fit import read_points
 from game.solver.errors import SolverInputError
-from game.solver.fit import fit_stroke
-from game.solver.stroke import prepare_stroke
+from game.solver.fitting.fit import fit_stroke
+from game.solver.fitting.stroke import prepare_stroke
 from tests.sim.helpers import corrupted, item_paths, level_dict, make_level
 
 FUZZ = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow,
