@@ -27,7 +27,7 @@ def clamp_of(motions: list[ClampMotion]) -> Clamp:
     columns = (values[:, 0:2], values[:, 2], values[:, 3:5], values[:, 5], values[:, 6:8], values[:, 8])
     if not np.isfinite(values).all():
         return Clamp(*columns)
-    return Clamp._trusted(*(frozen(column.copy()) for column in columns))
+    return Clamp.unchecked(*(frozen(column.copy()) for column in columns))
 
 
 class Rope:

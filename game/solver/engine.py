@@ -461,13 +461,13 @@ class EngineStep:
 # ------------------------------------------------------------------- stepping
 def _clamp_take(clamp: Clamp, index: Sequence[int]) -> Clamp:
     index = np.asarray(index)
-    return Clamp._trusted(*(frozen(getattr(clamp, name)[index]) for name in _CLAMP_FIELDS))
+    return Clamp.unchecked(*(frozen(getattr(clamp, name)[index]) for name in _CLAMP_FIELDS))
 
 
 def _clamp_between(start: Clamp, end: Clamp, w: float) -> Clamp:
     if w == 1.0:
         return end
-    return Clamp._trusted(*((1.0 - w) * getattr(start, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
+    return Clamp.unchecked(*((1.0 - w) * getattr(start, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
 
 
 def _same_clamp(a: Clamp, b: Clamp) -> bool:

@@ -329,7 +329,7 @@ class Clamp:
         return cls.fixed(np.stack([rod.curve.origin for rod in rods]), [rod.curve.theta0 for rod in rods])
 
     @classmethod
-    def _trusted(cls, *values: np.ndarray) -> "Clamp":
+    def unchecked(cls, *values: np.ndarray) -> "Clamp":
         """A Clamp from arrays already checked (hot paths skip the validation)."""
         clamp = object.__new__(cls)
         for name, value in zip(_CLAMP_FIELDS, values):
@@ -340,7 +340,7 @@ class Clamp:
         """The clamps ``dt`` seconds later, at constant acceleration."""
         if self.all_still:
             return self
-        return Clamp._trusted(
+        return Clamp.unchecked(
             self.position + dt * self.velocity + 0.5 * dt * dt * self.acceleration,
             self.angle + dt * self.angular_velocity + 0.5 * dt * dt * self.angular_acceleration,
             self.velocity + dt * self.acceleration,
@@ -380,7 +380,7 @@ class Clamp:
 
     def take(self, index: np.ndarray) -> "Clamp":
         """The clamps at ``index``."""
-        return Clamp._trusted(*(getattr(self, name)[index] for name in _CLAMP_FIELDS))
+        return Clamp.unchecked(*(getattr(self, name)[index] for name in _CLAMP_FIELDS))
 
 
 _CLAMP_FIELDS = ("position", "angle", "velocity", "angular_velocity", "acceleration", "angular_acceleration")

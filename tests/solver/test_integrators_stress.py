@@ -70,7 +70,7 @@ def shake_run(n, h, shake_seconds=10.0, still_seconds=2.0):
 
 
 def _angled(clamp):
-    return Clamp._trusted(
+    return Clamp.unchecked(
         clamp.position, clamp.angle + 1.2, clamp.velocity, clamp.angular_velocity, clamp.acceleration,
         clamp.angular_acceleration,
     )
