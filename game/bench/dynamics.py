@@ -16,7 +16,7 @@ Tables:
 - cost per rope-step: wall and CPU time (CPU time is blind to other
   processes sharing the cores) of one step of the stable integrator at
   1/60 s for N = 10, 30, 50 alone (closed forms), 200 ropes of N = 10 batched
-  (one :func:`game.solver.engine.step`, all awake; then all asleep), the
+  (one :func:`game.solver.dynamics.engine.step`, all awake; then all asleep), the
   implicit midpoint for N = 10, and a pymunk chain of 30 bodies with pivot
   joints and damped rotary springs stepped at the same 1/60 s; the ratio
   column divides CPU times by the pymunk chain's, measured in the same run.
@@ -35,11 +35,11 @@ import time
 import numpy as np
 
 from game.bench import report
-from game.solver import engine
+from game.solver.dynamics import engine
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, assemble, energy, tip_motion
-from game.solver.integrators import INTEGRATORS
-from game.solver.rod import Rod
+from game.solver.dynamics.integrators import INTEGRATORS
+from game.solver.statics.rod import Rod
 from game.solver.statics import rest_rod
 
 GRAVITY = (0.0, -900.0)

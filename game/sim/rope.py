@@ -1,6 +1,6 @@
 """A solver rope living in the world: its rod, its clamp, its state between substeps.
 
-All rope physics is the solver's rope engine (:mod:`game.solver.engine`),
+All rope physics is the solver's rope engine (:mod:`game.solver.dynamics.engine`),
 which :mod:`game.sim.rope_step` calls once per substep for every rope of the
 world; a :class:`Rope` keeps what the world and its views read: the state,
 the clamp's pose, whether a hand holds it, whether it sleeps.
@@ -12,7 +12,7 @@ import numpy as np
 
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, energy, tip_motion
-from game.solver.rope_model import frozen
+from game.solver.dynamics.model import frozen
 
 from .coupling import AnchorPoint, ClampMotion
 

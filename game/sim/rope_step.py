@@ -1,7 +1,7 @@
 """One substep of a world's ropes and pymunk space together, through the rope engine.
 
 :class:`RopeStepper` advances every rope of the world (one call of
-:func:`game.solver.engine.step`) and the pymunk space, in this order:
+:func:`game.solver.dynamics.engine.step`) and the pymunk space, in this order:
 
 1. the clamps at the substep's start (as the ropes last saw them) and end
    (predicted from the anchor bodies' velocities: exact for static and
@@ -22,7 +22,7 @@
    feet's walking impulse, which is the player's work): where they would have
    more (the position correction, the explicit centripetal terms, pymunk's
    own symplectic-Euler creep), every velocity of the cluster is scaled by one
-   factor (:func:`game.solver.engine.scale_to_budget`), which keeps the hand
+   factor (:func:`game.solver.dynamics.engine.scale_to_budget`), which keeps the hand
    constraint.
 
 A rope the engine cannot follow is put back at rest in its drawn shape and
@@ -36,7 +36,7 @@ import math
 import numpy as np
 import pymunk
 
-from game.solver import engine
+from game.solver.dynamics import engine
 from game.solver.dynamics import RopeState, clamp_reaction
 
 from .coupling import TipLink, hand_coupling
@@ -55,7 +55,7 @@ class RopeStepper:
 
     Parameters
     ----------
-    settings : game.solver.engine.EngineSettings
+    settings : game.solver.dynamics.engine.EngineSettings
     """
 
     def __init__(self, settings: engine.EngineSettings = engine.DEFAULT_SETTINGS):

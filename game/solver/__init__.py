@@ -8,9 +8,9 @@ and each stage loads only when used:
 - :func:`suggest_min_arcs` (``fitting.fit``): a sensible smallest N for a stroke;
 - :func:`rest_rod`, :func:`rest_rods` (``statics``): the stable rod that
   rests in a curve (one, or many batched); :func:`rho_s_limits`: the dual
-  form (stable masses for a given stiffness); :class:`Rod` (``rod``);
+  form (stable masses for a given stiffness); :class:`Rod` (``statics.rod``);
 - :class:`RopeModel`, :class:`RopeState`, :class:`Clamp` (``dynamics``),
-  :func:`integrator` (``integrators``), the rope engine (``engine``: every
+  :func:`integrator` (``dynamics.integrators``), the rope engine (``dynamics.engine``: every
   rope of a scene, any N, one stateless step): the rope's motion;
 - :class:`SolverInputError` (``errors``): bad input, with a one-line message.
 """
@@ -21,10 +21,10 @@ _EXPORTS = {
     "ArcCurve": ".curve",
     "SolverInputError": ".errors",
     "Clamp": ".dynamics",
-    "Rod": ".rod",
+    "Rod": ".statics.rod",
     "RopeModel": ".dynamics",
     "RopeState": ".dynamics",
-    "integrator": ".integrators",
+    "integrator": ".dynamics.integrators",
     "fit_arcs": ".fitting.fit",
     "suggest_min_arcs": ".fitting.fit",
     "rest_rod": ".statics",

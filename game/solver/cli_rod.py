@@ -3,7 +3,7 @@
 
 Reads a curve as printed by ``fit`` (extra keys ignored; ``-`` reads standard
 input) and prints one JSON object: the keys of :meth:`Rod.to_dict
-<game.solver.rod.Rod.to_dict>` (the curve's keys, ``ei``, ``rho_s``, ``gravity``,
+<game.solver.statics.rod.Rod.to_dict>` (the curve's keys, ``ei``, ``rho_s``, ``gravity``,
 ``natural_curvatures``, ``tip_force``, ``ei_min_exact``, ``ei_min_paper``), then
 ``hessian_min_eigenvalue``, ``stable``, ``bound``, ``margin`` (null when
 ``--ei`` is given) and the dual form at the chosen stiffness, ``rho_s_min``,
@@ -18,7 +18,7 @@ import math
 from ..cli_support import finite_float
 from .cli import check_arcs, load_json
 from .curve import ArcCurve
-from .statics import BOUNDS, rest_rod, rho_s_limits
+from .statics.rest import BOUNDS, rest_rod, rho_s_limits
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:

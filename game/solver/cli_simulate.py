@@ -28,8 +28,8 @@ from ..cli_support import finite_float
 from .cli import check_arcs, load_json
 from .dynamics import Clamp, RopeModel, RopeState, energy, tip_motion
 from .errors import SolverInputError
-from .integrators import DEFAULT_INTEGRATOR, INTEGRATORS, integrator
-from .rod import Rod
+from .dynamics.integrators import DEFAULT_INTEGRATOR, INTEGRATORS, integrator
+from .statics.rod import Rod
 
 #: most work one run may ask for, in units of one step of a one-arc rod: a step
 #: of N arcs costs 1 + (N / 16)**4 units (measured 2026-12-16, implicit Euler,

@@ -8,7 +8,7 @@ import pytest
 
 from game.solver import rest_rod
 from game.solver.curve import ArcCurve
-from game.solver.rod import Rod
+from game.solver.statics.rod import Rod
 from game.sim.coupling import AnchorPoint
 from game.sim.input import TickInput
 from game.sim.level import SUBSTEPS, TICK

@@ -10,7 +10,7 @@ import pytest
 
 from game.solver import cli, rest_rod
 from game.solver.curve import ArcCurve
-from game.solver.rod import Rod
+from game.solver.statics.rod import Rod
 
 CURVE = {"origin": [0.0, 0.0], "theta0": 0.4, "curvatures": [0.5, -1.0, 2.0], "lengths": [1.0, 1.0, 0.5]}
 KEYS = {

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from game.solver.cli import main
-from game.solver.rod import Rod
+from game.solver.statics.rod import Rod
 
 TAIL = {"origin": [0.0, 0.0], "theta0": 0.3, "curvatures": [0.02, 0.015], "lengths": [60.0, 60.0]}
 

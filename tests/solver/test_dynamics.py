@@ -23,9 +23,9 @@ from game.solver.dynamics import (
     tip_coupling,
     tip_motion,
 )
-from game.solver.element_integrals import SERIES_TURN_LIMIT, element_columns
+from game.solver.dynamics.element_integrals import SERIES_TURN_LIMIT, element_columns
 from game.solver.errors import SolverInputError
-from game.solver.kinematics import gauss_unit
+from game.solver.statics.gauss import gauss_unit
 from game.solver.special import psi
 from game.solver.statics import rest_rod
 

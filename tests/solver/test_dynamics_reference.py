@@ -12,7 +12,7 @@ from __future__ import annotations
 import numpy as np
 
 from game.solver.dynamics import Clamp
-from game.solver.kinematics import node_frame, swept_centripetal
+from .node_kinematics import node_frame, swept_centripetal
 
 REFERENCE_NODES = 16
 

@@ -5,8 +5,8 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from game.solver import engine
-from game.solver.dynamics import Clamp, RopeModel, RopeState, energy, tip_motion
+from game.solver.dynamics import engine
+from game.solver.dynamics import Clamp, RopeModel, energy, tip_motion
 from game.solver.errors import SolverInputError
 
 from .test_integrators import game_rope

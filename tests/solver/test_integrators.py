@@ -10,7 +10,7 @@ from scipy.integrate import solve_ivp
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, energy
 from game.solver.errors import SolverInputError
-from game.solver.integrators import INTEGRATORS, ImplicitMidpoint, LinearlyImplicitEuler, integrator
+from game.solver.dynamics.integrators import INTEGRATORS, ImplicitMidpoint, LinearlyImplicitEuler, integrator
 from game.solver.statics import rest_rod
 
 from .test_dynamics_reference import Reference, as_clamp

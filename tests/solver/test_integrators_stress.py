@@ -17,9 +17,9 @@ import pytest
 
 from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, energy
-from game.solver import small_linalg
-from game.solver.engine import stable_stiffness
-from game.solver.integrators import LinearlyImplicitEuler
+from game.solver.dynamics import small_linalg
+from game.solver.dynamics.engine import stable_stiffness
+from game.solver.dynamics.integrators import LinearlyImplicitEuler
 from game.solver.statics import rest_rod
 
 LENGTH = 300.0

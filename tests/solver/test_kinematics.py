@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 from scipy.integrate import quad
 
 from game.solver.curve import ArcCurve
-from game.solver.kinematics import node_frame, nodes_needed, swept_centripetal
+from .node_kinematics import node_frame, nodes_needed, swept_centripetal
 from game.solver.special import psi
 
 LOOPY = (np.array([0.4, -2.0, 0.0, 9.0, 1e-9]), np.array([1.0, 0.5, 2.0, 1.2, 0.8]))  # 9*1.2 > 2 pi

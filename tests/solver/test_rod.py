@@ -10,8 +10,8 @@ from scipy.integrate import quad
 
 from game.solver.curve import ArcCurve
 from game.solver.errors import SolverInputError
-from game.solver.kinematics import node_frame
-from game.solver.rod import Rod
+from .node_kinematics import node_frame
+from game.solver.statics.rod import Rod
 
 
 def random_rod(n, seed, *, loops=True, tip=True):

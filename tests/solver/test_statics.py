@@ -12,8 +12,8 @@ from hypothesis import strategies as st
 from game.solver import rest_rod
 from game.solver.curve import ArcCurve
 from game.solver.errors import SolverInputError
-from game.solver.rod import Rod
-from game.solver.stability import SELF_WEIGHT_BUCKLING, TIP_LOAD_BUCKLING, MassLimits, default_stiffness_floor
+from game.solver.statics.rod import Rod
+from game.solver.statics.stability import SELF_WEIGHT_BUCKLING, TIP_LOAD_BUCKLING, MassLimits, default_stiffness_floor
 from game.solver.statics import rest_rods, rho_s_limits
 from tests.solver.test_rod import quad_load_gradient, random_rod
 

@@ -103,7 +103,7 @@ class Strand:
     curve : ArcCurve
         The fitted rest shape in the world at drawing time.
     settings : StrandSettings
-    rod : game.solver.rod.Rod
+    rod : game.solver.statics.rod.Rod
         From :func:`game.solver.rest_rod`; its natural curvatures hold the curve.
     """
 
@@ -151,7 +151,7 @@ def stiffness_for(curve: ArcCurve, margin: float, gravity) -> float:
     through an enormous natural curl whose basin no motion stays in.
     """
     from game.solver import rest_rod
-    from game.solver.stability import default_stiffness_floor
+    from game.solver.statics.stability import default_stiffness_floor
 
     probe = rest_rod(curve, RHO_S, gravity, margin=1.0)
     floor = default_stiffness_floor(curve.total_length, RHO_S * math.hypot(*gravity), 0.0)

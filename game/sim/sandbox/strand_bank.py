@@ -5,10 +5,10 @@ clamp in the body frame, the body's index). Each tick the bodies are read once
 (:class:`BodyMotion`: pose, velocity and acceleration of every body), every
 awake strand's clamp is computed from its body in one array operation, and
 each group advances by one call of the rope engine's group step
-(:func:`game.solver.engine.step_group`: the linearly implicit Euler step,
+(:func:`game.solver.dynamics.engine.step_group`: the linearly implicit Euler step,
 split where it fails, energy-guarded on still clamps), unconditionally
 stable at the game's 1/60 s. The world steps its ropes through
-:func:`game.solver.engine.step`, reading each clamp from pymunk one rope at a
+:func:`game.solver.dynamics.engine.step`, reading each clamp from pymunk one rope at a
 time; a head of hair has hundreds of strands on one body, so here the clamps
 are read per body and spread over the strands in bulk.
 
@@ -17,7 +17,7 @@ Two-way coupling: the clamp reactions of the awake strands on two-way bodies
 force at the body's centre of gravity and one torque, applied over the next
 tick; a sleeping strand keeps weighing on its body with its last reaction.
 
-Sleeping is the engine's rule (:func:`game.solver.engine.sleep_rule`): a
+Sleeping is the engine's rule (:func:`game.solver.dynamics.engine.sleep_rule`): a
 strand whose body is still (:data:`STILL_SPEED`, :data:`STILL_ACCELERATION`
 at its clamp) and whose shape has moved slower than the engine's sleep rate
 for its sleep steps sleeps: its rates are zeroed and it is left out of the
@@ -32,7 +32,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from game.solver import engine
+from game.solver.dynamics import engine
 from game.solver.dynamics import Clamp, RopeModel, RopeState, clamp_reaction
 
 #: a body slower than this (px/s at its farthest strand clamp) is still

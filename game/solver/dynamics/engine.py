@@ -45,9 +45,9 @@ from typing import Any, NamedTuple, Sequence
 import numpy as np
 
 from . import small_linalg
-from .dynamics import _kinetic, _potential, assemble, energy, tip_motion
-from .rope_model import Clamp, RopeModel, RopeState, frozen
-from .errors import SolverInputError
+from .assembly import _kinetic, _potential, assemble, energy, tip_motion
+from .model import Clamp, RopeModel, RopeState, frozen
+from ..errors import SolverInputError
 
 _CLAMP_FIELDS = ("position", "angle", "velocity", "angular_velocity", "acceleration", "angular_acceleration")
 

@@ -10,7 +10,7 @@ Beyond its own element a Jacobian column is affine in the position,
 ``o(s) = i exp(i theta_i) int_0^u v exp(i kappa_i v) dv``. So the mass matrix
 ``M = rhoS int J^T J ds`` reduces to per-element integrals (of ``rho``,
 ``|rho|^2``, ``o``, ``|o|^2``, ``rho x o``: the columns of
-:func:`~game.solver.element_integrals.element_columns`) and suffix sums over
+:func:`~game.solver.dynamics.element_integrals.element_columns`) and suffix sums over
 the elements beyond: ``M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j))`` for
 ``i < j`` with ``P_j = int rho x J_j ds`` and ``-Z_j = int J_j ds``, built in
 O(N^2) without quadrature nodes.
@@ -29,7 +29,7 @@ from functools import cached_property
 import numpy as np
 
 from .element_integrals import element_columns
-from .rope_model import RopeModel, frozen
+from .model import RopeModel, frozen
 
 """Geometries :func:`geometry` keeps (most recently used first out last)."""
 
@@ -56,7 +56,7 @@ class Geometry:
     columns : (13, B, N) complex element integrals (element_columns of ``q l``)
     eps : (B, N) complex direction at the start of each element
     scaled : (6, B, N) complex ``eps`` times the first six columns, each scaled by
-        :attr:`~game.solver.rope_model.ModelConstants.column_scales`: the tangent
+        :attr:`~game.solver.dynamics.model.ModelConstants.column_scales`: the tangent
         moments ``tau_k = int_e u^k t du`` (k = 0..3, ``tau_0`` the chord), then
         ``int_e (rho - gate) du`` and the own Jacobian column's integral ``int_e o du``
     gate : (B, N) complex start of each element ``r_e - r0``

@@ -3,12 +3,12 @@
 Paper section 6 (restated in the solver notes, sections 2 and 3), with a
 constant tip load added. At the drawn curvatures ``kappa`` the gradient of the
 energy is ``EI l_i (kappa_i - kappa0_i) + G_i`` with ``G`` the load gradient of
-:mod:`game.solver.rod`; it vanishes for the unique natural curvatures
+:mod:`game.solver.statics.rod`; it vanishes for the unique natural curvatures
 
 ``kappa0_i = kappa_i + G_i / (EI l_i)``        (paper eq. 9, O(N) once G is known).
 
 The Hessian there, ``EI D + W``, does not depend on ``kappa0``: the stiffness is
-chosen from the thresholds of :mod:`game.solver.stability` first, then ``kappa0``
+chosen from the thresholds of :mod:`game.solver.statics.stability` first, then ``kappa0``
 follows.
 
 Default stiffness: ``margin * threshold`` with the exact threshold (or the
@@ -16,7 +16,7 @@ paper's bound with ``bound="paper"``), as in the paper's game. When the
 threshold is 0 (the load part of the Hessian is positive semidefinite: a
 hanging rope, a straight horizontal one) every stiffness is stable and the
 default is ``margin * floor`` with ``floor`` from
-:func:`~game.solver.stability.default_stiffness_floor`: the stiffness at which
+:func:`~game.solver.statics.stability.default_stiffness_floor`: the stiffness at which
 the same rope drawn straight up against gravity would just stand.
 """
 
@@ -27,8 +27,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from .curve import as_curve
-from .errors import SolverInputError
+from ..curve import as_curve
+from ..errors import SolverInputError
 from .rod import Rod, load_hessian, load_moments, load_terms
 from .stability import (
     MassLimits,

@@ -5,14 +5,14 @@ The generalized coordinates are the curvatures ``q = kappa`` of the N elements
 ``theta0`` and their first and second time derivatives are inputs
 (:class:`Clamp`). Virtual work gives ``M(q) q'' = f`` with
 
-- ``M = rhoS int J^T J ds`` (:mod:`game.solver.geometry`),
+- ``M = rhoS int J^T J ds`` (:mod:`game.solver.dynamics.geometry`),
 - ``f = rhoS int J^T (g - b) ds - EI l (q - kappa0) - gamma EI l q'
   - nu int J^T r' ds + J(L)^T F``,
 - ``b = r0'' + theta0'' i (r - r0) - sigma``, ``sigma(s) = int_0^s theta'^2 t du``,
 - ``r' = r0' + theta0' i (r - r0) + J q'``.
 
 Positions are complex numbers. The shape alone (``q``, ``theta0``) gives the
-mass matrix and every per-element integral (:func:`~game.solver.geometry.geometry`,
+mass matrix and every per-element integral (:func:`~game.solver.dynamics.geometry.geometry`,
 built once per shape and remembered); this module adds what depends on the
 rates, the clamp's motion and the loads. The centripetal field ``sigma`` is,
 inside element e, ``sigma_e + eps_e S(x)`` with ``S = k0 I0 + k1 I1 + k2 I2``
@@ -32,8 +32,8 @@ import numpy as np
 
 from . import small_linalg
 from .geometry import Geometry, geometry
-from .rod import load_hessian
-from .rope_model import Clamp, ClampPath, ModelConstants, RopeModel, RopeState, clamp_at
+from ..statics.rod import load_hessian
+from .model import Clamp, ClampPath, ModelConstants, RopeModel, RopeState, clamp_at
 
 __all__ = [
     "Assembly",
@@ -218,7 +218,7 @@ def _swept_field(geo: Geometry, const: ModelConstants, v: np.ndarray, w0: np.nda
 
     ``S = k0 I0 + k1 I1 + k2 I2`` on each element (see :func:`_centripetal`);
     ``sigma_e = sum_{e' < e} eps S(1)`` at the element's start. The table
-    (:attr:`~game.solver.geometry.Geometry.field_table`) carries the
+    (:attr:`~game.solver.dynamics.geometry.Geometry.field_table`) carries the
     coefficients' length factors and the outputs' factors, so the rates
     enter as the three products ``c0^2, c0 v, v^2``.
 
@@ -329,7 +329,7 @@ def assemble(
 
 
 def _stiffness(geo: Geometry, const: ModelConstants, weight: np.ndarray, loads_conj: np.ndarray) -> np.ndarray:
-    """``EI diag(l)`` plus the Hessian of the load potential (B, N, N) (:func:`game.solver.rod.load_hessian`).
+    """``EI diag(l)`` plus the Hessian of the load potential (B, N, N) (:func:`game.solver.statics.rod.load_hessian`).
 
     With the tangent moments ``tau_k`` and the load per unit length
     ``weight = rhoS conj(g - r0'')`` (B, 1) plus the tip load (B, 1), the load
@@ -452,7 +452,7 @@ def tip_motion(model: RopeModel, state: RopeState, clamp: Clamp) -> TipMotion:
     """Tip position, velocity and Jacobian of B ropes: kinematics, no solve.
 
     The same fields as :func:`tip_coupling`, bit for bit, from the shape's
-    :func:`~game.solver.geometry.geometry` (remembered: after a step that
+    :func:`~game.solver.dynamics.geometry.geometry` (remembered: after a step that
     checked its energy at the new shape, nothing is built again).
     """
     return _tip_motion(state, clamp, geometry(model, state.curvatures, clamp.angle))

@@ -13,7 +13,7 @@ from typing import Any, Callable, Sequence, Union
 
 import numpy as np
 
-from .errors import SolverInputError
+from ..errors import SolverInputError
 
 def _batch(values: Any, shape: tuple[int, ...], name: str) -> np.ndarray:
     try:
@@ -73,7 +73,7 @@ class RopeModel:
 
     @classmethod
     def from_rods(cls, rods: Sequence[Any], *, damping: Any = 0.0, drag: Any = 0.0) -> "RopeModel":
-        """The model of rods (``game.solver.rod.Rod`` or alike) of the same N.
+        """The model of rods (``game.solver.statics.rod.Rod`` or alike) of the same N.
 
         Parameters
         ----------
@@ -144,7 +144,7 @@ class ModelConstants:
     complex_lengths : (B, N) complex ``l``
     i_lengths, minus_i_l3 : (B, N) complex ``i l``, ``-i l^3``
     column_scales : (6, B, N) complex ``l, l^2, l^3, l^4, l^2, i l^3``: the factors of
-        the first six element columns in :attr:`game.solver.geometry.Geometry.scaled`
+        the first six element columns in :attr:`game.solver.dynamics.geometry.Geometry.scaled`
     coefficient_scales : (3, 1, B, N) ``l, 2 l^2, l^3``: the centripetal coefficients per rate product
     complex_beyond_lengths : (B, N) complex ``sum_{e > i} l_e``
     reach : (B, N) complex ``sum_{e >= i} l_e``

@@ -24,8 +24,8 @@ The Hessian does not depend on ``kappa0``: ``H = EI D + rhoS S + T`` with
 part (zero without a load).
 
 The integrals are Gauss-Legendre sums over the nodes of
-:mod:`game.solver.kinematics` (exact to round-off for the node count
-:func:`~game.solver.kinematics.nodes_needed` chooses, loops included), reduced
+:mod:`game.solver.statics.gauss` (exact to round-off for the node count
+:func:`~game.solver.statics.gauss.nodes_needed` chooses, loops included), reduced
 per element to three moments ``int (.) u^k t du``, ``k = 0, 1, 2``, because a
 lever is ``l_i`` beyond its element, ``u`` inside it and 0 before it: the
 gradient costs O(N Q) and the Hessian O(N Q + N^2). The energy itself is in
@@ -40,10 +40,10 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .curve import CURVE_KEYS, ArcCurve
-from .errors import SolverInputError
-from .kinematics import gauss_unit, nodes_needed
-from .special import psi
+from ..curve import CURVE_KEYS, ArcCurve
+from ..errors import SolverInputError
+from .gauss import gauss_unit, nodes_needed
+from ..special import psi
 from .stability import stiffness_thresholds
 
 ROD_KEYS = (

@@ -4,7 +4,7 @@ Each integrator advances B ropes of the same N by one step ``h`` and declares
 its ``order`` (tests measure it: log-log slope of the error against ``h``):
 
 - :class:`LinearlyImplicitEuler` (``"implicit-euler"``, order 1): the rope
-  engine's step (:func:`game.solver.engine.step_group`): one linear solve,
+  engine's step (:func:`game.solver.dynamics.engine.step_group`): one linear solve,
   ``(M + h (C - G) + h^2 H) q'_1 = (M + h (C - G)) q' + h f``
   (``C = -df/dv`` of friction and drag, ``G = df/dv`` of the centripetal force),
   ``q += h q'_1`` (Baraff-Witkin), with the unstable modes of H (if any)
@@ -30,8 +30,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import engine
-from .dynamics import ClampPath, RopeModel, RopeState, assemble, clamp_at
-from .errors import SolverInputError
+from .assembly import ClampPath, RopeModel, RopeState, assemble, clamp_at
+from ..errors import SolverInputError
 
 
 @dataclass(frozen=True, eq=False)
@@ -95,7 +95,7 @@ class LinearlyImplicitEuler(Integrator):
 
     Parameters
     ----------
-    settings : game.solver.engine.EngineSettings
+    settings : game.solver.dynamics.engine.EngineSettings
         Its rotation limit, splitting depth and energy guard (the sleep rule
         is the engine's, not a single step's).
     """

@@ -1,0 +1,47 @@
+"""Ropes in motion: the value types (``model``), the shape's geometry and element integrals,
+the assembly of forces, stiffness and energies (``assembly``, whose names this package
+exports), the time steppers (``integrators``) and the rope engine (``engine``)."""
+
+from .assembly import (
+    Assembly,
+    Clamp,
+    ClampPath,
+    ModelConstants,
+    RopeModel,
+    RopeState,
+    TipCoupling,
+    TipMotion,
+    accelerations,
+    apply_tip_impulse,
+    assemble,
+    clamp_at,
+    clamp_reaction,
+    energy,
+    energy_parts,
+    kinetic_energy,
+    potential_energy,
+    tip_coupling,
+    tip_motion,
+)
+
+__all__ = [
+    "Assembly",
+    "Clamp",
+    "ClampPath",
+    "ModelConstants",
+    "RopeModel",
+    "RopeState",
+    "TipCoupling",
+    "TipMotion",
+    "accelerations",
+    "apply_tip_impulse",
+    "assemble",
+    "clamp_at",
+    "clamp_reaction",
+    "energy",
+    "energy_parts",
+    "kinetic_energy",
+    "potential_energy",
+    "tip_coupling",
+    "tip_motion",
+]
