@@ -45,7 +45,7 @@ from typing import Any, NamedTuple, Sequence
 import numpy as np
 
 from . import small_linalg
-from .assembly import _kinetic, _potential, assemble, energy, tip_motion
+from .assembly import _kinetic, _potential, assemble, energy, energy_parts, tip_motion
 from .model import Clamp, RopeModel, RopeState, frozen
 from ..errors import SolverInputError
 
@@ -497,11 +497,11 @@ def _evaluation(model, state, clamp, forces, gyroscopic, known, members):
 
 
 def guard_energy(
-    model: RopeModel, old: RopeState, new: RopeState, clamp: Clamp, budget: np.ndarray, parts: Evaluation
+    model: RopeModel, old: RopeState, new: RopeState, clamp: Clamp, budget: np.ndarray, parts: "Evaluation | Energies"
 ) -> tuple[RopeState, np.ndarray, bool]:
     """``new``, or where a rope gained energy over ``budget`` (B,), its rates scaled back.
 
-    ``parts`` is the evaluation of ``new``. Should the new shape alone hold
+    ``parts`` is the evaluation (or the energies) of ``new``. Should the new shape alone hold
     more than the budget, the step is shortened along its own direction
     (bisection). Returns the state, its energies (B,) and whether it is
     ``new`` unchanged (so that ``parts`` still describes it).
@@ -588,6 +588,13 @@ def _free_step(model, state, start, end, forces, h, settings, depth, known, memb
     return RopeState(curvatures, rates), ok, parts
 
 
+class Energies(NamedTuple):
+    """Potential and kinetic energies (B,) of a state, for the energy check alone."""
+
+    potential: np.ndarray
+    kinetic: np.ndarray
+
+
 class GroupStep(NamedTuple):
     """One implicit-Euler step of B free ropes of one N (:func:`step_group`).
 
@@ -616,6 +623,7 @@ def step_group(
     settings: EngineSettings = DEFAULT_SETTINGS,
     known: Reuse = NO_REUSE,
     members: tuple | None = None,
+    keep: bool = False,
 ) -> GroupStep:
     """The linearly implicit Euler step of B free ropes of one N, split where it fails, energy-guarded.
 
@@ -628,6 +636,8 @@ def step_group(
     guarded : (B,) bool, ropes that must not gain energy (still clamps, no tip force)
     settings : EngineSettings
     known, members : a :class:`Reuse` and the key of this group in it
+    keep : bool, the energy check evaluates the new state in full (for the next step to
+        reuse) rather than its energies alone
     """
     result, ok, parts = _free_step(model, state, start, end, forces, h, settings, 0, known, members)
     energies = np.full(model.n_ropes, np.nan)
@@ -635,7 +645,10 @@ def step_group(
     if not guardable.any():
         return GroupStep(result, ok, energies, None)
     with np.errstate(all="ignore"):
-        after = evaluate(model, result, end, forces, gyroscopic=spinning(model, result, end, h))
+        if keep:
+            after = evaluate(model, result, end, forces, gyroscopic=spinning(model, result, end, h))
+        else:
+            after = Energies(*energy_parts(model, result, end))
         # the start evaluation was made with the end clamp, the same as the start's where guarded
         budget = np.where(guardable, parts.potential + parts.kinetic, np.inf)
         guarded_state, total, unchanged = guard_energy(model, state, result, end, budget, after)
@@ -643,7 +656,8 @@ def step_group(
         np.where(guardable[:, None], guarded_state.curvatures, result.curvatures),
         np.where(guardable[:, None], guarded_state.rates, result.rates),
     )
-    return GroupStep(result, ok, np.where(guardable, total, np.nan), after if unchanged else None)
+    kept = after if unchanged and keep else None
+    return GroupStep(result, ok, np.where(guardable, total, np.nan), kept)
 
 
 def step(
@@ -688,6 +702,7 @@ def step(
     tips = np.full((r, 2), np.nan)
     snapped = np.zeros(r, dtype=bool)
     new_reuse: dict = {}
+    speeds = np.zeros(r)  # the shape speeds (px/s) the sleep rule reads; held ropes never sleep
     held_rows: dict[int, tuple] = {}  # rope -> (group members, row, system matrix, free rates, parts, group state)
 
     sizes = ropes.sizes
@@ -701,7 +716,7 @@ def step(
         group_held = held[index]
         if not group_held.any():
             guarded = still[index] & ~pushed[index]
-            done = step_group(model, group_state, start, end, h, group_forces, guarded, settings, reuse, members)
+            done = step_group(model, group_state, start, end, h, group_forces, guarded, settings, reuse, members, keep=True)
             result, ok = done.state, done.ok
             energies[index] = done.energy
             if done.after is not None:
@@ -723,23 +738,25 @@ def step(
             for row, rope in enumerate(members):
                 if group_held[row]:
                     held_rows[rope] = (row, rates[row], solved[row, :, 1:], parts, group_state, end)
+        curvatures, velocities = frozen(np.array(result.curvatures)), frozen(np.array(result.rates))
+        speeds[index] = shape_speed(model.lengths, velocities)
         for row, rope in enumerate(members):
             if rope in held_rows:
                 continue
             if ok[row]:
-                new_q[rope], new_v[rope] = frozen(result.curvatures[row].copy()), frozen(result.rates[row].copy())
+                new_q[rope], new_v[rope] = curvatures[row], velocities[row]
             else:
                 new_q[rope], new_v[rope] = ropes.rests[rope], frozen(np.zeros(n))
                 snapped[rope] = True
+                speeds[rope] = 0.0
 
     held_tips = None
     if holds is not None:
         held_tips = _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings)
 
     stepped = np.flatnonzero(awake)
-    speeds = np.array([float(shape_speed(ropes.models[rope].lengths, new_v[rope][None])[0]) for rope in stepped])
     counts, now_asleep = sleep_rule(
-        np.array([calm[rope] for rope in stepped], dtype=int), speeds, (still & ~held & ~pushed)[stepped], settings
+        np.array([calm[rope] for rope in stepped], dtype=int), speeds[stepped], (still & ~held & ~pushed)[stepped], settings
     )
     for rope, count, asleep_now in zip(stepped.tolist(), counts.tolist(), now_asleep.tolist()):
         calm[rope], sleeping[rope] = count, asleep_now
