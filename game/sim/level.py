@@ -33,6 +33,16 @@ not}], each with an optional ``friction``; ``anchors`` [{``position``,
 (offset of the hand from the centre), ``walk_speed`` px/s, ``grip`` (largest
 horizontal force of the feet, in units of the character's weight)};
 ``goal`` {``min`` [x, y], ``max`` [x, y]}; ``par_time`` (s or null).
+
+Optional, for stars and teaching (see :class:`Teaching`): ``world`` (1, 2, 3 ...:
+which world of the level select the level belongs to, default 1),
+``arc_budget`` (the third star: win with a rope of at most this many arcs, or
+null), ``ghost`` (a stroke to trace, [[x, y], ...] from an anchor to the hand,
+or null) and ``release_cue`` (seconds after the ropes start pulling at which
+to let go, or null). ``rope.drag`` is the rope's air drag ``nu``
+(mass/(px s), default 0): internal friction cannot calm the slow,
+gravity-held swing of a long rope, drag does; :data:`SHIPPED_ROPE` are the
+settings the shipped levels use (ropes settle within 5 s of letting go).
 """
 
 from __future__ import annotations
@@ -142,6 +152,28 @@ class Goal:
 
 
 @dataclass(frozen=True)
+class Teaching:
+    """What a level shows and scores beyond its physics (none of it changes the simulation).
+
+    Attributes
+    ----------
+    world : int
+        The world of the level select it belongs to (1, 2, 3 ...).
+    arc_budget : int or None
+        The third star: a win with a rope of at most this many arcs.
+    ghost : tuple of (x, y)
+        A stroke to trace (px, from an anchor to the hand); empty for none.
+    release_cue : float or None
+        Seconds after the ropes start pulling at which to let go (shown on screen).
+    """
+
+    world: int = 1
+    arc_budget: int | None = None
+    ghost: tuple[tuple[float, float], ...] = ()
+    release_cue: float | None = None
+
+
+@dataclass(frozen=True)
 class RopeSettings:
     """How strokes become ropes on this level."""
 
@@ -150,7 +182,12 @@ class RopeSettings:
     bound: str = "exact"
     damping: float = 0.02
     max_length: float | None = None
+    drag: float = 0.0
     extra: Mapping[str, Any] = field(default_factory=lambda: _EMPTY, compare=False)
+
+
+#: the rope settings of the shipped levels and of a new level in the editor
+SHIPPED_ROPE = RopeSettings(rho_s=0.0002, margin=7.5, damping=0.02, drag=0.0005)
 
 
 @dataclass(frozen=True)
@@ -170,6 +207,7 @@ class Level:
     goal: Goal = Goal()
     par_time: float | None = None
     version: tuple[int, int] = FORMAT_VERSION
+    teaching: Teaching = Teaching()
     extra: Mapping[str, Any] = field(default_factory=lambda: _EMPTY, compare=False)
     arcs_extra: Mapping[str, Any] = field(default_factory=lambda: _EMPTY, compare=False)
 
@@ -192,6 +230,8 @@ class Level:
                     "bound": rope.bound,
                     "damping": rope.damping,
                     "max_length": rope.max_length,
+                    # written only when set, so the files from before drag keep their hash
+                    **({"drag": rope.drag} if rope.drag else {}),
                 },
                 rope.extra,
             ),
@@ -211,6 +251,7 @@ class Level:
             "goal": _with_extra({"min": list(self.goal.min), "max": list(self.goal.max)}, self.goal.extra),
             "par_time": self.par_time,
         }
+        data.update(_teaching_dict(self.teaching))
         return _with_extra(data, self.extra)
 
     def to_json(self) -> str:
@@ -232,6 +273,41 @@ def _with_extra(data: dict, extra: Mapping[str, Any]) -> dict:
     for key, value in extra.items():
         data.setdefault(key, copy.deepcopy(value))
     return data
+
+
+def _teaching_dict(teaching: Teaching) -> dict:
+    # only what differs from the default, so older level files keep their hash
+    data: dict[str, Any] = {}
+    if teaching.world != Teaching.world:
+        data["world"] = teaching.world
+    if teaching.arc_budget is not None:
+        data["arc_budget"] = teaching.arc_budget
+    if teaching.ghost:
+        data["ghost"] = [list(p) for p in teaching.ghost]
+    if teaching.release_cue is not None:
+        data["release_cue"] = teaching.release_cue
+    return data
+
+
+def _read_teaching(r: "_Reader", max_arcs: int) -> Teaching:
+    world = r.integer("world", 1)
+    if not 1 <= world <= 9:
+        raise LevelError("world must be a whole number from 1 to 9")
+    budget = r.raw("arc_budget", None)
+    if budget is not None:
+        budget = r.integer_value(budget, "arc_budget")
+        if not 1 <= budget <= max_arcs:
+            raise LevelError(f"arc_budget must be from 1 to arcs.max ({max_arcs})")
+    raw_ghost = r.raw("ghost", None)
+    ghost: tuple = ()
+    if raw_ghost is not None:
+        if not isinstance(raw_ghost, list) or not 2 <= len(raw_ghost) <= 2000:
+            raise LevelError("ghost must list 2 to 2000 points")
+        ghost = tuple(_vector(p, f"ghost[{i}]") for i, p in enumerate(raw_ghost))
+    cue = r.number("release_cue", None, positive=True)
+    if cue is not None and cue > 60.0:
+        raise LevelError("release_cue must be at most 60 s")
+    return Teaching(world, budget, ghost, cue)
 
 
 def _block_dict(block: Block) -> dict:
@@ -283,7 +359,9 @@ class _Reader:
         return _vector(value, self._name(key), positive=positive, size=size)
 
     def integer(self, key: str, default: Any = ...) -> int:
-        value = self.raw(key, default)
+        return self.integer_value(self.raw(key, default), key)
+
+    def integer_value(self, value: Any, key: str) -> int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise LevelError(f"{self._name(key)} must be a whole number")
         return value
@@ -441,6 +519,7 @@ def level_from_dict(data: Any) -> Level:
         bound=bound,
         damping=rr.number("damping", RopeSettings.damping, nonneg=True),
         max_length=rr.number("max_length", None, positive=True),
+        drag=rr.number("drag", RopeSettings.drag, nonneg=True),
     )
     if rope.margin <= 1.0:
         raise LevelError("rope.margin must be > 1 (a margin of 1 is only marginally stable)")
@@ -463,10 +542,39 @@ def level_from_dict(data: Any) -> Level:
         raise LevelError("goal.min must be below and left of goal.max")
     goal = Goal(goal_min, goal_max, gr.rest())
     par_time = r.number("par_time", None, positive=True)
+    teaching = _read_teaching(r, max_arcs)
     return Level(
         name, gravity, bounds, min_arcs, max_arcs, default_arcs, rope, blocks, anchors, character, goal, par_time,
-        version, r.rest(), arcs_extra,
+        version, teaching, r.rest(), arcs_extra,
     )
+
+
+def goal_platform_problems(level: Level) -> list[str]:
+    """Blocks the goal sits on whose top it does not cover (landing there would lose), one line each.
+
+    A block is the goal's platform when its top lies under the goal (overlapping
+    it sideways, at most one character height below its bottom). The goal must
+    then reach half a character past each end of that top, and the centre of a
+    character standing on it (the top plus half its height) must be inside.
+    """
+    problems = []
+    width, height = level.character.size
+    low, high = level.goal.min, level.goal.max
+    for i, block in enumerate(level.blocks):
+        xs = [p[0] for p in block.vertices]
+        top = max(p[1] for p in block.vertices)
+        left, right = min(xs), max(xs)
+        if right <= low[0] or left >= high[0] or not low[1] - height <= top <= high[1]:
+            continue
+        standing = top + height / 2
+        if left - width / 2 < low[0] or right + width / 2 > high[0]:
+            problems.append(
+                f"the goal does not cover the top of block {i}: it should span x {left - width / 2:.0f} to "
+                f"{right + width / 2:.0f}"
+            )
+        elif not low[1] <= standing <= high[1]:
+            problems.append(f"a character standing on block {i} (centre y {standing:.0f}) is not in the goal")
+    return problems
 
 
 def level_problems(level: Level) -> list[str]:
@@ -493,7 +601,7 @@ def level_problems(level: Level) -> list[str]:
         nearest = min(math.dist(a.position, hand) for a in level.anchors)
         if nearest > level.rope.max_length:
             problems.append("no rope of the allowed length can reach the character's hand")
-    return problems
+    return problems + goal_platform_problems(level)
 
 
 # ------------------------------------------------------------- load/save

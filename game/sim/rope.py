@@ -77,6 +77,8 @@ class Rope:
     clamp : AnchorPoint
     damping : float
         Internal friction gamma (s).
+    drag : float
+        Air drag nu (mass/(px s)).
 
     Attributes
     ----------
@@ -85,14 +87,14 @@ class Rope:
     asleep : bool
     """
 
-    def __init__(self, rod, clamp: AnchorPoint, *, damping: float = 0.0):
+    def __init__(self, rod, clamp: AnchorPoint, *, damping: float = 0.0, drag: float = 0.0):
         self.rod = rod
         self.clamp = clamp
         # A rod made for a tip load (loaded statics) gets that load from the
         # body holding it, through the tip constraint: not as a constant force.
         self.model = RopeModel(
             lengths=rod.curve.lengths[None], ei=[rod.ei], rho_s=[rod.rho_s], gravity=rod.gravity[None],
-            natural_curvatures=rod.natural_curvatures[None], tip_load=np.zeros((1, 2)), damping=[damping], drag=[0.0],
+            natural_curvatures=rod.natural_curvatures[None], tip_load=np.zeros((1, 2)), damping=[damping], drag=[drag],
         )
         self.state = RopeState.at_rest([rod])
         self.motion = clamp.motion(1.0)

@@ -159,8 +159,9 @@ class World:
         With ``hold`` the character's hand takes the rope's tip where it is now.
         Keys below the number of anchors are the anchors' ropes.
         """
-        rope = rope_module.Rope(rod, clamp, damping=self.level.rope.damping)
+        rope = rope_module.Rope(rod, clamp, damping=self.level.rope.damping, drag=self.level.rope.drag)
         self.ropes[key] = rope
+        self.rules.note_rope(key, rod.curve)
         self.links.pop(key, None)
         if hold:
             tip = rope.tip_position()

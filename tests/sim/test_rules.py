@@ -30,7 +30,7 @@ def test_goal_wins_and_leaving_the_bounds_loses():
     assert rules.finished and rules.check(2, (-5.0, 0.0), 0.0) == []
     rules = Rules(level)
     events = rules.check(7, (640.0, -1.0), 300.0)
-    assert [(e.kind, e.tick, e.detail) for e in events] == [("lost", 7, "fell out of the level")]
+    assert [(e.kind, e.tick, e.detail) for e in events] == [("lost", 7, "fell off the bottom of the level")]
 
 
 def test_coming_to_rest_short_of_the_goal_loses_only_after_letting_go():
