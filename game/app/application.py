@@ -44,6 +44,8 @@ def load_entries(folder: Path | None = None) -> list[LevelEntry]:
             entries.append(LevelEntry(path.stem, path, load_level(path)))
         except LevelError as error:
             entries.append(LevelEntry(path.stem, path, None, str(error)))
+    # play order: world by world (a stable sort keeps the file order inside a world)
+    entries.sort(key=lambda entry: entry.level.teaching.world if entry.level is not None else 0)
     return entries
 
 
@@ -77,6 +79,7 @@ class App:
         self.progress_path = progress_path
         loaded = progress_store.load(progress_path)
         self.progress = loaded.progress
+        self.assets.muted, self.assets.volume = self.progress.muted, self.progress.volume
         self.scenes = SceneStack()
         self.clock = FixedClock(TICK)
         self.backdrop = Backdrop(assets)
@@ -181,9 +184,9 @@ class App:
         """Show a one-line message at the top of the screen for a few seconds."""
         self._toasts.append((message, self.ticks + TOAST_TICKS))
 
-    def record_win(self, level_id: str, ticks: int) -> bool:
-        """Note a win and save progress (a failed save is a message, not an error)."""
-        best = self.progress.record_win(level_id, ticks)
+    def record_win(self, level_id: str, ticks: int, stars: frozenset = frozenset({"won"})) -> bool:
+        """Note a win and its stars and save progress (a failed save is a message, not an error)."""
+        best = self.progress.record_win(level_id, ticks, stars)
         try:
             progress_store.save(self.progress, self.progress_path)
         except OSError as error:

@@ -31,6 +31,9 @@ class _Silent:
     def play(self, *args, **kwargs) -> None:
         return None
 
+    def set_volume(self, volume: float) -> None:
+        return None
+
 
 class Assets:
     """The loaded assets of one game session.
@@ -51,6 +54,8 @@ class Assets:
         self._fonts: dict[tuple[int, bool], pygame.font.Font] = {}
         self.audio = audio and _open_mixer()
         self.muted = False
+        #: 0 to 1, applied to each sound as it plays (kept with the progress)
+        self.volume = 1.0
 
     def load_all(self) -> "Assets":
         """Load every listed image and sound; raise :class:`AssetError` on the first problem."""
@@ -103,6 +108,7 @@ class Assets:
         sound = self.sounds.get(name)
         if sound is None:
             sound = self.sounds[name] = self._load_sound(name) if self.audio else _Silent()
+        sound.set_volume(self.volume)
         sound.play()
 
     def font(self, size: int, bold: bool = False) -> pygame.font.Font:

@@ -38,10 +38,12 @@ Optional, for stars and teaching (see :class:`Teaching`): ``world`` (1, 2, 3 ...
 which world of the level select the level belongs to, default 1),
 ``arc_budget`` (the third star: win with a rope of at most this many arcs, or
 null), ``ghost`` (a stroke to trace, [[x, y], ...] from an anchor to the hand,
-or null) and ``release_cue`` (seconds after the ropes start pulling at which
-to let go, or null). ``rope.drag`` is the rope's air drag ``nu``
-(mass/(px s), default 0): internal friction cannot calm the slow,
-gravity-held swing of a long rope, drag does; :data:`SHIPPED_ROPE` are the
+or null), ``walk_to`` (x, px: where to walk the character to before letting the
+ropes pull, or null) and ``release_cue`` (seconds after the ropes start
+pulling at which to let go, or null). ``rope.drag`` is the rope's air drag as a fraction of
+the drag that critically damps its pendulum swing (default 0, none; see
+:mod:`game.sim.settling`): internal friction cannot calm the slow,
+gravity-held swing of a long rope, drag does. :data:`SHIPPED_ROPE` are the
 settings the shipped levels use (ropes settle within 5 s of letting go).
 """
 
@@ -163,6 +165,8 @@ class Teaching:
         The third star: a win with a rope of at most this many arcs.
     ghost : tuple of (x, y)
         A stroke to trace (px, from an anchor to the hand); empty for none.
+    walk_to : float or None
+        Where (x, px) to walk the character to, loading the rope, before the pull (shown on screen).
     release_cue : float or None
         Seconds after the ropes start pulling at which to let go (shown on screen).
     """
@@ -170,6 +174,7 @@ class Teaching:
     world: int = 1
     arc_budget: int | None = None
     ghost: tuple[tuple[float, float], ...] = ()
+    walk_to: float | None = None
     release_cue: float | None = None
 
 
@@ -187,7 +192,7 @@ class RopeSettings:
 
 
 #: the rope settings of the shipped levels and of a new level in the editor
-SHIPPED_ROPE = RopeSettings(rho_s=0.0002, margin=7.5, damping=0.02, drag=0.0005)
+SHIPPED_ROPE = RopeSettings(rho_s=0.0002, margin=20.0, damping=0.1, drag=1.0)
 
 
 @dataclass(frozen=True)
@@ -284,6 +289,8 @@ def _teaching_dict(teaching: Teaching) -> dict:
         data["arc_budget"] = teaching.arc_budget
     if teaching.ghost:
         data["ghost"] = [list(p) for p in teaching.ghost]
+    if teaching.walk_to is not None:
+        data["walk_to"] = teaching.walk_to
     if teaching.release_cue is not None:
         data["release_cue"] = teaching.release_cue
     return data
@@ -304,10 +311,11 @@ def _read_teaching(r: "_Reader", max_arcs: int) -> Teaching:
         if not isinstance(raw_ghost, list) or not 2 <= len(raw_ghost) <= 2000:
             raise LevelError("ghost must list 2 to 2000 points")
         ghost = tuple(_vector(p, f"ghost[{i}]") for i, p in enumerate(raw_ghost))
+    walk_to = r.number("walk_to", None)
     cue = r.number("release_cue", None, positive=True)
     if cue is not None and cue > 60.0:
         raise LevelError("release_cue must be at most 60 s")
-    return Teaching(world, budget, ghost, cue)
+    return Teaching(world, budget, ghost, walk_to, cue)
 
 
 def _block_dict(block: Block) -> dict:

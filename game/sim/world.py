@@ -33,6 +33,7 @@ from .input import NO_INPUT, Stroke, TickInput
 from .level import SUBSTEPS, TICK, Level
 from .rope_maker import RopeRefused, make_rope
 from .rules import PULLED, Event, Rules
+from .settling import air_drag
 
 #: collision category of the character (ropes have no shapes: they collide with nothing)
 CHARACTER_CATEGORY = 0b10
@@ -159,7 +160,8 @@ class World:
         With ``hold`` the character's hand takes the rope's tip where it is now.
         Keys below the number of anchors are the anchors' ropes.
         """
-        rope = rope_module.Rope(rod, clamp, damping=self.level.rope.damping, drag=self.level.rope.drag)
+        drag = air_drag(self.level.rope.drag, rod)
+        rope = rope_module.Rope(rod, clamp, damping=self.level.rope.damping, drag=drag)
         self.ropes[key] = rope
         self.rules.note_rope(key, rod.curve)
         self.links.pop(key, None)

@@ -1,16 +1,31 @@
-"""Find a winning input for a level by scripted search, headless, and record it as a replay.
+"""Find a winning input for every level by scripted search, headless, and record each as a replay.
 
-``python tests/replays/find_solutions.py levels/01_first_swing.json [--straight] [--budget S]``
+``python tests/replays/find_solutions.py [LEVEL.json ...] [--straight] [--candidates N]``
 
-Candidates: a stroke from an anchor to the character's hand (straight, or a
-prolate cycloid with 1 to 3 loops of a few radii, to either side), then a
-plan: walk left or right for a while, press action (the rope pulls), press
-action again some ticks later (let go). The search runs each stroke and walk
-once up to the release and branches the let-go tick on copies of the world;
-after letting go it drops the ropes from the copy (they no longer touch the
-character) so a branch costs pymunk time only. A branch that wins is then
-replayed from scratch through :class:`game.sim.replay.Recorder`, and only a
-replay that really wins is written (``tests/replays/<level>.replay.json``).
+With no level named, every level of ``levels/`` is searched in turn; the exit
+status is 1 when any has no win. The search is deterministic and bounded by a
+count of candidates, not by the clock: the same code finds the same solution,
+and it always ends.
+
+Candidates: a stroke from an anchor to the character's hand (the level's
+ghost stroke first when it has one, then straight, then arches and prolate
+cycloids with 1 to 3 loops of a few radii, to either side), then a plan: walk
+left or right for a while, press action (the rope pulls), press action again
+some ticks later (let go). The search runs each stroke and walk once up to the
+release and branches the let-go tick on copies of the world; after letting go
+it drops the ropes from the copy (they no longer touch the character) so a
+branch costs pymunk time only. A branch that wins is then replayed from
+scratch through :class:`game.sim.replay.Recorder`, and only a replay that
+really wins is written (``tests/replays/<level>.replay.json``).
+
+A teaching level (one with a ``release_cue``) is searched with its ghost
+stroke first and with the default number of arcs (what a player tracing the
+ghost gets); the level file is rewritten with the winning stroke as its
+ghost, where the walk ended as its ``walk_to`` and the winning delay as its
+cue, so what the level teaches is always a win. A level without a par time or an arc budget gets them from its
+solution (the solution's time plus a quarter and a second, rounded up to a
+half second; the arcs of its rope). Those changes touch only what the level
+shows, not its physics.
 
 ``--straight`` searches straight ropes only and reports whether any wins (the
 loop levels must report none). ``--rerecord`` records every replay here again
@@ -22,39 +37,62 @@ from __future__ import annotations
 
 import argparse
 import copy
+import dataclasses
 import itertools
+import math
 import pathlib
 import sys
-import time
 
 from game.sim.input import Stroke, TickInput
-from game.sim.level import load_level
+from game.sim.level import TICK, list_levels, load_level, save_level
 from game.sim.replay import Recorder, find_level, load_replay, rerecord, save_replay
-from game.sim.strokes import looped_stroke
+from game.sim.strokes import arched_stroke, looped_stroke
 from game.sim.world import World
 
 HERE = pathlib.Path(__file__).resolve().parent
 WALKS = (40, 0, 20, 60, 90)
 LET_GO_AFTER = range(4, 120, 3)
 HORIZON = 420
+#: candidates (a stroke with a plan) tried per level before giving up
+CANDIDATES = 400
 
 
 def strokes(level, world, straight: bool):
+    """(anchor index, stroke) candidates, simplest first; the ghost stroke leads when there is one."""
     hand = world.hand
+    # a teaching level's strokes are fitted with the default arcs, as a player tracing its ghost gets them
+    teaching = level.teaching.release_cue is not None
+    if level.teaching.ghost and not straight:
+        yield _nearest_anchor(level, level.teaching.ghost[0]), Stroke(level.teaching.ghost, level.default_arcs)
     n_default = level.default_arcs
+    shapes = [("straight", 0, 0.0, 1.0)]
+    if not straight:
+        shapes += [("arch", 0, height, side) for height, side in itertools.product((160.0, 260.0), (1.0, -1.0))]
+        shapes += [("loop", *c) for c in itertools.product((2, 1, 3), (40.0, 30.0, 55.0), (1.0, -1.0))]
     for index, anchor in enumerate(level.anchors):
         start = anchor.position
         # a fixed clamp is left along its arrow
         lead = {} if anchor.angle is None else {"lead": 40.0, "lead_angle": anchor.angle}
-        yield index, looped_stroke(start, hand, 0, 0.0, n_arcs=max(level.min_arcs, min(4, level.max_arcs)), **lead)
-        if straight:
-            continue
-        for loops, radius, side in itertools.product((2, 1, 3), (40.0, 30.0, 55.0), (1.0, -1.0)):
-            n_arcs = min(level.max_arcs, max(level.min_arcs, n_default, 5 * loops + 2))
-            yield index, looped_stroke(start, hand, loops, radius, n_arcs=n_arcs, side=side, **lead)
+        for kind, loops, size, side in shapes:
+            if kind == "straight":
+                n_arcs = max(level.min_arcs, min(4, level.max_arcs))
+            elif kind == "arch":
+                n_arcs = min(level.max_arcs, max(level.min_arcs, n_default))
+            else:
+                n_arcs = min(level.max_arcs, max(level.min_arcs, n_default, 5 * loops + 2))
+            n_arcs = n_default if teaching else n_arcs
+            if kind == "arch":
+                yield index, arched_stroke(start, hand, size, n_arcs=n_arcs, side=side, **lead)
+            else:
+                yield index, looped_stroke(start, hand, loops, size, n_arcs=n_arcs, side=side, **lead)
 
 
-def plans():
+def _nearest_anchor(level, point) -> int:
+    return min(range(len(level.anchors)), key=lambda i: math.dist(level.anchors[i].position, point))
+
+
+def plans(level):
+    """(walk ticks, direction) plans."""
     for walk, direction in itertools.product(WALKS, ("left", "right")):
         if walk == 0 and direction == "right":
             continue
@@ -76,24 +114,29 @@ def _copy(world: World) -> World:
     return copy.deepcopy(world, {id(world.level): world.level})
 
 
-class BudgetExceeded(RuntimeError):
-    """The search ran out of time before trying every candidate."""
+@dataclasses.dataclass(frozen=True)
+class Found:
+    """A winning replay, the candidate that made it and how many candidates were tried."""
+
+    replay: object
+    stroke: Stroke
+    anchor: int
+    walk: int
+    direction: str
+    release: int
+    let_go: int
+    arcs: int
+    walked_to: float
+    tried: int
 
 
-def search(path: pathlib.Path, straight: bool, budget: float, *, let_go_after=LET_GO_AFTER):
-    """The first winning replay and its candidate, or None when no candidate wins.
-
-    Raises
-    ------
-    BudgetExceeded
-        When ``budget`` seconds pass before every candidate was tried.
-    """
-    level = load_level(path)
-    started = time.time()
+def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, let_go_after=LET_GO_AFTER,
+           level=None) -> Found | None:
+    """The first winning candidate of the level at ``path``, or None when none of the first ``candidates`` wins."""
+    level = load_level(path) if level is None else level
     probe = World(level)
-    for (anchor, stroke), (walk, direction) in itertools.product(list(strokes(level, probe, straight)), list(plans())):
-        if time.time() - started > budget:
-            raise BudgetExceeded(f"{path.name}: search budget of {budget:.0f} s spent")
+    pairs = itertools.product(list(strokes(level, probe, straight)), list(plans(level)))
+    for tried, ((anchor, stroke), (walk, direction)) in enumerate(itertools.islice(pairs, candidates), 1):
         world = World(level)
         event = world.step(inputs_for(stroke, walk, direction, -1, -1)(0))[0]
         if event.kind != "rope_made":
@@ -103,8 +146,12 @@ def search(path: pathlib.Path, straight: bool, budget: float, *, let_go_after=LE
             world.step(inputs_for(stroke, walk, direction, release, -1)(tick))
         if world.outcome != "unfinished":
             continue
+        walked_to = round(float(world.character.position.x), 2)
         world.step(TickInput(pressed=frozenset({"action"})))
         tick = release + 1
+        # a teaching level's let-go must win a little early and late too: a player can hit it
+        need = 3 if level.teaching.release_cue is not None else 1
+        winning: list[int] = []
         for after in let_go_after:
             while tick < release + after:
                 world.step()
@@ -118,11 +165,15 @@ def search(path: pathlib.Path, straight: bool, budget: float, *, let_go_after=LE
                 if branch.outcome != "unfinished":
                     break
                 branch.step()
-            if branch.outcome == "won":
+            winning = winning + [after] if branch.outcome == "won" else []
+            if len(winning) >= need:
+                after = winning[len(winning) // 2] if need > 1 else after
                 plan = inputs_for(stroke, walk, direction, release, release + after)
-                found = _record(level, path, plan, release + after)
-                if found is not None:
-                    return found, (anchor, len(stroke.points), walk, direction, release, release + after)
+                replay = _record(level, path, plan, release + after)
+                if replay is not None:
+                    arcs = sum(rope.rod.n_arcs for rope in world.ropes.values())
+                    return Found(replay, stroke, anchor, walk, direction, release, release + after, arcs, walked_to,
+                                 tried)
     return None
 
 
@@ -136,10 +187,49 @@ def _record(level, path: pathlib.Path, plan, let_go: int):
     return replay if replay.outcome == "won" else None
 
 
+def _shown(level, found: Found):
+    """The level with its teaching and stars set from the solution (nothing that changes the physics)."""
+    teaching = level.teaching
+    if teaching.release_cue is not None:
+        cue = round((found.let_go - found.release) * TICK, 4)
+        ghost = tuple((round(x, 2), round(y, 2)) for x, y in found.stroke.points)
+        teaching = dataclasses.replace(teaching, ghost=ghost, walk_to=found.walked_to, release_cue=cue)
+    if teaching.arc_budget is None:
+        teaching = dataclasses.replace(teaching, arc_budget=found.arcs)
+    par = level.par_time
+    if par is None:
+        par = math.ceil((found.replay.ticks * TICK * 1.25 + 1.0) * 2.0) / 2.0
+    return dataclasses.replace(level, teaching=teaching, par_time=par)
+
+
+def solve(path: pathlib.Path, candidates: int) -> bool:
+    """Search one level, update what it shows from the solution, record and write its replay."""
+    level = load_level(path)
+    found = search(path, False, candidates, level=level)
+    if found is None:
+        print(f"{path.name}: no winning input among the first {candidates} candidates")
+        return False
+    shown = _shown(level, found)
+    replay = found.replay
+    if shown != level:
+        save_level(shown, path)
+        # the level's hash changed (not its physics): record the same input against it
+        plan = inputs_for(found.stroke, found.walk, found.direction, found.release, found.let_go)
+        replay = _record(load_level(path), path, plan, found.let_go)
+        if replay is None:
+            print(f"{path.name}: the solution no longer wins once the level shows it (a bug)")
+            return False
+    target = HERE / (path.stem + ".replay.json")
+    save_replay(replay, target)
+    print(f"{path.name}: won in {replay.ticks} ticks (candidate {found.tried}: anchor {found.anchor}, "
+          f"walk {found.walk} {found.direction}, pull at {found.release}, let go at {found.let_go}); wrote {target.name}")
+    return True
+
+
 def rerecord_all() -> int:
     failures = 0
     # only the world's own level solutions (other replays here belong to their makers)
-    for path in sorted(HERE.glob("0*.replay.json")):
+    for path in sorted(HERE.glob("[0-3]*.replay.json")):
         old = load_replay(path)
         new = rerecord(old, find_level(old))
         if new.outcome == old.outcome:
@@ -155,25 +245,18 @@ def main(argv: list[str]) -> int:
     if argv == ["--rerecord"]:
         return rerecord_all()
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("level", type=pathlib.Path)
+    parser.add_argument("levels", type=pathlib.Path, nargs="*", help="level files (default: every level)")
     parser.add_argument("--straight", action="store_true", help="straight ropes only; report whether any wins")
-    parser.add_argument("--budget", type=float, default=900.0, help="seconds of search at most")
+    parser.add_argument("--candidates", type=int, default=CANDIDATES, help="candidates per level at most")
     args = parser.parse_args(argv)
-    try:
-        found = search(args.level, args.straight, args.budget)
-    except BudgetExceeded as error:
-        print(error)
-        return 1
-    if found is None:
-        print(f"{args.level.name}: no winning input found" + (" with a straight rope" if args.straight else ""))
-        return 1
-    replay, candidate = found
-    print(f"{args.level.name}: won in {replay.ticks} ticks with {candidate}")
-    if not args.straight:
-        target = HERE / (args.level.stem + ".replay.json")
-        save_replay(replay, target)
-        print(f"wrote {target}")
-    return 0
+    paths = args.levels or [p for p in list_levels() if p.name[0] in "0123"]
+    if args.straight:
+        wins = [p.name for p in paths if search(p, True, args.candidates) is not None]
+        for path in paths:
+            print(f"{path.name}: " + ("a straight rope wins" if path.name in wins else "no straight rope wins"))
+        return 1 if wins else 0
+    failed = [path.name for path in paths if not solve(path, args.candidates)]
+    return 1 if failed else 0
 
 
 if __name__ == "__main__":

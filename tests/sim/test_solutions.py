@@ -9,6 +9,7 @@ The loop levels also refuse straight ropes: the scripted search that found
 their solutions finds no win with a straight rope.
 """
 
+import dataclasses
 import json
 import pathlib
 import subprocess
@@ -16,7 +17,7 @@ import sys
 
 import pytest
 
-from game.sim.level import list_levels
+from game.sim.level import TICK, goal_platform_problems, list_levels, load_level
 from game.sim.replay import find_level, load_replay, play
 from tests.replays.find_solutions import search
 
@@ -24,6 +25,8 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 REPLAYS = sorted((ROOT / "tests" / "replays").glob("*.json"))
 #: levels that need loops in the rope (paper section 7: a straight rope fails)
 LOOP_LEVELS = ("06_long_drop.json", "07_over_the_wall.json")
+#: the shipped levels (90_editor_made belongs to the editor's own tests)
+LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
 
 _HERE: dict = {}
 
@@ -51,7 +54,7 @@ def other_process():
 
 def test_every_level_has_a_solution_replay():
     levels = [path.name for path in list_levels()]
-    assert len(levels) >= 8
+    assert len(levels) >= 24
     solved = {load_replay(path).level_file for path in REPLAYS}
     assert set(levels) <= solved, f"levels without a solution: {sorted(set(levels) - solved)}"
 
@@ -91,7 +94,7 @@ def test_another_process_ends_in_the_same_states(other_process):
 @pytest.mark.parametrize("name", LOOP_LEVELS)
 def test_a_straight_rope_cannot_win_a_loop_level(name):
     # every walk and direction of the search, letting go every 6 ticks for 1.5 s
-    assert search(ROOT / "levels" / name, straight=True, budget=1800.0, let_go_after=range(4, 94, 6)) is None
+    assert search(ROOT / "levels" / name, straight=True, let_go_after=range(4, 94, 6)) is None
 
 
 def test_a_replay_travels_rounding_differences_stay_within_tolerance():
@@ -110,3 +113,28 @@ def test_a_replay_travels_rounding_differences_stay_within_tolerance():
     result = play(replay, find_level(replay), on_tick=nudge)
     assert not result.exact and result.first_hash_mismatch is not None
     assert result.ok and result.outcome == "won", result.reason
+
+
+@pytest.mark.parametrize("path", LEVELS, ids=[p.name for p in LEVELS])
+def test_the_goal_covers_the_top_of_its_platform(path):
+    level = load_level(path)
+    assert goal_platform_problems(level) == []
+    # and the check does look: a goal shrunk off the platform's right end is reported
+    goal = level.goal
+    narrowed = dataclasses.replace(goal, max=(goal.max[0] - 40.0, goal.max[1]))
+    assert goal_platform_problems(dataclasses.replace(level, goal=narrowed))
+
+
+@pytest.mark.parametrize("path", LEVELS, ids=[p.name for p in LEVELS])
+def test_every_level_has_a_world_a_par_time_and_an_arc_budget_its_solution_meets(path):
+    level = load_level(path)
+    assert level.teaching.world in (1, 2, 3) and level.par_time is not None and level.teaching.arc_budget
+    replay = load_replay(ROOT / "tests" / "replays" / (path.stem + ".replay.json"))
+    assert replay.ticks * TICK <= level.par_time
+    arcs = [s.n_arcs or level.default_arcs for _, value in replay.inputs for s in value.strokes]
+    assert arcs and max(arcs) <= level.teaching.arc_budget
+
+
+def test_the_three_worlds_have_eight_levels_each_or_more():
+    worlds = [load_level(path).teaching.world for path in LEVELS]
+    assert all(worlds.count(world) >= 8 for world in (1, 2, 3))

@@ -1,12 +1,16 @@
-"""Level select: a grid of cards, locked until the level before is solved, with best times."""
+"""Level select: the worlds, each a band of level cards, locked until the level before is solved,
+with best times and the three stars (won, under par, within the arc budget)."""
 
 from __future__ import annotations
+
+import math
 
 import pygame
 
 from game.sim.level import TICK
 
 from ..application import load_entries
+from ..progress import STARS
 from ..render import ui
 from .base import Scene
 
@@ -14,6 +18,10 @@ COLUMNS = 4
 CARD = (250, 150)
 GAP = 24
 MIN_CARD_HEIGHT = 60
+#: height of a world's title above its cards
+WORLD_TITLE = 30
+WORLDS = {1: "World 1: arches, loops and timing", 2: "World 2: moving and twin anchors",
+          3: "World 3: low gravity, heavy climbers, fixed clamps"}
 
 
 class LevelSelectScene(Scene):
@@ -29,21 +37,45 @@ class LevelSelectScene(Scene):
     def resize(self, size) -> None:
         self.size = size
 
-    def card_rects(self) -> list[pygame.Rect]:
+    def worlds(self) -> list[tuple[int, list[int]]]:
+        """(world, indices of its levels) in play order (the entries come sorted by world)."""
+        groups: list[tuple[int, list[int]]] = []
+        for index, entry in enumerate(self.app.levels):
+            world = entry.level.teaching.world if entry.level is not None else 0
+            if not groups or groups[-1][0] != world:
+                groups.append((world, []))
+            groups[-1][1].append(index)
+        return groups
+
+    def layout(self) -> tuple[list[pygame.Rect], list[tuple[int, tuple[int, int]]]]:
+        """Card rectangles (one per level) and where each world's title goes."""
         count = len(self.app.levels)
-        top = 150
-        # cards shrink, and rows grow longer, until every level is on screen
-        for columns in range(min(COLUMNS, max(1, count)), max(COLUMNS, count) + 1):
-            rows = max(1, -(-count // columns))
+        groups = self.worlds()
+        widest = max((len(members) for _, members in groups), default=1)
+        top = 130
+        # cards shrink, and rows grow longer, until every world is on screen
+        for columns in range(min(COLUMNS, max(1, widest)), max(COLUMNS, widest) + 1):
+            rows = sum(-(-len(members) // columns) for _, members in groups)
+            spare = self.size[1] - top - 50 - len(groups) * WORLD_TITLE - (rows - 1) * GAP
             width = min(CARD[0], (self.size[0] - 40 - (columns - 1) * GAP) // columns)
-            height = min(CARD[1], (self.size[1] - top - 50 - (rows - 1) * GAP) // rows)
+            height = min(CARD[1], spare // max(1, rows))
             if height >= MIN_CARD_HEIGHT or width < 2 * MIN_CARD_HEIGHT:
                 break
         left = (self.size[0] - (columns * width + (columns - 1) * GAP)) // 2
-        return [
-            pygame.Rect(left + (i % columns) * (width + GAP), top + (i // columns) * (height + GAP), width, height)
-            for i in range(count)
-        ]
+        rects: list[pygame.Rect] = [pygame.Rect(0, 0, 0, 0)] * count
+        titles = []
+        y = top
+        for world, members in groups:
+            titles.append((world, (left, y)))
+            y += WORLD_TITLE
+            for k, index in enumerate(members):
+                row, column = divmod(k, columns)
+                rects[index] = pygame.Rect(left + column * (width + GAP), y + row * (height + GAP), width, height)
+            y += -(-len(members) // columns) * (height + GAP)
+        return rects, titles
+
+    def card_rects(self) -> list[pygame.Rect]:
+        return self.layout()[0]
 
     def playable(self, index: int) -> bool:
         entry = self.app.levels[index]
@@ -108,13 +140,16 @@ class LevelSelectScene(Scene):
         self.app.backdrop.draw(surface)
         assets = self.app.assets
         width, height = surface.get_size()
-        ui.text(surface, assets, "Choose a level", (width // 2, 50), 64, anchor="midtop", bold=True, shadow=True)
+        ui.text(surface, assets, "Choose a level", (width // 2, 36), 64, anchor="midtop", bold=True, shadow=True)
         if not self.app.levels:
             ui.text(surface, assets, "no levels found in levels/", (width // 2, height // 2), 32, anchor="center")
-        for index, (entry, rect) in enumerate(zip(self.app.levels, self.card_rects())):
+        rects, titles = self.layout()
+        for world, position in titles:
+            ui.text(surface, assets, WORLDS.get(world, f"World {world}"), position, 24, ui.INK, bold=True, shadow=True)
+        for index, (entry, rect) in enumerate(zip(self.app.levels, rects)):
             self.draw_card(surface, index, entry, rect)
-        solved = sum(self.app.progress.solved(i) for i in self.app.level_ids)
-        ui.text(surface, assets, f"{solved} of {len(self.app.levels)} solved     Enter play     E edit     N new level     Esc back",
+        stars = sum(self.app.progress.star_count(i) for i in self.app.level_ids)
+        ui.text(surface, assets, f"{stars} of {3 * len(self.app.levels)} stars     Enter play     E edit     N new level     Esc back",
                 (width // 2, height - 16), 24, anchor="midbottom")
 
     def draw_card(self, surface, index, entry, rect) -> None:
@@ -138,13 +173,28 @@ class LevelSelectScene(Scene):
             self.draw_lock(surface, rect)
         elif solved:
             best = ui.format_ticks(self.app.progress.best_ticks[entry.id], TICK)
-            status, colour = f"solved  best {best}", ui.GOOD
-            flag = assets.image("goal", (28, 48))
-            surface.blit(flag, flag.get_rect(topright=(rect.right - 14, rect.top + 12)))
+            status, colour = (best if small else f"best {best}"), ui.GOOD
         else:
             status, colour = "not solved yet", ui.INK
         ui.text(surface, assets, status, (rect.left + 14, rect.bottom - 10), 20 if small else 24, colour,
                 anchor="bottomleft")
+        if unlocked:
+            self.draw_stars(surface, rect, self.app.progress.stars.get(entry.id, frozenset()), small)
+
+    @staticmethod
+    def draw_stars(surface, rect, earned, small: bool) -> None:
+        """Three stars at the card's top right: filled when earned (won, under par, within the arc budget)."""
+        radius = 8 if small else 11
+        for k, name in enumerate(reversed(STARS)):
+            centre = (rect.right - 14 - radius - k * (2 * radius + 6), rect.top + 14 + radius)
+            points = [
+                (centre[0] + (radius if j % 2 == 0 else radius * 0.45) * math.sin(j * math.pi / 5),
+                 centre[1] - (radius if j % 2 == 0 else radius * 0.45) * math.cos(j * math.pi / 5))
+                for j in range(10)
+            ]
+            if name in earned:
+                pygame.draw.polygon(surface, ui.ACCENT, points)
+            pygame.draw.polygon(surface, ui.INK, points, 2)
 
     @staticmethod
     def draw_lock(surface, rect) -> None:

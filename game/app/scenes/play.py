@@ -24,6 +24,8 @@ from ..controls import TickInputBuilder
 from ..render import ui
 from ..render.level_view import LevelLayer
 from ..render.stroke_view import draw_preview_panel, draw_stroke
+from ..render.teaching import draw_cue, draw_ghost
+from ..progress import earned_stars, save as save_progress
 from ..render.world_view import blend, capture, draw_view
 from ..stroke import StrokeDraft
 from .base import Scene
@@ -41,7 +43,12 @@ HINTS = {
     "standing": "Left / Right load the rope   Space: let it pull you",
     "pulled": "Space: let go!",
     "flying": "Fly to the flag...",
+    "trace": "Trace the dotted rope: press on the ring and follow it to the climber's hand",
+    "pull now": "Space: let the rope pull you",
+    "wait": "Wait for the ring... then Space to let go",
 }
+#: volume steps of the , and . keys
+VOLUME_STEP = 0.1
 
 SOUNDS = {"rope_made": "rope", "rope_refused": "fail", "released": "release", "let_go": "letgo", "won": "win",
           "lost": "lose"}
@@ -130,6 +137,11 @@ class PlayScene(Scene):
             self.retry()
         elif key == pygame.K_g:
             self.ghosts = not self.ghosts
+        elif key == pygame.K_m:
+            self.set_sound(muted=not self.app.progress.muted)
+        elif key in (pygame.K_COMMA, pygame.K_PERIOD):
+            step = VOLUME_STEP if key == pygame.K_PERIOD else -VOLUME_STEP
+            self.set_sound(volume=round(min(1.0, max(0.0, self.app.progress.volume + step)), 2))
         elif key in (pygame.K_PLUS, pygame.K_EQUALS, pygame.K_KP_PLUS) and self.draft.state == "preview":
             self.draft.change_arcs(1)
         elif key in (pygame.K_MINUS, pygame.K_KP_MINUS) and self.draft.state == "preview":
@@ -159,6 +171,31 @@ class PlayScene(Scene):
         self.previous = self.current
         self.message = None
 
+    def set_sound(self, *, muted: bool | None = None, volume: float | None = None) -> None:
+        """Change mute or volume, apply it to the sounds and keep it with the progress."""
+        progress = self.app.progress
+        progress.muted = progress.muted if muted is None else muted
+        progress.volume = progress.volume if volume is None else volume
+        self.app.assets.muted, self.app.assets.volume = progress.muted, progress.volume
+        self.say("sound off" if progress.muted else f"volume {round(progress.volume * 100)} %")
+        try:
+            save_progress(progress, self.app.progress_path)
+        except OSError as error:
+            self.app.notify(f"settings not saved: {error.strerror or error}")
+
+    # ------------------------------------------------------------- teaching
+    def cue_waited(self) -> float | None:
+        """Seconds since the ropes began to pull, on a level with a release cue (None otherwise)."""
+        pulled = self.world.rules.pull_tick
+        if self.level.teaching.release_cue is None or pulled is None or self.world.phase != "pulled":
+            return None
+        return (self.world.tick - pulled) * TICK
+
+    def cue_due(self) -> bool:
+        """Whether the cue says let go now (a press now lets go at the next tick)."""
+        waited = self.cue_waited()
+        return waited is not None and waited >= self.level.teaching.release_cue - 1e-9
+
     def say(self, text: str, colour=ui.INK) -> None:
         self.message = (text, colour, self.world.tick + MESSAGE_TICKS)
 
@@ -187,7 +224,8 @@ class PlayScene(Scene):
             self.previous = self.current
         elif event.kind == "won":
             ticks = self.world.attempt_tick
-            best = self.app.record_win(self.entry.id, ticks)
+            arcs = sum(rope.rod.n_arcs for rope in self.world.ropes.values())
+            best = self.app.record_win(self.entry.id, ticks, earned_stars(self.level, ticks, arcs))
             self.app.push(ResultScene(self.app, self, won=True, ticks=ticks, best=best))
         elif event.kind == "lost":
             self.app.push(ResultScene(self.app, self, won=False, detail=event.detail))
@@ -202,17 +240,30 @@ class PlayScene(Scene):
     def hint(self) -> str:
         if self.draft.state != "empty":
             return ""
+        teaching = self.level.teaching
         if self.world.phase == "standing" and not any(r.held for r in self.current.ropes):
-            return HINTS["missed"] if self.current.ropes else HINTS["draw"]
+            if self.current.ropes:
+                return HINTS["missed"]
+            return HINTS["trace"] if teaching.ghost else HINTS["draw"]
+        if teaching.release_cue is not None and self.world.phase == "standing":
+            return HINTS["pull now"]
+        if teaching.release_cue is not None and self.world.phase == "pulled" and not self.cue_due():
+            return HINTS["wait"]
         return HINTS.get(self.world.phase, "")
 
     def draw(self, surface, alpha: float) -> None:
         self.layer.draw(surface, self.camera)
         view = blend(self.previous, self.current, alpha)
         draw_view(surface, self.app.assets, self.camera, self.level, view, ghosts=self.ghosts)
-        if self.hint() in (HINTS["draw"], HINTS["missed"]):
+        if self.hint() in (HINTS["draw"], HINTS["missed"], HINTS["trace"]):
             self.draw_snap_rings(surface, view, alpha)
+        if self.level.teaching.ghost and self.world.phase == "standing" and not any(r.held for r in view.ropes):
+            draw_ghost(surface, self.camera, self.level.teaching.ghost, ((self.world.tick + alpha) / 120.0) % 1.0)
         draw_stroke(surface, self.app.assets, self.camera, self.draft)
+        waited = self.cue_waited()
+        if waited is not None:
+            draw_cue(surface, self.app.assets, self.camera.point(self.world.hand + (0.0, 80.0)), waited,
+                     self.level.teaching.release_cue)
         self.draw_hud(surface, view)
         if self.draft.state == "preview":
             draw_preview_panel(surface, self.app.assets, self.draft, self.busy_rects(view))

@@ -66,7 +66,8 @@ class ResultScene(Scene):
         assets = self.app.assets
         width, height = surface.get_size()
         short = self.won and self.play.level.par_time is None
-        rect = pygame.Rect(0, 0, 520, 150 if short else 190)
+        how, *advice = (self.detail or "the climber fell").split("; ")
+        rect = pygame.Rect(0, 0, 720 if advice else 520, 150 if short else 160 + 30 * max(1, len(advice)))
         rect.midbottom = (width // 2, self.menu.rects()[0].top - 20)
         ui.panel(surface, rect)
         if self.won:
@@ -80,8 +81,8 @@ class ResultScene(Scene):
                 ui.text(surface, assets, verdict, (rect.centerx, rect.top + 140), 26, ui.MUTED, anchor="midtop")
         else:
             ui.text(surface, assets, "Missed!", (rect.centerx, rect.top + 24), 64, ui.BAD, anchor="midtop", bold=True)
-            ui.text(surface, assets, self.detail or "the climber fell", (rect.centerx, rect.top + 96), 30,
-                    anchor="midtop")
-            ui.text(surface, assets, "loops store length and spring: try a curlier rope", (rect.centerx, rect.top + 140),
-                    24, ui.MUTED, anchor="midtop")
+            ui.text(surface, assets, how, (rect.centerx, rect.top + 96), 30, anchor="midtop")
+            # what to change, as the rules found it (the timing, then the rope)
+            for k, line in enumerate(advice):
+                ui.text(surface, assets, line, (rect.centerx, rect.top + 136 + 30 * k), 24, ui.MUTED, anchor="midtop")
         self.menu.draw(surface, assets)
