@@ -45,10 +45,11 @@ def test_a_player_tracing_the_ghost_and_pressing_at_the_cue_wins(make_app):
     walk_key = pygame.K_LEFT if leftwards else pygame.K_RIGHT
     app.frame([key(walk_key)], FRAME)
     for _ in range(600):
-        x = scene.world.character.position.x
-        if (x <= teaching.walk_to) if leftwards else (x >= teaching.walk_to):
+        if scene.walked_to_mark():
             break
+        assert scene.hint() == HINTS["walk"]
         app.frame([], FRAME)
+    assert scene.hint() == HINTS["pull now"]
     app.frame([key(walk_key, down=False), key(pygame.K_SPACE)], FRAME)
     app.frame([key(pygame.K_SPACE, down=False)], FRAME)
     assert scene.world.phase == "pulled"

@@ -16,7 +16,8 @@ release and branches the let-go tick on copies of the world; after letting go
 it drops the ropes from the copy (they no longer touch the character) so a
 branch costs pymunk time only. A branch that wins is then replayed from
 scratch through :class:`game.sim.replay.Recorder`, and only a replay that
-really wins is written (``tests/replays/<level>.replay.json``).
+really wins, and whose rope then settles within 5 s and stays on screen
+(:mod:`tests.sim.settle`), is written (``tests/replays/<level>.replay.json``).
 
 A teaching level (one with a ``release_cue``) is searched with its ghost
 stroke first and with the default number of arcs (what a player tracing the
@@ -48,6 +49,7 @@ from game.sim.level import TICK, list_levels, load_level, save_level
 from game.sim.replay import Recorder, find_level, load_replay, rerecord, save_replay
 from game.sim.strokes import arched_stroke, looped_stroke
 from game.sim.world import World
+from tests.sim.settle import settles, settling
 
 HERE = pathlib.Path(__file__).resolve().parent
 WALKS = (40, 0, 20, 60, 90)
@@ -169,6 +171,10 @@ def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, 
             if len(winning) >= need:
                 after = winning[len(winning) // 2] if need > 1 else after
                 plan = inputs_for(stroke, walk, direction, release, release + after)
+                if not settles(settling(level, plan, release + after + 1)):
+                    # a win whose rope flails on (or off screen) after letting go is no solution
+                    winning = []
+                    continue
                 replay = _record(level, path, plan, release + after)
                 if replay is not None:
                     arcs = sum(rope.rod.n_arcs for rope in world.ropes.values())

@@ -2,45 +2,31 @@
 
 Each level is played by its solution replay up to the let-go, then stepped
 on: internal friction cannot calm the slow, gravity-held swing of a long rope,
-the levels' air drag does. A moving anchor drives its rope for ever by design,
-so on those levels the anchors are stopped (the same level without motion,
-the same input) to look at the rope alone. The ropes also stay inside the
-level's bounds (the camera shows the bounds): they never flail off screen.
+the levels' air drag does (:mod:`game.sim.settling`). A moving anchor drives
+its rope for ever by design, so on those levels the anchors are stopped (the
+same level without motion, the same input) to look at the rope alone. The
+ropes also stay inside the camera's view at 1280x720 (the bounds and the
+margin round them): they never flail off screen.
 """
 
-import dataclasses
 import pathlib
 
 import pytest
 
-from game.sim.level import TICK, list_levels
+from game.sim.level import list_levels
 from game.sim.replay import find_level, load_replay
-from game.sim.world import World
 
-from .settle import SETTLE_TIME, SETTLED, after_letting_go
+from .settle import SETTLE_TIME, SETTLED, settling
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
 
 
-def released_world(level, replay) -> World:
-    world = World(level)
-    inputs = replay.tick_inputs()
-    for tick in range(replay.ticks):
-        if any(event.kind == "let_go" for event in world.step(inputs(tick))):
-            return world
-    raise AssertionError("the solution never lets go")
-
-
 @pytest.mark.parametrize("path", LEVELS, ids=[p.name for p in LEVELS])
-def test_a_released_rope_settles_within_5_s_and_stays_in_bounds(path):
+def test_a_released_rope_settles_within_5_s_and_stays_on_screen(path):
     replay = load_replay(ROOT / "tests" / "replays" / (path.stem + ".replay.json"))
-    level = find_level(replay)
-    if any(anchor.motion is not None for anchor in level.anchors):
-        level = dataclasses.replace(level, anchors=tuple(dataclasses.replace(a, motion=None) for a in level.anchors))
-    world = released_world(level, replay)
-    ticks = round(SETTLE_TIME / TICK)
-    departures, heights = after_letting_go(world, ticks)
-    assert departures[0] > 5 * SETTLED, "the rope was hardly loaded: this test would prove nothing"
-    assert departures[-1] < SETTLED, f"{departures[-1]:.1f} px from rest {SETTLE_TIME} s after letting go"
-    assert heights.max() < level.bounds[3], f"the rope reached y {heights.max():.0f}, above the level"
+    result = settling(find_level(replay), replay.tick_inputs(), replay.ticks)
+    assert result is not None, "the solution never lets go"
+    assert result.first > 5 * SETTLED, "the rope was hardly loaded: this test would prove nothing"
+    assert result.last < SETTLED, f"{result.last:.1f} px from rest {SETTLE_TIME} s after letting go"
+    assert result.highest < result.screen_top, f"the rope reached y {result.highest:.0f}, off the screen"

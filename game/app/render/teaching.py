@@ -38,3 +38,14 @@ def draw_cue(surface, assets, centre, waited: float, cue: float) -> None:
         pygame.draw.arc(surface, ui.GOOD if due else ui.ACCENT, rect, end - 2 * math.pi * fraction, end, 8)
     label = "NOW!" if due else f"{max(0.0, cue - waited):.1f}"
     ui.text(surface, assets, label, centre, 26 if due else 24, ui.GOOD if due else ui.INK, anchor="center", bold=due)
+
+
+def draw_walk_mark(surface, assets, camera, x: float, feet_y: float, reached: bool) -> None:
+    """Where to walk to before the pull: an arrow down onto the ledge at ``x`` (world px), green once there."""
+    colour = ui.GOOD if reached else GHOST
+    tip = camera.point((x, feet_y))
+    top = camera.point((x, feet_y + 70.0))
+    pygame.draw.line(surface, colour, top, tip, 4)
+    pygame.draw.polygon(surface, colour, [tip, (tip[0] - 9, tip[1] - 14), (tip[0] + 9, tip[1] - 14)])
+    ui.text(surface, assets, "Space here" if reached else "walk here", (top[0], top[1] - 4), 22, colour,
+            anchor="midbottom", bold=True)

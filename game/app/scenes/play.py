@@ -24,7 +24,7 @@ from ..controls import TickInputBuilder
 from ..render import ui
 from ..render.level_view import LevelLayer
 from ..render.stroke_view import draw_preview_panel, draw_stroke
-from ..render.teaching import draw_cue, draw_ghost
+from ..render.teaching import draw_cue, draw_ghost, draw_walk_mark
 from ..progress import earned_stars, save as save_progress
 from ..render.world_view import blend, capture, draw_view
 from ..stroke import StrokeDraft
@@ -45,6 +45,7 @@ HINTS = {
     "flying": "Fly to the flag...",
     "trace": "Trace the dotted rope: press on the ring and follow it to the climber's hand",
     "pull now": "Space: let the rope pull you",
+    "walk": "Walk to the arrow (it loads the rope), then Space",
     "wait": "Wait for the ring... then Space to let go",
 }
 #: volume steps of the , and . keys
@@ -191,6 +192,14 @@ class PlayScene(Scene):
             return None
         return (self.world.tick - pulled) * TICK
 
+    def walked_to_mark(self) -> bool:
+        """Whether the character stands at (or past) the level's walk mark, walking away from its start."""
+        mark = self.level.teaching.walk_to
+        if mark is None:
+            return True
+        start, x = self.level.character.start[0], self.world.character.position.x
+        return x <= mark if mark < start else x >= mark
+
     def cue_due(self) -> bool:
         """Whether the cue says let go now (a press now lets go at the next tick)."""
         waited = self.cue_waited()
@@ -246,7 +255,7 @@ class PlayScene(Scene):
                 return HINTS["missed"]
             return HINTS["trace"] if teaching.ghost else HINTS["draw"]
         if teaching.release_cue is not None and self.world.phase == "standing":
-            return HINTS["pull now"]
+            return HINTS["pull now"] if self.walked_to_mark() else HINTS["walk"]
         if teaching.release_cue is not None and self.world.phase == "pulled" and not self.cue_due():
             return HINTS["wait"]
         return HINTS.get(self.world.phase, "")
@@ -259,6 +268,10 @@ class PlayScene(Scene):
             self.draw_snap_rings(surface, view, alpha)
         if self.level.teaching.ghost and self.world.phase == "standing" and not any(r.held for r in view.ropes):
             draw_ghost(surface, self.camera, self.level.teaching.ghost, ((self.world.tick + alpha) / 120.0) % 1.0)
+        mark = self.level.teaching.walk_to
+        if mark is not None and self.world.phase == "standing" and any(r.held for r in view.ropes):
+            feet = self.world.character.position.y - self.level.character.size[1] / 2
+            draw_walk_mark(surface, self.app.assets, self.camera, mark, feet, self.walked_to_mark())
         draw_stroke(surface, self.app.assets, self.camera, self.draft)
         waited = self.cue_waited()
         if waited is not None:
