@@ -86,3 +86,64 @@ def test_walking_off_the_block_falls_out_and_loses():
         if world.outcome != "unfinished":
             break
     assert world.outcome == "lost" and kinds[-1] == "lost"
+
+
+def _teaching_level(cue):
+    import dataclasses
+
+    from game.sim.level import Teaching
+
+    return dataclasses.replace(make_level(), teaching=Teaching(release_cue=cue))
+
+
+def test_a_loss_names_a_let_go_against_the_cue_and_by_how_much():
+    from game.sim.rules import TICK
+
+    for let_go, word in ((30, "early"), (90, "late")):
+        rules = Rules(_teaching_level(1.0))
+        rules.on_action(0)
+        rules.on_action(let_go)
+        events = rules.check(let_go + 1, (640.0, -5.0), 100.0)
+        gap = abs(let_go * TICK - 1.0)
+        assert events[0].detail == f"fell off the bottom of the level; let go {gap:.1f} s too {word} (watch the cue)"
+    rules = Rules(_teaching_level(1.0))
+    rules.on_action(0)
+    rules.on_action(62)
+    assert rules.check(63, (640.0, -5.0), 100.0)[0].detail == "fell off the bottom of the level"
+
+
+def test_without_a_cue_the_swing_says_too_early_or_too_late():
+    goal = make_level().goal
+    aim_x = (goal.min[0] + goal.max[0]) / 2
+    # moving towards the goal faster and faster: letting go then is early
+    rules = Rules(make_level())
+    rules.on_action(0)
+    for tick, step in enumerate((1.0, 2.0, 3.0, 4.0), 1):
+        rules.check(tick, (900.0 - 10 * tick * step, 300.0), 100.0)
+    rules.on_action(5)
+    assert "too early" in rules.timing()
+    # fastest at tick 2, then slower for a second: letting go at tick 62 is a second late
+    rules = Rules(make_level())
+    rules.on_action(0)
+    x = 900.0
+    for tick in range(1, 63):
+        x -= 20.0 if tick == 2 else 2.0
+        rules.check(tick, (x, 300.0), 100.0)
+    rules.on_action(62)
+    assert rules.timing() == "let go 1.0 s too late: the swing was fastest towards the flag before that"
+    assert aim_x < x
+
+
+def test_a_loss_names_a_straight_or_short_rope_and_a_rest_short_of_the_goal():
+    from game.sim.rules import RopeNote, explain_loss
+
+    assert explain_loss("fell", "", [RopeNote(0.2, 500.0, 480.0)]).endswith("an arch or a loop stores more spring")
+    assert explain_loss("fell", "", [RopeNote(3.0, 500.0, 480.0)]).endswith("give it slack to load")
+    assert explain_loss("fell", "", [RopeNote(3.0, 900.0, 480.0)]) == "fell"
+    rules = Rules(make_level())
+    rules.on_action(0)
+    rules.on_action(1)
+    goal = make_level().goal
+    spot = (goal.max[0] + 120.0, goal.min[1])
+    details = [e.detail for tick in range(REST_TICKS) for e in rules.check(tick, spot, 0.0)]
+    assert details[0].startswith("came to rest 120 px short of the goal")
