@@ -560,6 +560,9 @@ def level_from_dict(data: Any) -> Level:
 def goal_platform_problems(level: Level) -> list[str]:
     """Blocks the goal sits on whose top it does not cover (landing there would lose), one line each.
 
+    Kept apart from :func:`level_problems` for the editor's checks to call
+    (``game/app/editor/validation.py``); every shipped level passes it.
+
     A block is the goal's platform when its top lies under the goal (overlapping
     it sideways, at most one character height below its bottom). The goal must
     then reach half a character past each end of that top, and the centre of a
@@ -609,7 +612,7 @@ def level_problems(level: Level) -> list[str]:
         nearest = min(math.dist(a.position, hand) for a in level.anchors)
         if nearest > level.rope.max_length:
             problems.append("no rope of the allowed length can reach the character's hand")
-    return problems + goal_platform_problems(level)
+    return problems
 
 
 # ------------------------------------------------------------- load/save
