@@ -53,8 +53,8 @@ from tests.sim.settle import settles, settling
 
 HERE = pathlib.Path(__file__).resolve().parent
 WALKS = (40, 0, 20, 60, 90)
-LET_GO_AFTER = range(4, 120, 3)
-HORIZON = 420
+LET_GO_AFTER = range(4, 120, 4)
+HORIZON = 300
 #: candidates (a stroke with a plan) tried per level before giving up
 CANDIDATES = 400
 

@@ -37,7 +37,7 @@ def draw_cue(surface, assets, centre, waited: float, cue: float) -> None:
         end = math.pi / 2
         pygame.draw.arc(surface, ui.GOOD if due else ui.ACCENT, rect, end - 2 * math.pi * fraction, end, 8)
     label = "NOW!" if due else f"{max(0.0, cue - waited):.1f}"
-    ui.text(surface, assets, label, centre, 26 if due else 24, ui.GOOD if due else ui.INK, anchor="center", bold=due)
+    ui.text(surface, assets, label, centre, 20 if due else 24, ui.GOOD if due else ui.INK, anchor="center", bold=due)
 
 
 def draw_walk_mark(surface, assets, camera, x: float, feet_y: float, reached: bool) -> None:
