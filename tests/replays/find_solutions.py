@@ -7,11 +7,11 @@ status is 1 when any has no win. The search is deterministic and bounded by a
 count of candidates, not by the clock: the same code finds the same solution,
 and it always ends.
 
-Candidates: a stroke from an anchor to the character's hand (the level's
-ghost stroke first when it has one, then straight, then arches and prolate
-cycloids with 1 to 3 loops of a few radii, to either side), then a plan: walk
-left or right for a while, press action (the rope pulls), press action again
-some ticks later (let go). The search runs each stroke and walk once up to the
+Candidates: a plan (walk left or right for a while, press action: the rope
+pulls, press action again some ticks later: let go), and under it every
+stroke from an anchor to the character's hand (the level's ghost stroke first
+when it has one, then straight, then arches and prolate cycloids with 1 to 3
+loops of a few radii, to either side). The search runs each stroke and walk once up to the
 release and branches the let-go tick on copies of the world; after letting go
 it drops the ropes from the copy (they no longer touch the character) so a
 branch costs pymunk time only. A branch that wins is then replayed from
@@ -137,8 +137,9 @@ def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, 
     """The first winning candidate of the level at ``path``, or None when none of the first ``candidates`` wins."""
     level = load_level(path) if level is None else level
     probe = World(level)
-    pairs = itertools.product(list(strokes(level, probe, straight)), list(plans(level)))
-    for tried, ((anchor, stroke), (walk, direction)) in enumerate(itertools.islice(pairs, candidates), 1):
+    # every stroke with the likeliest plan first: most levels are won walking 40 ticks left
+    pairs = itertools.product(list(plans(level)), list(strokes(level, probe, straight)))
+    for tried, ((walk, direction), (anchor, stroke)) in enumerate(itertools.islice(pairs, candidates), 1):
         world = World(level)
         event = world.step(inputs_for(stroke, walk, direction, -1, -1)(0))[0]
         if event.kind != "rope_made":
