@@ -1,0 +1,47 @@
+"""A rope made with a new level's defaults (the editor's) settles within 5 s of letting go, as the shipped ones do.
+
+Not yet: measured, this 553 px rope (slowest motion 0.90 rad/s, critically
+damped by the default drag) is back within 2 px only about 8.5 s after letting
+go. Critical damping calms a motion of angular frequency omega at best like
+``(1 + omega t) exp(-omega t)``: 5 s needs omega of about 1.6 rad/s, a stiffer
+default than the shipped margin of 20 (the shipped levels pass because their
+solutions are searched for ropes that settle).
+"""
+
+import pytest
+
+import dataclasses
+
+from game.app.editor.scene import new_level
+from game.sim.input import TickInput
+from game.sim.level import SHIPPED_ROPE, Anchor, Block
+from game.sim.strokes import arched_stroke
+from tests.sim.settle import SETTLED, settling
+
+WALK = 40
+PULL = WALK + 1
+LET_GO = PULL + 60
+
+
+@pytest.mark.xfail(strict=True, reason="settles in about 8.5 s with the shipped margin; see the module docstring")
+def test_a_new_levels_rope_settles_within_5_s():
+    level = new_level()
+    assert level.rope == SHIPPED_ROPE
+    start = level.character.start
+    level = dataclasses.replace(
+        level,
+        anchors=(Anchor((start[0] + 300.0, 620.0)),),
+        blocks=(Block(center=(start[0], start[1] - level.character.size[1] / 2 - 20.0), size=(240.0, 40.0)),),
+    )
+    hand = (start[0] + level.character.hand[0], start[1] + level.character.hand[1])
+    stroke = arched_stroke(level.anchors[0].position, hand, 160.0, n_arcs=level.default_arcs)
+
+    def inputs(tick):
+        held = frozenset({"left"}) if 1 <= tick <= WALK else frozenset()
+        pressed = frozenset({"action"}) if tick in (PULL, LET_GO) else frozenset()
+        return TickInput(held, pressed, (stroke,) if tick == 0 else ())
+
+    result = settling(level, inputs, LET_GO + 1)
+    assert result is not None and result.first > 5 * SETTLED, "the rope was hardly loaded"
+    assert result.last < SETTLED, f"{result.last:.1f} px from rest 5 s after letting go"
+    assert result.highest < result.screen_top
