@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pygame
 
-from game.sim.level import SHIPPED_ROPE, Character, Goal, Level, LevelError, default_levels_dir, save_level
+from game.sim.level import Character, Goal, Level, LevelError, default_levels_dir, save_level
 from game.sim.replay import ReplayError, load_replay, save_replay
 
 from ..camera import Camera
@@ -53,8 +53,7 @@ def new_level() -> Level:
     """The level a new file starts from: empty, with the character left and the goal right."""
     return Level(
         name="New level",
-        rope=SHIPPED_ROPE,
-        character=Character(start=(200.0, 300.0), mass=0.1),
+        character=Character(start=(200.0, 300.0)),
         goal=Goal(min=(1040.0, 200.0), max=(1180.0, 340.0)),
     )
 
