@@ -25,6 +25,7 @@ from ..render import ui
 from ..render.level_view import LevelLayer
 from ..render.stroke_view import draw_preview_panel, draw_stroke
 from ..render.teaching import draw_cue, draw_ghost, draw_walk_mark
+from ..render.world_tint import draw_tint
 from ..progress import earned_stars, save as save_progress
 from ..render.world_view import blend, capture, draw_view
 from ..stroke import StrokeDraft
@@ -262,6 +263,7 @@ class PlayScene(Scene):
 
     def draw(self, surface, alpha: float) -> None:
         self.layer.draw(surface, self.camera)
+        draw_tint(surface, self.level.teaching.world)
         view = blend(self.previous, self.current, alpha)
         draw_view(surface, self.app.assets, self.camera, self.level, view, ghosts=self.ghosts)
         if self.hint() in (HINTS["draw"], HINTS["missed"], HINTS["trace"]):
