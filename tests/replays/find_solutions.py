@@ -16,7 +16,7 @@ release and branches the let-go tick on copies of the world; after letting go
 it drops the ropes from the copy (they no longer touch the character) so a
 branch costs pymunk time only. A branch that wins is then replayed from
 scratch through :class:`game.sim.replay.Recorder`, and only a replay that
-really wins, and whose rope then settles within 5 s and stays on screen
+really wins with the held tips on the hand, and whose rope then settles within 5 s and stays on screen
 (:mod:`tests.sim.settle`), is written (``tests/replays/<level>.replay.json``).
 
 A teaching level (one with a ``release_cue``) is searched with its ghost
@@ -184,10 +184,17 @@ def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, 
     return None
 
 
+#: a held rope's tip may leave the hand by less than this (px) in a solution (tests/sim/test_solutions.py)
+MAX_TIP_GAP = 1.0
+
+
 def _record(level, path: pathlib.Path, plan, let_go: int):
+    """The replay of ``plan`` when it wins with every held tip on the hand, else None."""
     recorder = Recorder(World(level), path.name, every=30)
     for tick in range(let_go + HORIZON + 1):
         recorder.step(plan(tick))
+        if any(link.error() >= MAX_TIP_GAP for link in recorder.world.links.values()):
+            return None
         if recorder.world.outcome != "unfinished":
             break
     replay = recorder.finish()

@@ -19,7 +19,7 @@ import pytest
 
 from game.sim.level import TICK, goal_platform_problems, list_levels, load_level
 from game.sim.replay import find_level, load_replay, play
-from tests.replays.find_solutions import search
+from tests.replays.find_solutions import MAX_TIP_GAP, search
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 REPLAYS = sorted((ROOT / "tests" / "replays").glob("*.json"))
@@ -77,7 +77,7 @@ def test_solution_wins_and_verifies(path, other_process):
     assert load_replay(path).outcome == "won"
     result, gap = _play_here(path)
     assert result.ok and result.outcome == "won", result.reason
-    assert gap < 1.0, f"the rope's tip left the hand by {gap:.2f} px"
+    assert gap < MAX_TIP_GAP, f"the rope's tip left the hand by {gap:.2f} px"
 
 
 def test_another_process_ends_in_the_same_states(other_process):
