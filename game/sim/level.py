@@ -41,6 +41,18 @@ fields use the same table): a level that parses but holds, say, a gravity of
 The number of arcs is at most :data:`MAX_ARCS`; a level has at most
 :data:`MAX_BLOCKS` blocks and :data:`MAX_ANCHORS` anchors, a polygon at most
 :data:`MAX_POLYGON_POINTS` points.
+
+Optional, for stars and teaching (see :class:`Teaching`): ``world`` (1, 2, 3 ...:
+which world of the level select the level belongs to, default 1),
+``arc_budget`` (the third star: win with a rope of at most this many arcs, or
+null), ``ghost`` (a stroke to trace, [[x, y], ...] from an anchor to the hand,
+or null), ``walk_to`` (x, px: where to walk the character to before letting the
+ropes pull, or null) and ``release_cue`` (seconds after the ropes start
+pulling at which to let go, or null). ``rope.drag`` is the rope's air drag as a fraction of
+the drag that critically damps its pendulum swing (default 0, none; see
+:mod:`game.sim.settling`): internal friction cannot calm the slow,
+gravity-held swing of a long rope, drag does. :data:`SHIPPED_ROPE` are the
+settings the shipped levels use (ropes settle within 5 s of letting go).
 """
 
 from __future__ import annotations
@@ -87,12 +99,14 @@ RANGES: Mapping[str, tuple[float, float]] = types.MappingProxyType({
     "rho_s": (1e-6, 10.0),  # mass/px: the rope's lineic mass
     "margin": (1.0, 1_000.0),  # stiffness over the stability threshold (> 1 strictly)
     "damping": (0.0, 100.0),  # the rope's internal friction
+    "drag": (0.0, 100.0),  # the rope's air drag, in units of the critical drag of its swing
     "max_length": (1.0, 100_000.0),  # px
     "mass": (0.001, 1_000.0),  # the character's
     "hand": (-1_000.0, 1_000.0),  # px: the hand's offset from the character's centre
     "walk_speed": (0.0, 5_000.0),  # px/s
     "grip": (0.0, 100.0),  # in units of the character's weight
     "par_time": (0.1, 3_600.0),  # s
+    "release_cue": (0.001, 60.0),  # s after the ropes start pulling
 })
 
 _EMPTY = types.MappingProxyType({})
@@ -182,6 +196,31 @@ class Goal:
 
 
 @dataclass(frozen=True)
+class Teaching:
+    """What a level shows and scores beyond its physics (none of it changes the simulation).
+
+    Attributes
+    ----------
+    world : int
+        The world of the level select it belongs to (1, 2, 3 ...).
+    arc_budget : int or None
+        The third star: a win with a rope of at most this many arcs.
+    ghost : tuple of (x, y)
+        A stroke to trace (px, from an anchor to the hand); empty for none.
+    walk_to : float or None
+        Where (x, px) to walk the character to, loading the rope, before the pull (shown on screen).
+    release_cue : float or None
+        Seconds after the ropes start pulling at which to let go (shown on screen).
+    """
+
+    world: int = 1
+    arc_budget: int | None = None
+    ghost: tuple[tuple[float, float], ...] = ()
+    walk_to: float | None = None
+    release_cue: float | None = None
+
+
+@dataclass(frozen=True)
 class RopeSettings:
     """How strokes become ropes on this level."""
 
@@ -190,7 +229,12 @@ class RopeSettings:
     bound: str = "exact"
     damping: float = 0.02
     max_length: float | None = None
+    drag: float = 0.0
     extra: Mapping[str, Any] = field(default_factory=lambda: _EMPTY, compare=False)
+
+
+#: the rope settings of the shipped levels and of a new level in the editor
+SHIPPED_ROPE = RopeSettings(rho_s=0.0002, margin=20.0, damping=0.1, drag=1.0)
 
 
 @dataclass(frozen=True)
@@ -210,6 +254,7 @@ class Level:
     goal: Goal = Goal()
     par_time: float | None = None
     version: tuple[int, int] = FORMAT_VERSION
+    teaching: Teaching = Teaching()
     extra: Mapping[str, Any] = field(default_factory=lambda: _EMPTY, compare=False)
     arcs_extra: Mapping[str, Any] = field(default_factory=lambda: _EMPTY, compare=False)
 
@@ -232,6 +277,8 @@ class Level:
                     "bound": rope.bound,
                     "damping": rope.damping,
                     "max_length": rope.max_length,
+                    # written only when set, so the files from before drag keep their hash
+                    **({"drag": rope.drag} if rope.drag else {}),
                 },
                 rope.extra,
             ),
@@ -251,6 +298,7 @@ class Level:
             "goal": _with_extra({"min": list(self.goal.min), "max": list(self.goal.max)}, self.goal.extra),
             "par_time": self.par_time,
         }
+        data.update(_teaching_dict(self.teaching))
         return _with_extra(data, self.extra)
 
     def to_json(self) -> str:
@@ -272,6 +320,42 @@ def _with_extra(data: dict, extra: Mapping[str, Any]) -> dict:
     for key, value in extra.items():
         data.setdefault(key, copy.deepcopy(value))
     return data
+
+
+def _teaching_dict(teaching: Teaching) -> dict:
+    # only what differs from the default, so older level files keep their hash
+    data: dict[str, Any] = {}
+    if teaching.world != Teaching.world:
+        data["world"] = teaching.world
+    if teaching.arc_budget is not None:
+        data["arc_budget"] = teaching.arc_budget
+    if teaching.ghost:
+        data["ghost"] = [list(p) for p in teaching.ghost]
+    if teaching.walk_to is not None:
+        data["walk_to"] = teaching.walk_to
+    if teaching.release_cue is not None:
+        data["release_cue"] = teaching.release_cue
+    return data
+
+
+def _read_teaching(r: "_Reader", max_arcs: int) -> Teaching:
+    world = r.integer("world", 1)
+    if not 1 <= world <= 9:
+        raise LevelError("world must be a whole number from 1 to 9")
+    budget = r.raw("arc_budget", None)
+    if budget is not None:
+        budget = r.integer_value(budget, "arc_budget")
+        if not 1 <= budget <= max_arcs:
+            raise LevelError(f"arc_budget must be from 1 to arcs.max ({max_arcs})")
+    raw_ghost = r.raw("ghost", None)
+    ghost: tuple = ()
+    if raw_ghost is not None:
+        if not isinstance(raw_ghost, list) or not 2 <= len(raw_ghost) <= 2000:
+            raise LevelError("ghost must list 2 to 2000 points")
+        ghost = tuple(_vector(p, f"ghost[{i}]", within="coordinate") for i, p in enumerate(raw_ghost))
+    walk_to = r.number("walk_to", None, within="coordinate")
+    cue = r.number("release_cue", None, within="release_cue")
+    return Teaching(world, budget, ghost, walk_to, cue)
 
 
 def _block_dict(block: Block) -> dict:
@@ -323,7 +407,9 @@ class _Reader:
         return _vector(value, self._name(key), within=within, size=size)
 
     def integer(self, key: str, default: Any = ...) -> int:
-        value = self.raw(key, default)
+        return self.integer_value(self.raw(key, default), key)
+
+    def integer_value(self, value: Any, key: str) -> int:
         if isinstance(value, bool) or not isinstance(value, int):
             raise LevelError(f"{self._name(key)} must be a whole number")
         return value
@@ -486,6 +572,7 @@ def level_from_dict(data: Any) -> Level:
         bound=bound,
         damping=rr.number("damping", RopeSettings.damping, within="damping"),
         max_length=rr.number("max_length", None, within="max_length"),
+        drag=rr.number("drag", RopeSettings.drag, within="drag"),
     )
     if rope.margin <= 1.0:
         raise LevelError("rope.margin must be > 1 (a margin of 1 is only marginally stable)")
@@ -508,10 +595,42 @@ def level_from_dict(data: Any) -> Level:
         raise LevelError("goal.min must be below and left of goal.max")
     goal = Goal(goal_min, goal_max, gr.rest())
     par_time = r.number("par_time", None, within="par_time")
+    teaching = _read_teaching(r, max_arcs)
     return Level(
         name, gravity, bounds, min_arcs, max_arcs, default_arcs, rope, blocks, anchors, character, goal, par_time,
-        version, r.rest(), arcs_extra,
+        version, teaching, r.rest(), arcs_extra,
     )
+
+
+def goal_platform_problems(level: Level) -> list[str]:
+    """Blocks the goal sits on whose top it does not cover (landing there would lose), one line each.
+
+    Kept apart from :func:`level_problems` for the editor's checks to call
+    (``game/app/editor/validation.py``); every shipped level passes it.
+
+    A block is the goal's platform when its top lies under the goal (overlapping
+    it sideways, at most one character height below its bottom). The goal must
+    then reach half a character past each end of that top, and the centre of a
+    character standing on it (the top plus half its height) must be inside.
+    """
+    problems = []
+    width, height = level.character.size
+    low, high = level.goal.min, level.goal.max
+    for i, block in enumerate(level.blocks):
+        xs = [p[0] for p in block.vertices]
+        top = max(p[1] for p in block.vertices)
+        left, right = min(xs), max(xs)
+        if right <= low[0] or left >= high[0] or not low[1] - height <= top <= high[1]:
+            continue
+        standing = top + height / 2
+        if left - width / 2 < low[0] or right + width / 2 > high[0]:
+            problems.append(
+                f"the goal does not cover the top of block {i}: it should span x {left - width / 2:.0f} to "
+                f"{right + width / 2:.0f}"
+            )
+        elif not low[1] <= standing <= high[1]:
+            problems.append(f"a character standing on block {i} (centre y {standing:.0f}) is not in the goal")
+    return problems
 
 
 def level_problems(level: Level) -> list[str]:

@@ -1,0 +1,32 @@
+"""Ropes settle: after letting go, every free rope of every level is back within 2 px of its rest shape in 5 s.
+
+Each level is played by its solution replay up to the let-go, then stepped
+on: internal friction cannot calm the slow, gravity-held swing of a long rope,
+the levels' air drag does (:mod:`game.sim.settling`). A moving anchor drives
+its rope for ever by design, so on those levels the anchors are stopped (the
+same level without motion, the same input) to look at the rope alone. The
+ropes also stay inside the camera's view at 1280x720 (the bounds and the
+margin round them): they never flail off screen.
+"""
+
+import pathlib
+
+import pytest
+
+from game.sim.level import list_levels
+from game.sim.replay import find_level, load_replay
+
+from .settle import SETTLE_TIME, SETTLED, settling
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
+
+
+@pytest.mark.parametrize("path", LEVELS, ids=[p.name for p in LEVELS])
+def test_a_released_rope_settles_within_5_s_and_stays_on_screen(path):
+    replay = load_replay(ROOT / "tests" / "replays" / (path.stem + ".replay.json"))
+    result = settling(find_level(replay), replay.tick_inputs(), replay.ticks)
+    assert result is not None, "the solution never lets go"
+    assert result.first > 5 * SETTLED, "the rope was hardly loaded: this test would prove nothing"
+    assert result.last < SETTLED, f"{result.last:.1f} px from rest {SETTLE_TIME} s after letting go"
+    assert result.highest < result.screen_top, f"the rope reached y {result.highest:.0f}, off the screen"
