@@ -9,8 +9,8 @@ matrix (``nu / rho_s M``): it slows every motion at the same rate
 calms the rope faster. A level's ``rope.drag`` is the fraction of that
 critical drag each of its ropes gets, so one setting suits every rope.
 ``omega`` comes from the rest: the stiffness ``EI diag(l) + W`` (the elastic
-part and the load Hessian, :mod:`game.solver.rod`) against the mass matrix
-(:mod:`game.solver.geometry`).
+part and the load Hessian, :mod:`game.solver.statics.rod`) against the mass matrix
+(:mod:`game.solver.dynamics.geometry`).
 """
 
 from __future__ import annotations
@@ -18,8 +18,8 @@ from __future__ import annotations
 import numpy as np
 
 from game.solver.dynamics import RopeModel
-from game.solver.geometry import geometry
-from game.solver.rod import load_hessian, load_moments
+from game.solver.dynamics.geometry import geometry
+from game.solver.statics.rod import load_hessian, load_moments
 
 
 def slowest_frequency(rod) -> float:

@@ -72,7 +72,7 @@ def strokes(level, world, straight: bool):
         shapes += [("arch", 0, height, side) for height, side in itertools.product((160.0, 260.0), (1.0, -1.0))]
         shapes += [("loop", *c) for c in itertools.product((2, 1, 3), (40.0, 30.0, 55.0), (1.0, -1.0))]
     for index, anchor in enumerate(level.anchors):
-        start = anchor.position
+        start = tuple(world.anchor_point(index))  # a moving anchor starts on its motion law
         # a fixed clamp is left along its arrow
         lead = {} if anchor.angle is None else {"lead": 40.0, "lead_angle": anchor.angle}
         for kind, loops, size, side in shapes:
@@ -188,17 +188,45 @@ def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, 
 MAX_TIP_GAP = 1.0
 
 
-def _record(level, path: pathlib.Path, plan, let_go: int):
-    """The replay of ``plan`` when it wins with every held tip on the hand, else None."""
-    recorder = Recorder(World(level), path.name, every=30)
+#: substeps a solution must also win at, letting go as fast to within :data:`FINE_SPEED_TOLERANCE`
+#: (tests/sim/test_substep_independence.py): a win that needs the coarse step's error is none
+FINE_SUBSTEPS = 32
+FINE_SPEED_TOLERANCE = 0.08
+
+
+def _let_go_speed(world: World, plan, let_go: int) -> tuple[str, float]:
+    """The outcome of ``plan`` in ``world`` and the character's speed (px/s) just before it lets go."""
+    speed = math.nan
     for tick in range(let_go + HORIZON + 1):
+        if tick == let_go:
+            v = world.character.velocity
+            speed = math.hypot(v.x, v.y)
+        world.step(plan(tick))
+        if world.outcome != "unfinished":
+            break
+    return world.outcome, speed
+
+
+def _record(level, path: pathlib.Path, plan, let_go: int):
+    """The replay of ``plan`` when it wins with every held tip on the hand, and as well at fine substeps; else None."""
+    recorder = Recorder(World(level), path.name, every=30)
+    speed = math.nan
+    for tick in range(let_go + HORIZON + 1):
+        if tick == let_go:
+            v = recorder.world.character.velocity
+            speed = math.hypot(v.x, v.y)
         recorder.step(plan(tick))
         if any(link.error() >= MAX_TIP_GAP for link in recorder.world.links.values()):
             return None
         if recorder.world.outcome != "unfinished":
             break
     replay = recorder.finish()
-    return replay if replay.outcome == "won" else None
+    if replay.outcome != "won":
+        return None
+    outcome, fine_speed = _let_go_speed(World(level, substeps=FINE_SUBSTEPS), plan, let_go)
+    if outcome != "won" or abs(speed - fine_speed) > FINE_SPEED_TOLERANCE * fine_speed:
+        return None
+    return replay
 
 
 def _shown(level, found: Found):
