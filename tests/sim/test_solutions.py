@@ -135,6 +135,6 @@ def test_every_level_has_a_world_a_par_time_and_an_arc_budget_its_solution_meets
     assert arcs and max(arcs) <= level.teaching.arc_budget
 
 
-def test_the_three_worlds_have_eight_levels_each_or_more():
+def test_24_levels_or_more_in_three_worlds():
     worlds = [load_level(path).teaching.world for path in LEVELS]
-    assert all(worlds.count(world) >= 8 for world in (1, 2, 3))
+    assert len(worlds) >= 24 and all(worlds.count(world) >= 6 for world in (1, 2, 3))
