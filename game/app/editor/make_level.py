@@ -83,6 +83,9 @@ def field_position(d: Driver, key: str) -> tuple[int, int]:
 def save_as(d: Driver, path: Path) -> None:
     d.ctrl(pygame.K_s, shift=True)
     d.type(str(path))
+    if d.scene.path != path and path.exists():
+        # Save-as onto an existing file asks first: a second Enter replaces it, as a person confirms
+        d.press(pygame.K_RETURN)
     if d.scene.path != path or d.scene.history.dirty:
         raise RuntimeError(f"the editor did not save {path}: {d.scene.status[0]}")
 
