@@ -65,10 +65,11 @@ def build(d: Driver) -> None:
     d.press(pygame.K_o)
     d.drag((400, 140), (640, 320))
     d.press(pygame.K_v)
-    # the level was first made with the editor's earlier defaults (rho_s 0.01, margin 1.5, mass 1):
+    # the level was first made with the editor's earlier defaults (rho_s 0.01, margin 1.5, damping 0.02, mass 1):
     # typed here, so that the file and its solution replay stay as committed
     for key, text in (("name", "Editor's Leap"), ("par_time", "6"), ("arcs.1", "12"), ("arcs.0", "2"),
-                      ("arcs.2", "10"), ("max_length", "380"), ("rho_s", "0.01"), ("margin", "1.5")):
+                      ("arcs.2", "10"), ("max_length", "380"), ("rho_s", "0.01"), ("margin", "1.5"),
+                      ("damping", "0.02")):
         d.click_screen(field_position(d, key))
         d.type(text)
 

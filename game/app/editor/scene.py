@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pygame
 
-from game.sim.level import Character, Goal, Level, LevelError, RopeSettings, default_levels_dir, save_level
+from game.sim.level import Character, Goal, Level, LevelError, RopeSettings, SHIPPED_ROPE, default_levels_dir, save_level
 from game.sim.replay import ReplayError, load_replay, save_replay
 
 from ..camera import Camera
@@ -49,8 +49,9 @@ TOOL_KEYS = {
     pygame.K_o: "goal", pygame.K_6: "goal",
 }
 
-#: a new level's rope and climber: the shipped levels' (level 1's) settings, which play well (a test compares)
-NEW_ROPE = RopeSettings(rho_s=0.0002, margin=7.5, damping=0.02)
+#: a new level's rope and climber: the shipped levels' settings (level 1's), which play well (a test
+#: compares); the air drag has no field in the editor yet, so a new level starts without it
+NEW_ROPE = RopeSettings(rho_s=SHIPPED_ROPE.rho_s, margin=SHIPPED_ROPE.margin, damping=SHIPPED_ROPE.damping)
 NEW_ARCS = (1, 24, 8)
 NEW_MASS = 0.1
 
