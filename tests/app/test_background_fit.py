@@ -12,6 +12,7 @@ from game.sim.replay import solution_replays
 from game.sim.rope_maker import rope_points
 from game.solver import fit_arcs
 from game.app.application import load_entries
+from game.sim.world import World
 
 
 def _wait(fits, points, n_arcs, seconds=60.0):
@@ -31,7 +32,9 @@ def _replay_fits():
         replay = replays[0]
         at = replay.tick_inputs()
         stroke = next(s for t in range(replay.ticks) for s in at(t).strokes)
-        anchors = [(a.position, a.angle) for a in entry.level.anchors]
+        # where the anchors are when the replay draws (a moving anchor starts on its motion law)
+        world = World(entry.level)
+        anchors = [(world.anchor_point(i), a.angle) for i, a in enumerate(entry.level.anchors)]
         wanted = rope_points(stroke, entry.level, anchors)
         cases.append((wanted.points, wanted.n_arcs))
     return cases
