@@ -19,7 +19,7 @@ from .conftest import FRAME, click, key, wheel
 
 ENTRIES = [e for e in load_entries() if e.level is not None]
 REPLAYS = pathlib.Path(__file__).resolve().parents[1] / "replays"
-#: frames per level of the monkey run: the issue's 5000 under CI (CI=true), 1000 in a developer's
+#: frames per level of the monkey run: the issue's 5000 under CI (CI=true), 3000 in a developer's
 #: quick loop (5000 frames at every level take a few minutes); SPRINGLINE_MONKEY_FRAMES overrides both
 # (3000 in the quick loop: on a level whose anchor sways, 1000 and 2000 random frames
 # did not land a stroke on the moving ring, 3000 do)
