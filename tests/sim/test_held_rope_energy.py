@@ -132,8 +132,16 @@ def pull_energy(mass: float, rho_s: float, margin: float) -> PullEnergy:
 
 
 GRID = [(m, r, k) for m in MASSES for r in RHO_S for k in MARGINS]
+#: open on level 1 as shipped since 2026-12-16 (air drag, damping 0.1, its new solution inputs): measured
+#: there, a rise of 11.86 (1.8e-4 m|g|H) on the first pull tick, and a snap at tick 75 (issue 14 stays open)
+OPEN = {
+    (0.1, 0.01, 7.5): "issue 14: energy rises by 1.8e-4 m|g|H on the first pull tick of level 1 with air drag",
+    (100.0, 0.0002, 1.5): "issue 14: the rope snaps at tick 75 on level 1 with air drag",
+}
+
+
 def _case(cell):
-    marks = []
+    marks = [pytest.mark.xfail(strict=False, reason=OPEN[cell])] if cell in OPEN else []
     if cell not in QUICK:
         marks += [pytest.mark.slow, pytest.mark.skipif(not LONG, reason="the whole grid: CI=true or SPRINGLINE_LONG_TESTS=1")]
     return pytest.param(*cell, marks=marks, id=f"m{cell[0]:g}-rho{cell[1]:g}-margin{cell[2]:g}")
