@@ -1,47 +1,8 @@
 """Ropes in motion: the value types (``model``), the shape's geometry and element integrals,
-the assembly of forces, stiffness and energies (``assembly``, whose names this package
+the assembly of forces, stiffness and energies (``assembly``, whose public names this package
 exports), the time steppers (``integrators``) and the rope engine (``engine``)."""
 
-from .assembly import (
-    Assembly,
-    Clamp,
-    ClampPath,
-    ModelConstants,
-    RopeModel,
-    RopeState,
-    TipCoupling,
-    TipMotion,
-    accelerations,
-    apply_tip_impulse,
-    assemble,
-    clamp_at,
-    clamp_reaction,
-    energy,
-    energy_parts,
-    kinetic_energy,
-    potential_energy,
-    tip_coupling,
-    tip_motion,
-)
+from . import assembly as _assembly
+from .assembly import *  # noqa: F403  (the assembly's own __all__, listed once there)
 
-__all__ = [
-    "Assembly",
-    "Clamp",
-    "ClampPath",
-    "ModelConstants",
-    "RopeModel",
-    "RopeState",
-    "TipCoupling",
-    "TipMotion",
-    "accelerations",
-    "apply_tip_impulse",
-    "assemble",
-    "clamp_at",
-    "clamp_reaction",
-    "energy",
-    "energy_parts",
-    "kinetic_energy",
-    "potential_energy",
-    "tip_coupling",
-    "tip_motion",
-]
+__all__ = list(_assembly.__all__)
