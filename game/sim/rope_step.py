@@ -14,9 +14,12 @@
 3. each body feels minus the constraint force of its hands over the substep
    (the force found so far plus the step's impulse, per second) and pymunk
    steps;
-4. whatever pymunk changed beyond that (contacts of the body) leaves a small
-   relative velocity at the hand; one more impulse through the same matrices
-   removes it (a perfectly inelastic projection);
+4. whatever pymunk changed beyond that (contacts of the body: the ground
+   under gripping feet) leaves the tip off its hand: the tip is moved onto
+   the hand by the least change of shape, and one more impulse through the
+   same matrices removes the relative velocity (a perfectly inelastic
+   projection, in the same substep: a gap left to the next substep's position
+   correction would be closed by lifting the rope, a gain of energy);
 5. **energy guarantee**: a body and the ropes it holds, on still anchors, end
    the substep with at most the energy they had at its start (after the
    feet's walking impulse, which is the player's work): where they would have
@@ -157,10 +160,26 @@ class RopeStepper:
         return bodies
 
     def _project(self, links: list[TipLink], index: dict, held: engine.HeldTips, h: float) -> None:
-        """Remove the relative velocity pymunk's contacts left at the hands (one inelastic impulse)."""
+        """Put the held tips back on hands that pymunk's contacts moved otherwise than the solve assumed.
+
+        The tips went where the solve expected the hands; where a contact (the
+        ground under gripping feet) held a body back, each tip is moved onto
+        its hand by the least change of shape in the step's metric
+        (``dq = A^-1 J^T (J A^-1 J^T)^-1 e``), and one inelastic impulse
+        removes the relative velocity. Left to the next step's position
+        correction, the gap would be closed by lifting the rope a substep
+        later, a rise of energy the energy guard cannot scale away.
+        """
         hands = np.array([link.hand_velocity() for link in links])
         if np.all(np.abs(hands - held.hand_velocity) <= 1e-9 * (1.0 + np.abs(hands))):
             return  # the bodies moved as the engine's solve assumed: the hands and tips agree
+        gaps = np.array([link.hand() for link in links]) - held.position
+        for k, link in enumerate(links):
+            rope = link.rope
+            with np.errstate(all="ignore"):
+                shift = held.mobility[k] @ np.linalg.solve(held.inverse_mass[k], gaps[k])
+            if np.all(np.isfinite(shift)) and np.any(gaps[k] != 0.0):
+                rope.state = RopeState(rope.state.curvatures + shift[None], rope.state.rates)
         rates = [link.rope.state.rates[0] for link in links]
         relative = held.tip_velocity(rates) - hands
         if not np.any(np.abs(relative) > 1e-12):

@@ -44,8 +44,10 @@ MASSES = (0.1, 1.0, 10.0, 100.0)
 RHO_S = (0.0002, 0.01)
 MARGINS = (1.01, 1.5, 7.5)
 #: (mass, rho_s, margin) of the quick loop: the heaviest body on the level's
-#: light rope at a barely stable margin, and a unit body on it at a moderate one
-QUICK = ((100.0, 0.0002, 1.01), (1.0, 0.0002, 1.5))
+#: light rope at a barely stable margin, a unit body on it at a moderate one, and
+#: the lightest body on the heavy rope, which the ground holds back while the
+#: rope pulls (the tips must be put back on the hands in the same substep)
+QUICK = ((100.0, 0.0002, 1.01), (1.0, 0.0002, 1.5), (0.1, 0.01, 7.5))
 LONG = os.environ.get("CI") == "true" or os.environ.get("SPRINGLINE_LONG_TESTS") == "1"
 #: the solution's pull lasts 70 ticks; a run with far fewer did not test a pull
 MIN_PULL_TICKS = 60
@@ -132,18 +134,12 @@ def pull_energy(mass: float, rho_s: float, margin: float) -> PullEnergy:
 
 
 GRID = [(m, r, k) for m in MASSES for r in RHO_S for k in MARGINS]
-#: open on level 1 as shipped since 2026-12-16 (air drag, damping 0.1, its new solution inputs): measured
-#: there, a rise of 11.86 (1.8e-4 m|g|H) on the first pull tick, and a snap at tick 75 (issue 14 stays open)
-OPEN = {
-    (0.1, 0.01, 7.5): "issue 14: energy rises by 1.8e-4 m|g|H on the first pull tick of level 1 with air drag",
-    (100.0, 0.0002, 1.5): "issue 14: the rope snaps at tick 75 on level 1 with air drag",
-}
 
 
 def _case(cell):
-    marks = [pytest.mark.xfail(strict=False, reason=OPEN[cell])] if cell in OPEN else []
+    marks = []
     if cell not in QUICK:
-        marks += [pytest.mark.slow, pytest.mark.skipif(not LONG, reason="the whole grid: CI=true or SPRINGLINE_LONG_TESTS=1")]
+        marks = [pytest.mark.slow, pytest.mark.skipif(not LONG, reason="the whole grid: CI=true or SPRINGLINE_LONG_TESTS=1")]
     return pytest.param(*cell, marks=marks, id=f"m{cell[0]:g}-rho{cell[1]:g}-margin{cell[2]:g}")
 
 
