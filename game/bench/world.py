@@ -28,6 +28,9 @@ machine's waits are not counted), and is printed as a ratio to one chain step:
 - ``20 wavy ropes, moving`` and ``20 looped ropes, moving``: the first
   table's shaken anchors with the same hanging wavy ropes, or with ropes of
   one full loop each; per rope-substep (all awake);
+- ``20 looped shipped ropes, moving``: the same loops with the shipped
+  levels' rope settings (``SHIPPED_ROPE``: stiffer, damped, with air drag), the
+  ropes a player gets;
 - ``20 ropes, asleep``: what 20 sleeping ropes add to a tick of the same
   level without ropes (nothing, ideally), and the rope-steps they take.
 """
@@ -45,7 +48,7 @@ import pymunk
 from game.bench import report
 from game.sim import rope_step as rope_step_module
 from game.sim.input import Stroke, TickInput
-from game.sim.level import DEFAULT_SUBSTEPS, TICK, level_from_dict
+from game.sim.level import DEFAULT_SUBSTEPS, SHIPPED_ROPE, TICK, level_from_dict
 from game.sim.replay import default_replays_dir, find_level, load_replay
 from game.sim.rules import PULLED
 from game.sim.strokes import looped_stroke
@@ -92,9 +95,18 @@ def _looped_stroke(x: float, y: float) -> Stroke:
     return looped_stroke((x, y), (x, y - 180.0), 1, 35.0, n_arcs=8, lead=20.0, lead_angle=-math.pi / 2)
 
 
-def _twenty_ropes(moving: bool, stroke, with_ropes: bool = True) -> World:
-    """The 20-anchor level, anchors shaken or still, each with a rope drawn by ``stroke(x, y)`` (or none)."""
-    world = World(level_from_dict(_level(20, moving)))
+def _twenty_ropes(moving: bool, stroke, with_ropes: bool = True, shipped: bool = False) -> World:
+    """The 20-anchor level, anchors shaken or still, each with a rope drawn by ``stroke(x, y)`` (or none).
+
+    ``shipped``: the ropes have the shipped levels' settings (:data:`SHIPPED_ROPE`)
+    instead of the bench's soft, lightly damped ones.
+    """
+    data = _level(20, moving)
+    if shipped:
+        data["rope"].update(
+            rho_s=SHIPPED_ROPE.rho_s, margin=SHIPPED_ROPE.margin, damping=SHIPPED_ROPE.damping, drag=SHIPPED_ROPE.drag
+        )
+    world = World(level_from_dict(data))
     for i in range(20 if with_ropes else 0):
         event = world.add_stroke(stroke(*world.anchor_point(i)))
         if event.kind != "rope_made":
@@ -241,9 +253,9 @@ def held_pull_seconds() -> tuple[float, float, float, int]:
     return total / substeps, rope_seconds / rope_steps, rope_steps / ticks, snaps
 
 
-def twenty_ropes_seconds(stroke, ticks: int) -> tuple[float, float, float, int]:
+def twenty_ropes_seconds(stroke, ticks: int, shipped: bool = False) -> tuple[float, float, float, int]:
     """20 ropes on shaken anchors: CPU seconds of ``World.step`` and of the rope stepping per rope-substep, rope-steps per tick, snaps."""
-    world = _twenty_ropes(True, stroke)
+    world = _twenty_ropes(True, stroke, shipped=shipped)
     for _ in range(10):
         world.step()
     snaps = 0
@@ -287,8 +299,10 @@ def against_chain(rounds: int, ticks: int) -> list[list]:
         keep("chain", chain_step_seconds(10 * ticks))
         for name, value in zip(("world", "rope", "steps", "snaps"), held_pull_seconds()):
             keep(f"held {name}", value)
-        for label, stroke in (("wavy", _hanging_stroke), ("looped", _looped_stroke)):
-            for name, value in zip(("world", "rope", "steps", "snaps"), twenty_ropes_seconds(stroke, ticks)):
+        for label, stroke, shipped in (
+            ("wavy", _hanging_stroke, False), ("looped", _looped_stroke, False), ("shipped", _looped_stroke, True)
+        ):
+            for name, value in zip(("world", "rope", "steps", "snaps"), twenty_ropes_seconds(stroke, ticks, shipped)):
                 keep(f"{label} {name}", value)
         extra, steps = asleep_seconds(ticks)
         keep("asleep world", extra)
@@ -301,6 +315,7 @@ def against_chain(rounds: int, ticks: int) -> list[list]:
         ("level 1, held rope, pull", "held", "substep", "rope-substep"),
         ("20 wavy ropes, moving", "wavy", "rope-substep", "rope-substep"),
         ("20 looped ropes, moving", "looped", "rope-substep", "rope-substep"),
+        ("20 looped shipped ropes, moving", "shipped", "rope-substep", "rope-substep"),
     ]
     for title, key, world_unit, rope_unit in cases:
         for part, name, unit in (("world", "World.step", world_unit), ("rope", "rope stepping", rope_unit)):

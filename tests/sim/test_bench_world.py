@@ -48,4 +48,5 @@ def test_the_comparison_times_the_pull_every_substep_and_sleeping_ropes_not_at_a
     assert rows["pymunk 30-body chain"][3] == 1.0 and rows["pymunk 30-body chain"][2] > 0
     assert rows["level 1, held rope, pull: rope stepping"][4] == SUBSTEPS
     assert rows["20 wavy ropes, moving: World.step"][4] == 20 * SUBSTEPS
+    assert rows["20 looped shipped ropes, moving: World.step"][4] == 20 * SUBSTEPS
     assert rows["20 ropes, asleep: added to a tick"][4] == 0

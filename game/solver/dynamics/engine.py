@@ -164,21 +164,20 @@ def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     So negative eigenvalues of ``H x = lambda M x`` are set to zero, in the
     M-orthogonal modes. One batched Cholesky factorization finds the ropes
     whose H is not positive definite (its factor is NaN); only those are
-    decomposed.
+    decomposed, together (ropes on shaken anchors lose definiteness often).
     """
     with np.errstate(invalid="ignore"):
         last = small_linalg.cholesky(stiffness)[:, -1, -1]
-    bad = np.isnan(last)
-    if not bad.any():
+    bad = np.flatnonzero(np.isnan(last))
+    if not bad.size:
         return stiffness
     fixed = stiffness.copy()
-    for b in np.flatnonzero(bad):
-        # H x = lambda M x with M = L L^T: the symmetric problem L^-1 H L^-T
-        factor = np.linalg.cholesky(mass[b])
-        inverse = np.linalg.inv(factor)
-        values, vectors = np.linalg.eigh(inverse @ stiffness[b] @ inverse.T)
-        back = factor @ vectors
-        fixed[b] = (back * np.maximum(values, 0.0)) @ back.T
+    # H x = lambda M x with M = L L^T: the symmetric problem L^-1 H L^-T
+    factor = np.linalg.cholesky(mass[bad])
+    inverse = np.linalg.inv(factor)
+    values, vectors = np.linalg.eigh(inverse @ stiffness[bad] @ np.swapaxes(inverse, 1, 2))
+    back = factor @ vectors
+    fixed[bad] = (back * np.maximum(values, 0.0)[:, None, :]) @ np.swapaxes(back, 1, 2)
     return fixed
 
 
