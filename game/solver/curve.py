@@ -126,13 +126,8 @@ class ArcCurve:
         -------
         ndarray, shape (k, 2)
         """
-        element, u = self._locate(arclengths)
-        gates = self.gate_points
-        kappa = self.curvatures[element]
-        z = (gates[element, 0] + 1j * gates[element, 1]) + u * phi1(1j * kappa * u) * np.exp(
-            1j * self.gate_angles[element]
-        )
-        return np.stack((z.real, z.imag), axis=-1)
+        s = np.clip(np.asarray(arclengths, dtype=float), 0.0, self.total_length)
+        return _points_on_arcs(self.origin[None], np.array([self.theta0]), self.curvatures[None], self.lengths[None], s[None])[0]
 
     def angles_at(self, arclengths: Any) -> np.ndarray:
         """Tangent angles (rad, unwrapped) at the given arclengths, shape (k,)."""
@@ -214,6 +209,51 @@ class ArcCurve:
         )
 
     __hash__ = None  # type: ignore[assignment]
+
+
+def _points_on_arcs(origin, theta0, curvatures, lengths, arclengths) -> np.ndarray:
+    """(R, k, 2) points of R curves at arclengths (R, k) within ``[0, L_r]``.
+
+    ``origin`` (R, 2), ``theta0`` (R,), ``curvatures`` and ``lengths`` (R, N);
+    a curve of fewer elements is padded at its end with elements of zero
+    length (they add nothing: their chord is zero).
+    """
+    turns = curvatures * lengths
+    angles = theta0[:, None] + np.concatenate((np.zeros((len(turns), 1)), np.cumsum(turns, axis=1)), axis=1)
+    chords = lengths * phi1(1j * turns) * np.exp(1j * angles[:, :-1])
+    start = (origin[:, 0] + 1j * origin[:, 1])[:, None]
+    gates = start + np.concatenate((np.zeros((len(turns), 1)), np.cumsum(chords, axis=1)), axis=1)
+    gate_arclengths = np.concatenate((np.zeros((len(turns), 1)), np.cumsum(lengths, axis=1)), axis=1)
+    # the element each point lies on: the last real one whose start is not beyond it
+    real = lengths > 0.0
+    element = ((gate_arclengths[:, None, 1:-1] <= arclengths[:, :, None]) & real[:, None, 1:]).sum(axis=2)
+    rows = np.arange(len(turns))[:, None]
+    u = arclengths - gate_arclengths[rows, element]
+    kappa = curvatures[rows, element]
+    z = gates[rows, element] + u * phi1(1j * kappa * u) * np.exp(1j * angles[rows, element])
+    return np.stack((z.real, z.imag), axis=-1)
+
+
+def sample_curves(curves: "list[ArcCurve] | tuple[ArcCurve, ...]", k: int) -> np.ndarray:
+    """(R, k, 2): ``curve.sample(k)`` of R curves of any numbers of elements, in one pass.
+
+    The game's views sample every rope every frame; one batched evaluation
+    costs about what one curve's does.
+    """
+    if k < 2:
+        raise SolverInputError("sample needs at least two points")
+    if not curves:
+        return np.zeros((0, int(k), 2))
+    n = max(curve.n_arcs for curve in curves)
+    curvatures, lengths = np.zeros((len(curves), n)), np.zeros((len(curves), n))
+    for row, curve in enumerate(curves):
+        curvatures[row, : curve.n_arcs] = curve.curvatures
+        lengths[row, : curve.n_arcs] = curve.lengths
+    origin = np.array([curve.origin for curve in curves])
+    theta0 = np.array([curve.theta0 for curve in curves])
+    totals = np.array([curve.total_length for curve in curves])
+    arclengths = np.linspace(0.0, totals, int(k), axis=1)
+    return _points_on_arcs(origin, theta0, curvatures, lengths, np.minimum(arclengths, totals[:, None]))
 
 
 def as_curve(curve: Any) -> ArcCurve:

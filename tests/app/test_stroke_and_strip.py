@@ -6,7 +6,7 @@ import numpy as np
 import pygame
 import pytest
 
-from game.app.render.strip import draw_strip, strip_outline
+from game.app.render.strip import CHUNK_TURN, chunks, draw_strip, strip_outline
 from game.app.stroke import ERROR_SAMPLES, StrokeDraft, fit_error
 from game.solver.curve import ArcCurve
 
@@ -135,3 +135,19 @@ def test_batched_outlines_equal_one_at_a_time():
         one_left, one_right = strip_outline(ropes[i], 9.0, 3.0)
         np.testing.assert_array_equal(left[i], one_left)
         np.testing.assert_array_equal(right[i], one_right)
+
+
+@pytest.mark.parametrize("turns", [0.0, 0.3, 1.0, 2.5])
+def test_strip_chunks_cover_the_strip_and_none_turns_past_a_quarter(turns):
+    angle = np.linspace(0.0, 2.0 * np.pi * turns, 96)
+    points = np.stack((40.0 * np.cos(angle) + 3.0 * angle, 40.0 * np.sin(angle)), axis=1)
+    if turns == 0.0:
+        points = np.stack((np.linspace(0.0, 100.0, 96), np.zeros(96)), axis=1)
+    slices = chunks(points)
+    assert slices[0][0] == 0 and slices[-1][1] == len(points)
+    assert all(a[1] - 1 == b[0] for a, b in zip(slices, slices[1:]))
+    for start, stop in slices:
+        step = np.diff(points[start:stop, 0] + 1j * points[start:stop, 1])
+        turned = np.abs(np.angle(step[1:] * np.conj(step[:-1]))).sum()
+        assert turned <= CHUNK_TURN + 1e-12 or stop - start == 2
+    assert len(slices) >= int(2 * np.pi * turns / CHUNK_TURN)

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from game.solver.curve import ArcCurve
+from game.solver.curve import ArcCurve, sample_curves
 from game.solver.errors import SolverInputError
 
 
@@ -89,3 +89,32 @@ def test_json_round_trip_is_exact():
 def test_bad_curves_name_the_problem(data, words):
     with pytest.raises(SolverInputError, match=words):
         ArcCurve.from_dict(data)
+
+
+@st.composite
+def _curves(draw):
+    count = draw(st.integers(1, 5))
+    curves = []
+    for _ in range(count):
+        n = draw(st.integers(1, 9))
+        curvatures = draw(st.lists(st.floats(-0.2, 0.2), min_size=n, max_size=n))
+        lengths = draw(st.lists(st.floats(0.5, 120.0), min_size=n, max_size=n))
+        origin = draw(st.tuples(st.floats(-500, 500), st.floats(-500, 500)))
+        curves.append(ArcCurve(origin, draw(st.floats(-7.0, 7.0)), curvatures, lengths))
+    return curves
+
+
+@settings(max_examples=60, deadline=None)
+@given(_curves(), st.integers(2, 40))
+@example([ArcCurve((0.0, 0.0), 0.0, [0.0], [10.0]), ArcCurve((1.0, 2.0), 1.0, [0.1, -0.1, 0.0], [5.0, 6.0, 7.0])], 2)
+def test_sampling_many_curves_at_once_is_sampling_each(curves, k):
+    batch = sample_curves(curves, k)
+    assert batch.shape == (len(curves), k, 2)
+    for points, curve in zip(batch, curves):
+        assert np.array_equal(points, curve.sample(k))
+
+
+def test_sampling_no_curve_or_one_point_is_refused_or_empty():
+    assert sample_curves([], 5).shape == (0, 5, 2)
+    with pytest.raises(SolverInputError):
+        sample_curves([ArcCurve((0.0, 0.0), 0.0, [0.0], [1.0])], 1)

@@ -1,16 +1,21 @@
 """Tapered strips: the paper draws each rope as a strip whose width falls linearly to the tip.
 
-The strip is cut into short overlapping chunks, each filled as one polygon:
+The strip is cut into overlapping chunks, each filled as one polygon:
 pygame fills polygons even-odd, so one polygon for a looping rope would
-leave a hole where the rope crosses itself.
+leave a hole where the rope crosses itself. A chunk turns by at most a
+quarter turn, so it cannot cross itself; a gently curved rope is one or two
+chunks (a few draw calls), a loop a handful.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 import pygame
 
-CHUNK = 8
+#: a chunk's segments turn by at most this in all (rad): a quarter turn cannot cross itself
+CHUNK_TURN = math.pi / 2
 #: the core line is the strip's colour this far towards white, drawn where the strip is this wide (px)
 CORE_LIGHTEN, CORE_MIN_WIDTH = 0.3, 5.0
 
@@ -38,6 +43,26 @@ def strip_outline(points: np.ndarray, width_start: float, width_end: float) -> t
     return p + half * normal, p - half * normal
 
 
+def chunks(points: np.ndarray) -> list[tuple[int, int]]:
+    """Point slices ``(start, stop)`` of the chunks of a strip along ``points`` (k, 2), k >= 2.
+
+    Consecutive chunks share their end point; each chunk's segments turn by at
+    most :data:`CHUNK_TURN` in all (a single segment is a chunk of its own).
+    """
+    p = np.asarray(points, dtype=float)
+    step = np.diff(p[:, 0] + 1j * p[:, 1])
+    # turned[i]: the turning before segment i, from the first segment on
+    turned = np.concatenate(([0.0], np.cumsum(np.abs(np.angle(step[1:] * np.conj(step[:-1]))))))
+    segments = len(step)
+    slices, start = [], 0
+    while start < segments:
+        end = max(start + 1, int(np.searchsorted(turned, turned[start] + CHUNK_TURN, side="right")))
+        end = min(end, segments)
+        slices.append((start, end + 1))
+        start = end
+    return slices
+
+
 def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.ndarray, right: np.ndarray,
                width_start: float, *, core: bool = True) -> None:
     """Fill one strip from its edges (see :func:`strip_outline`), with a round cap at the start.
@@ -54,9 +79,7 @@ def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.nda
     lighter = tuple(int(c + (255 - c) * CORE_LIGHTEN) for c in colour[:3])
     wide = np.hypot(*(left - right).T) >= (CORE_MIN_WIDTH if core else np.inf)
     pygame.draw.aacircle(surface, colour, points[0].tolist(), max(1.0, width_start / 2.0))
-    count = len(points)
-    for start in range(0, count - 1, CHUNK):
-        stop = min(start + CHUNK, count - 1) + 1
+    for start, stop in chunks(points):
         polygon = np.concatenate((left[start:stop], right[start:stop][::-1]))
         pygame.draw.polygon(surface, colour, polygon.tolist())
         pygame.draw.aalines(surface, colour, False, left[start:stop].tolist())

@@ -13,6 +13,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from game.solver.curve import sample_curves
+
 from ..camera import Camera
 from . import ui
 from .level_view import draw_anchor, draw_character
@@ -56,12 +58,14 @@ def capture(world, previous: View | None = None) -> View:
     anchors = np.array([world.anchor_point(i) for i in range(len(world.level.anchors))], dtype=float).reshape(-1, 2)
     before = {r.anchor: r for r in previous.ropes} if previous is not None else {}
     ropes = []
-    for index, rope in world.ropes.items():
+    # every rope's centre line in one batched evaluation
+    shapes = sample_curves([rope.shape() for rope in world.ropes.values()], ROPE_SAMPLES)
+    for (index, rope), points in zip(world.ropes.items(), shapes):
         rod = rope.rod
         old = before.get(index)
         rest = old.rest if old is not None and old.rod is rod else rod.curve.sample(ROPE_SAMPLES)
         ratio = rod.ei / rod.ei_min_exact if rod.ei_min_exact > 0 else float("inf")
-        ropes.append(RopeView(index, rod, rope.shape().sample(ROPE_SAMPLES), rest, index in world.links, ratio))
+        ropes.append(RopeView(index, rod, points, rest, index in world.links, ratio))
     return View(np.array((body.position.x, body.position.y)), facing, anchors, tuple(ropes), world.phase,
                 world.attempt_tick)
 
