@@ -39,7 +39,7 @@ import math
 import numpy as np
 import pymunk
 
-from game.solver.dynamics import engine
+from game.solver.dynamics import engine, small_linalg
 from game.solver.dynamics import RopeState, clamp_reaction
 
 from .coupling import TipLink, hand_coupling
@@ -177,7 +177,8 @@ class RopeStepper:
         for k, link in enumerate(links):
             rope = link.rope
             with np.errstate(all="ignore"):
-                shift = held.mobility[k] @ np.linalg.solve(held.inverse_mass[k], gaps[k])
+                # NaN where the tip cannot move (a taut rope along its own line): then it is left
+                shift = held.mobility[k] @ small_linalg.solve(held.inverse_mass[k][None], gaps[k][None])[0]
             if np.all(np.isfinite(shift)) and np.any(gaps[k] != 0.0):
                 rope.state = RopeState(rope.state.curvatures + shift[None], rope.state.rates)
         rates = [link.rope.state.rates[0] for link in links]
