@@ -214,7 +214,9 @@ class RopeStepper:
                 rope = link.rope
                 k = index[id(rope)]
                 clamp = rope.clamp_now()
-                parts = engine.evaluate(rope.model, rope.state, clamp, link.force[None], gyroscopic=True)
+                # the rate derivative only where the next step uses it (a rope that spins)
+                spinning = engine.spinning(rope.model, rope.state, clamp, h)
+                parts = engine.evaluate(rope.model, rope.state, clamp, link.force[None], gyroscopic=spinning)
                 evaluations.append(((k,), (rope.state.curvatures, rope.state.rates, clamp, link.force[None], parts)))
                 potential += float(parts.potential[0])
                 kinetic += float(parts.kinetic[0])
