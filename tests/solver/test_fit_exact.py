@@ -125,9 +125,9 @@ def test_lemma_tangents_cannot_carry_a_straight_piece_but_the_length_form_can():
 def _residual_with_fixed_feet(shape_x, z0, n, element, fraction, direction, foot):
     """Both sides' residuals with every curve point at a fixed fraction of its element and a fixed foot."""
     shape = refine_module._Shape(z0, shape_x, n)
-    point, _, _ = shape.at(element, fraction * shape.lengths[element])
+    point, _, _ = shape.at(element, fraction * shape.lengths_flat[element])
     distance = ((point - foot[:-1]) * np.conj(direction)).real
-    end = refine_module.TIP_WEIGHT * (shape.gates[-1] - foot[-1])
+    end = refine_module.TIP_WEIGHT * (shape.gates[0, -1] - foot[-1])
     return np.concatenate((distance, [end.real, end.imag]))
 
 
@@ -142,18 +142,19 @@ def test_refinement_jacobian_matches_finite_differences(seed):
     shape = refine_module._Shape(z0, x, n)
     targets = rng.uniform(-100, 100, (30, 2))
     stroke = refine_module._Stroke(targets, None)
-    sigma = np.sort(rng.uniform(0.0, shape.total, 30))
-    sigma[-3:] = shape.total  # feet held at the tip use the full distance
-    element, u = shape.locate(sigma)
+    sigma = np.sort(rng.uniform(0.0, shape.total[0, 0], 30))
+    sigma[-3:] = shape.total[0, 0]  # feet held at the tip use the full distance
+    element, u = shape.locate(sigma[None])
     point, tangent, _ = shape.at(element, u)
-    r, rows = refine_module._residuals(shape, stroke, (sigma, element, u, point, tangent),
+    r, rows = refine_module._residuals(shape, stroke, (sigma[None], element, u, point, tangent),
                                        refine_module._samples(shape, stroke))
+    r = r[0]
     jac = refine_module.jacobian(shape, z0, *rows)
     element, u, point, _, direction = rows
-    fraction = u / shape.lengths[element]
+    fraction = u / shape.lengths_flat[element]
     # the curve side's foot is the nearest stroke point, held fixed (the envelope theorem)
     weight = stroke.curve_weight
-    sample_foot = point[30:] - stroke.nearest(point[30:], refine_module._samples(shape, stroke)[2])
+    sample_foot = point[30:] - stroke.nearest(point[None, 30:])[0]
     foot = np.concatenate((stroke.q, sample_foot, [stroke.tip]))
     assert np.allclose(r[30:-2], weight * np.abs(point[30:] - sample_foot))
     numeric = np.empty_like(jac)
@@ -205,3 +206,15 @@ def test_a_prepared_stroke_fits_exactly_like_its_raw_points():
     prepared = prepare_stroke(points)
     for n in (3, 9):
         assert fit_stroke(prepared, n).curve == fit_stroke(points, n).curve
+
+
+def test_starts_ranked_in_one_batch_cost_what_each_costs_alone():
+    rng = np.random.default_rng(5)
+    true = KNOWN["eight arcs"]
+    targets = true.sample(160) + rng.normal(0.0, 0.5, (160, 2))
+    curves = [ArcCurve(true.origin, true.theta0 + rng.normal(0.0, 0.05),
+                       true.curvatures * rng.uniform(0.8, 1.2, 8), true.lengths * rng.uniform(0.8, 1.2, 8))
+              for _ in range(5)]
+    batched = refine_module.objectives(curves, targets[::4], targets)
+    alone = [refine_module.objective(curve, targets[::4], targets) for curve in curves]
+    assert np.allclose(batched, alone, rtol=1e-12)

@@ -41,7 +41,7 @@ from ..errors import SolverInputError
 from .neighbours import adapted
 from .paper import paper_reconstruction
 from .reconstruct import floating_tangents
-from .refine import objective, refine
+from .refine import objectives, refine
 from .segment import ours_costs, segment
 from .stroke import PreparedStroke, prepare_stroke, resample_polyline
 
@@ -199,10 +199,9 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
         ArcCurve(raw[0], paper.theta0, paper.curvatures, paper.lengths),
         *(adapted(curve, n) for curve in extra),
     ]
-    coarse = problem.targets[::RANKING_STRIDE]
-    ranked = sorted(((objective(curve, coarse, problem.polyline), k, curve) for k, curve in enumerate(curves)),
-                    key=lambda item: item[:2])
-    return gates, [(cost, curve) for cost, _, curve in ranked]
+    costs = objectives(curves, problem.targets[::RANKING_STRIDE], problem.polyline)
+    # a stable sort: ties keep the order above
+    return gates, [(float(costs[k]), curves[k]) for k in np.argsort(costs, kind="stable")]
 
 
 def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitResult:

@@ -150,57 +150,78 @@ def _moment(turn: np.ndarray) -> np.ndarray:
 
 
 class _Shape:
-    """Gates of the curve given by ``x`` (complex positions)."""
+    """Gates of B curves of N arcs given by the rows of ``x``, shape (B, 2N+1) (complex positions).
+
+    Arrays of the elements are (B, N) and of the gates (B, N+1); a point on
+    the curves is addressed by a flat element index ``b N + e``, so that B
+    curves are evaluated in the same numpy calls as one (the starts are
+    ranked that way), and for one curve the flat index is the element.
+    """
 
     def __init__(self, z0: complex, x: np.ndarray, n: int):
-        self.theta0 = x[0]
-        self.kappa = x[1 : n + 1]
-        self.lengths = np.exp(x[n + 1 :])
+        x = np.atleast_2d(x)
+        count = x.shape[0]
+        self.n = n
+        self.theta0 = x[:, 0]
+        self.kappa = x[:, 1 : n + 1]
+        self.lengths = np.exp(x[:, n + 1 :])
         turn = self.kappa * self.lengths
         # running sums written after a leading zero: one call each instead of cumsum and concatenate
-        self.gate_s = np.zeros(n + 1)
-        np.cumsum(self.lengths, out=self.gate_s[1:])
-        self.gate_angle = np.full(n + 1, self.theta0)
-        self.gate_angle[1:] += np.cumsum(turn)
+        self.gate_s = np.zeros((count, n + 1))
+        np.cumsum(self.lengths, axis=1, out=self.gate_s[:, 1:])
+        self.gate_angle = np.repeat(self.theta0[:, None], n + 1, axis=1)
+        self.gate_angle[:, 1:] += np.cumsum(turn, axis=1)
         self.unit = np.exp(1j * self.gate_angle)
-        chords = _chords(self.lengths, turn, self.unit[:-1])
-        self.gates = np.full(n + 1, z0, dtype=complex)
-        self.gates[1:] += np.cumsum(chords)
-        self.total = float(self.gate_s[-1])
+        chords = _chords(self.lengths, turn, self.unit[:, :-1])
+        # z0: one origin, or one per curve (B,)
+        self.gates = np.zeros((count, n + 1), dtype=complex)
+        self.gates += np.reshape(z0, (-1, 1))
+        self.gates[:, 1:] += np.cumsum(chords, axis=1)
+        self.total = self.gate_s[:, -1:]
+        # per element, flat (b N + e): its curvature, length, start arclength, start tangent and start point
+        self.kappa_flat = self.kappa.ravel()
+        self.lengths_flat = self.lengths.ravel()
+        self.start_s = self.gate_s[:, :-1].ravel()
+        self.start_unit = self.unit[:, :-1].ravel()
+        self.start_point = self.gates[:, :-1].ravel()
+        self.first = (np.arange(count) * n)[:, None]
 
     def locate(self, sigma: np.ndarray):
-        # searching the inner gates only gives 0 .. N-1 directly, the tip included
-        element = np.searchsorted(self.gate_s[1:-1], sigma, side="right")
-        return element, sigma - self.gate_s[element]
+        """Flat elements and offsets in them of the arclengths ``sigma``, shape (B, K), each in ``[0, L_b]``."""
+        if len(sigma) == 1:
+            # searching the inner gates only gives 0 .. N-1 directly, the tip included
+            element = np.searchsorted(self.gate_s[0, 1:-1], sigma[0], side="right")[None, :]
+        else:
+            element = np.count_nonzero(self.gate_s[:, None, 1:-1] <= sigma[:, :, None], axis=2) + self.first
+        return element, sigma - self.start_s[element]
 
     def at(self, element: np.ndarray, u: np.ndarray):
-        """Points (complex), unit tangents (complex) and curvatures at offsets ``u`` in ``element``."""
-        k = self.kappa[element]
-        start = self.unit[element]
+        """Points (complex), unit tangents (complex) and curvatures at offsets ``u`` in flat ``element``."""
+        k = self.kappa_flat[element]
         sinc, rotation = _half_turn(k * u)
-        half_way = start * rotation
-        return self.gates[element] + u * sinc * half_way, half_way * rotation, k
+        half_way = self.start_unit[element] * rotation
+        return self.start_point[element] + u * sinc * half_way, half_way * rotation, k
 
 
 def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, element: np.ndarray | None = None):
-    """Foot points of ``q`` on the curve by safeguarded Newton steps from ``sigma``.
+    """Foot points of ``q`` (T,) on each curve by safeguarded Newton steps from ``sigma`` (B, T).
 
     A step is kept only where it brings the foot point closer to its target,
     so the distances never grow: the cost the refinement compares between
     iterations is then a continuous, descending function of the foot points,
     and each foot point slides along its own branch without jumping to another.
-    ``element``, when given, is the element each ``sigma`` lies in (saves the search).
+    ``element``, when given, is the flat element each ``sigma`` lies in (saves the search).
 
     Returns
     -------
-    (sigma, element, u, point, tangent): arclength, element, offset in it,
-    complex position and unit tangent of every foot point.
+    (sigma, element, u, point, tangent), each (B, T): arclength, flat element,
+    offset in it, complex position and unit tangent of every foot point.
     """
     limit = shape.total / 16.0
     if element is None:
         element, u = shape.locate(sigma)
     else:
-        u = sigma - shape.gate_s[element]
+        u = sigma - shape.start_s[element]
     point, tangent, k = shape.at(element, u)
     offset = q - point
     distance = np.abs(offset)
@@ -251,7 +272,12 @@ def _held(x: np.ndarray, gradient: np.ndarray, n: int, log_min_length: float) ->
 
 
 class _Stroke:
-    """The targets, the stroke's polyline and the tip (complex), for both sides."""
+    """The targets, the stroke's polyline and the tip (complex), for both sides.
+
+    The curve's own points sit at fixed fractions of its length
+    (:func:`_samples`), so the stroke segments each of them is searched in
+    (:meth:`windows`) are fixed too: gathered once here, shape (K, W).
+    """
 
     def __init__(self, targets: np.ndarray, polyline: np.ndarray | None):
         self.q = targets[:, 0] + 1j * targets[:, 1]
@@ -265,6 +291,11 @@ class _Stroke:
         self.length = float(self.arclength[-1])
         # per sample, so that a unit of curve weighs as much as a unit of stroke
         self.curve_weight = math.sqrt(CURVE_SIDE * len(self.q) / CURVE_SAMPLES)
+        self.fraction = (np.arange(CURVE_SAMPLES) + 0.5) / CURVE_SAMPLES
+        window = self.windows(self.fraction)
+        self.window_ax, self.window_ay = self.ax[window], self.ay[window]
+        self.window_dx, self.window_dy = self.dx[window], self.dy[window]
+        self.window_inverse = self.inverse[window]
 
     def windows(self, fraction: np.ndarray) -> np.ndarray:
         """Segments searched for curve points at these fractions of the curve's length, int (K, W).
@@ -280,29 +311,29 @@ class _Stroke:
         first = np.clip(centre - width // 2, 0, segments - width)
         return first[:, None] + np.arange(width)[None, :]
 
-    def nearest(self, point: np.ndarray, window: np.ndarray) -> np.ndarray:
-        """Offsets from each point to its nearest point on the polyline within its window, complex (K,)."""
-        dx, dy = self.dx[window], self.dy[window]
-        ox = point.real[:, None] - self.ax[window]
-        oy = point.imag[:, None] - self.ay[window]
-        along = np.clip((ox * dx + oy * dy) * self.inverse[window], 0.0, 1.0)
+    def nearest(self, point: np.ndarray) -> np.ndarray:
+        """Offsets from the curve points (B, K) to their nearest points on the polyline in their windows, complex (B, K)."""
+        dx, dy = self.window_dx, self.window_dy
+        ox = point.real[..., None] - self.window_ax
+        oy = point.imag[..., None] - self.window_ay
+        along = np.minimum(np.maximum((ox * dx + oy * dy) * self.window_inverse, 0.0), 1.0)
         ox -= along * dx
         oy -= along * dy
-        rows = np.arange(len(point))
-        best = np.argmin(ox * ox + oy * oy, axis=1)
-        return ox[rows, best] + 1j * oy[rows, best]
+        best = np.argmin(ox * ox + oy * oy, axis=-1)
+        flat = best.ravel() + np.arange(best.size) * ox.shape[-1]
+        return (ox.ravel()[flat] + 1j * oy.ravel()[flat]).reshape(best.shape)
 
 
 def _samples(shape: _Shape, stroke: _Stroke):
-    """Curve points for the curve-to-stroke side: element, fraction of it and search window.
+    """Curve points for the curve-to-stroke side: flat element and fraction of it, both (B, K).
 
-    Evenly in arclength. They stay at their fraction of their element while
+    Evenly in arclength, at the stroke's fixed fractions (so its search
+    windows are fixed). They stay at their fraction of their element while
     the refinement runs, so that the side's Jacobian is the one
     :func:`jacobian` gives for fixed ``u / l_e``.
     """
-    fraction = (np.arange(CURVE_SAMPLES) + 0.5) / CURVE_SAMPLES
-    element, u = shape.locate(fraction * shape.total)
-    return element, u / shape.lengths[element], stroke.windows(fraction)
+    element, u = shape.locate(stroke.fraction * shape.total)
+    return element, u / shape.lengths_flat[element]
 
 
 def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
@@ -318,7 +349,8 @@ def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
 
     Returns
     -------
-    (residuals (T + K + 2,), (element, u, point, tangent, direction) of the T + K rows)
+    (residuals (B, T + K + 2), (element, u, point, tangent, direction) of the
+    T + K rows of every curve, flattened: for one curve, the rows of :func:`jacobian`)
     """
     sigma, element, u, point, tangent = foot
     offset = point - stroke.q
@@ -329,22 +361,18 @@ def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
         direction[at_end] = np.where(size > 0.0, offset[at_end] / np.where(size > 0.0, size, 1.0),
                                      direction[at_end])
     distance = (offset * np.conj(direction)).real
-    sample_element, fraction, window = samples
-    sample_u = fraction * shape.lengths[sample_element]
+    sample_element, fraction = samples
+    sample_u = fraction * shape.lengths_flat[sample_element]
     sample_point, sample_tangent, _ = shape.at(sample_element, sample_u)
-    gap = stroke.nearest(sample_point, window)
+    gap = stroke.nearest(sample_point)
     size = np.abs(gap)
     sample_direction = stroke.curve_weight * np.where(size > 0.0, gap / np.where(size > 0.0, size, 1.0),
                                                       1j * sample_tangent)
-    end = TIP_WEIGHT * (shape.gates[-1] - stroke.tip)
-    r = np.concatenate((distance, stroke.curve_weight * size, [end.real, end.imag]))
-    rows = (
-        np.concatenate((element, sample_element)),
-        np.concatenate((u, sample_u)),
-        np.concatenate((point, sample_point)),
-        np.concatenate((tangent, sample_tangent)),
-        np.concatenate((direction, sample_direction)),
-    )
+    end = TIP_WEIGHT * (shape.gates[:, -1:] - stroke.tip)
+    r = np.concatenate((distance, stroke.curve_weight * size, end.real, end.imag), axis=1)
+    rows = tuple(np.concatenate(pair, axis=1).ravel() for pair in (
+        (element, sample_element), (u, sample_u), (point, sample_point), (tangent, sample_tangent),
+        (direction, sample_direction)))
     return r, rows
 
 
@@ -359,12 +387,12 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     ``dC/dkappa_e = i u^2 psi_1(i kappa_e u) e^{i phi_e}`` and, with ``u / l_e``
     held fixed, ``dC/dl_e = (u / l_e) t(C)``. The tip is a point past the last element.
     """
-    n, count = len(shape.kappa), len(element)
-    lengths, kappa = shape.lengths, shape.kappa
+    n, count = shape.n, len(element)
+    lengths, kappa, unit, gates = shape.lengths[0], shape.kappa[0], shape.unit[0], shape.gates[0]
     # one call for the element moments and the moments inside each target's own element
     moments = _moment(np.concatenate((kappa * lengths, kappa[element] * u)))
-    moment = lengths**2 * moments[:n] * shape.unit[:-1]
-    later, unit_next = shape.gates[1:], shape.unit[1:]
+    moment = lengths**2 * moments[:n] * unit[:-1]
+    later, unit_next = gates[1:], unit[1:]
     # target rows in real arithmetic: Re(a w) = a.re w.re - a.im w.im with a = i conj(direction);
     # Re(conj(direction) w) = Re(a (-i w)). One matrix product gives, for every target and
     # element, Re(a M_i), Re(a g_{i+1}) and Re(a (-i t_{i+1}))
@@ -383,12 +411,12 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     np.multiply(products[:, :n] + lengths * rel, before, out=jac[:count, 1 : n + 1])
     np.multiply(lengths * (products[:, 2 * n :] + kappa * rel), before, out=jac[:count, n + 1 :])
     rows = np.arange(count)
-    jac[rows, 1 + element] = (a * u * u * moments[n:] * shape.unit[element]).real
+    jac[rows, 1 + element] = (a * u * u * moments[n:] * unit[element]).real
     jac[rows, n + 1 + element] = u * (-1j * a * tangent).real
     # the tip: a point past the last element, both components
-    tip_rel = shape.gates[-1] - later
+    tip_rel = gates[-1] - later
     tip = TIP_WEIGHT * np.concatenate((
-        [1j * (shape.gates[-1] - z0)],
+        [1j * (gates[-1] - z0)],
         1j * (moment + lengths * tip_rel),
         lengths * (unit_next + 1j * kappa * tip_rel),
     ))
@@ -397,20 +425,34 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     return jac
 
 
-def objective(curve: ArcCurve, targets: np.ndarray, polyline: np.ndarray | None = None) -> float:
-    """The objective :func:`refine` lowers, per target, for ``curve`` before any step (unit squared).
+def _even(total: np.ndarray, count: int) -> np.ndarray:
+    """``count`` arclengths evenly from 0 to each row's ``total`` (B, 1), as ``np.linspace`` spaces them, (B, count)."""
+    sigma = np.arange(count) * (total / (count - 1))
+    sigma[:, -1] = total[:, 0]
+    return sigma
+
+
+def objectives(curves, targets: np.ndarray, polyline: np.ndarray | None = None) -> np.ndarray:
+    """The objective :func:`refine` lowers, per target, for each curve before any step (unit squared), (B,).
 
     Both sides of the distance and the tip, with fresh foot points: a cheap
-    way to rank starting curves. ``targets`` and ``polyline`` as in :func:`refine`.
+    way to rank starting curves. ``curves`` is a sequence of B ArcCurves of
+    the same arc count, all evaluated in one pass (a leading batch axis);
+    ``targets`` and ``polyline`` as in :func:`refine`.
     """
     stroke = _Stroke(targets, polyline)
-    z0 = complex(curve.origin[0], curve.origin[1])
-    x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
-    shape = _Shape(z0, x, curve.n_arcs)
-    foot = _project(shape, stroke.q, np.linspace(0.0, shape.total, len(stroke.q)), FOOT_STEPS + 2)
+    z0 = np.array([complex(curve.origin[0], curve.origin[1]) for curve in curves])
+    x = np.array([np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))) for curve in curves])
+    shape = _Shape(z0, x, curves[0].n_arcs)
     with np.errstate(over="ignore", invalid="ignore"):
+        foot = _project(shape, stroke.q, _even(shape.total, len(stroke.q)), FOOT_STEPS + 2)
         r, _ = _residuals(shape, stroke, foot, _samples(shape, stroke))
-    return float(r @ r) / len(stroke.q)
+    return np.einsum("bk,bk->b", r, r) / len(stroke.q)
+
+
+def objective(curve: ArcCurve, targets: np.ndarray, polyline: np.ndarray | None = None) -> float:
+    """:func:`objectives` of one curve."""
+    return float(objectives([curve], targets, polyline)[0])
 
 
 def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None = None,
@@ -456,8 +498,9 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
     x = _feasible(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n, log_min)
     shape = _Shape(z0, x, n)
     samples = _samples(shape, stroke)
-    foot = _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS + 2)
+    foot = _project(shape, q, _even(shape.total, len(q)), FOOT_STEPS + 2)
     r, feet = _residuals(shape, stroke, foot, samples)
+    r = r[0]
     cost = float(r @ r)
     damping = DAMPING_START
     iterations = slow = 0
@@ -479,7 +522,7 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
             gradient[held] = 0.0
         # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
         natural = np.ones(len(x))
-        natural[1 : n + 1] = shape.lengths
+        natural[1 : n + 1] = shape.lengths[0]
         accepted = False
         while damping < 1e10:
             damped = normal + np.diag(damping * diag + held)
@@ -496,9 +539,10 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
                 continue
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
-            trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
+            trial_sigma = trial.start_s[element] + u * (trial.lengths_flat[element] / shape.lengths_flat[element])
             trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS, element)
             trial_r, trial_feet = _residuals(trial, stroke, trial_foot, samples)
+            trial_r = trial_r[0]
             trial_cost = float(trial_r @ trial_r)
             if np.isfinite(trial_cost) and trial_cost <= cost:
                 accepted = True
