@@ -8,7 +8,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from game.solver.errors import SolverInputError
-from game.solver.fitting.segment import ours_costs, paper_costs, segment
+from game.solver.fitting.segment import curvature_misfits, ours_costs, paper_costs, segment
 
 
 def _brute_force(costs, n_pieces):
@@ -102,3 +102,18 @@ def test_a_margin_only_removes_misfit_from_the_ends(seed, margin):
     # a sub-interval's least-squares misfit to its own mean is never larger
     assert np.all(trimmed <= plain + 1e-12)
     assert np.allclose(trimmed, plain) == (margin == 0)
+
+
+def test_a_batch_of_programs_splits_each_as_it_alone_would():
+    rng = np.random.default_rng(3)
+    s = np.linspace(0.0, 500.0, 60)
+    curvature = np.cumsum(rng.normal(0.0, 0.002, 60))
+    misfit = curvature_misfits(curvature, s)
+    stack = np.stack((ours_costs(curvature, s, 7, misfit=misfit), ours_costs(curvature, s, 7, margin=2),
+                      paper_costs(curvature, s, misfit=misfit)))
+    assert np.array_equal(stack[0], ours_costs(curvature, s, 7), equal_nan=True)
+    assert np.array_equal(stack[2], paper_costs(curvature, s), equal_nan=True)
+    batched = segment(stack, 7)
+    assert batched.shape == (3, 8)
+    for costs, gates in zip(stack, batched, strict=True):
+        assert np.array_equal(gates, segment(costs, 7))

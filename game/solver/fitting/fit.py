@@ -39,10 +39,10 @@ import numpy as np
 from ..curve import ArcCurve
 from ..errors import SolverInputError
 from .neighbours import adapted
-from .paper import paper_reconstruction
+from .paper import paper_curve
 from .reconstruct import floating_tangents
 from .refine import objectives, refine
-from .segment import ours_costs, segment
+from .segment import curvature_misfits, ours_costs, paper_costs, segment
 from .stroke import PreparedStroke, prepare_stroke, resample_polyline
 
 #: Hard upper bound on N: the dynamic program is O(m^2 N) with m >= 3 N.
@@ -186,11 +186,16 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
     """
     raw = prepared.raw
     s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
-    gates = segment(ours_costs(curvatures, s, n), n)
     ramp = max(1, round(prepared.bandwidth / (s[1] - s[0])))
-    ramp_gates = segment(ours_costs(curvatures, s, n, margin=ramp), n)
+    # the three segmentations share their misfits and run as one batched dynamic program
+    misfit = curvature_misfits(curvatures, s)
+    gates, ramp_gates, paper_gates = segment(np.stack((
+        ours_costs(curvatures, s, n, misfit=misfit),
+        ours_costs(curvatures, s, n, margin=ramp, misfit=misfit),
+        paper_costs(curvatures, s, misfit=misfit),
+    )), n)
     even = np.round(np.linspace(0, len(s) - 1, n + 1)).astype(np.intp)
-    paper = paper_reconstruction(prepared, n, len(s))
+    paper = paper_curve(smooth, angles, paper_gates, prepared.length)
     curves = [
         *_starts(raw[0], s, smooth, angles, gates, problem.min_length),
         *_starts(raw[0], s, smooth, angles, even, problem.min_length),

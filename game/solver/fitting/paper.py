@@ -109,6 +109,20 @@ def paper_reconstruction(prepared: PreparedStroke, n_arcs: int, samples: int) ->
     ArcCurve of N arcs; its origin is the floating ``p'_0``, not the stroke's start.
     """
     s, smooth, angles, curvatures = prepared.resampled(samples)
-    gates = segment(paper_costs(curvatures, s), n_arcs)
-    _, new_gates = lemma_tangents(smooth[gates], angles[gates])
-    return arcs_through(new_gates, angles[gates], prepared.length)
+    return paper_curve(smooth, angles, segment(paper_costs(curvatures, s), n_arcs), prepared.length)
+
+
+def paper_curve(points: np.ndarray, angles: np.ndarray, gates: np.ndarray, total_length: float) -> ArcCurve:
+    """Steps 2 and 3 on given gates: Lemma 5.1 floating tangents, then the arcs through them.
+
+    Parameters
+    ----------
+    points : ndarray, shape (m, 2), and angles : ndarray, shape (m,)
+        The smooth stroke's samples and their unwrapped tangent angles.
+    gates : ndarray of int, shape (N+1,)
+        The paper's segmentation of those samples.
+    total_length : float
+        The stroke's length (unit), for degenerate arcs.
+    """
+    _, new_gates = lemma_tangents(points[gates], angles[gates])
+    return arcs_through(new_gates, angles[gates], total_length)

@@ -51,10 +51,23 @@ def _misfits(c: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return np.maximum(misfit, 0.0, out=misfit), count
 
 
-def paper_costs(curvatures: np.ndarray, arclengths: np.ndarray) -> np.ndarray:
-    """The paper's piece cost ``E_fit(k, i) + exp(-l_ki / L)``, shape (m, m), row k, column i."""
+def curvature_misfits(curvatures: np.ndarray, arclengths: np.ndarray) -> np.ndarray:
+    """``sum_{k..i} (c L - mean)^2`` for every piece ``k <= i``, shape (m, m): what both cost matrices start from.
+
+    Computed once, it can be passed to :func:`paper_costs` and :func:`ours_costs`
+    (as ``misfit``) when one stroke is segmented several ways.
+    """
+    return _misfits(np.asarray(curvatures, dtype=float) * float(arclengths[-1]))[0]
+
+
+def paper_costs(curvatures: np.ndarray, arclengths: np.ndarray, misfit: np.ndarray | None = None) -> np.ndarray:
+    """The paper's piece cost ``E_fit(k, i) + exp(-l_ki / L)``, shape (m, m), row k, column i.
+
+    ``misfit``: :func:`curvature_misfits` of the same profile, if already computed.
+    """
     length = float(arclengths[-1])
-    misfit, _ = _misfits(np.asarray(curvatures, dtype=float) * length)
+    if misfit is None:
+        misfit = curvature_misfits(curvatures, arclengths)
     # evenly spaced samples: exp(-l / L) depends on i - k only, a Toeplitz view of one row
     m = len(arclengths)
     lag = np.arange(-(m - 1), m) * (length / (m - 1))
@@ -62,7 +75,8 @@ def paper_costs(curvatures: np.ndarray, arclengths: np.ndarray) -> np.ndarray:
 
 
 def ours_costs(curvatures: np.ndarray, arclengths: np.ndarray, n_pieces: int,
-               penalty: float = SHORT_PIECE_PENALTY, margin: int = 0) -> np.ndarray:
+               penalty: float = SHORT_PIECE_PENALTY, margin: int = 0,
+               misfit: np.ndarray | None = None) -> np.ndarray:
     """Arclength-weighted misfit plus a scaled short-piece penalty, shape (m, m).
 
     The misfit is ``int (c L - mean)^2 ds / L`` over the piece (dimensionless),
@@ -72,12 +86,14 @@ def ours_costs(curvatures: np.ndarray, arclengths: np.ndarray, n_pieces: int,
     (two gates around an inflection) than on a small jump elsewhere. The
     penalty is ``penalty * V * exp(-l N / L)`` with ``V`` the misfit of the
     whole curve as a single piece, so the balance does not change with the
-    stroke's size, its sampling or N.
+    stroke's size, its sampling or N. ``misfit``: :func:`curvature_misfits` of
+    the same profile, if already computed.
     """
     length = float(arclengths[-1])
     ds = length / (len(arclengths) - 1)
-    misfit, _ = _misfits(np.asarray(curvatures, dtype=float) * length)
-    misfit *= ds / length
+    if misfit is None:
+        misfit = curvature_misfits(curvatures, arclengths)
+    misfit = misfit * (ds / length)
     scale = max(float(misfit[0, -1]), 1e-12)
     m = len(arclengths)
     margin = min(int(margin), (m - 1) // 4)
@@ -97,33 +113,41 @@ def segment(costs: np.ndarray, n_pieces: int) -> np.ndarray:
 
     Parameters
     ----------
-    costs : ndarray, shape (m, m)
+    costs : ndarray, shape (m, m), or (B, m, m) for B splits of one sampling at once
         ``costs[k, i]``: cost of one piece from sample k to sample i (k < i);
         entries with ``k >= i`` are ignored.
     n_pieces : int, 1 <= n_pieces <= m - 1
 
     Returns
     -------
-    ndarray of int, shape (n_pieces + 1,): 0 = g_0 < g_1 < ... < g_N = m - 1.
+    ndarray of int, shape (n_pieces + 1,), or (B, n_pieces + 1): 0 = g_0 < g_1 < ... < g_N = m - 1.
     """
-    m = costs.shape[0]
+    stack = np.asarray(costs)
+    single = stack.ndim == 2
+    if single:
+        stack = stack[None]
+    count, m = stack.shape[:2]
     if not 1 <= n_pieces <= m - 1:
         raise SolverInputError(f"cannot split {m} samples into {n_pieces} pieces")
-    # row i holds the costs of the pieces ending at i: reductions run along contiguous memory
+    # row i holds the costs of the pieces ending at i: reductions run along contiguous memory;
+    # B programs run in the same calls, one flat row per (program, end sample)
     rows = np.arange(m)
-    ending = np.where(rows[:, None] > rows[None, :], costs.T, np.inf)
-    best = np.full(m, np.inf)
-    best[0] = 0.0
-    choice = np.empty((n_pieces, m), dtype=np.intp)
-    total = np.empty((m, m))
+    ending = np.where(rows[:, None] > rows[None, :], stack.transpose(0, 2, 1), np.inf)
+    best = np.full((count, m), np.inf)
+    best[:, 0] = 0.0
+    choice = np.empty((n_pieces, count, m), dtype=np.intp)
+    total = np.empty((count, m, m))
+    flat = total.reshape(count * m, m)
+    every = np.arange(count * m)
     for layer in range(n_pieces - 1):
-        np.add(ending, best[None, :], out=total)
-        choice[layer] = np.argmin(total, axis=1)
-        best = total[rows, choice[layer]]
-    # the last piece ends at the last sample: one row
-    choice[-1, -1] = np.argmin(ending[-1] + best)
-    gates = np.empty(n_pieces + 1, dtype=np.intp)
-    gates[-1] = m - 1
+        np.add(ending, best[:, None, :], out=total)
+        choice[layer] = np.argmin(total, axis=2)
+        best = flat[every, choice[layer].ravel()].reshape(count, m)
+    # the last piece ends at the last sample: one row each
+    choice[-1, :, -1] = np.argmin(ending[:, -1] + best, axis=1)
+    gates = np.empty((count, n_pieces + 1), dtype=np.intp)
+    gates[:, -1] = m - 1
+    programs = np.arange(count)
     for layer in range(n_pieces - 1, -1, -1):
-        gates[layer] = choice[layer, gates[layer + 1]]
-    return gates
+        gates[:, layer] = choice[layer, programs, gates[:, layer + 1]]
+    return gates[0] if single else gates
