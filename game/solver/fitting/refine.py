@@ -35,6 +35,10 @@ targets ``q_j`` spread evenly along the stroke:
 Levenberg-Marquardt with Marquardt's diagonal scaling and a trust region in
 natural units (``MAX_STEP``); a step whose linear model, after the bounds,
 already predicts a higher cost is rejected without projecting the targets.
+The damping follows Nielsen's rule (1999): after an accepted step it falls by
+how well the linear model predicted the decrease (the gain ratio), after a
+rejected one it rises by 2, 4, 8, ...; against halving and doubling, this
+rejects about half as many steps (each costs a projection of the targets).
 It stops after two accepted steps in a row that each improve the rms
 distance by less than ``tol`` times the stroke's length.
 All work is O(T N) numpy per iteration on (T, N) arrays.
@@ -56,10 +60,12 @@ MAX_TURNING = 1.9 * math.pi
 TIP_WEIGHT = 2.0
 #: Largest change of theta0, of any arc's turning (at fixed length) or of any log length per step.
 MAX_STEP = 0.5
-#: Levenberg-Marquardt damping: start, factor after a rejected step, after an accepted one.
-#: Gentle factors measured better than aggressive ones (0.1 / 4) on sparse strokes,
-#: whose cost valleys are long and curved.
-DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
+#: Levenberg-Marquardt damping: start, and first factor after a rejected step (doubled
+#: at each further rejection). Gentle factors measured better than aggressive ones (0.1 / 4)
+#: on sparse strokes, whose cost valleys are long and curved.
+DAMPING_START, DAMPING_UP = 1e-3, 2.0
+#: Smallest factor on the damping after an accepted step (Nielsen's rule, for a perfect prediction).
+DAMPING_DOWN = 1.0 / 3.0
 #: Newton steps on the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
 #: Points along the curve measured against the stroke (the curve-to-stroke side of the objective).
@@ -116,6 +122,7 @@ _SERIES = 1.0 / (np.array([math.factorial(k) for k in range(_SERIES_TERMS)]) * (
 _SIGNS = np.array([1.0, 1.0, -1.0, -1.0] * 3)[:_SERIES_TERMS]
 _SERIES_REAL = (_SIGNS * _SERIES)[0::2]
 _SERIES_IMAG = (_SIGNS * _SERIES)[1::2]
+_POWERS = np.arange(len(_SERIES_REAL))
 
 
 def _moment(turn: np.ndarray) -> np.ndarray:
@@ -138,14 +145,9 @@ def _moment(turn: np.ndarray) -> np.ndarray:
     result.imag = (sin - safe * cos) * inverse
     if small.any():
         z = turn[small]
-        z2 = z * z
-        real = np.full(z.shape, _SERIES_REAL[-1])
-        for coefficient in _SERIES_REAL[-2::-1]:
-            real = real * z2 + coefficient
-        imag = np.full(z.shape, _SERIES_IMAG[-1])
-        for coefficient in _SERIES_IMAG[-2::-1]:
-            imag = imag * z2 + coefficient
-        result[small] = real + 1j * z * imag
+        # both polynomials in z^2 from one table of its powers: two matrix-vector products
+        powers = (z * z)[:, None] ** _POWERS
+        result[small] = powers @ _SERIES_REAL + 1j * z * (powers[:, : len(_SERIES_IMAG)] @ _SERIES_IMAG)
     return result
 
 
@@ -456,7 +458,7 @@ def objective(curve: ArcCurve, targets: np.ndarray, polyline: np.ndarray | None 
 
 
 def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None = None,
-           min_length: float = 0.0, max_iter: int = 20, tol: float = 3e-6) -> RefineResult:
+           min_length: float = 0.0, max_iter: int = 20, tol: float = 5e-6) -> RefineResult:
     """Fit all of ``curve``'s parameters to the targets, keeping its origin and N.
 
     Parameters
@@ -479,8 +481,11 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None 
         Largest number of Levenberg-Marquardt iterations.
     tol : float
         Stop when two accepted steps in a row lower the rms distance by less
-        than ``tol`` times the stroke's length each (3e-6: 0.002 px on a 600 px
-        stroke, far below what a player sees).
+        than ``tol`` times the stroke's length each (5e-6: 0.003 px on a 600 px
+        stroke, far below what a player sees). Measured on the benchmark's
+        strokes at N = 18: 3e-6 takes 13 iterations, 5e-6 12 for an objective
+        6 % higher on average, 1e-5 9.5 for 11 % higher (Frechet means 5 to 9 %
+        higher at N = 12 to 20).
 
     Returns
     -------
@@ -524,6 +529,7 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
         natural = np.ones(len(x))
         natural[1 : n + 1] = shape.lengths[0]
         accepted = False
+        rise = DAMPING_UP
         while damping < 1e10:
             damped = normal + np.diag(damping * diag + held)
             step = np.linalg.solve(damped, -gradient)
@@ -534,8 +540,9 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
             # the bounds can turn the step into one the linear model already says is worse:
             # no need to project the targets to find out (one matrix product instead)
             linear = r + jac @ (trial_x - x)
-            if not float(linear @ linear) <= cost:
-                damping *= DAMPING_UP
+            predicted = float(linear @ linear)
+            if not predicted <= cost:
+                damping, rise = damping * rise, 2.0 * rise
                 continue
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
@@ -547,13 +554,14 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
             if np.isfinite(trial_cost) and trial_cost <= cost:
                 accepted = True
                 break
-            damping *= DAMPING_UP
+            damping, rise = damping * rise, 2.0 * rise
         if not accepted:
             break
         decrease = math.sqrt(cost / len(q)) - math.sqrt(trial_cost / len(q))
+        gain = (cost - trial_cost) / max(cost - predicted, 1e-300)
+        damping = max(damping * max(DAMPING_DOWN, 1.0 - (2.0 * gain - 1.0) ** 3), 1e-9)
         x, shape, cost = trial_x, trial, trial_cost
         r, feet, foot = trial_r, trial_feet, trial_foot
-        damping = max(damping * DAMPING_DOWN, 1e-9)
         # one small decrease can be a step the damping held back: stop after two in a row
         slow = slow + 1 if decrease < tol * stroke.length else 0
         if slow == 2:
