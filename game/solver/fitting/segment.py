@@ -130,19 +130,26 @@ def segment(costs: np.ndarray, n_pieces: int) -> np.ndarray:
     if not 1 <= n_pieces <= m - 1:
         raise SolverInputError(f"cannot split {m} samples into {n_pieces} pieces")
     # row i holds the costs of the pieces ending at i: reductions run along contiguous memory;
-    # B programs run in the same calls, one flat row per (program, end sample)
+    # B programs run in the same calls
     rows = np.arange(m)
     ending = np.where(rows[:, None] > rows[None, :], stack.transpose(0, 2, 1), np.inf)
     best = np.full((count, m), np.inf)
     best[:, 0] = 0.0
-    choice = np.empty((n_pieces, count, m), dtype=np.intp)
-    total = np.empty((count, m, m))
-    flat = total.reshape(count * m, m)
-    every = np.arange(count * m)
+    choice = np.zeros((n_pieces, count, m), dtype=np.intp)
+    # after `layer` + 1 pieces the end lies in layer + 1 .. m - n_pieces + layer (each piece
+    # spans a sample at least), and the previous end one lower: a band of `width` rows and
+    # columns per layer, not the whole (m, m) table
+    width = m - n_pieces
+    total = np.empty((count, width, width))
+    flat = total.reshape(count * width, width)
+    every = np.arange(count * width)
     for layer in range(n_pieces - 1):
-        np.add(ending, best[:, None, :], out=total)
-        choice[layer] = np.argmin(total, axis=2)
-        best = flat[every, choice[layer].ravel()].reshape(count, m)
+        np.add(ending[:, layer + 1 : layer + 1 + width, layer : layer + width],
+               best[:, None, layer : layer + width], out=total)
+        local = np.argmin(total, axis=2)
+        choice[layer, :, layer + 1 : layer + 1 + width] = local + layer
+        best = np.full((count, m), np.inf)
+        best[:, layer + 1 : layer + 1 + width] = flat[every, local.ravel()].reshape(count, width)
     # the last piece ends at the last sample: one row each
     choice[-1, :, -1] = np.argmin(ending[:, -1] + best, axis=1)
     gates = np.empty((count, n_pieces + 1), dtype=np.intp)
