@@ -141,7 +141,7 @@ def test_refinement_jacobian_matches_finite_differences(seed):
     z0 = complex(*rng.normal(size=2))
     shape = refine_module._Shape(z0, x, n)
     targets = rng.uniform(-100, 100, (30, 2))
-    stroke = refine_module._Stroke(targets, None)
+    stroke = refine_module.StrokeTargets(targets, None)
     sigma = np.sort(rng.uniform(0.0, shape.total[0, 0], 30))
     sigma[-3:] = shape.total[0, 0]  # feet held at the tip use the full distance
     element, u = shape.locate(sigma[None])
@@ -218,3 +218,9 @@ def test_starts_ranked_in_one_batch_cost_what_each_costs_alone():
     batched = refine_module.objectives(curves, targets[::4], targets)
     alone = [refine_module.objective(curve, targets[::4], targets) for curve in curves]
     assert np.allclose(batched, alone, rtol=1e-12)
+
+
+def test_the_fast_sampler_gives_the_curves_own_points():
+    for curve in KNOWN.values():
+        assert np.allclose(refine_module.sample_curve(curve, 101), curve.sample(101), rtol=0.0,
+                           atol=1e-9 * curve.total_length)

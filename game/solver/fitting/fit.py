@@ -41,7 +41,7 @@ from ..errors import SolverInputError
 from .neighbours import adapted
 from .paper import paper_curve
 from .reconstruct import floating_tangents
-from .refine import objectives, refine
+from .refine import StrokeTargets, objectives, refine, sample_curve
 from .segment import curvature_misfits, ours_costs, paper_costs, segment
 from .stroke import PreparedStroke, prepare_stroke, resample_polyline
 
@@ -204,7 +204,7 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
         ArcCurve(raw[0], paper.theta0, paper.curvatures, paper.lengths),
         *(adapted(curve, n) for curve in extra),
     ]
-    costs = objectives(curves, problem.targets[::RANKING_STRIDE], problem.polyline)
+    costs = objectives(curves, problem.coarse)
     # a stable sort: ties keep the order above
     return gates, [(float(costs[k]), curves[k]) for k in np.argsort(costs, kind="stable")]
 
@@ -257,17 +257,20 @@ class _Problem:
     """What every start of one stroke at one N is refined against."""
 
     def __init__(self, prepared: PreparedStroke, n: int):
-        self.targets = resample_polyline(prepared.raw, TARGETS)
+        targets = resample_polyline(prepared.raw, TARGETS)
         raw = prepared.raw
-        self.polyline = raw if len(raw) <= POLYLINE_POINTS else resample_polyline(raw, POLYLINE_POINTS)
+        polyline = raw if len(raw) <= POLYLINE_POINTS else resample_polyline(raw, POLYLINE_POINTS)
+        # built once: every start is ranked against the coarse targets, every refinement the full ones
+        self.stroke = StrokeTargets(targets, polyline)
+        self.coarse = StrokeTargets(targets[::RANKING_STRIDE], polyline)
         self.min_length = MIN_LENGTH_FRACTION * prepared.length / n
         self.stroke_loops = count_self_crossings(resample_polyline(prepared.raw, LOOP_SAMPLES))
 
     def adds_loop(self, curve: ArcCurve) -> bool:
-        return count_self_crossings(curve.sample(LOOP_SAMPLES)) > self.stroke_loops
+        return count_self_crossings(sample_curve(curve, LOOP_SAMPLES)) > self.stroke_loops
 
     def refined(self, start: ArcCurve, gates: np.ndarray) -> FitResult:
-        result = refine(start, self.targets, polyline=self.polyline, min_length=self.min_length)
+        result = refine(start, self.stroke, min_length=self.min_length)
         return FitResult(result.curve, start, gates, result.rms, result.cost, self.adds_loop(result.curve),
                          result.iterations)
 

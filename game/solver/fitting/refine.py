@@ -273,8 +273,12 @@ def _held(x: np.ndarray, gradient: np.ndarray, n: int, log_min_length: float) ->
     return held
 
 
-class _Stroke:
+class StrokeTargets:
     """The targets, the stroke's polyline and the tip (complex), for both sides.
+
+    Built once per stroke and passed to :func:`objectives` and :func:`refine`
+    in place of ``targets`` when several curves are measured against the same
+    stroke (the fit's starts and its refinements).
 
     The curve's own points sit at fixed fractions of its length
     (:func:`_samples`), so the stroke segments each of them is searched in
@@ -326,7 +330,7 @@ class _Stroke:
         return (ox.ravel()[flat] + 1j * oy.ravel()[flat]).reshape(best.shape)
 
 
-def _samples(shape: _Shape, stroke: _Stroke):
+def _samples(shape: _Shape, stroke: StrokeTargets):
     """Curve points for the curve-to-stroke side: flat element and fraction of it, both (B, K).
 
     Evenly in arclength, at the stroke's fixed fractions (so its search
@@ -338,7 +342,7 @@ def _samples(shape: _Shape, stroke: _Stroke):
     return element, u / shape.lengths_flat[element]
 
 
-def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
+def _residuals(shape: _Shape, stroke: StrokeTargets, foot, samples):
     """Both sides of the distance and the weighted tip offset, with the rows' Jacobian inputs.
 
     Target side: inside the curve the foot point is a perpendicular one and
@@ -427,6 +431,19 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     return jac
 
 
+def sample_curve(curve: ArcCurve, count: int) -> np.ndarray:
+    """``count >= 2`` points of ``curve`` evenly in arclength, ends included, shape (count, 2).
+
+    The same points as ``ArcCurve.sample`` by the closed form of this module
+    (a sine and an exponential per point) instead of the general series.
+    """
+    x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
+    shape = _Shape(complex(curve.origin[0], curve.origin[1]), x, curve.n_arcs)
+    with np.errstate(over="ignore", invalid="ignore"):
+        point, _, _ = shape.at(*shape.locate(_even(shape.total, count)))
+    return np.stack((point[0].real, point[0].imag), axis=-1)
+
+
 def _even(total: np.ndarray, count: int) -> np.ndarray:
     """``count`` arclengths evenly from 0 to each row's ``total`` (B, 1), as ``np.linspace`` spaces them, (B, count)."""
     sigma = np.arange(count) * (total / (count - 1))
@@ -440,9 +457,9 @@ def objectives(curves, targets: np.ndarray, polyline: np.ndarray | None = None) 
     Both sides of the distance and the tip, with fresh foot points: a cheap
     way to rank starting curves. ``curves`` is a sequence of B ArcCurves of
     the same arc count, all evaluated in one pass (a leading batch axis);
-    ``targets`` and ``polyline`` as in :func:`refine`.
+    ``targets`` (or a :class:`StrokeTargets`) and ``polyline`` as in :func:`refine`.
     """
-    stroke = _Stroke(targets, polyline)
+    stroke = _targets(targets, polyline)
     z0 = np.array([complex(curve.origin[0], curve.origin[1]) for curve in curves])
     x = np.array([np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))) for curve in curves])
     shape = _Shape(z0, x, curves[0].n_arcs)
@@ -465,9 +482,10 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None 
     ----------
     curve : ArcCurve
         Starting curve; its origin is kept and should be ``targets[0]``.
-    targets : ndarray, shape (T, 2)
+    targets : ndarray, shape (T, 2), or StrokeTargets
         Points along the stroke in drawing order, evenly spaced in arclength;
-        the last one is where the tip should end.
+        the last one is where the tip should end (or those and the polyline,
+        built once for several calls).
     polyline : ndarray, shape (P, 2), optional
         The stroke the curve's own points are measured against (default: the
         targets' polyline). Denser than the targets where it matters: on a
@@ -492,10 +510,18 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None 
     RefineResult
     """
     with np.errstate(over="ignore", invalid="ignore"):
-        return _refine(curve, _Stroke(targets, polyline), min_length, max_iter, tol)
+        return _refine(curve, _targets(targets, polyline), min_length, max_iter, tol)
 
 
-def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, tol: float) -> RefineResult:
+def _targets(targets, polyline) -> StrokeTargets:
+    if isinstance(targets, StrokeTargets):
+        if polyline is not None:
+            raise ValueError("a StrokeTargets already holds its polyline")
+        return targets
+    return StrokeTargets(targets, polyline)
+
+
+def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter: int, tol: float) -> RefineResult:
     n = curve.n_arcs
     z0 = complex(curve.origin[0], curve.origin[1])
     q = stroke.q
