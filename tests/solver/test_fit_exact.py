@@ -146,9 +146,12 @@ def test_refinement_jacobian_matches_finite_differences(seed):
     sigma[-3:] = shape.total[0, 0]  # feet held at the tip use the full distance
     element, u = shape.locate(sigma[None])
     point, tangent, _ = shape.at(element, u)
+    sample_element, fraction = refine_module._samples(shape, stroke)
+    sample_u = fraction * shape.lengths_flat[sample_element]
+    sample_point, sample_tangent, _ = shape.at(sample_element, sample_u)
     r, rows = refine_module._residuals(shape, stroke, (sigma[None], element, u, point, tangent),
-                                       refine_module._samples(shape, stroke))
-    r = r[0]
+                                       (sample_element, sample_u, sample_point, sample_tangent))
+    r, rows = r[0], refine_module._rows(rows)
     jac = refine_module.jacobian(shape, z0, *rows)
     element, u, point, _, direction = rows
     fraction = u / shape.lengths_flat[element]

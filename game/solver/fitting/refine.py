@@ -176,8 +176,11 @@ class _Shape:
         self.unit = np.exp(1j * self.gate_angle)
         chords = _chords(self.lengths, turn, self.unit[:, :-1])
         # z0: one origin, or one per curve (B,)
-        self.gates = np.zeros((count, n + 1), dtype=complex)
-        self.gates += np.reshape(z0, (-1, 1))
+        if np.ndim(z0):
+            self.gates = np.zeros((count, n + 1), dtype=complex)
+            self.gates += np.reshape(z0, (-1, 1))
+        else:
+            self.gates = np.full((count, n + 1), z0, dtype=complex)
         self.gates[:, 1:] += np.cumsum(chords, axis=1)
         self.total = self.gate_s[:, -1:]
         # per element, flat (b N + e): its curvature, length, start arclength, start tangent and start point
@@ -186,7 +189,6 @@ class _Shape:
         self.start_s = self.gate_s[:, :-1].ravel()
         self.start_unit = self.unit[:, :-1].ravel()
         self.start_point = self.gates[:, :-1].ravel()
-        self.first = (np.arange(count) * n)[:, None]
 
     def locate(self, sigma: np.ndarray):
         """Flat elements and offsets in them of the arclengths ``sigma``, shape (B, K), each in ``[0, L_b]``."""
@@ -194,7 +196,8 @@ class _Shape:
             # searching the inner gates only gives 0 .. N-1 directly, the tip included
             element = np.searchsorted(self.gate_s[0, 1:-1], sigma[0], side="right")[None, :]
         else:
-            element = np.count_nonzero(self.gate_s[:, None, 1:-1] <= sigma[:, :, None], axis=2) + self.first
+            element = np.count_nonzero(self.gate_s[:, None, 1:-1] <= sigma[:, :, None], axis=2)
+            element += (np.arange(len(sigma)) * self.n)[:, None]
         return element, sigma - self.start_s[element]
 
     def at(self, element: np.ndarray, u: np.ndarray):
@@ -205,7 +208,8 @@ class _Shape:
         return self.start_point[element] + u * sinc * half_way, half_way * rotation, k
 
 
-def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, element: np.ndarray | None = None):
+def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, samples,
+             element: np.ndarray | None = None):
     """Foot points of ``q`` (T,) on each curve by safeguarded Newton steps from ``sigma`` (B, T).
 
     A step is kept only where it brings the foot point closer to its target,
@@ -213,18 +217,27 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, elemen
     iterations is then a continuous, descending function of the foot points,
     and each foot point slides along its own branch without jumping to another.
     ``element``, when given, is the flat element each ``sigma`` lies in (saves the search).
+    The curve's own points of the other side (``samples``, see :func:`_samples`)
+    are evaluated in the same call as the first foot points.
 
     Returns
     -------
     (sigma, element, u, point, tangent), each (B, T): arclength, flat element,
-    offset in it, complex position and unit tangent of every foot point.
+    offset in it, complex position and unit tangent of every foot point; and
+    (element, u, point, tangent) of the samples, each (B, K).
     """
     limit = shape.total / 16.0
     if element is None:
         element, u = shape.locate(sigma)
     else:
         u = sigma - shape.start_s[element]
-    point, tangent, k = shape.at(element, u)
+    sample_element, fraction = samples
+    sample_u = fraction * shape.lengths_flat[sample_element]
+    count = u.shape[1]
+    point, tangent, k = shape.at(np.concatenate((element, sample_element), axis=1),
+                                 np.concatenate((u, sample_u), axis=1))
+    sampled = (sample_element, sample_u, point[:, count:], tangent[:, count:])
+    point, tangent, k = point[:, :count], tangent[:, :count], k[:, :count]
     offset = q - point
     distance = np.abs(offset)
     for remaining in range(steps - 1, -1, -1):
@@ -246,7 +259,7 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, elemen
             k = np.where(better, trial_k, k)
             offset = np.where(better, trial_offset, offset)
             distance = np.where(better, trial_distance, distance)
-    return sigma, element, u, point, tangent
+    return (sigma, element, u, point, tangent), sampled
 
 
 def _feasible(x: np.ndarray, n: int, log_min_length: float) -> np.ndarray:
@@ -342,7 +355,7 @@ def _samples(shape: _Shape, stroke: StrokeTargets):
     return element, u / shape.lengths_flat[element]
 
 
-def _residuals(shape: _Shape, stroke: StrokeTargets, foot, samples):
+def _residuals(shape: _Shape, stroke: StrokeTargets, foot, sampled):
     """Both sides of the distance and the weighted tip offset, with the rows' Jacobian inputs.
 
     Target side: inside the curve the foot point is a perpendicular one and
@@ -355,8 +368,8 @@ def _residuals(shape: _Shape, stroke: StrokeTargets, foot, samples):
 
     Returns
     -------
-    (residuals (B, T + K + 2), (element, u, point, tangent, direction) of the
-    T + K rows of every curve, flattened: for one curve, the rows of :func:`jacobian`)
+    (residuals (B, T + K + 2), the (target side, curve side) pairs of element,
+    u, point, tangent and direction: :func:`_rows` makes them the rows of :func:`jacobian`)
     """
     sigma, element, u, point, tangent = foot
     offset = point - stroke.q
@@ -367,19 +380,22 @@ def _residuals(shape: _Shape, stroke: StrokeTargets, foot, samples):
         direction[at_end] = np.where(size > 0.0, offset[at_end] / np.where(size > 0.0, size, 1.0),
                                      direction[at_end])
     distance = (offset * np.conj(direction)).real
-    sample_element, fraction = samples
-    sample_u = fraction * shape.lengths_flat[sample_element]
-    sample_point, sample_tangent, _ = shape.at(sample_element, sample_u)
+    sample_element, sample_u, sample_point, sample_tangent = sampled
     gap = stroke.nearest(sample_point)
     size = np.abs(gap)
     sample_direction = stroke.curve_weight * np.where(size > 0.0, gap / np.where(size > 0.0, size, 1.0),
                                                       1j * sample_tangent)
     end = TIP_WEIGHT * (shape.gates[:, -1:] - stroke.tip)
     r = np.concatenate((distance, stroke.curve_weight * size, end.real, end.imag), axis=1)
-    rows = tuple(np.concatenate(pair, axis=1).ravel() for pair in (
-        (element, sample_element), (u, sample_u), (point, sample_point), (tangent, sample_tangent),
-        (direction, sample_direction)))
-    return r, rows
+    parts = ((element, sample_element), (u, sample_u), (point, sample_point), (tangent, sample_tangent),
+             (direction, sample_direction))
+    return r, parts
+
+
+def _rows(parts) -> tuple:
+    """The Jacobian inputs of :func:`_residuals`' ``parts``, both sides' rows joined and flattened:
+    only for the curve whose Jacobian is wanted (a rejected trial needs none)."""
+    return tuple(np.concatenate(pair, axis=1).ravel() for pair in parts)
 
 
 def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, point: np.ndarray,
@@ -464,8 +480,9 @@ def objectives(curves, targets: np.ndarray, polyline: np.ndarray | None = None) 
     x = np.array([np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))) for curve in curves])
     shape = _Shape(z0, x, curves[0].n_arcs)
     with np.errstate(over="ignore", invalid="ignore"):
-        foot = _project(shape, stroke.q, _even(shape.total, len(stroke.q)), FOOT_STEPS + 2)
-        r, _ = _residuals(shape, stroke, foot, _samples(shape, stroke))
+        foot, sampled = _project(shape, stroke.q, _even(shape.total, len(stroke.q)), FOOT_STEPS + 2,
+                                 _samples(shape, stroke))
+        r, _ = _residuals(shape, stroke, foot, sampled)
     return np.einsum("bk,bk->b", r, r) / len(stroke.q)
 
 
@@ -529,9 +546,9 @@ def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter:
     x = _feasible(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n, log_min)
     shape = _Shape(z0, x, n)
     samples = _samples(shape, stroke)
-    foot = _project(shape, q, _even(shape.total, len(q)), FOOT_STEPS + 2)
-    r, feet = _residuals(shape, stroke, foot, samples)
-    r = r[0]
+    foot, sampled = _project(shape, q, _even(shape.total, len(q)), FOOT_STEPS + 2, samples)
+    r, parts = _residuals(shape, stroke, foot, sampled)
+    r, feet = r[0], _rows(parts)
     cost = float(r @ r)
     damping = DAMPING_START
     iterations = slow = 0
@@ -573,8 +590,8 @@ def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter:
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
             trial_sigma = trial.start_s[element] + u * (trial.lengths_flat[element] / shape.lengths_flat[element])
-            trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS, element)
-            trial_r, trial_feet = _residuals(trial, stroke, trial_foot, samples)
+            trial_foot, sampled = _project(trial, q, trial_sigma, FOOT_STEPS, samples, element)
+            trial_r, trial_parts = _residuals(trial, stroke, trial_foot, sampled)
             trial_r = trial_r[0]
             trial_cost = float(trial_r @ trial_r)
             if np.isfinite(trial_cost) and trial_cost <= cost:
@@ -587,7 +604,7 @@ def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter:
         gain = (cost - trial_cost) / max(cost - predicted, 1e-300)
         damping = max(damping * max(DAMPING_DOWN, 1.0 - (2.0 * gain - 1.0) ** 3), 1e-9)
         x, shape, cost = trial_x, trial, trial_cost
-        r, feet, foot = trial_r, trial_feet, trial_foot
+        r, feet, foot = trial_r, _rows(trial_parts), trial_foot
         # one small decrease can be a step the damping held back: stop after two in a row
         slow = slow + 1 if decrease < tol * stroke.length else 0
         if slow == 2:
