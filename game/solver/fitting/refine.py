@@ -39,8 +39,8 @@ The damping follows Nielsen's rule (1999): after an accepted step it falls by
 how well the linear model predicted the decrease (the gain ratio), after a
 rejected one it rises by 2, 4, 8, ...; against halving and doubling, this
 rejects about half as many steps (each costs a projection of the targets).
-It stops after two accepted steps in a row that each improve the rms
-distance by less than ``tol`` times the stroke's length.
+It stops after two accepted steps in a row that each improve the rms by
+less than ``tol`` times the stroke's length or 1 % of that rms (whichever is smaller).
 All work is O(T N) numpy per iteration on (T, N) arrays.
 """
 
@@ -66,6 +66,9 @@ MAX_STEP = 0.5
 DAMPING_START, DAMPING_UP = 1e-3, 2.0
 #: Smallest factor on the damping after an accepted step (Nielsen's rule, for a perfect prediction).
 DAMPING_DOWN = 1.0 / 3.0
+#: A step is small when it lowers the objective's rms by less than this fraction of it (or
+#: than ``tol`` times the stroke's length, whichever is smaller; see :func:`refine`).
+RELATIVE_TOL = 0.01
 #: Newton steps on the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
 #: Points along the curve measured against the stroke (the curve-to-stroke side of the objective).
@@ -492,7 +495,7 @@ def objective(curve: ArcCurve, targets: np.ndarray, polyline: np.ndarray | None 
 
 
 def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None = None,
-           min_length: float = 0.0, max_iter: int = 20, tol: float = 5e-6) -> RefineResult:
+           min_length: float = 0.0, max_iter: int = 20, tol: float = 1e-5) -> RefineResult:
     """Fit all of ``curve``'s parameters to the targets, keeping its origin and N.
 
     Parameters
@@ -515,12 +518,16 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None 
     max_iter : int
         Largest number of Levenberg-Marquardt iterations.
     tol : float
-        Stop when two accepted steps in a row lower the rms distance by less
-        than ``tol`` times the stroke's length each (5e-6: 0.003 px on a 600 px
-        stroke, far below what a player sees). Measured on the benchmark's
-        strokes at N = 18: 3e-6 takes 13 iterations, 5e-6 12 for an objective
-        6 % higher on average, 1e-5 9.5 for 11 % higher (Frechet means 5 to 9 %
-        higher at N = 12 to 20).
+        Stop when two accepted steps in a row each lower the objective's rms
+        by less than ``tol`` times the stroke's length (1e-5: 0.006 px on a
+        600 px stroke, far below what a player sees) or ``RELATIVE_TOL`` (1 %)
+        of that rms, whichever is smaller: a noisy stroke's fit stops once it
+        gains under 0.005 px a step, a near-exact one keeps converging.
+        Measured on the benchmark's strokes at N = 18 (mean iterations, rms of
+        the objective against tol 5e-6 alone): 5e-6 alone 11.7; 3e-6 alone
+        13.1, 1 % lower; 1e-5 alone 9.5, 2.2 % higher; 1e-5 with 1 % 10.5,
+        0.8 % higher, and 3 of the 50 exact curves of the tests off by more
+        than 0.1 px instead of 6.
 
     Returns
     -------
@@ -606,9 +613,10 @@ def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter:
         x, shape, cost = trial_x, trial, trial_cost
         r, feet, foot = trial_r, _rows(trial_parts), trial_foot
         # one small decrease can be a step the damping held back: stop after two in a row
-        slow = slow + 1 if decrease < tol * stroke.length else 0
+        slow = slow + 1 if decrease < min(tol * stroke.length, RELATIVE_TOL * math.sqrt(cost / len(q))) else 0
         if slow == 2:
             break
     rms = float(np.sqrt(np.mean(r[: len(q)] ** 2)))
     result = ArcCurve(curve.origin, float(x[0]), x[1 : n + 1], np.exp(x[n + 1 :]))
     return RefineResult(result, rms, cost / len(q), iterations)
+
