@@ -40,7 +40,7 @@ from ..curve import ArcCurve
 from ..errors import SolverInputError
 from .neighbours import adapted
 from .paper import paper_curve
-from .reconstruct import floating_tangents
+from .reconstruct import floating_lengths
 from .refine import StrokeTargets, objectives, refine, sample_curve
 from .segment import curvature_misfits, ours_costs, paper_costs, segment
 from .stroke import PreparedStroke, prepare_stroke, resample_polyline
@@ -140,12 +140,35 @@ def check_arcs(n_arcs, prepared: PreparedStroke) -> int:
     return n
 
 
+@dataclass(frozen=True, eq=False)
+class _Start:
+    """A starting curve's parameters, as :class:`ArcCurve` holds them, without its checks: of the
+    half dozen starts only the one or two refined become curves (:meth:`curve`)."""
+
+    origin: np.ndarray
+    theta0: float
+    curvatures: np.ndarray
+    lengths: np.ndarray
+
+    @classmethod
+    def through(cls, origin, gate_angles: np.ndarray, lengths: np.ndarray) -> _Start:
+        """The arcs of these lengths turning from one gate angle to the next."""
+        return cls(origin, float(gate_angles[0]), np.diff(gate_angles) / lengths, lengths)
+
+    def curve(self) -> ArcCurve:
+        return ArcCurve(self.origin, self.theta0, self.curvatures, self.lengths)
+
+
+def _as_curve(start) -> ArcCurve:
+    return start.curve() if isinstance(start, _Start) else start
+
+
 def _starts(origin, s, smooth, angles, gates, min_length):
-    """Two starting curves for one set of gates: floating tangents and intrinsic lengths."""
-    floating = floating_tangents(origin, smooth[gates], angles[gates], s[gates], min_length=min_length)
-    lengths = np.maximum(np.diff(s[gates]), min_length)
-    intrinsic = ArcCurve(origin, float(angles[gates[0]]), np.diff(angles[gates]) / lengths, lengths)
-    return floating, intrinsic
+    """Two starts for one set of gates: floating tangents and intrinsic lengths."""
+    gate_angles = angles[gates]
+    floating = floating_lengths(origin, smooth[gates], gate_angles, s[gates], min_length=min_length)
+    return _Start.through(origin, gate_angles, floating), _Start.through(
+        origin, gate_angles, np.maximum(np.diff(s[gates]), min_length))
 
 
 def count_self_crossings(points: np.ndarray) -> int:
@@ -199,13 +222,13 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
     curves = [
         *_starts(raw[0], s, smooth, angles, gates, problem.min_length),
         *_starts(raw[0], s, smooth, angles, even, problem.min_length),
-        floating_tangents(raw[0], smooth[ramp_gates], angles[ramp_gates], s[ramp_gates],
-                          min_length=problem.min_length),
-        ArcCurve(raw[0], paper.theta0, paper.curvatures, paper.lengths),
+        _Start.through(raw[0], angles[ramp_gates], floating_lengths(
+            raw[0], smooth[ramp_gates], angles[ramp_gates], s[ramp_gates], min_length=problem.min_length)),
+        _Start(raw[0], paper.theta0, paper.curvatures, paper.lengths),
         *(adapted(curve, n) for curve in extra),
     ]
     costs = objectives(curves, problem.coarse)
-    # a stable sort: ties keep the order above
+    # a stable sort: ties keep the order above; a start becomes an ArcCurve only when it is used
     return gates, [(float(costs[k]), curves[k]) for k in np.argsort(costs, kind="stable")]
 
 
@@ -241,10 +264,11 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitRe
     gates, ranked = _candidates(prepared, n, problem, tuple(starts))
     if not refined:
         cost, first = ranked[0]
+        first = _as_curve(first)
         return FitResult(first, first, gates, math.nan, cost, problem.adds_loop(first), 0)
     best = None
     for _, start in ranked:
-        fit = problem.refined(start, gates)
+        fit = problem.refined(_as_curve(start), gates)
         if best is None or fit.better_than(best):
             best = fit
         # the other starts only run after an added loop

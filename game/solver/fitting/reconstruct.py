@@ -95,6 +95,18 @@ def chord_factors(angles: np.ndarray) -> np.ndarray:
 
 def floating_tangents(origin: np.ndarray, gate_points: np.ndarray, gate_angles: np.ndarray,
                       gate_arclengths: np.ndarray, *, min_length: float) -> ArcCurve:
+    """The arcs through the gate tangents closest to the gate points: :func:`floating_lengths` as a curve.
+
+    Returns
+    -------
+    ArcCurve with ``N`` arcs, ``theta0 = gate_angles[0]``, curvature ``Delta_k / l_k``.
+    """
+    lengths = floating_lengths(origin, gate_points, gate_angles, gate_arclengths, min_length=min_length)
+    return ArcCurve(np.asarray(origin, dtype=float), float(gate_angles[0]), np.diff(gate_angles) / lengths, lengths)
+
+
+def floating_lengths(origin: np.ndarray, gate_points: np.ndarray, gate_angles: np.ndarray,
+                     gate_arclengths: np.ndarray, *, min_length: float) -> np.ndarray:
     """The arcs through the gate tangents closest to the gate points, lengths >= ``min_length``.
 
     Parameters
@@ -112,7 +124,7 @@ def floating_tangents(origin: np.ndarray, gate_points: np.ndarray, gate_angles: 
 
     Returns
     -------
-    ArcCurve with ``N`` arcs, ``theta0 = gate_angles[0]``, curvature ``Delta_k / l_k``.
+    ndarray, shape (N,): the arc lengths, all >= ``min_length``.
     """
     chords = chord_factors(gate_angles)
     n = len(chords)
@@ -124,5 +136,4 @@ def floating_tangents(origin: np.ndarray, gate_points: np.ndarray, gate_angles: 
     a_real = np.vstack((a.real, a.imag, LENGTH_PRIOR * np.eye(n)))
     b_real = np.concatenate((target.real, target.imag, LENGTH_PRIOR * prior))
     lengths = min_length + nonnegative_least_squares(a_real, b_real - a_real @ np.full(n, min_length))
-    lengths = np.maximum(lengths, min_length)
-    return ArcCurve(np.asarray(origin, dtype=float), float(gate_angles[0]), np.diff(gate_angles) / lengths, lengths)
+    return np.maximum(lengths, min_length)

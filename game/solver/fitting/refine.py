@@ -474,14 +474,15 @@ def objectives(curves, targets: np.ndarray, polyline: np.ndarray | None = None) 
     """The objective :func:`refine` lowers, per target, for each curve before any step (unit squared), (B,).
 
     Both sides of the distance and the tip, with fresh foot points: a cheap
-    way to rank starting curves. ``curves`` is a sequence of B ArcCurves of
+    way to rank starting curves. ``curves`` is a sequence of B ArcCurves (or anything with their
+    ``origin``, ``theta0``, ``curvatures`` and ``lengths``) of
     the same arc count, all evaluated in one pass (a leading batch axis);
     ``targets`` (or a :class:`StrokeTargets`) and ``polyline`` as in :func:`refine`.
     """
     stroke = _targets(targets, polyline)
     z0 = np.array([complex(curve.origin[0], curve.origin[1]) for curve in curves])
     x = np.array([np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))) for curve in curves])
-    shape = _Shape(z0, x, curves[0].n_arcs)
+    shape = _Shape(z0, x, len(curves[0].curvatures))
     with np.errstate(over="ignore", invalid="ignore"):
         foot, sampled = _project(shape, stroke.q, _even(shape.total, len(stroke.q)), FOOT_STEPS + 2,
                                  _samples(shape, stroke))
