@@ -35,12 +35,8 @@ targets ``q_j`` spread evenly along the stroke:
 Levenberg-Marquardt with Marquardt's diagonal scaling and a trust region in
 natural units (``MAX_STEP``); a step whose linear model, after the bounds,
 already predicts a higher cost is rejected without projecting the targets.
-The damping follows Nielsen's rule (1999): after an accepted step it falls by
-how well the linear model predicted the decrease (the gain ratio), after a
-rejected one it rises by 2, 4, 8, ...; against halving and doubling, this
-rejects about half as many steps (each costs a projection of the targets).
-It stops after two accepted steps in a row that each improve the rms by
-less than ``tol`` times the stroke's length or 1 % of that rms (whichever is smaller).
+It stops after two accepted steps in a row that each improve the rms
+distance by less than ``tol`` times the stroke's length.
 All work is O(T N) numpy per iteration on (T, N) arrays.
 """
 
@@ -60,15 +56,10 @@ MAX_TURNING = 1.9 * math.pi
 TIP_WEIGHT = 2.0
 #: Largest change of theta0, of any arc's turning (at fixed length) or of any log length per step.
 MAX_STEP = 0.5
-#: Levenberg-Marquardt damping: start, and first factor after a rejected step (doubled
-#: at each further rejection). Gentle factors measured better than aggressive ones (0.1 / 4)
-#: on sparse strokes, whose cost valleys are long and curved.
-DAMPING_START, DAMPING_UP = 1e-3, 2.0
-#: Smallest factor on the damping after an accepted step (Nielsen's rule, for a perfect prediction).
-DAMPING_DOWN = 1.0 / 3.0
-#: A step is small when it lowers the objective's rms by less than this fraction of it (or
-#: than ``tol`` times the stroke's length, whichever is smaller; see :func:`refine`).
-RELATIVE_TOL = 0.01
+#: Levenberg-Marquardt damping: start, factor after a rejected step, after an accepted one.
+#: Gentle factors measured better than aggressive ones (0.1 / 4) on sparse strokes,
+#: whose cost valleys are long and curved.
+DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
 #: Newton steps on the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
 #: Points along the curve measured against the stroke (the curve-to-stroke side of the objective).
@@ -125,7 +116,6 @@ _SERIES = 1.0 / (np.array([math.factorial(k) for k in range(_SERIES_TERMS)]) * (
 _SIGNS = np.array([1.0, 1.0, -1.0, -1.0] * 3)[:_SERIES_TERMS]
 _SERIES_REAL = (_SIGNS * _SERIES)[0::2]
 _SERIES_IMAG = (_SIGNS * _SERIES)[1::2]
-_POWERS = np.arange(len(_SERIES_REAL))
 
 
 def _moment(turn: np.ndarray) -> np.ndarray:
@@ -148,9 +138,14 @@ def _moment(turn: np.ndarray) -> np.ndarray:
     result.imag = (sin - safe * cos) * inverse
     if small.any():
         z = turn[small]
-        # both polynomials in z^2 from one table of its powers: two matrix-vector products
-        powers = (z * z)[:, None] ** _POWERS
-        result[small] = powers @ _SERIES_REAL + 1j * z * (powers[:, : len(_SERIES_IMAG)] @ _SERIES_IMAG)
+        z2 = z * z
+        real = np.full(z.shape, _SERIES_REAL[-1])
+        for coefficient in _SERIES_REAL[-2::-1]:
+            real = real * z2 + coefficient
+        imag = np.full(z.shape, _SERIES_IMAG[-1])
+        for coefficient in _SERIES_IMAG[-2::-1]:
+            imag = imag * z2 + coefficient
+        result[small] = real + 1j * z * imag
     return result
 
 
@@ -496,7 +491,7 @@ def objective(curve: ArcCurve, targets: np.ndarray, polyline: np.ndarray | None 
 
 
 def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None = None,
-           min_length: float = 0.0, max_iter: int = 20, tol: float = 1e-5) -> RefineResult:
+           min_length: float = 0.0, max_iter: int = 20, tol: float = 3e-6) -> RefineResult:
     """Fit all of ``curve``'s parameters to the targets, keeping its origin and N.
 
     Parameters
@@ -519,16 +514,9 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None 
     max_iter : int
         Largest number of Levenberg-Marquardt iterations.
     tol : float
-        Stop when two accepted steps in a row each lower the objective's rms
-        by less than ``tol`` times the stroke's length (1e-5: 0.006 px on a
-        600 px stroke, far below what a player sees) or ``RELATIVE_TOL`` (1 %)
-        of that rms, whichever is smaller: a noisy stroke's fit stops once it
-        gains under 0.005 px a step, a near-exact one keeps converging.
-        Measured on the benchmark's strokes at N = 18 (mean iterations, rms of
-        the objective against tol 5e-6 alone): 5e-6 alone 11.7; 3e-6 alone
-        13.1, 1 % lower; 1e-5 alone 9.5, 2.2 % higher; 1e-5 with 1 % 10.5,
-        0.8 % higher, and 3 of the 50 exact curves of the tests off by more
-        than 0.1 px instead of 6.
+        Stop when two accepted steps in a row lower the rms distance by less
+        than ``tol`` times the stroke's length each (3e-6: 0.002 px on a 600 px
+        stroke, far below what a player sees).
 
     Returns
     -------
@@ -580,7 +568,6 @@ def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter:
         natural = np.ones(len(x))
         natural[1 : n + 1] = shape.lengths[0]
         accepted = False
-        rise = DAMPING_UP
         while damping < 1e10:
             damped = normal + np.diag(damping * diag + held)
             step = np.linalg.solve(damped, -gradient)
@@ -591,9 +578,8 @@ def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter:
             # the bounds can turn the step into one the linear model already says is worse:
             # no need to project the targets to find out (one matrix product instead)
             linear = r + jac @ (trial_x - x)
-            predicted = float(linear @ linear)
-            if not predicted <= cost:
-                damping, rise = damping * rise, 2.0 * rise
+            if not float(linear @ linear) <= cost:
+                damping *= DAMPING_UP
                 continue
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
@@ -605,16 +591,15 @@ def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter:
             if np.isfinite(trial_cost) and trial_cost <= cost:
                 accepted = True
                 break
-            damping, rise = damping * rise, 2.0 * rise
+            damping *= DAMPING_UP
         if not accepted:
             break
         decrease = math.sqrt(cost / len(q)) - math.sqrt(trial_cost / len(q))
-        gain = (cost - trial_cost) / max(cost - predicted, 1e-300)
-        damping = max(damping * max(DAMPING_DOWN, 1.0 - (2.0 * gain - 1.0) ** 3), 1e-9)
+        damping = max(damping * DAMPING_DOWN, 1e-9)
         x, shape, cost = trial_x, trial, trial_cost
         r, feet, foot = trial_r, _rows(trial_parts), trial_foot
         # one small decrease can be a step the damping held back: stop after two in a row
-        slow = slow + 1 if decrease < min(tol * stroke.length, RELATIVE_TOL * math.sqrt(cost / len(q))) else 0
+        slow = slow + 1 if decrease < tol * stroke.length else 0
         if slow == 2:
             break
     rms = float(np.sqrt(np.mean(r[: len(q)] ** 2)))
