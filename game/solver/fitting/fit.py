@@ -260,8 +260,13 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitRe
     """
     prepared = as_prepared(points)
     n = check_arcs(n_arcs, prepared)
-    problem = _Problem(prepared, n)
-    gates, ranked = _candidates(prepared, n, problem, tuple(starts))
+    return _fit(prepared, _Problem(_Sides(prepared), n), refined, tuple(starts))
+
+
+def _fit(prepared: PreparedStroke, problem: _Problem, refined: bool, starts: tuple) -> FitResult:
+    """:func:`fit_stroke` of a checked N, against a problem that may share its stroke with other N."""
+    n = problem.n
+    gates, ranked = _candidates(prepared, n, problem, starts)
     if not refined:
         cost, first = ranked[0]
         first = _as_curve(first)
@@ -277,18 +282,27 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitRe
     return best
 
 
-class _Problem:
-    """What every start of one stroke at one N is refined against."""
+class _Sides:
+    """What the fit measures curves against, the same for every N: built once per stroke (per series)."""
 
-    def __init__(self, prepared: PreparedStroke, n: int):
+    def __init__(self, prepared: PreparedStroke):
         targets = resample_polyline(prepared.raw, TARGETS)
         raw = prepared.raw
         polyline = raw if len(raw) <= POLYLINE_POINTS else resample_polyline(raw, POLYLINE_POINTS)
-        # built once: every start is ranked against the coarse targets, every refinement the full ones
+        # every start is ranked against the coarse targets, every refinement against the full ones
         self.stroke = StrokeTargets(targets, polyline)
         self.coarse = StrokeTargets(targets[::RANKING_STRIDE], polyline)
-        self.min_length = MIN_LENGTH_FRACTION * prepared.length / n
         self.stroke_loops = count_self_crossings(resample_polyline(prepared.raw, LOOP_SAMPLES))
+        self.length = prepared.length
+
+
+class _Problem:
+    """What every start of one stroke at one N is refined against."""
+
+    def __init__(self, sides: _Sides, n: int):
+        self.n = n
+        self.stroke, self.coarse, self.stroke_loops = sides.stroke, sides.coarse, sides.stroke_loops
+        self.min_length = MIN_LENGTH_FRACTION * sides.length / n
 
     def adds_loop(self, curve: ArcCurve) -> bool:
         return count_self_crossings(sample_curve(curve, LOOP_SAMPLES)) > self.stroke_loops
@@ -320,8 +334,9 @@ def fit_series(points, arc_counts) -> dict[int, FitResult]:
     """
     prepared = as_prepared(points)
     counts = sorted({check_arcs(n, prepared) for n in arc_counts})
-    fits = {n: fit_stroke(prepared, n) for n in counts}
-    problems = {n: _Problem(prepared, n) for n in counts}
+    sides = _Sides(prepared)
+    problems = {n: _Problem(sides, n) for n in counts}
+    fits = {n: _fit(prepared, problems[n], True, ()) for n in counts}
     for order in (counts[::-1], counts):
         for previous, n in itertools.pairwise(order):
             refit = problems[n].refined(adapted(fits[previous].curve, n), fits[n].gates)
