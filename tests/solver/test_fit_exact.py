@@ -219,7 +219,7 @@ def test_starts_ranked_in_one_batch_cost_what_each_costs_alone():
                        true.curvatures * rng.uniform(0.8, 1.2, 8), true.lengths * rng.uniform(0.8, 1.2, 8))
               for _ in range(5)]
     batched = refine_module.objectives(curves, targets[::4], targets)
-    alone = [refine_module.objective(curve, targets[::4], targets) for curve in curves]
+    alone = [refine_module.objectives([curve], targets[::4], targets)[0] for curve in curves]
     assert np.allclose(batched, alone, rtol=1e-12)
 
 

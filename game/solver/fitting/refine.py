@@ -485,11 +485,6 @@ def objectives(curves, targets: np.ndarray, polyline: np.ndarray | None = None) 
     return np.einsum("bk,bk->b", r, r) / len(stroke.q)
 
 
-def objective(curve: ArcCurve, targets: np.ndarray, polyline: np.ndarray | None = None) -> float:
-    """:func:`objectives` of one curve."""
-    return float(objectives([curve], targets, polyline)[0])
-
-
 def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None = None,
            min_length: float = 0.0, max_iter: int = 20, tol: float = 3e-6) -> RefineResult:
     """Fit all of ``curve``'s parameters to the targets, keeping its origin and N.
