@@ -39,10 +39,10 @@ import numpy as np
 from ..curve import ArcCurve
 from ..errors import SolverInputError
 from .neighbours import adapted
-from .paper import paper_reconstruction
-from .reconstruct import floating_tangents
-from .refine import objective, refine
-from .segment import ours_costs, segment
+from .paper import paper_curve
+from .reconstruct import floating_lengths
+from .refine import StrokeTargets, objectives, refine, sample_curve
+from .segment import curvature_misfits, ours_costs, paper_costs, segment
 from .stroke import PreparedStroke, prepare_stroke, resample_polyline
 
 #: Hard upper bound on N: the dynamic program is O(m^2 N) with m >= 3 N.
@@ -140,12 +140,35 @@ def check_arcs(n_arcs, prepared: PreparedStroke) -> int:
     return n
 
 
+@dataclass(frozen=True, eq=False)
+class _Start:
+    """A starting curve's parameters, as :class:`ArcCurve` holds them, without its checks: of the
+    half dozen starts only the one or two refined become curves (:meth:`curve`)."""
+
+    origin: np.ndarray
+    theta0: float
+    curvatures: np.ndarray
+    lengths: np.ndarray
+
+    @classmethod
+    def through(cls, origin, gate_angles: np.ndarray, lengths: np.ndarray) -> _Start:
+        """The arcs of these lengths turning from one gate angle to the next."""
+        return cls(origin, float(gate_angles[0]), np.diff(gate_angles) / lengths, lengths)
+
+    def curve(self) -> ArcCurve:
+        return ArcCurve(self.origin, self.theta0, self.curvatures, self.lengths)
+
+
+def _as_curve(start) -> ArcCurve:
+    return start.curve() if isinstance(start, _Start) else start
+
+
 def _starts(origin, s, smooth, angles, gates, min_length):
-    """Two starting curves for one set of gates: floating tangents and intrinsic lengths."""
-    floating = floating_tangents(origin, smooth[gates], angles[gates], s[gates], min_length=min_length)
-    lengths = np.maximum(np.diff(s[gates]), min_length)
-    intrinsic = ArcCurve(origin, float(angles[gates[0]]), np.diff(angles[gates]) / lengths, lengths)
-    return floating, intrinsic
+    """Two starts for one set of gates: floating tangents and intrinsic lengths."""
+    gate_angles = angles[gates]
+    floating = floating_lengths(origin, smooth[gates], gate_angles, s[gates], min_length=min_length)
+    return _Start.through(origin, gate_angles, floating), _Start.through(
+        origin, gate_angles, np.maximum(np.diff(s[gates]), min_length))
 
 
 def count_self_crossings(points: np.ndarray) -> int:
@@ -186,23 +209,27 @@ def _candidates(prepared: PreparedStroke, n: int, problem: _Problem, extra):
     """
     raw = prepared.raw
     s, smooth, angles, curvatures = prepared.resampled(max(DP_SAMPLES, 3 * n + 1))
-    gates = segment(ours_costs(curvatures, s, n), n)
     ramp = max(1, round(prepared.bandwidth / (s[1] - s[0])))
-    ramp_gates = segment(ours_costs(curvatures, s, n, margin=ramp), n)
+    # the three segmentations share their misfits and run as one batched dynamic program
+    misfit = curvature_misfits(curvatures, s)
+    gates, ramp_gates, paper_gates = segment(np.stack((
+        ours_costs(curvatures, s, n, misfit=misfit),
+        ours_costs(curvatures, s, n, margin=ramp, misfit=misfit),
+        paper_costs(curvatures, s, misfit=misfit),
+    )), n)
     even = np.round(np.linspace(0, len(s) - 1, n + 1)).astype(np.intp)
-    paper = paper_reconstruction(prepared, n, len(s))
+    paper = paper_curve(smooth, angles, paper_gates, prepared.length)
     curves = [
         *_starts(raw[0], s, smooth, angles, gates, problem.min_length),
         *_starts(raw[0], s, smooth, angles, even, problem.min_length),
-        floating_tangents(raw[0], smooth[ramp_gates], angles[ramp_gates], s[ramp_gates],
-                          min_length=problem.min_length),
-        ArcCurve(raw[0], paper.theta0, paper.curvatures, paper.lengths),
+        _Start.through(raw[0], angles[ramp_gates], floating_lengths(
+            raw[0], smooth[ramp_gates], angles[ramp_gates], s[ramp_gates], min_length=problem.min_length)),
+        _Start(raw[0], paper.theta0, paper.curvatures, paper.lengths),
         *(adapted(curve, n) for curve in extra),
     ]
-    coarse = problem.targets[::RANKING_STRIDE]
-    ranked = sorted(((objective(curve, coarse, problem.polyline), k, curve) for k, curve in enumerate(curves)),
-                    key=lambda item: item[:2])
-    return gates, [(cost, curve) for cost, _, curve in ranked]
+    costs = objectives(curves, problem.coarse)
+    # a stable sort: ties keep the order above; a start becomes an ArcCurve only when it is used
+    return gates, [(float(costs[k]), curves[k]) for k in np.argsort(costs, kind="stable")]
 
 
 def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitResult:
@@ -233,14 +260,20 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitRe
     """
     prepared = as_prepared(points)
     n = check_arcs(n_arcs, prepared)
-    problem = _Problem(prepared, n)
-    gates, ranked = _candidates(prepared, n, problem, tuple(starts))
+    return _fit(prepared, _Problem(_Sides(prepared), n), refined, tuple(starts))
+
+
+def _fit(prepared: PreparedStroke, problem: _Problem, refined: bool, starts: tuple) -> FitResult:
+    """:func:`fit_stroke` of a checked N, against a problem that may share its stroke with other N."""
+    n = problem.n
+    gates, ranked = _candidates(prepared, n, problem, starts)
     if not refined:
         cost, first = ranked[0]
+        first = _as_curve(first)
         return FitResult(first, first, gates, math.nan, cost, problem.adds_loop(first), 0)
     best = None
     for _, start in ranked:
-        fit = problem.refined(start, gates)
+        fit = problem.refined(_as_curve(start), gates)
         if best is None or fit.better_than(best):
             best = fit
         # the other starts only run after an added loop
@@ -249,21 +282,33 @@ def fit_stroke(points, n_arcs: int, *, refined: bool = True, starts=()) -> FitRe
     return best
 
 
+class _Sides:
+    """What the fit measures curves against, the same for every N: built once per stroke (per series)."""
+
+    def __init__(self, prepared: PreparedStroke):
+        targets = resample_polyline(prepared.raw, TARGETS)
+        raw = prepared.raw
+        polyline = raw if len(raw) <= POLYLINE_POINTS else resample_polyline(raw, POLYLINE_POINTS)
+        # every start is ranked against the coarse targets, every refinement against the full ones
+        self.stroke = StrokeTargets(targets, polyline)
+        self.coarse = StrokeTargets(targets[::RANKING_STRIDE], polyline)
+        self.stroke_loops = count_self_crossings(resample_polyline(prepared.raw, LOOP_SAMPLES))
+        self.length = prepared.length
+
+
 class _Problem:
     """What every start of one stroke at one N is refined against."""
 
-    def __init__(self, prepared: PreparedStroke, n: int):
-        self.targets = resample_polyline(prepared.raw, TARGETS)
-        raw = prepared.raw
-        self.polyline = raw if len(raw) <= POLYLINE_POINTS else resample_polyline(raw, POLYLINE_POINTS)
-        self.min_length = MIN_LENGTH_FRACTION * prepared.length / n
-        self.stroke_loops = count_self_crossings(resample_polyline(prepared.raw, LOOP_SAMPLES))
+    def __init__(self, sides: _Sides, n: int):
+        self.n = n
+        self.stroke, self.coarse, self.stroke_loops = sides.stroke, sides.coarse, sides.stroke_loops
+        self.min_length = MIN_LENGTH_FRACTION * sides.length / n
 
     def adds_loop(self, curve: ArcCurve) -> bool:
-        return count_self_crossings(curve.sample(LOOP_SAMPLES)) > self.stroke_loops
+        return count_self_crossings(sample_curve(curve, LOOP_SAMPLES)) > self.stroke_loops
 
     def refined(self, start: ArcCurve, gates: np.ndarray) -> FitResult:
-        result = refine(start, self.targets, polyline=self.polyline, min_length=self.min_length)
+        result = refine(start, self.stroke, min_length=self.min_length)
         return FitResult(result.curve, start, gates, result.rms, result.cost, self.adds_loop(result.curve),
                          result.iterations)
 
@@ -289,8 +334,9 @@ def fit_series(points, arc_counts) -> dict[int, FitResult]:
     """
     prepared = as_prepared(points)
     counts = sorted({check_arcs(n, prepared) for n in arc_counts})
-    fits = {n: fit_stroke(prepared, n) for n in counts}
-    problems = {n: _Problem(prepared, n) for n in counts}
+    sides = _Sides(prepared)
+    problems = {n: _Problem(sides, n) for n in counts}
+    fits = {n: _fit(prepared, problems[n], True, ()) for n in counts}
     for order in (counts[::-1], counts):
         for previous, n in itertools.pairwise(order):
             refit = problems[n].refined(adapted(fits[previous].curve, n), fits[n].gates)

@@ -150,58 +150,92 @@ def _moment(turn: np.ndarray) -> np.ndarray:
 
 
 class _Shape:
-    """Gates of the curve given by ``x`` (complex positions)."""
+    """Gates of B curves of N arcs given by the rows of ``x``, shape (B, 2N+1) (complex positions).
+
+    Arrays of the elements are (B, N) and of the gates (B, N+1); a point on
+    the curves is addressed by a flat element index ``b N + e``, so that B
+    curves are evaluated in the same numpy calls as one (the starts are
+    ranked that way), and for one curve the flat index is the element.
+    """
 
     def __init__(self, z0: complex, x: np.ndarray, n: int):
-        self.theta0 = x[0]
-        self.kappa = x[1 : n + 1]
-        self.lengths = np.exp(x[n + 1 :])
+        x = np.atleast_2d(x)
+        count = x.shape[0]
+        self.n = n
+        self.theta0 = x[:, 0]
+        self.kappa = x[:, 1 : n + 1]
+        self.lengths = np.exp(x[:, n + 1 :])
         turn = self.kappa * self.lengths
         # running sums written after a leading zero: one call each instead of cumsum and concatenate
-        self.gate_s = np.zeros(n + 1)
-        np.cumsum(self.lengths, out=self.gate_s[1:])
-        self.gate_angle = np.full(n + 1, self.theta0)
-        self.gate_angle[1:] += np.cumsum(turn)
+        self.gate_s = np.zeros((count, n + 1))
+        np.cumsum(self.lengths, axis=1, out=self.gate_s[:, 1:])
+        self.gate_angle = np.repeat(self.theta0[:, None], n + 1, axis=1)
+        self.gate_angle[:, 1:] += np.cumsum(turn, axis=1)
         self.unit = np.exp(1j * self.gate_angle)
-        chords = _chords(self.lengths, turn, self.unit[:-1])
-        self.gates = np.full(n + 1, z0, dtype=complex)
-        self.gates[1:] += np.cumsum(chords)
-        self.total = float(self.gate_s[-1])
+        chords = _chords(self.lengths, turn, self.unit[:, :-1])
+        # z0: one origin, or one per curve (B,)
+        if np.ndim(z0):
+            self.gates = np.zeros((count, n + 1), dtype=complex)
+            self.gates += np.reshape(z0, (-1, 1))
+        else:
+            self.gates = np.full((count, n + 1), z0, dtype=complex)
+        self.gates[:, 1:] += np.cumsum(chords, axis=1)
+        self.total = self.gate_s[:, -1:]
+        # per element, flat (b N + e): its curvature, length, start arclength, start tangent and start point
+        self.kappa_flat = self.kappa.ravel()
+        self.lengths_flat = self.lengths.ravel()
+        self.start_s = self.gate_s[:, :-1].ravel()
+        self.start_unit = self.unit[:, :-1].ravel()
+        self.start_point = self.gates[:, :-1].ravel()
 
     def locate(self, sigma: np.ndarray):
-        # searching the inner gates only gives 0 .. N-1 directly, the tip included
-        element = np.searchsorted(self.gate_s[1:-1], sigma, side="right")
-        return element, sigma - self.gate_s[element]
+        """Flat elements and offsets in them of the arclengths ``sigma``, shape (B, K), each in ``[0, L_b]``."""
+        if len(sigma) == 1:
+            # searching the inner gates only gives 0 .. N-1 directly, the tip included
+            element = np.searchsorted(self.gate_s[0, 1:-1], sigma[0], side="right")[None, :]
+        else:
+            element = np.count_nonzero(self.gate_s[:, None, 1:-1] <= sigma[:, :, None], axis=2)
+            element += (np.arange(len(sigma)) * self.n)[:, None]
+        return element, sigma - self.start_s[element]
 
     def at(self, element: np.ndarray, u: np.ndarray):
-        """Points (complex), unit tangents (complex) and curvatures at offsets ``u`` in ``element``."""
-        k = self.kappa[element]
-        start = self.unit[element]
+        """Points (complex), unit tangents (complex) and curvatures at offsets ``u`` in flat ``element``."""
+        k = self.kappa_flat[element]
         sinc, rotation = _half_turn(k * u)
-        half_way = start * rotation
-        return self.gates[element] + u * sinc * half_way, half_way * rotation, k
+        half_way = self.start_unit[element] * rotation
+        return self.start_point[element] + u * sinc * half_way, half_way * rotation, k
 
 
-def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, element: np.ndarray | None = None):
-    """Foot points of ``q`` on the curve by safeguarded Newton steps from ``sigma``.
+def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, samples,
+             element: np.ndarray | None = None):
+    """Foot points of ``q`` (T,) on each curve by safeguarded Newton steps from ``sigma`` (B, T).
 
     A step is kept only where it brings the foot point closer to its target,
     so the distances never grow: the cost the refinement compares between
     iterations is then a continuous, descending function of the foot points,
     and each foot point slides along its own branch without jumping to another.
-    ``element``, when given, is the element each ``sigma`` lies in (saves the search).
+    ``element``, when given, is the flat element each ``sigma`` lies in (saves the search).
+    The curve's own points of the other side (``samples``, see :func:`_samples`)
+    are evaluated in the same call as the first foot points.
 
     Returns
     -------
-    (sigma, element, u, point, tangent): arclength, element, offset in it,
-    complex position and unit tangent of every foot point.
+    (sigma, element, u, point, tangent), each (B, T): arclength, flat element,
+    offset in it, complex position and unit tangent of every foot point; and
+    (element, u, point, tangent) of the samples, each (B, K).
     """
     limit = shape.total / 16.0
     if element is None:
         element, u = shape.locate(sigma)
     else:
-        u = sigma - shape.gate_s[element]
-    point, tangent, k = shape.at(element, u)
+        u = sigma - shape.start_s[element]
+    sample_element, fraction = samples
+    sample_u = fraction * shape.lengths_flat[sample_element]
+    count = u.shape[1]
+    point, tangent, k = shape.at(np.concatenate((element, sample_element), axis=1),
+                                 np.concatenate((u, sample_u), axis=1))
+    sampled = (sample_element, sample_u, point[:, count:], tangent[:, count:])
+    point, tangent, k = point[:, :count], tangent[:, :count], k[:, :count]
     offset = q - point
     distance = np.abs(offset)
     for remaining in range(steps - 1, -1, -1):
@@ -223,7 +257,7 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, elemen
             k = np.where(better, trial_k, k)
             offset = np.where(better, trial_offset, offset)
             distance = np.where(better, trial_distance, distance)
-    return sigma, element, u, point, tangent
+    return (sigma, element, u, point, tangent), sampled
 
 
 def _feasible(x: np.ndarray, n: int, log_min_length: float) -> np.ndarray:
@@ -250,8 +284,17 @@ def _held(x: np.ndarray, gradient: np.ndarray, n: int, log_min_length: float) ->
     return held
 
 
-class _Stroke:
-    """The targets, the stroke's polyline and the tip (complex), for both sides."""
+class StrokeTargets:
+    """The targets, the stroke's polyline and the tip (complex), for both sides.
+
+    Built once per stroke and passed to :func:`objectives` and :func:`refine`
+    in place of ``targets`` when several curves are measured against the same
+    stroke (the fit's starts and its refinements).
+
+    The curve's own points sit at fixed fractions of its length
+    (:func:`_samples`), so the stroke segments each of them is searched in
+    (:meth:`windows`) are fixed too: gathered once here, shape (K, W).
+    """
 
     def __init__(self, targets: np.ndarray, polyline: np.ndarray | None):
         self.q = targets[:, 0] + 1j * targets[:, 1]
@@ -265,6 +308,11 @@ class _Stroke:
         self.length = float(self.arclength[-1])
         # per sample, so that a unit of curve weighs as much as a unit of stroke
         self.curve_weight = math.sqrt(CURVE_SIDE * len(self.q) / CURVE_SAMPLES)
+        self.fraction = (np.arange(CURVE_SAMPLES) + 0.5) / CURVE_SAMPLES
+        window = self.windows(self.fraction)
+        self.window_ax, self.window_ay = self.ax[window], self.ay[window]
+        self.window_dx, self.window_dy = self.dx[window], self.dy[window]
+        self.window_inverse = self.inverse[window]
 
     def windows(self, fraction: np.ndarray) -> np.ndarray:
         """Segments searched for curve points at these fractions of the curve's length, int (K, W).
@@ -280,32 +328,32 @@ class _Stroke:
         first = np.clip(centre - width // 2, 0, segments - width)
         return first[:, None] + np.arange(width)[None, :]
 
-    def nearest(self, point: np.ndarray, window: np.ndarray) -> np.ndarray:
-        """Offsets from each point to its nearest point on the polyline within its window, complex (K,)."""
-        dx, dy = self.dx[window], self.dy[window]
-        ox = point.real[:, None] - self.ax[window]
-        oy = point.imag[:, None] - self.ay[window]
-        along = np.clip((ox * dx + oy * dy) * self.inverse[window], 0.0, 1.0)
+    def nearest(self, point: np.ndarray) -> np.ndarray:
+        """Offsets from the curve points (B, K) to their nearest points on the polyline in their windows, complex (B, K)."""
+        dx, dy = self.window_dx, self.window_dy
+        ox = point.real[..., None] - self.window_ax
+        oy = point.imag[..., None] - self.window_ay
+        along = np.minimum(np.maximum((ox * dx + oy * dy) * self.window_inverse, 0.0), 1.0)
         ox -= along * dx
         oy -= along * dy
-        rows = np.arange(len(point))
-        best = np.argmin(ox * ox + oy * oy, axis=1)
-        return ox[rows, best] + 1j * oy[rows, best]
+        best = np.argmin(ox * ox + oy * oy, axis=-1)
+        flat = best.ravel() + np.arange(best.size) * ox.shape[-1]
+        return (ox.ravel()[flat] + 1j * oy.ravel()[flat]).reshape(best.shape)
 
 
-def _samples(shape: _Shape, stroke: _Stroke):
-    """Curve points for the curve-to-stroke side: element, fraction of it and search window.
+def _samples(shape: _Shape, stroke: StrokeTargets):
+    """Curve points for the curve-to-stroke side: flat element and fraction of it, both (B, K).
 
-    Evenly in arclength. They stay at their fraction of their element while
+    Evenly in arclength, at the stroke's fixed fractions (so its search
+    windows are fixed). They stay at their fraction of their element while
     the refinement runs, so that the side's Jacobian is the one
     :func:`jacobian` gives for fixed ``u / l_e``.
     """
-    fraction = (np.arange(CURVE_SAMPLES) + 0.5) / CURVE_SAMPLES
-    element, u = shape.locate(fraction * shape.total)
-    return element, u / shape.lengths[element], stroke.windows(fraction)
+    element, u = shape.locate(stroke.fraction * shape.total)
+    return element, u / shape.lengths_flat[element]
 
 
-def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
+def _residuals(shape: _Shape, stroke: StrokeTargets, foot, sampled):
     """Both sides of the distance and the weighted tip offset, with the rows' Jacobian inputs.
 
     Target side: inside the curve the foot point is a perpendicular one and
@@ -318,7 +366,8 @@ def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
 
     Returns
     -------
-    (residuals (T + K + 2,), (element, u, point, tangent, direction) of the T + K rows)
+    (residuals (B, T + K + 2), the (target side, curve side) pairs of element,
+    u, point, tangent and direction: :func:`_rows` makes them the rows of :func:`jacobian`)
     """
     sigma, element, u, point, tangent = foot
     offset = point - stroke.q
@@ -329,23 +378,22 @@ def _residuals(shape: _Shape, stroke: _Stroke, foot, samples):
         direction[at_end] = np.where(size > 0.0, offset[at_end] / np.where(size > 0.0, size, 1.0),
                                      direction[at_end])
     distance = (offset * np.conj(direction)).real
-    sample_element, fraction, window = samples
-    sample_u = fraction * shape.lengths[sample_element]
-    sample_point, sample_tangent, _ = shape.at(sample_element, sample_u)
-    gap = stroke.nearest(sample_point, window)
+    sample_element, sample_u, sample_point, sample_tangent = sampled
+    gap = stroke.nearest(sample_point)
     size = np.abs(gap)
     sample_direction = stroke.curve_weight * np.where(size > 0.0, gap / np.where(size > 0.0, size, 1.0),
                                                       1j * sample_tangent)
-    end = TIP_WEIGHT * (shape.gates[-1] - stroke.tip)
-    r = np.concatenate((distance, stroke.curve_weight * size, [end.real, end.imag]))
-    rows = (
-        np.concatenate((element, sample_element)),
-        np.concatenate((u, sample_u)),
-        np.concatenate((point, sample_point)),
-        np.concatenate((tangent, sample_tangent)),
-        np.concatenate((direction, sample_direction)),
-    )
-    return r, rows
+    end = TIP_WEIGHT * (shape.gates[:, -1:] - stroke.tip)
+    r = np.concatenate((distance, stroke.curve_weight * size, end.real, end.imag), axis=1)
+    parts = ((element, sample_element), (u, sample_u), (point, sample_point), (tangent, sample_tangent),
+             (direction, sample_direction))
+    return r, parts
+
+
+def _rows(parts) -> tuple:
+    """The Jacobian inputs of :func:`_residuals`' ``parts``, both sides' rows joined and flattened:
+    only for the curve whose Jacobian is wanted (a rejected trial needs none)."""
+    return tuple(np.concatenate(pair, axis=1).ravel() for pair in parts)
 
 
 def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, point: np.ndarray,
@@ -359,12 +407,12 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     ``dC/dkappa_e = i u^2 psi_1(i kappa_e u) e^{i phi_e}`` and, with ``u / l_e``
     held fixed, ``dC/dl_e = (u / l_e) t(C)``. The tip is a point past the last element.
     """
-    n, count = len(shape.kappa), len(element)
-    lengths, kappa = shape.lengths, shape.kappa
+    n, count = shape.n, len(element)
+    lengths, kappa, unit, gates = shape.lengths[0], shape.kappa[0], shape.unit[0], shape.gates[0]
     # one call for the element moments and the moments inside each target's own element
     moments = _moment(np.concatenate((kappa * lengths, kappa[element] * u)))
-    moment = lengths**2 * moments[:n] * shape.unit[:-1]
-    later, unit_next = shape.gates[1:], shape.unit[1:]
+    moment = lengths**2 * moments[:n] * unit[:-1]
+    later, unit_next = gates[1:], unit[1:]
     # target rows in real arithmetic: Re(a w) = a.re w.re - a.im w.im with a = i conj(direction);
     # Re(conj(direction) w) = Re(a (-i w)). One matrix product gives, for every target and
     # element, Re(a M_i), Re(a g_{i+1}) and Re(a (-i t_{i+1}))
@@ -383,12 +431,12 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     np.multiply(products[:, :n] + lengths * rel, before, out=jac[:count, 1 : n + 1])
     np.multiply(lengths * (products[:, 2 * n :] + kappa * rel), before, out=jac[:count, n + 1 :])
     rows = np.arange(count)
-    jac[rows, 1 + element] = (a * u * u * moments[n:] * shape.unit[element]).real
+    jac[rows, 1 + element] = (a * u * u * moments[n:] * unit[element]).real
     jac[rows, n + 1 + element] = u * (-1j * a * tangent).real
     # the tip: a point past the last element, both components
-    tip_rel = shape.gates[-1] - later
+    tip_rel = gates[-1] - later
     tip = TIP_WEIGHT * np.concatenate((
-        [1j * (shape.gates[-1] - z0)],
+        [1j * (gates[-1] - z0)],
         1j * (moment + lengths * tip_rel),
         lengths * (unit_next + 1j * kappa * tip_rel),
     ))
@@ -397,20 +445,44 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     return jac
 
 
-def objective(curve: ArcCurve, targets: np.ndarray, polyline: np.ndarray | None = None) -> float:
-    """The objective :func:`refine` lowers, per target, for ``curve`` before any step (unit squared).
+def sample_curve(curve: ArcCurve, count: int) -> np.ndarray:
+    """``count >= 2`` points of ``curve`` evenly in arclength, ends included, shape (count, 2).
+
+    The same points as ``ArcCurve.sample`` by the closed form of this module
+    (a sine and an exponential per point) instead of the general series.
+    """
+    x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
+    shape = _Shape(complex(curve.origin[0], curve.origin[1]), x, curve.n_arcs)
+    with np.errstate(over="ignore", invalid="ignore"):
+        point, _, _ = shape.at(*shape.locate(_even(shape.total, count)))
+    return np.stack((point[0].real, point[0].imag), axis=-1)
+
+
+def _even(total: np.ndarray, count: int) -> np.ndarray:
+    """``count`` arclengths evenly from 0 to each row's ``total`` (B, 1), as ``np.linspace`` spaces them, (B, count)."""
+    sigma = np.arange(count) * (total / (count - 1))
+    sigma[:, -1] = total[:, 0]
+    return sigma
+
+
+def objectives(curves, targets: np.ndarray, polyline: np.ndarray | None = None) -> np.ndarray:
+    """The objective :func:`refine` lowers, per target, for each curve before any step (unit squared), (B,).
 
     Both sides of the distance and the tip, with fresh foot points: a cheap
-    way to rank starting curves. ``targets`` and ``polyline`` as in :func:`refine`.
+    way to rank starting curves. ``curves`` is a sequence of B ArcCurves (or anything with their
+    ``origin``, ``theta0``, ``curvatures`` and ``lengths``) of
+    the same arc count, all evaluated in one pass (a leading batch axis);
+    ``targets`` (or a :class:`StrokeTargets`) and ``polyline`` as in :func:`refine`.
     """
-    stroke = _Stroke(targets, polyline)
-    z0 = complex(curve.origin[0], curve.origin[1])
-    x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
-    shape = _Shape(z0, x, curve.n_arcs)
-    foot = _project(shape, stroke.q, np.linspace(0.0, shape.total, len(stroke.q)), FOOT_STEPS + 2)
+    stroke = _targets(targets, polyline)
+    z0 = np.array([complex(curve.origin[0], curve.origin[1]) for curve in curves])
+    x = np.array([np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))) for curve in curves])
+    shape = _Shape(z0, x, len(curves[0].curvatures))
     with np.errstate(over="ignore", invalid="ignore"):
-        r, _ = _residuals(shape, stroke, foot, _samples(shape, stroke))
-    return float(r @ r) / len(stroke.q)
+        foot, sampled = _project(shape, stroke.q, _even(shape.total, len(stroke.q)), FOOT_STEPS + 2,
+                                 _samples(shape, stroke))
+        r, _ = _residuals(shape, stroke, foot, sampled)
+    return np.einsum("bk,bk->b", r, r) / len(stroke.q)
 
 
 def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None = None,
@@ -421,9 +493,10 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None 
     ----------
     curve : ArcCurve
         Starting curve; its origin is kept and should be ``targets[0]``.
-    targets : ndarray, shape (T, 2)
+    targets : ndarray, shape (T, 2), or StrokeTargets
         Points along the stroke in drawing order, evenly spaced in arclength;
-        the last one is where the tip should end.
+        the last one is where the tip should end (or those and the polyline,
+        built once for several calls).
     polyline : ndarray, shape (P, 2), optional
         The stroke the curve's own points are measured against (default: the
         targets' polyline). Denser than the targets where it matters: on a
@@ -445,10 +518,18 @@ def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None 
     RefineResult
     """
     with np.errstate(over="ignore", invalid="ignore"):
-        return _refine(curve, _Stroke(targets, polyline), min_length, max_iter, tol)
+        return _refine(curve, _targets(targets, polyline), min_length, max_iter, tol)
 
 
-def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, tol: float) -> RefineResult:
+def _targets(targets, polyline) -> StrokeTargets:
+    if isinstance(targets, StrokeTargets):
+        if polyline is not None:
+            raise ValueError("a StrokeTargets already holds its polyline")
+        return targets
+    return StrokeTargets(targets, polyline)
+
+
+def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter: int, tol: float) -> RefineResult:
     n = curve.n_arcs
     z0 = complex(curve.origin[0], curve.origin[1])
     q = stroke.q
@@ -456,8 +537,9 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
     x = _feasible(np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths))), n, log_min)
     shape = _Shape(z0, x, n)
     samples = _samples(shape, stroke)
-    foot = _project(shape, q, np.linspace(0.0, shape.total, len(q)), FOOT_STEPS + 2)
-    r, feet = _residuals(shape, stroke, foot, samples)
+    foot, sampled = _project(shape, q, _even(shape.total, len(q)), FOOT_STEPS + 2, samples)
+    r, parts = _residuals(shape, stroke, foot, sampled)
+    r, feet = r[0], _rows(parts)
     cost = float(r @ r)
     damping = DAMPING_START
     iterations = slow = 0
@@ -479,7 +561,7 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
             gradient[held] = 0.0
         # a trust region in natural units: no angle or log-length moves by more than MAX_STEP
         natural = np.ones(len(x))
-        natural[1 : n + 1] = shape.lengths
+        natural[1 : n + 1] = shape.lengths[0]
         accepted = False
         while damping < 1e10:
             damped = normal + np.diag(damping * diag + held)
@@ -496,9 +578,10 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
                 continue
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
-            trial_sigma = trial.gate_s[element] + u * (trial.lengths[element] / shape.lengths[element])
-            trial_foot = _project(trial, q, trial_sigma, FOOT_STEPS, element)
-            trial_r, trial_feet = _residuals(trial, stroke, trial_foot, samples)
+            trial_sigma = trial.start_s[element] + u * (trial.lengths_flat[element] / shape.lengths_flat[element])
+            trial_foot, sampled = _project(trial, q, trial_sigma, FOOT_STEPS, samples, element)
+            trial_r, trial_parts = _residuals(trial, stroke, trial_foot, sampled)
+            trial_r = trial_r[0]
             trial_cost = float(trial_r @ trial_r)
             if np.isfinite(trial_cost) and trial_cost <= cost:
                 accepted = True
@@ -507,9 +590,9 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
         if not accepted:
             break
         decrease = math.sqrt(cost / len(q)) - math.sqrt(trial_cost / len(q))
-        x, shape, cost = trial_x, trial, trial_cost
-        r, feet, foot = trial_r, trial_feet, trial_foot
         damping = max(damping * DAMPING_DOWN, 1e-9)
+        x, shape, cost = trial_x, trial, trial_cost
+        r, feet, foot = trial_r, _rows(trial_parts), trial_foot
         # one small decrease can be a step the damping held back: stop after two in a row
         slow = slow + 1 if decrease < tol * stroke.length else 0
         if slow == 2:
@@ -517,3 +600,4 @@ def _refine(curve: ArcCurve, stroke: _Stroke, min_length: float, max_iter: int, 
     rms = float(np.sqrt(np.mean(r[: len(q)] ** 2)))
     result = ArcCurve(curve.origin, float(x[0]), x[1 : n + 1], np.exp(x[n + 1 :]))
     return RefineResult(result, rms, cost / len(q), iterations)
+
