@@ -605,13 +605,21 @@ def level_from_dict(data: Any) -> Level:
 def goal_platform_problems(level: Level) -> list[str]:
     """Blocks the goal sits on whose top it does not cover (landing there would lose), one line each.
 
-    Kept apart from :func:`level_problems` for the editor's checks to call
-    (``game/app/editor/validation.py``); every shipped level passes it.
+    Kept apart from :func:`level_problems` for the editor's checks, which call
+    :func:`goal_platform_blocks` to mark the block (``game/app/editor/validation.py``);
+    every shipped level passes it.
+    """
+    return [what.format(block=f"block {i}") for i, what in goal_platform_blocks(level)]
+
+
+def goal_platform_blocks(level: Level) -> list[tuple[int, str]]:
+    """(block index, what is wrong) for each block the goal sits on whose top it does not cover.
 
     A block is the goal's platform when its top lies under the goal (overlapping
     it sideways, at most one character height below its bottom). The goal must
     then reach half a character past each end of that top, and the centre of a
     character standing on it (the top plus half its height) must be inside.
+    The text names the block as ``{block}`` (a format field: its caller numbers blocks its own way).
     """
     problems = []
     width, height = level.character.size
@@ -624,12 +632,10 @@ def goal_platform_problems(level: Level) -> list[str]:
             continue
         standing = top + height / 2
         if left - width / 2 < low[0] or right + width / 2 > high[0]:
-            problems.append(
-                f"the goal does not cover the top of block {i}: it should span x {left - width / 2:.0f} to "
-                f"{right + width / 2:.0f}"
-            )
+            problems.append((i, "the goal does not cover the top of {block}: it should span x "
+                                f"{left - width / 2:.0f} to {right + width / 2:.0f}"))
         elif not low[1] <= standing <= high[1]:
-            problems.append(f"a character standing on block {i} (centre y {standing:.0f}) is not in the goal")
+            problems.append((i, f"a character standing on {{block}} (centre y {standing:.0f}) is not in the goal"))
     return problems
 
 

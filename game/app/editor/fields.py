@@ -105,6 +105,8 @@ def level_fields(level: Level) -> list[Field]:
               lambda t: SetSetting("rho_s", _number(t, "rope density", "rho_s"))),
         Field("damping", "Rope damping", f"{level.rope.damping:g}",
               lambda t: SetSetting("damping", _number(t, "rope damping", "damping"))),
+        Field("drag", "Rope air drag", f"{level.rope.drag:g}",
+              lambda t: SetSetting("drag", _number(t, "rope air drag", "drag"))),
         Field("max_length", "Longest rope (px)", fmt(level.rope.max_length),
               lambda t: SetSetting("max_length", _optional(t, "longest rope", "max_length"))),
         Field("bounds.w", "Level width", fmt(b[2] - b[0]),

@@ -28,7 +28,7 @@ class Range:
         return value
 
 
-#: shipped levels: gravity 900 px/s^2, positions within 0..1280, rho_s 2e-4, margin 7.5, damping 0.02, mass 0.1
+#: shipped levels: gravity 900 px/s^2, positions within 0..1280, rho_s 2e-4, margin 20, damping 0.1, drag 1, mass 0.1
 LIMITS = {
     "gravity": Range(-5000.0, 5000.0, "px/s^2"),
     "position": Range(-20000.0, 20000.0, "px"),
@@ -40,6 +40,7 @@ LIMITS = {
     "margin": Range(1.05, 100.0),
     "rho_s": Range(1e-6, 1.0, "mass/px"),
     "damping": Range(0.0, 10.0),
+    "drag": Range(0.0, 100.0, "x critical"),
     "mass": Range(0.001, 1000.0),
     "amplitude": Range(-2000.0, 2000.0, "px"),
     "period": Range(0.2, 600.0, "s"),

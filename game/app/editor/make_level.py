@@ -45,6 +45,10 @@ WALKS = tuple((d, w) for d in ("left", "right") for w in (40, 30, 50, 20, 60, 80
 LET_GO = range(4, 140, 2)
 #: ticks a plan may run after letting go before it counts as a miss
 FLIGHT_TICKS = 300
+#: a plan must also win at this many substeps per tick, letting go as fast to within this fraction: a win
+#: that needs the coarse step's error is none (tests/sim/test_substep_independence.py allows 10 %)
+FINE_SUBSTEPS = 32
+FINE_SPEED_TOLERANCE = 0.08
 
 
 def build(d: Driver) -> None:
@@ -60,16 +64,13 @@ def build(d: Driver) -> None:
     d.click((960, 640))
     d.press(pygame.K_c)
     d.click((1100, 440))
-    d.click_screen(field_position(d, "mass"))   # the climber just placed is selected; mass: see below
-    d.type("1")
     d.press(pygame.K_o)
-    d.drag((400, 140), (640, 320))
+    d.drag((360, 140), (680, 320))           # the goal covers the top of the landing ledge
     d.press(pygame.K_v)
-    # the level was first made with the editor's earlier defaults (rho_s 0.01, margin 1.5, damping 0.02, mass 1):
-    # typed here, so that the file and its solution replay stay as committed
+    # the rope and the climber keep a new level's settings, the shipped levels' (rho_s 0.0002, margin 20,
+    # damping 0.1, air drag 1, mass 0.1): ropes that settle after letting go
     for key, text in (("name", "Editor's Leap"), ("par_time", "6"), ("arcs.1", "12"), ("arcs.0", "2"),
-                      ("arcs.2", "10"), ("max_length", "380"), ("rho_s", "0.01"), ("margin", "1.5"),
-                      ("damping", "0.02")):
+                      ("arcs.2", "10"), ("max_length", "380")):
         d.click_screen(field_position(d, key))
         d.type(text)
 
@@ -124,8 +125,10 @@ def find_plan(level, prefix: list[TickInput]) -> tuple[str, int, int] | None:
 
     Each walk is stepped once up to the pull; every let-go tick is tried on a
     copy of that world, whose ropes are dropped after letting go (they no
-    longer touch the climber), so a branch costs pymunk time only. The plan is
-    then played for real through the test-play, which records the replay.
+    longer touch the climber), so a branch costs pymunk time only. A branch
+    that wins is played again from the start at :data:`FINE_SUBSTEPS`
+    (:func:`wins_finely`); the first plan that wins there too is played for
+    real through the test-play, which records the replay.
     """
     start = World(level, seed=0)
     for tick_input in prefix:
@@ -141,6 +144,7 @@ def find_plan(level, prefix: list[TickInput]) -> tuple[str, int, int] | None:
                 waited += 1
             if world.outcome != "unfinished":
                 break
+            speed = _speed(world)
             branch = copy.deepcopy(world, {id(level): level})
             branch.step(TickInput(pressed=frozenset({"action"})))
             branch.ropes.clear()
@@ -148,9 +152,31 @@ def find_plan(level, prefix: list[TickInput]) -> tuple[str, int, int] | None:
                 if branch.outcome != "unfinished":
                     break
                 branch.step()
-            if branch.outcome == "won":
+            if branch.outcome == "won" and wins_finely(level, prefix + plan_inputs(direction, walk, let_go), speed):
                 return direction, walk, let_go
     return None
+
+
+def _speed(world: World) -> float:
+    v = world.character.velocity
+    return float(np.hypot(v.x, v.y))
+
+
+def wins_finely(level, inputs: list[TickInput], speed: float) -> bool:
+    """Whether ``inputs`` (ending with the let-go) win at :data:`FINE_SUBSTEPS` too, letting go at ``speed`` px/s
+    to within :data:`FINE_SPEED_TOLERANCE`."""
+    world = World(level, seed=0, substeps=FINE_SUBSTEPS)
+    for tick_input in inputs[:-1]:
+        world.step(tick_input)
+    if world.outcome != "unfinished":
+        return False
+    fine = _speed(world)
+    world.step(inputs[-1])
+    for _ in range(FLIGHT_TICKS):
+        if world.outcome != "unfinished":
+            break
+        world.step()
+    return world.outcome == "won" and abs(speed - fine) <= FINE_SPEED_TOLERANCE * fine
 
 
 def play_plan(d: Driver, play: TestPlayScene, direction: str, walk: int, let_go: int):

@@ -357,6 +357,7 @@ SETTINGS = {
     "max_length": "longest rope",
     "rho_s": "rope density",
     "damping": "rope damping",
+    "drag": "rope air drag",
     "mass": "climber's mass",
 }
 
@@ -366,7 +367,7 @@ class SetSetting(Command):
     """Change one level setting (see :data:`SETTINGS`).
 
     ``arcs`` takes ``(min, max, default)``; ``margin``, ``max_length``,
-    ``rho_s`` and ``damping`` live in the level's rope settings, ``mass`` in
+    ``rho_s``, ``damping`` and ``drag`` live in the level's rope settings, ``mass`` in
     its character; ``par_time`` and ``max_length`` accept None.
     """
 
@@ -382,7 +383,7 @@ class SetSetting(Command):
         if key == "arcs":
             low, high, default = value
             return replace(level, min_arcs=low, max_arcs=high, default_arcs=default)
-        if key in ("margin", "max_length", "rho_s", "damping"):
+        if key in ("margin", "max_length", "rho_s", "damping", "drag"):
             return replace(level, rope=replace(level.rope, **{key: value}))
         if key == "mass":
             return replace(level, character=replace(level.character, mass=value))

@@ -21,7 +21,7 @@ from pathlib import Path
 import numpy as np
 import pygame
 
-from game.sim.level import Character, Goal, Level, LevelError, RopeSettings, SHIPPED_ROPE, default_levels_dir, save_level
+from game.sim.level import Character, Goal, Level, LevelError, SHIPPED_ROPE, default_levels_dir, save_level
 from game.sim.replay import ReplayError, load_replay, save_replay
 
 from ..camera import Camera
@@ -50,8 +50,8 @@ TOOL_KEYS = {
 }
 
 #: a new level's rope and climber: the shipped levels' settings (level 1's), which play well (a test
-#: compares); the air drag has no field in the editor yet, so a new level starts without it
-NEW_ROPE = RopeSettings(rho_s=SHIPPED_ROPE.rho_s, margin=SHIPPED_ROPE.margin, damping=SHIPPED_ROPE.damping)
+#: compares)
+NEW_ROPE = SHIPPED_ROPE
 NEW_ARCS = (1, 24, 8)
 NEW_MASS = 0.1
 

@@ -8,6 +8,9 @@ them on the canvas. The checks:
 - an anchor lies strictly inside a block;
 - the character starts, or the goal lies, outside the level bounds;
 - the character starts inside the goal (it would win at once);
+- the goal sits on a block but does not cover its top, or a character standing
+  there is not in it (:func:`~game.sim.level.goal_platform_blocks`: landing on
+  the flag's own platform would lose);
 - the level has no anchor;
 - **reachability**: no rope of the allowed length reaches the character's
   hand. A rope is held when its tip ends within
@@ -27,7 +30,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from game.sim.level import Level
+from game.sim.level import Level, goal_platform_blocks
 from game.sim.rope_maker import GRAB_RADIUS, MIN_LENGTH
 
 from .geometry import box_vertices, character_box
@@ -110,6 +113,8 @@ def problems(level: Level) -> list[Problem]:
         found.append(Problem("the goal is not inside the level", (GOAL_REF,)))
     if level.goal.contains(level.character.start):
         found.append(Problem("the character starts in the goal", (CHARACTER_REF, GOAL_REF)))
+    for i, what in goal_platform_blocks(level):
+        found.append(Problem(what.format(block=f"block {i + 1}"), (GOAL_REF, Ref(BLOCK, i))))
     limit = level.rope.max_length
     if not level.anchors:
         found.append(Problem("the level has no anchor to draw a rope from"))

@@ -1,4 +1,4 @@
-"""The editor's new fields (rope density, damping, margin, anchor motion, climber's mass), their ranges,
+"""The editor's new fields (rope density, damping, air drag, margin, anchor motion, climber's mass), their ranges,
 its new-level defaults (level 1's), and Save-as onto an existing file asking first."""
 
 import pygame
@@ -31,8 +31,8 @@ def set_field(d, key, text):
 def test_new_levels_start_from_level_1s_settings():
     first = load_level(sorted(default_levels_dir().glob("01_*.json"))[0])
     level = new_level()
-    assert (level.rope.rho_s, level.rope.margin, level.rope.damping) == (
-        first.rope.rho_s, first.rope.margin, first.rope.damping)
+    assert (level.rope.rho_s, level.rope.margin, level.rope.damping, level.rope.drag) == (
+        first.rope.rho_s, first.rope.margin, first.rope.damping, first.rope.drag)
     assert level.character.mass == first.character.mass
     assert (level.min_arcs, level.max_arcs, level.default_arcs) == (first.min_arcs, first.max_arcs,
                                                                      first.default_arcs)
@@ -43,15 +43,18 @@ def test_rope_settings_are_edited_in_the_panel(editor):
     set_field(d, "rho_s", "0.0005")
     set_field(d, "damping", "0.1")
     set_field(d, "margin", "4")
+    set_field(d, "drag", "0.5")
     rope = d.scene.level.rope
-    assert (rope.rho_s, rope.damping, rope.margin) == (0.0005, 0.1, 4.0)
+    assert (rope.rho_s, rope.damping, rope.margin, rope.drag) == (0.0005, 0.1, 4.0, 0.5)
+    d.ctrl(pygame.K_z)
+    assert d.scene.level.rope.drag == new_level().rope.drag and d.scene.level.rope.margin == 4.0
     d.ctrl(pygame.K_z)
     assert d.scene.level.rope.margin == new_level().rope.margin, "each field is one undoable edit"
 
 
 @pytest.mark.parametrize("key, text", [("gravity.y", "-1e308"), ("gravity.x", "1e308"), ("rho_s", "1e-300"),
                                        ("rho_s", "1e300"), ("damping", "-1"), ("margin", "1"),
-                                       ("bounds.w", "1e308")])
+                                       ("drag", "-0.5"), ("drag", "1e3"), ("bounds.w", "1e308")])
 def test_values_outside_their_range_are_refused_with_a_message(editor, key, text):
     d = editor()
     before = d.scene.level.to_dict()
@@ -133,5 +136,5 @@ def test_every_field_stays_on_screen_in_the_smallest_window(make_app):
     scene = app.reset(EditorScene(app, None, level))
     scene.selection = (Ref(ANCHOR, 0),)
     rows = scene.field_rows()
-    assert len([f for _, f, _ in rows if f is not None]) == 20
+    assert len([f for _, f, _ in rows if f is not None]) == 21
     assert max(rect.bottom for rect, _, _ in rows) < MIN_WINDOW[1] - BOTTOM - 40, "room is left for the checks"

@@ -46,7 +46,7 @@ def build(d):
     d.press(pygame.K_c)
     d.click((244, 258)); note()
     d.press(pygame.K_o)
-    d.drag((1000, 240), (1160, 400)); note()
+    d.drag((880, 240), (1220, 400)); note()  # the goal covers the top of its platform (block 2)
     d.press(pygame.K_v)
     d.click((640, 560))
     d.press(pygame.K_f); note()
@@ -74,7 +74,7 @@ def test_build_a_level_from_nothing(editor):
     assert level.anchors[0].position == (640.0, 560.0), "the grid snaps to 20 px"
     assert level.anchors[0].angle == pytest.approx(-math.pi / 2)
     assert level.character.start == (240.0, 260.0)
-    assert (level.goal.min, level.goal.max) == ((1000.0, 240.0), (1160.0, 400.0))
+    assert (level.goal.min, level.goal.max) == ((880.0, 240.0), (1220.0, 400.0))
     assert (level.name, level.par_time) == ("Made by hand", 8.0)
     assert len(steps) == len(set(s.content_hash for s in steps)), "every gesture was one edit"
     assert d.scene.problems() == []

@@ -9,7 +9,7 @@ from hypothesis import example, given, settings, strategies as st
 from game.sim.input import Stroke
 from game.sim.level import Anchor, Block
 from game.sim.rope_maker import GRAB_RADIUS, RopeRefused, make_rope
-from game.app.editor.model import ANCHOR, BLOCK, CHARACTER_REF, AddAnchor, AddBlock, Ref, SetSetting
+from game.app.editor.model import ANCHOR, BLOCK, CHARACTER_REF, GOAL_REF, AddAnchor, AddBlock, Ref, SetSetting
 from game.app.editor.scene import new_level
 from game.app.editor.validation import convex_overlap, hand_start, problems, reachable_anchors
 
@@ -51,10 +51,24 @@ def test_goal_outside_bounds_character_outside_and_character_in_goal():
     level = playable()
     out = level.with_changes(goal=level.goal.__class__(min=(1200.0, 200.0), max=(1300.0, 300.0)))
     assert messages(out) == ["the goal is not inside the level"]
-    inside = level.with_changes(goal=level.goal.__class__(min=(150.0, 280.0), max=(250.0, 400.0)))
+    inside = level.with_changes(goal=level.goal.__class__(min=(80.0, 280.0), max=(320.0, 400.0)))
     assert messages(inside) == ["the character starts in the goal"]
     outside = level.with_changes(character=level.character.__class__(start=(-50.0, 300.0)))
     assert "the character starts outside the level" in messages(outside)
+
+
+def test_a_goal_that_does_not_cover_the_top_of_its_platform_is_found():
+    level = playable()  # block 1 spans x 100 to 300 with its top at y 280; the character is 28 x 40
+    covering = level.with_changes(goal=level.goal.__class__(min=(86.0, 280.0), max=(314.0, 400.0)))
+    assert messages(covering.with_changes(character=level.character.__class__(start=(600.0, 300.0)))) == []
+    short = level.with_changes(goal=level.goal.__class__(min=(150.0, 280.0), max=(314.0, 400.0)),
+                               character=level.character.__class__(start=(600.0, 300.0)))
+    found = problems(short)
+    assert [p.message for p in found] == ["the goal does not cover the top of block 1: it should span x 86 to 314"]
+    assert found[0].refs == (GOAL_REF, Ref(BLOCK, 0))
+    high = level.with_changes(goal=level.goal.__class__(min=(86.0, 310.0), max=(314.0, 400.0)),
+                              character=level.character.__class__(start=(600.0, 300.0)))
+    assert messages(high) == ["a character standing on block 1 (centre y 300) is not in the goal"]
 
 
 def test_no_anchor():
