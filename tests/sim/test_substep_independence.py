@@ -12,9 +12,10 @@ that lets go nearly at rest (``03_down_the_well``, 5 to 14 px/s) has no
 meaningful relative speed. An integrator of first order at 4 substeps of 1/240 s is within a
 few per cent of its converged motion for these smooth swings; 10 % leaves
 room for that and for the pymunk contacts, while a solution that needs the
-coarse step's error to win (``90_editor_made`` on the engine of 2026-12-12:
-about 760 px/s at 4 substeps, 200 at 32) fails it. The solution search
-(tests/replays/find_solutions.py) keeps only wins that pass this at 8 %. ``python -m tests.sim.test_substep_independence``
+coarse step's error to win (``90_editor_made`` as it was with its rope of rho_s 0.01 and margin 1.5:
+about 760 px/s at 4 substeps, 200 at 32) fails it. The solution searches
+(tests/replays/find_solutions.py, and the editor's own ``python -m game.app.editor.make_level``) keep
+only wins that pass this at 8 %. ``python -m tests.sim.test_substep_independence``
 prints the outcome and let-go speed of every replay at 4, 16 and 32 substeps.
 """
 
@@ -36,9 +37,6 @@ REPLAYS = sorted((ROOT / "tests" / "replays").glob("*.json"))
 EXTRA_TICKS = 600
 #: largest relative difference of the let-go speeds at 4 and 32 substeps
 SPEED_TOLERANCE = 0.10
-#: the editor-made level's plan wins at 4 substeps only: none of its search's plans (walks x let-go
-#: ticks, with its rope of rho_s 0.01 and margin 1.5) wins at 4 and 32 substeps alike (2026-12-16)
-ARTEFACTS = ("90_editor_made.replay.json",)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -80,14 +78,7 @@ def play_at(path: pathlib.Path, substeps: int) -> Run:
     return Run(world.outcome, world.tick, let_go_tick, let_go_speed)
 
 
-def _case(path: pathlib.Path):
-    marks = [pytest.mark.slow]
-    if path.name in ARTEFACTS:
-        marks.append(pytest.mark.xfail(strict=True, reason="issue 14: no plan of the editor's search wins at both 4 and 32 substeps"))
-    return pytest.param(path, marks=marks, id=path.name)
-
-
-@pytest.mark.parametrize("path", [_case(path) for path in REPLAYS])
+@pytest.mark.parametrize("path", [pytest.param(path, marks=pytest.mark.slow, id=path.name) for path in REPLAYS])
 def test_a_solution_ends_the_same_and_lets_go_as_fast_at_4_and_32_substeps(path):
     coarse, fine = play_at(path, 4), play_at(path, 32)
     assert coarse.let_go_tick is not None and fine.let_go_tick is not None, "the hands never let go"

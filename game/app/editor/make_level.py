@@ -31,6 +31,7 @@ import pygame  # noqa: E402
 from game.sim.input import NO_INPUT, TickInput  # noqa: E402
 from game.sim.level import default_levels_dir  # noqa: E402
 from game.sim.replay import default_replays_dir  # noqa: E402
+from game.sim.strokes import looped_stroke  # noqa: E402
 from game.sim.world import World  # noqa: E402
 
 from ..application import App  # noqa: E402
@@ -55,22 +56,22 @@ def build(d: Driver) -> None:
     """The level, gesture by gesture, from the editor's empty start."""
     d.press(pygame.K_b)
     d.drag((820, 380), (1200, 420))          # the climber's ledge
-    d.drag((380, 100), (660, 140))           # the landing ledge
+    d.drag((460, 100), (700, 140))           # the landing ledge
     d.press(pygame.K_p)
-    for corner in ((700, 0), (860, 0), (840, 120), (760, 200)):
+    for corner in ((720, 0), (860, 0), (840, 120), (780, 180)):
         d.click(corner)                      # a rock between the ledges
     d.press(pygame.K_RETURN)
     d.press(pygame.K_a)
-    d.click((960, 640))
+    d.click((640, 640))
     d.press(pygame.K_c)
-    d.click((1100, 440))
+    d.click((850, 440))                      # near the ledge's end: a short walk swings the climber off it
     d.press(pygame.K_o)
-    d.drag((360, 140), (680, 320))           # the goal covers the top of the landing ledge
+    d.drag((440, 140), (720, 230))           # over the top of the landing ledge, below the swing
     d.press(pygame.K_v)
     # the rope and the climber keep a new level's settings, the shipped levels' (rho_s 0.0002, margin 20,
     # damping 0.1, air drag 1, mass 0.1): ropes that settle after letting go
     for key, text in (("name", "Editor's Leap"), ("par_time", "6"), ("arcs.1", "12"), ("arcs.0", "2"),
-                      ("arcs.2", "10"), ("max_length", "380")):
+                      ("arcs.2", "10"), ("max_length", "600")):
         d.click_screen(field_position(d, key))
         d.type(text)
 
@@ -93,11 +94,9 @@ def save_as(d: Driver, path: Path) -> None:
 
 
 def rope_points(level, hand) -> np.ndarray:
-    """A hanging rope from the anchor to the hand (world px)."""
-    a, b = np.asarray(level.anchors[0].position, float), np.asarray(hand, float)
-    t = np.linspace(0.0, 1.0, 60)[:, None]
-    sag = np.hstack((np.zeros_like(t), -0.35 * np.linalg.norm(b - a) * np.sin(np.pi * t)))
-    return a + t * (b - a) + sag
+    """A rope with one loop from the anchor to the hand (world px): the loop stores length and spring."""
+    stroke = looped_stroke(level.anchors[0].position, hand, 1, 40.0, samples=80)
+    return np.asarray(stroke.points, dtype=float)
 
 
 def draw_rope(d: Driver) -> TestPlayScene:
