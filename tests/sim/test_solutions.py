@@ -135,8 +135,6 @@ def test_every_level_has_a_world_a_par_time_and_an_arc_budget_its_solution_meets
     assert arcs and max(arcs) <= level.teaching.arc_budget
 
 
-@pytest.mark.xfail(strict=True, reason="issue 17 open: 23 levels; 20, 21, 22, 25, 26, 29, 31 and 36 have no solution "
-                   "on the rope engine that also wins at 32 substeps and settles (2026-12-16)")
 def test_24_levels_or_more_in_three_worlds():
     worlds = [load_level(path).teaching.world for path in LEVELS]
     assert len(worlds) >= 24 and all(worlds.count(world) >= 6 for world in (1, 2, 3))
