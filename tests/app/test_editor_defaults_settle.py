@@ -14,7 +14,7 @@ import dataclasses
 
 from game.app.editor.scene import new_level
 from game.sim.input import TickInput
-from game.sim.level import SHIPPED_ROPE, Anchor, Block
+from game.sim.level import Anchor, Block
 from game.sim.strokes import arched_stroke
 from tests.sim.settle import SETTLED, settling
 
@@ -25,8 +25,7 @@ LET_GO = PULL + 60
 
 @pytest.mark.xfail(strict=True, reason="settles in about 8.5 s with the shipped margin; see the module docstring")
 def test_a_new_levels_rope_settles_within_5_s():
-    level = dataclasses.replace(new_level(), rope=SHIPPED_ROPE)
-    level = dataclasses.replace(level, character=dataclasses.replace(level.character, mass=0.1))
+    level = new_level()  # the shipped rope and a climber of mass 0.1 (tests/app/editor/test_fields_and_save_as.py)
     start = level.character.start
     level = dataclasses.replace(
         level,
