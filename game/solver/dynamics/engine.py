@@ -44,7 +44,7 @@ from typing import Any, NamedTuple, Sequence
 
 import numpy as np
 
-from . import small_linalg
+from . import contact, small_linalg
 from .assembly import _kinetic, _potential, assemble, energy, energy_parts, tip_motion
 from .model import Clamp, RopeModel, RopeState, frozen
 from ..errors import SolverInputError
@@ -366,12 +366,15 @@ class Drive:
     tip_force : (R, 2) or None, external forces at the tips held over the step
         (a held tip's force found so far: the hand impulses then add to it)
     holds : Holds or None
+    contacts : game.solver.dynamics.contact.Contacts or None, what the free ropes may touch
+        (a held rope does not touch: its hand's solve is the step's only constraint)
     """
 
     start: Clamp
     end: Clamp
     tip_force: np.ndarray | None = None
     holds: Holds | None = None
+    contacts: "contact.Contacts | None" = None
 
 
 class Reuse(NamedTuple):
@@ -447,6 +450,7 @@ class EngineStep:
     energy : (R,) float, each rope's energy at the new state where the step
         knows it (free ropes on still clamps), else NaN
     tips : (R, 2) tip positions at the new state where known, else NaN
+    contacts : game.solver.dynamics.contact.ContactImpulses or None (None without contacts)
     """
 
     state: EngineState
@@ -456,6 +460,7 @@ class EngineStep:
     stepped: int
     energy: np.ndarray
     tips: np.ndarray
+    contacts: "contact.ContactImpulses | None" = None
 
 
 # ------------------------------------------------------------------- stepping
@@ -705,9 +710,14 @@ def step(
     speeds = np.zeros(r)  # the shape speeds (px/s) the sleep rule reads; held ropes never sleep
     held_rows: dict[int, tuple] = {}  # rope -> (group members, row, system matrix, free rates, parts, group state)
 
+    # ropes with a contact in the step take their own step (contact.step_touching); the others, this
+    touching = {} if drive.contacts is None else contact.touching(ropes, state, drive.end, drive.contacts, h, awake & ~held)
+    plain = awake.copy()
+    plain[list(touching)] = False
+
     sizes = ropes.sizes
-    for n in sorted(set(sizes[awake].tolist())):
-        index = np.flatnonzero(awake & (sizes == n))
+    for n in sorted(set(sizes[plain].tolist())):
+        index = np.flatnonzero(plain & (sizes == n))
         members = tuple(index.tolist())
         model = ropes.stacked(members)
         group_state = RopeState(np.stack([state.curvatures[i] for i in members]), np.stack([state.rates[i] for i in members]))
@@ -750,6 +760,10 @@ def step(
                 snapped[rope] = True
                 speeds[rope] = 0.0
 
+    impulses = None
+    if drive.contacts is not None:
+        impulses = contact.step_touching(ropes, state, drive, h, settings, touching, still & ~pushed, new_q, new_v, speeds, energies, snapped)
+
     held_tips = None
     if holds is not None:
         held_tips = _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings)
@@ -763,7 +777,7 @@ def step(
         if asleep_now and new_v[rope].any():
             new_v[rope] = frozen(np.zeros_like(new_v[rope]))
     new_state = EngineState(tuple(new_q), tuple(new_v), tuple(calm), tuple(bool(s) for s in sleeping))
-    return EngineStep(new_state, Reuse(new_reuse), held_tips, snapped, int(awake.sum()), energies, tips)
+    return EngineStep(new_state, Reuse(new_reuse), held_tips, snapped, int(awake.sum()), energies, tips, impulses)
 
 
 def shape_speed(lengths: np.ndarray, rates: np.ndarray) -> np.ndarray:

@@ -1,0 +1,644 @@
+"""Rope contact: ropes against convex obstacles, unilateral with Coulomb friction, inside the implicit step.
+
+A rope is a capsule of radius ``r`` around its centreline. An obstacle is a
+convex polygon (:class:`Obstacles`, arrays only: the solver never sees
+pymunk) that may move and, for a dynamic body, take impulses.
+
+One contact step of a rope (:func:`contact_step`), in the engine's linearly
+implicit Euler step ``A q'_1 = b``:
+
+1. **Points.** The centreline is sampled every :data:`SAMPLE_SPACING` radii
+   of arc (each element at least twice, the tip included); each sample's
+   signed distance to every candidate obstacle (exact for a convex polygon:
+   the deepest face inside, the nearest edge point outside) less ``r`` is its
+   gap ``g``. Samples closer than a speculative margin (what the rope and the
+   obstacle can travel in the step, :func:`speculative_margin`) are
+   candidates; of those, per element and obstacle, the sample of least gap
+   and the element's end samples where they are a local minimum are
+   contacts (a flat run of an element needs no more: its neighbours have
+   their own), refined between their neighbouring samples by a parabola.
+2. **Rows.** Each contact ``c`` has the point Jacobian ``J_c = d x(s_c)/d q``
+   (:func:`point_jacobians`) and a frame (normal ``n`` out of the obstacle,
+   tangent ``t``). With ``Y = A^-1 J^T`` (one solve with 2C columns) the
+   Delassus matrix is ``D = J A^-1 J^T + W``, ``W`` the dynamic bodies'
+   inverse effective masses between the contacts.
+3. **Complementarity.** The gap at the step's end, to first order,
+   ``g + h n.(J q'_1 - u_obstacle)``, must be >= 0, the normal impulse >= 0
+   and zero where the gap opens, and the tangential impulse within
+   ``mu`` times the normal one (Coulomb, ``mu`` the obstacle's friction),
+   opposing the slip. Solved by projected Gauss-Seidel over 2 x 2 contact
+   blocks (:func:`solve_contacts`). The contact is speculative and
+   perfectly inelastic: a point that arrives ends the step touching, with no
+   bounce, so nothing tunnels that the margin saw coming, however fast.
+4. **Position level.** The new shape ``q0 + h q'_1`` is checked at every
+   sample: where the linearization left a point deeper than
+   :data:`DEPTH_TOLERANCE` (a long lever turning), the rows are made again
+   at the new shape and the normal impulses needed to lift it are added
+   (up to :data:`CORRECTIONS` times).
+
+The step is stateless like the engine's: nothing is warm-started.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any, NamedTuple
+
+import numpy as np
+
+from ..errors import SolverInputError
+from . import small_linalg
+from .model import Clamp, RopeModel, RopeState, frozen
+
+SAMPLE_SPACING = 1.0
+"""Arc length between centreline samples, in rope radii: a sharp corner between two samples pokes
+into the capsule by at most ``r (1 - sqrt(1 - spacing^2 / 4))`` (0.13 r) before refinement."""
+
+MIN_SPACING = 1.0
+"""px: the finest sampling, whatever the radius."""
+
+DEPTH_TOLERANCE = 0.25
+"""px: a sample deeper than this after the step makes a correction pass."""
+
+CORRECTIONS = 3
+"""Position-level correction passes at most."""
+
+ITERATIONS = 60
+"""Projected Gauss-Seidel sweeps at most."""
+
+CONVERGED = 1e-9
+"""A sweep that changes no impulse by more than this fraction of the largest ends the iteration."""
+
+SERIES_BELOW = 0.5
+"""|phi| below which the arc integrals use their power series (the closed forms cancel)."""
+
+
+@dataclass(frozen=True, eq=False)
+class Obstacles:
+    """K convex polygons the ropes touch, at the step's end, and how they move.
+
+    Attributes
+    ----------
+    vertices : (K, V, 2) counter-clockwise vertices (px), padded (``count`` real ones)
+    count : (K,) int, vertices of each polygon (>= 3)
+    friction : (K,) Coulomb coefficient with the rope, >= 0
+    velocity : (K, 2) linear velocity of each polygon's body at the step's end (px/s)
+    angular_velocity : (K,) its angular velocity (rad/s)
+    centre : (K, 2) its body's centre of mass (px)
+    inverse_mass : (K,) 1/mass of a dynamic body, 0 for static and kinematic ones
+    inverse_moment : (K,) 1/moment of inertia, 0 likewise
+    body : (K,) int, the body of each polygon (polygons of one body couple), -1 for none
+    """
+
+    vertices: np.ndarray
+    count: np.ndarray
+    friction: np.ndarray
+    velocity: np.ndarray
+    angular_velocity: np.ndarray
+    centre: np.ndarray
+    inverse_mass: np.ndarray
+    inverse_moment: np.ndarray
+    body: np.ndarray
+
+    @classmethod
+    def of(cls, polygons: Any, friction: Any, *, velocity: Any = None, angular_velocity: Any = None,
+           centre: Any = None, inverse_mass: Any = None, inverse_moment: Any = None, body: Any = None) -> "Obstacles":
+        """Obstacles from a list of K polygons (each (V_k, 2), any orientation, convex) and their friction (K,)."""
+        polygons = [np.array(p, dtype=float).reshape(-1, 2) for p in polygons]
+        k = len(polygons)
+        if any(len(p) < 3 for p in polygons):
+            raise SolverInputError("an obstacle needs at least 3 vertices")
+        width = max((len(p) for p in polygons), default=3)
+        vertices = np.zeros((k, width, 2))
+        for i, p in enumerate(polygons):
+            x, y = p[:, 0], p[:, 1]
+            if (x * np.roll(y, -1) - np.roll(x, -1) * y).sum() < 0.0:
+                p = p[::-1]
+            vertices[i, : len(p)] = p
+            vertices[i, len(p):] = p[0]
+        def column(value, shape, default=0.0):
+            array = np.full(shape, default, dtype=float) if value is None else np.array(value, dtype=float)
+            return frozen(np.broadcast_to(array, shape).copy())
+        centres = np.array([p.mean(axis=0) for p in polygons]).reshape(k, 2) if centre is None else centre
+        result = cls(
+            vertices=frozen(vertices),
+            count=frozen(np.array([len(p) for p in polygons], dtype=int)),
+            friction=column(friction, (k,)),
+            velocity=column(velocity, (k, 2)),
+            angular_velocity=column(angular_velocity, (k,)),
+            centre=column(centres, (k, 2)),
+            inverse_mass=column(inverse_mass, (k,)),
+            inverse_moment=column(inverse_moment, (k,)),
+            body=frozen(np.full(k, -1, dtype=int) if body is None else np.array(body, dtype=int).reshape(k)),
+        )
+        if not (np.isfinite(result.vertices).all() and np.isfinite(result.friction).all()):
+            raise SolverInputError("obstacle vertices and friction must be finite numbers")
+        if np.any(result.friction < 0.0) or np.any(result.inverse_mass < 0.0) or np.any(result.inverse_moment < 0.0):
+            raise SolverInputError("obstacle friction and inverse masses must be >= 0")
+        return result
+
+    def __len__(self) -> int:
+        return len(self.count)
+
+    @property
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """(K, 2) lower and upper corners of each polygon's bounding box."""
+        return self.vertices.min(axis=1), self.vertices.max(axis=1)
+
+    def point_velocity(self, which: np.ndarray, points: np.ndarray) -> np.ndarray:
+        """(C, 2) velocity of the body of obstacle ``which`` (C,) at ``points`` (C, 2)."""
+        arm = points - self.centre[which]
+        w = self.angular_velocity[which]
+        return self.velocity[which] + w[:, None] * np.stack((-arm[:, 1], arm[:, 0]), axis=1)
+
+
+@dataclass(frozen=True, eq=False)
+class Contacts:
+    """What the ropes of a step may touch: a :class:`Drive`'s ``contacts``.
+
+    Attributes
+    ----------
+    obstacles : Obstacles (K)
+    radius : (R,) each rope's capsule radius (px), > 0
+    near : tuple of R int arrays, the obstacles each rope may reach in the step (the caller's
+        broad phase; an empty array: the rope is stepped as without contact, bit for bit)
+    """
+
+    obstacles: Obstacles
+    radius: np.ndarray
+    near: tuple
+
+    @classmethod
+    def of(cls, obstacles: Obstacles, radius: Any, near: Any = None) -> "Contacts":
+        """Contacts of R ropes; ``near`` defaults to every obstacle for every rope."""
+        radius = np.array(radius, dtype=float).reshape(-1)
+        if not (np.isfinite(radius).all() and np.all(radius > 0.0)):
+            raise SolverInputError("rope radii must be finite and > 0")
+        every = np.arange(len(obstacles))
+        near = tuple(every for _ in radius) if near is None else tuple(np.array(n, dtype=int).reshape(-1) for n in near)
+        if len(near) != len(radius) or any(len(n) and (n.min() < 0 or n.max() >= len(obstacles)) for n in near):
+            raise SolverInputError("contacts need one list of obstacle indices per rope")
+        return cls(obstacles, frozen(radius), near)
+
+
+class ContactImpulses(NamedTuple):
+    """The impulses the ropes' contacts gave in one step (the obstacles' bodies take minus these).
+
+    Attributes
+    ----------
+    rope : (C,) int, the rope of each contact
+    obstacle : (C,) int
+    point : (C, 2) where it acted (px), on the obstacle's surface
+    impulse : (C, 2) on the rope (mass px / s)
+    """
+
+    rope: np.ndarray
+    obstacle: np.ndarray
+    point: np.ndarray
+    impulse: np.ndarray
+
+
+NO_IMPULSES = ContactImpulses(np.zeros(0, dtype=int), np.zeros(0, dtype=int), np.zeros((0, 2)), np.zeros((0, 2)))
+
+
+# ---------------------------------------------------------------- kinematics
+def _arc_integrals(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """``E1 = int_0^1 exp(i phi x) dx`` and ``E2 = int_0^1 x exp(i phi x) dx`` (complex, phi's shape)."""
+    phi = np.asarray(phi, dtype=float)
+    small = np.abs(phi) < SERIES_BELOW
+    safe = np.where(small, 1.0, phi)
+    turn = np.exp(1j * safe)
+    e1 = (turn - 1.0) / (1j * safe)
+    e2 = (turn * (1.0 - 1j * safe) - 1.0) / (safe * safe)
+    if small.any():
+        z = 1j * np.where(small, phi, 0.0)
+        s1, s2 = np.zeros_like(z), np.zeros_like(z)
+        power, factorial = np.ones_like(z), 1.0
+        for n in range(14):
+            s1 = s1 + power / (factorial * (n + 1))
+            s2 = s2 + power / (factorial * (n + 2))
+            power = power * z
+            factorial *= n + 1
+        e1, e2 = np.where(small, s1, e1), np.where(small, s2, e2)
+    return e1, e2
+
+
+def point_jacobians(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float,
+                    element: np.ndarray, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Positions (P, 2) and Jacobians ``d x / d q`` (P, 2, N) of points of one rope.
+
+    Parameters
+    ----------
+    lengths, curvatures : (N,) the rope's element lengths (px) and curvatures (1/px)
+    position : (2,) clamp position (px); angle : clamp angle (rad)
+    element : (P,) int, each point's element; u : (P,) its arc length into the element (px)
+
+    Element e is a circular arc from ``r_e`` at angle ``theta_e``; its point at
+    ``u`` is ``r_e + exp(i theta_e) u E1(q_e u)``. A curvature q_j of an element
+    before the point's turns everything beyond element j by ``l_j dq_j`` about
+    ``r_{j+1}`` and moves ``r_{j+1}`` by ``i exp(i theta_j) l_j^2 E2(q_j l_j)``:
+    ``J_j = i l_j (x - r_{j+1}) + i exp(i theta_j) l_j^2 E2(q_j l_j)``; the own
+    element's column is ``i exp(i theta_e) u^2 E2(q_e u)``, later ones are zero.
+    """
+    lengths = np.asarray(lengths, dtype=float)
+    curvatures = np.asarray(curvatures, dtype=float)
+    n = len(lengths)
+    turn = curvatures * lengths
+    start = angle + np.cumsum(turn) - turn
+    eps = np.exp(1j * start)
+    e1, e2 = _arc_integrals(turn)
+    chord = eps * lengths * e1
+    after = np.cumsum(chord)  # r_{e+1} - r0
+    gate = after - chord
+    moved = 1j * eps * lengths * lengths * e2
+    p1, p2 = _arc_integrals(curvatures[element] * u)
+    rho = gate[element] + eps[element] * u * p1
+    columns = 1j * lengths[None, :] * (rho[:, None] - after[None, :]) + moved[None, :]
+    columns = np.where(np.arange(n)[None, :] < element[:, None], columns, 0.0)
+    columns[np.arange(len(element)), element] = 1j * eps[element] * u * u * p2
+    points = np.stack((rho.real + position[0], rho.imag + position[1]), axis=1)
+    return points, np.stack((columns.real, columns.imag), axis=1)
+
+
+def samples(lengths: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """The sample points of a rope: element (P,) and arc length into it (P,) (px), the tip included."""
+    spacing = max(SAMPLE_SPACING * radius, MIN_SPACING)
+    per = np.maximum(np.ceil(lengths / spacing).astype(int), 2)
+    element = np.repeat(np.arange(len(lengths)), per)
+    first = np.cumsum(per) - per
+    fraction = (np.arange(len(element)) - first[element]) / per[element]
+    u = fraction * lengths[element]
+    return np.append(element, len(lengths) - 1), np.append(u, lengths[-1])
+
+
+def distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Signed distances (P, K') of ``points`` (P, 2) to obstacles ``which`` (K',), outward normals and surface points.
+
+    Returns distance (P, K') (negative inside), normal (P, K', 2) and the nearest surface point
+    (P, K', 2). Inside, the deepest face gives both; outside, the nearest point of the boundary.
+    """
+    a = obstacles.vertices[which]  # (K', V, 2)
+    b = np.roll(a, -1, axis=1)
+    v = a.shape[1]
+    real = np.arange(v)[None, :] < obstacles.count[which][:, None]  # (K', V)
+    last = obstacles.count[which] - 1
+    b[np.arange(len(which)), last] = a[:, 0]
+    edge = b - a
+    size = np.hypot(edge[..., 0], edge[..., 1])
+    size = np.where(real & (size > 0.0), size, 1.0)
+    normal = np.stack((edge[..., 1], -edge[..., 0]), axis=-1) / size[..., None]
+    rel = points[:, None, None, :] - a[None]  # (P, K', V, 2)
+    plane = np.where(real[None], (rel * normal[None]).sum(axis=-1), -np.inf)
+    face = plane.argmax(axis=2)
+    depth = np.take_along_axis(plane, face[..., None], axis=2)[..., 0]
+    t = np.clip((rel * edge[None]).sum(axis=-1) / np.where(real, size * size, 1.0)[None], 0.0, 1.0)
+    near = a[None] + t[..., None] * edge[None]
+    gap = points[:, None, None, :] - near
+    far = np.where(real[None], np.hypot(gap[..., 0], gap[..., 1]), np.inf)
+    closest = far.argmin(axis=2)
+    outside_distance = np.take_along_axis(far, closest[..., None], axis=2)[..., 0]
+    outside_point = np.take_along_axis(near, closest[..., None, None], axis=2)[:, :, 0]
+    face_normal = np.take_along_axis(np.broadcast_to(normal[None], rel.shape), face[..., None, None], axis=2)[:, :, 0]
+    inside = depth <= 0.0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        outward = (points[:, None, :] - outside_point) / outside_distance[..., None]
+    normals = np.where(inside[..., None] | ~(outside_distance[..., None] > 0.0), face_normal, outward)
+    surface = np.where(inside[..., None], points[:, None, :] - depth[..., None] * face_normal, outside_point)
+    return np.where(inside, depth, outside_distance), normals, surface
+
+
+def speculative_margin(model: RopeModel, rates: np.ndarray, clamp: Clamp, obstacles: Obstacles, which: np.ndarray, h: float) -> float:
+    """px: how far any point of a rope (model (1,), rates (N,)) and the obstacles ``which`` can close in one step.
+
+    The shape speed bound ``L max |cumsum(l q')|`` plus the clamp's motion and
+    gravity's pull over the step, and the obstacles' fastest point, doubled for
+    the rates' change within the step, plus a pixel.
+    """
+    lengths = model.lengths[0]
+    total = float(lengths.sum())
+    own = float(np.abs(np.cumsum(lengths * rates)).max()) * total
+    own += float(np.hypot(*clamp.velocity[0])) + abs(float(clamp.angular_velocity[0])) * total
+    own += h * float(np.hypot(*model.gravity[0]))
+    if len(which):
+        low, high = obstacles.bounds
+        reach = np.hypot(*(high[which] - low[which]).T)
+        own += float((np.hypot(*obstacles.velocity[which].T) + np.abs(obstacles.angular_velocity[which]) * reach).max())
+    return 2.0 * h * own + 1.0
+
+
+
+# ------------------------------------------------------------------ detection
+class Found(NamedTuple):
+    """The contacts of one rope at one shape (C of them).
+
+    Attributes
+    ----------
+    element : (C,) int; u : (C,) arc length into it (px)
+    obstacle : (C,) int, index into the :class:`Obstacles`
+    gap : (C,) distance less the radius (px, negative inside)
+    normal : (C, 2) out of the obstacle; surface : (C, 2) the obstacle's nearest point
+    deepest : float, the least gap of any sample (px)
+    """
+
+    element: np.ndarray
+    u: np.ndarray
+    obstacle: np.ndarray
+    gap: np.ndarray
+    normal: np.ndarray
+    surface: np.ndarray
+    deepest: float
+
+
+def _positions(lengths, curvatures, position, angle, element, u) -> np.ndarray:
+    """(P, 2) the points of one rope at ``(element, u)`` (the positions of :func:`point_jacobians` alone)."""
+    turn = curvatures * lengths
+    eps = np.exp(1j * (angle + np.cumsum(turn) - turn))
+    e1, _ = _arc_integrals(turn)
+    chord = eps * lengths * e1
+    gate = np.cumsum(chord) - chord
+    p1, _ = _arc_integrals(curvatures[element] * u)
+    rho = gate[element] + eps[element] * u * p1
+    return np.stack((rho.real + position[0], rho.imag + position[1]), axis=1)
+
+
+def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
+                  obstacles: Obstacles, which: np.ndarray, margin: float) -> Found:
+    """The contacts (see the module docstring, step 1) of one rope against obstacles ``which`` within ``margin`` px."""
+    element, u = samples(lengths, radius)
+    points = _positions(lengths, curvatures, position, angle, element, u)
+    distance, _, _ = distances(obstacles, which, points)
+    gap = distance - radius  # (P, K')
+    deepest = float(gap.min()) if gap.size else np.inf
+    near = gap < margin
+    if not near.any():
+        return Found(np.zeros(0, dtype=int), np.zeros(0), np.zeros(0, dtype=int), np.zeros(0),
+                     np.zeros((0, 2)), np.zeros((0, 2)), deepest)
+    p = len(element)
+    previous = np.vstack((np.full((1, gap.shape[1]), np.inf), gap[:-1]))
+    following = np.vstack((gap[1:], np.full((1, gap.shape[1]), np.inf)))
+    first = np.r_[True, element[1:] != element[:-1]]
+    last = np.r_[element[1:] != element[:-1], True]
+    local = (gap <= previous) & (gap <= following)
+    starts = np.flatnonzero(first)
+    least = np.minimum.reduceat(gap, starts, axis=0)[element]  # (P, K') the element's least gap
+    order = np.arange(p)[:, None]
+    # the first sample of each element attaining its least gap
+    lowest = order == np.minimum.reduceat(np.where(gap == least, order, p), starts, axis=0)[element]
+    keep = near & (lowest | (local & (first | last)[:, None]))
+    rows, columns = np.nonzero(keep)
+    # a parabola through the neighbouring samples of the same element places an interior minimum
+    u_kept = u[rows].copy()
+    inner = (rows > 0) & (rows < p - 1) & ~first[rows] & ~last[rows]
+    if inner.any():
+        i, k = rows[inner], columns[inner]
+        g0, g1, g2 = gap[i - 1, k], gap[i, k], gap[i + 1, k]
+        curve = g0 - 2.0 * g1 + g2
+        step = 0.5 * (u[i + 1] - u[i - 1])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            shift = np.where(curve > 0.0, 0.5 * step * (g0 - g2) / curve, 0.0)
+        u_kept[inner] = u[i] + np.clip(np.nan_to_num(shift), -step, step)
+    elements = element[rows]
+    refined = _positions(lengths, curvatures, position, angle, elements, u_kept)
+    obstacle = which[columns]
+    d, normal, surface = distances(obstacles, obstacle, refined)
+    pick = np.arange(len(rows))
+    return Found(elements, u_kept, obstacle, d[pick, pick] - radius, normal[pick, pick], surface[pick, pick],
+                 min(deepest, float((d[pick, pick] - radius).min())))
+
+
+# ------------------------------------------------------------------ the solve
+def body_coupling(obstacles: Obstacles, obstacle: np.ndarray, surface: np.ndarray, directions: np.ndarray) -> np.ndarray | None:
+    """(2C, 2C) the dynamic bodies' part ``W`` of the Delassus matrix, or None where no body is dynamic.
+
+    ``directions`` (2C, 2) are the rows' directions (normal, tangent per contact);
+    an impulse ``P`` on the rope at contact b is ``-P`` on the body, which
+    changes the body's velocity at contact a by ``-(P/m + (r_b x P)/I r_a^perp)``:
+    the rope-minus-body velocity changes by ``W P``.
+    """
+    which = np.repeat(obstacle, 2)
+    body = obstacles.body[which]
+    inverse_mass, inverse_moment = obstacles.inverse_mass[which], obstacles.inverse_moment[which]
+    dynamic = (body >= 0) & ((inverse_mass > 0.0) | (inverse_moment > 0.0))
+    if not dynamic.any():
+        return None
+    arm = np.repeat(surface, 2, axis=0) - obstacles.centre[which]
+    cross = arm[:, 0] * directions[:, 1] - arm[:, 1] * directions[:, 0]  # r x d
+    same = (body[:, None] == body[None, :]) & dynamic[:, None] & dynamic[None, :]
+    linear = directions @ directions.T
+    return np.where(same, inverse_mass[:, None] * linear + inverse_moment[:, None] * np.outer(cross, cross), 0.0)
+
+
+def solve_contacts(delassus: np.ndarray, bias: np.ndarray, friction: np.ndarray) -> np.ndarray:
+    """Impulses (2C,) (normal, tangent per contact) of the complementarity problem, by projected Gauss-Seidel.
+
+    ``u = D lambda + bias`` (2C,): ``u_n >= 0``, ``lambda_n >= 0``, ``u_n lambda_n = 0``;
+    ``|lambda_t| <= mu lambda_n`` with ``lambda_t`` opposing ``u_t`` when it slides
+    (``friction`` (C,) the mu). Sweeps contact by contact, the normal row then the
+    tangent row, until no impulse changes by more than :data:`CONVERGED` of the largest.
+    """
+    count = len(friction)
+    impulse = np.zeros(2 * count)
+    velocity = bias.astype(float).copy()
+    diagonal = np.diagonal(delassus).copy()
+    diagonal[diagonal <= 0.0] = np.inf
+    columns = np.ascontiguousarray(delassus.T)
+    rows = range(2 * count)
+    mu = np.repeat(friction, 2)
+    for _ in range(ITERATIONS):
+        largest_change = 0.0
+        for i in rows:
+            old = impulse[i]
+            if i % 2 == 0:
+                new = max(0.0, old - velocity[i] / diagonal[i])
+            else:
+                bound = mu[i] * impulse[i - 1]
+                new = min(bound, max(-bound, old - velocity[i] / diagonal[i]))
+            change = new - old
+            if change != 0.0:
+                impulse[i] = new
+                velocity += columns[i] * change
+                largest_change = max(largest_change, abs(change))
+        if largest_change <= CONVERGED * (np.abs(impulse).max() + 1e-300):
+            break
+    return impulse
+
+
+# ------------------------------------------------------------------ the step
+class RopeContactStep(NamedTuple):
+    """One rope's step with contact (:func:`rope_step`).
+
+    Attributes
+    ----------
+    state : RopeState (1, N) after the step
+    ok : bool, finite and no faster than the engine's limit
+    energy : float, the energy after the step where guarded, else NaN
+    impulses : ContactImpulses of this rope (its ``rope`` column 0)
+    """
+
+    state: Any
+    ok: bool
+    energy: float
+    impulses: ContactImpulses
+
+
+def _rows(lengths, q, end, found: Found):
+    """The contact rows (2C, N) (normal then tangent per contact) and their directions (2C, 2)."""
+    _, jacobian = point_jacobians(lengths, q, end.position[0], float(end.angle[0]), found.element, found.u)
+    tangent = np.stack((-found.normal[:, 1], found.normal[:, 0]), axis=1)
+    directions = np.stack((found.normal, tangent), axis=1).reshape(-1, 2)  # (2C, 2)
+    rows = np.einsum("cd,cdn->cn", directions, np.repeat(jacobian, 2, axis=0))
+    return rows, directions
+
+
+def _impulse(matrix, rhs, lengths, q, end, found: Found, obstacles: Obstacles, h: float, friction: np.ndarray, base_rates):
+    """Rates after the contacts' impulses and the impulses (C, 2) on the rope, from the rates ``base_rates``.
+
+    ``rhs`` is None for a correction pass (the rates so far are the base); otherwise the step's
+    own right-hand side, solved here with the rows' columns.
+    """
+    rows, directions = _rows(lengths, q, end, found)
+    if rhs is None:
+        mobility = small_linalg.solve_columns(matrix[None], rows.T[None])[0]
+        rates = base_rates
+    else:
+        solved = small_linalg.solve_columns(matrix[None], np.concatenate((rhs[:, None], rows.T), axis=1)[None])[0]
+        rates, mobility = solved[:, 0], solved[:, 1:]
+    delassus = rows @ mobility
+    coupling = body_coupling(obstacles, found.obstacle, found.surface, directions)
+    if coupling is not None:
+        delassus = delassus + coupling
+    if rhs is None:
+        # a correction: the rates so far are in the shape already, the gaps hold the obstacles' motion
+        bias = np.zeros(len(rows))
+    else:
+        obstacle_velocity = np.repeat(obstacles.point_velocity(found.obstacle, found.surface), 2, axis=0)
+        bias = rows @ rates - (directions * obstacle_velocity).sum(axis=1)
+    bias[0::2] += found.gap / h
+    impulse = solve_contacts(delassus, bias, friction)
+    vectors = (directions * impulse[:, None]).reshape(-1, 2, 2).sum(axis=1)
+    return rates + mobility @ impulse, vectors
+
+
+def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: np.ndarray | None, radius: float,
+              obstacles: Obstacles, which: np.ndarray, guarded: bool, settings: Any, found: Found | None = None,
+              margin: float | None = None) -> RopeContactStep:
+    """The linearly implicit step of one free rope (model and state of one rope) with its contacts.
+
+    Parameters
+    ----------
+    end : Clamp (1,) at the step's end (the system is assembled with it, as the engine's)
+    force : (1, 2) or None, a tip force over the step
+    radius : the rope's capsule radius (px)
+    which : (K',) the obstacles it may touch
+    guarded : the rope must not gain energy (still clamp, no tip force, still obstacles)
+    settings : the engine's EngineSettings
+    found, margin : its contacts at the step's start and the margin they were found with, if known
+    """
+    from . import engine
+    from .assembly import energy_parts
+
+    q0, v0 = state.curvatures[0], state.rates[0]
+    lengths = model.lengths[0]
+    with np.errstate(all="ignore"):
+        parts = engine.evaluate(model, state, end, force, gyroscopic=engine.spinning(model, state, end, h))
+        system = engine.implicit_system(model, state, parts, h, end)
+        matrix, rhs = system.matrix[0], system.rhs[0]
+        position, angle = end.position[0], float(end.angle[0])
+        if found is None:
+            margin = speculative_margin(model, v0, end, obstacles, which, h) if margin is None else margin
+            found = find_contacts(lengths, q0, position, angle, radius, obstacles, which, margin)
+        records = []
+        if len(found.gap):
+            rates, vectors = _impulse(matrix, rhs, lengths, q0, end, found, obstacles, h, obstacles.friction[found.obstacle], None)
+            records.append((found, vectors))
+        else:
+            rates = small_linalg.solve(matrix[None], rhs[None])[0]
+        q1 = q0 + h * rates
+        for _ in range(CORRECTIONS):
+            deep = find_contacts(lengths, q1, position, angle, radius, obstacles, which, DEPTH_TOLERANCE)
+            if not deep.deepest < -DEPTH_TOLERANCE or not np.all(np.isfinite(q1)):
+                break
+            # the obstacles' own motion over the step is already in the first pass's gaps
+            moved = h * (deep.normal * obstacles.point_velocity(deep.obstacle, deep.surface)).sum(axis=1)
+            deep = deep._replace(gap=deep.gap - moved)
+            rates, vectors = _impulse(matrix, None, lengths, q1, end, deep, obstacles, h, np.zeros(len(deep.gap)), rates)
+            records.append((deep, vectors))
+            q1 = q0 + h * rates
+        new = RopeState(q1[None], rates[None])
+        ok = bool(engine._healthy(new, model.lengths, settings.max_turn_rate)[0])
+        total = np.nan
+        if guarded and ok and settings.energy_guard:
+            budget = parts.potential + parts.kinetic
+            after = engine.Energies(*energy_parts(model, new, end))
+            new, energies, _ = engine.guard_energy(model, state, new, end, budget, after)
+            total = float(energies[0])
+    if records:
+        impulses = ContactImpulses(
+            np.zeros(sum(len(f.gap) for f, _ in records), dtype=int),
+            np.concatenate([f.obstacle for f, _ in records]),
+            np.concatenate([f.surface for f, _ in records]),
+            np.concatenate([v for _, v in records]),
+        )
+    else:
+        impulses = NO_IMPULSES
+    return RopeContactStep(new, ok, total, impulses)
+
+
+
+# ------------------------------------------------------------ in the engine
+def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, candidates: np.ndarray) -> dict:
+    """``{rope: Found}`` for the ropes among ``candidates`` (R,) bool that have a contact in the step.
+
+    ``end`` (R,) the clamps at the step's end. A rope whose ``near`` list is empty is not looked at.
+    """
+    result = {}
+    for rope in np.flatnonzero(candidates).tolist():
+        which = contacts.near[rope]
+        if not len(which):
+            continue
+        model = ropes.models[rope]
+        clamp = end.take(np.array([rope]))
+        margin = speculative_margin(model, state.rates[rope], clamp, contacts.obstacles, which, h)
+        found = find_contacts(model.lengths[0], state.curvatures[rope], clamp.position[0], float(clamp.angle[0]),
+                              float(contacts.radius[rope]), contacts.obstacles, which, margin)
+        if len(found.gap):
+            result[rope] = found
+    return result
+
+
+def step_touching(ropes: Any, state: Any, drive: Any, h: float, settings: Any, found: dict, quiet: np.ndarray,
+                  new_q: list, new_v: list, speeds: np.ndarray, energies: np.ndarray, snapped: np.ndarray) -> ContactImpulses:
+    """Step the ropes of ``found`` (from :func:`touching`) with their contacts, writing into the engine's lists.
+
+    ``quiet`` (R,) the ropes on still clamps without tip force: guarded when their obstacles are
+    still too. A rope that fails is put back in its drawn shape (``snapped``), as the engine does.
+    Ropes are solved one after another: two ropes on one dynamic body do not see each other's
+    impulses within the step.
+    """
+    from .engine import shape_speed
+
+    contacts = drive.contacts
+    obstacles = contacts.obstacles
+    parts = []
+    for rope, rope_found in found.items():
+        model = ropes.models[rope]
+        which = contacts.near[rope]
+        index = np.array([rope])
+        end = drive.end.take(index)
+        force = None if drive.tip_force is None or not drive.tip_force[rope].any() else drive.tip_force[index]
+        still = not (obstacles.velocity[which].any() or obstacles.angular_velocity[which].any())
+        done = rope_step(model, state.rope(rope), end, h, force, float(contacts.radius[rope]), obstacles, which,
+                         bool(quiet[rope]) and still, settings, found=rope_found)
+        if done.ok:
+            new_q[rope] = frozen(np.array(done.state.curvatures[0]))
+            new_v[rope] = frozen(np.array(done.state.rates[0]))
+            speeds[rope] = shape_speed(model.lengths, done.state.rates)[0]
+            energies[rope] = done.energy
+            parts.append(done.impulses._replace(rope=np.full(len(done.impulses.rope), rope)))
+        else:
+            new_q[rope], new_v[rope] = ropes.rests[rope], frozen(np.zeros(model.n_arcs))
+            snapped[rope] = True
+            speeds[rope] = 0.0
+    if not parts:
+        return NO_IMPULSES
+    return ContactImpulses(*(np.concatenate([getattr(p, f) for p in parts]) for f in ContactImpulses._fields))

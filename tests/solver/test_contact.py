@@ -1,0 +1,140 @@
+"""Rope contact: point Jacobians, distances, and ropes folding on, draped over and swung onto blocks."""
+
+import os
+
+import numpy as np
+import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
+
+from game.solver.curve import ArcCurve
+from game.solver.dynamics import Clamp, RopeModel, energy, tip_motion
+from game.solver.dynamics import contact, engine
+from game.solver.dynamics.model import RopeState
+from game.solver.errors import SolverInputError
+from game.solver.statics import rest_rod
+
+H = 1.0 / 240.0
+RADIUS = 3.0
+LONG = os.environ.get("CI") == "true" or os.environ.get("SPRINGLINE_LONG_TESTS") == "1"
+
+
+def _rope(n, origin, theta0, curvature, length=300.0, margin=1.5, gravity=(0.0, -981.0)):
+    curve = ArcCurve(origin, theta0, np.full(n, curvature), np.full(n, length / n))
+    rod = rest_rod(curve, 0.01, list(gravity), margin=margin)
+    return rod, RopeModel.from_rods([rod], damping=0.02)
+
+
+def _clamp(position, angle, velocity=(0.0, 0.0)):
+    return Clamp([position], [angle], [velocity], [0.0], [[0.0, 0.0]], [0.0])
+
+
+def _depth(model, q, clamp, obstacles, spacing=0.5):
+    """The deepest any point of the capsule is inside any obstacle (px), sampled every ``spacing`` px."""
+    lengths = model.lengths[0]
+    element, u = contact.samples(lengths, spacing)
+    points = contact._positions(lengths, q, clamp.position[0], float(clamp.angle[0]), element, u)
+    distance, _, _ = contact.distances(obstacles, np.arange(len(obstacles)), points)
+    return float(max(0.0, -(distance - RADIUS).min()))
+
+
+# ---------------------------------------------------------------- kinematics
+@settings(max_examples=25, deadline=None)
+@given(st.integers(1, 9), st.integers(0, 2**31 - 1))
+@example(6, 0)
+@example(1, 7)
+def test_point_jacobians_match_finite_differences_and_the_tip(n, seed):
+    rng = np.random.default_rng(seed)
+    lengths = rng.uniform(5.0, 60.0, n)
+    q = rng.normal(0.0, 0.05, n)
+    q[rng.random(n) < 0.3] = 0.0  # straight elements: the series branch
+    position, angle = rng.normal(0.0, 50.0, 2), float(rng.uniform(-3.0, 3.0))
+    element = rng.integers(0, n, 12)
+    u = rng.uniform(0.0, 1.0, 12) * lengths[element]
+    u[0] = 0.0
+    points, jacobian = contact.point_jacobians(lengths, q, position, angle, element, u)
+    step = 1e-6
+    for j in range(n):
+        up, down = q.copy(), q.copy()
+        up[j] += step
+        down[j] -= step
+        slope = (contact._positions(lengths, up, position, angle, element, u)
+                 - contact._positions(lengths, down, position, angle, element, u)) / (2.0 * step)
+        scale = 1.0 + np.abs(jacobian[:, :, j]).max()
+        assert np.abs(slope - jacobian[:, :, j]).max() <= 1e-6 * scale
+    tip, tip_jacobian = contact.point_jacobians(lengths, q, position, angle, np.array([n - 1]), lengths[-1:])
+    model = RopeModel(lengths[None], [1.0], [1.0], [[0.0, -1.0]], q[None], [[0.0, 0.0]], [0.0], [0.0])
+    motion = tip_motion(model, RopeState(q[None], np.zeros((1, n))), Clamp.fixed([position], [angle]))
+    assert np.allclose(tip_jacobian[0], motion.jacobian[0], rtol=0.0, atol=1e-9 * np.abs(motion.jacobian).max())
+    assert np.allclose(tip, engine.tip_positions(lengths[None], q[None], position[None], np.array([angle])), atol=1e-9)
+
+
+def test_the_arc_integrals_agree_across_the_series_threshold():
+    phi = np.array([contact.SERIES_BELOW * (1 - 1e-9), contact.SERIES_BELOW * (1 + 1e-9), -0.3, 2.0])
+    e1, e2 = contact._arc_integrals(phi)
+    x = np.linspace(0.0, 1.0, 20001)
+    for k, p in enumerate(phi):
+        assert abs(e1[k] - np.trapezoid(np.exp(1j * p * x), x)) < 1e-8
+        assert abs(e2[k] - np.trapezoid(x * np.exp(1j * p * x), x)) < 1e-8
+
+
+def test_distances_to_a_box_inside_outside_and_at_a_corner():
+    box = contact.Obstacles.of([[(0, 0), (10, 0), (10, 4), (0, 4)]], [0.5])
+    d, normal, surface = contact.distances(box, np.array([0]), np.array([[5.0, 3.0], [5.0, 7.0], [13.0, 8.0], [-2.0, 2.0]]))
+    assert np.allclose(d[:, 0], [-1.0, 3.0, 5.0, 2.0])
+    assert np.allclose(normal[:, 0], [[0, 1], [0, 1], [0.6, 0.8], [-1, 0]])
+    assert np.allclose(surface[:, 0], [[5, 4], [5, 4], [10, 4], [0, 2]])
+
+
+def test_bad_obstacles_are_refused_with_one_line():
+    with pytest.raises(SolverInputError, match="3 vertices"):
+        contact.Obstacles.of([[(0, 0), (1, 0)]], [0.5])
+    with pytest.raises(SolverInputError, match="friction"):
+        contact.Obstacles.of([[(0, 0), (1, 0), (0, 1)]], [-1.0])
+    box = contact.Obstacles.of([[(0, 0), (1, 0), (0, 1)]], [0.5])
+    with pytest.raises(SolverInputError, match="radii"):
+        contact.Contacts.of(box, [0.0])
+
+
+# ------------------------------------------------------------------ stepping
+def test_a_rope_far_from_every_obstacle_steps_bit_for_bit_as_without_contact():
+    rod, model = _rope(8, (0.0, 0.0), 1.2, -0.004)
+    ropes = engine.RopeSet.of([model], [rod.curve.curvatures])
+    clamp = Clamp.of_rods([rod])
+    state = engine.EngineState.at_rest(ropes).with_rope(0, rod.curve.curvatures + 0.001, np.full(8, 0.01))
+    far = contact.Obstacles.of([[(900, 900), (950, 900), (950, 950)]], [0.9])
+    runs = []
+    for contacts in (None, contact.Contacts.of(far, [RADIUS]), contact.Contacts.of(far, [RADIUS], near=[[]])):
+        s = state
+        for _ in range(30):
+            s = engine.step(ropes, s, engine.Drive(clamp, clamp, contacts=contacts), H).state
+        runs.append(np.concatenate((s.curvatures[0], s.rates[0])))
+    assert np.array_equal(runs[0], runs[1]) and np.array_equal(runs[0], runs[2])
+
+
+def test_a_rope_lowered_onto_a_block_folds_on_it_without_entering_snapping_or_gaining_energy_when_still():
+    rod, model = _rope(10, (0.0, 400.0), -np.pi / 2 + 0.3, 0.002)
+    ropes = engine.RopeSet.of([model], [rod.curve.curvatures])
+    block = contact.Obstacles.of([[(-150, 0), (150, 0), (150, 100), (-150, 100)]], [0.9])
+    contacts = contact.Contacts.of(block, [RADIUS])
+    state = engine.EngineState.at_rest(ropes)
+    position, angle = np.array([0.0, 400.0]), rod.curve.theta0
+    deepest, touched, after_stop = 0.0, 0, []
+    for k in range(600 + 240):
+        velocity = np.array([0.0, -100.0]) if k < 600 else np.zeros(2)
+        start = _clamp(position, angle, velocity)
+        position = position + H * velocity
+        end = _clamp(position, angle, velocity)
+        done = engine.step(ropes, state, engine.Drive(start, end, contacts=contacts), H)
+        state = done.state
+        assert not done.snapped.any()
+        touched = max(touched, len(done.contacts.rope))
+        deepest = max(deepest, _depth(model, state.curvatures[0], end, block))
+        if k >= 600:
+            after_stop.append(float(energy(model, state.rope(0), end)[0]))
+    assert touched >= 3  # it lies on the block along several elements
+    assert deepest <= 1.0
+    assert np.all(np.diff(after_stop) <= 1e-9 * abs(after_stop[0]))
+    # it rests on the block: the clamp is 150 px up and 300 px of rope hang from it
+    tip = engine.tip_positions(model.lengths, state.curvatures[0][None], position[None], np.array([angle]))[0]
+    assert 100.0 + RADIUS - 1.0 <= tip[1] <= 100.0 + RADIUS + 60.0
