@@ -138,3 +138,41 @@ def test_a_rope_lowered_onto_a_block_folds_on_it_without_entering_snapping_or_ga
     # it rests on the block: the clamp is 150 px up and 300 px of rope hang from it
     tip = engine.tip_positions(model.lengths, state.curvatures[0][None], position[None], np.array([angle]))[0]
     assert 100.0 + RADIUS - 1.0 <= tip[1] <= 100.0 + RADIUS + 60.0
+
+
+def test_coulomb_friction_sticks_inside_the_cone_and_slides_on_its_bound():
+    # one contact, unit Delassus: a tangential slip velocity of 1 pressed in by a normal velocity of 2
+    delassus, bias = np.eye(2), np.array([-2.0, 1.0])
+    stick = contact.solve_contacts(delassus, bias, np.array([0.9]))
+    assert np.allclose(stick, [2.0, -1.0])  # |lambda_t| = 1 <= 0.9 * 2: no slip left
+    slide = contact.solve_contacts(delassus, bias, np.array([0.3]))
+    assert np.allclose(slide, [2.0, -0.6])  # on the bound, opposing the slip
+    assert np.allclose(contact.solve_contacts(delassus, bias, np.array([0.0])), [2.0, 0.0])
+    # a separating contact takes nothing
+    assert np.allclose(contact.solve_contacts(delassus, np.array([1.0, 5.0]), np.array([0.9])), 0.0)
+
+
+def _swing(speed, steps=120):
+    """A straight 200 px rope on a still clamp swung down at ``speed`` (px/s at the tip) onto a plate's edge."""
+    rod, model = _rope(8, (0.0, 0.0), 0.0, 0.0, length=200.0)
+    ropes = engine.RopeSet.of([model], [rod.curve.curvatures])
+    plate = contact.Obstacles.of([[(60, -60), (150, -60), (150, -50), (60, -50)]], [0.5])
+    contacts = contact.Contacts.of(plate, [RADIUS])
+    clamp = _clamp((0.0, 0.0), 0.0)
+    rates = np.zeros(8)
+    rates[0] = -speed / 200.0 / model.lengths[0, 0]
+    state = engine.EngineState.at_rest(ropes).with_rope(0, rod.curve.curvatures, rates)
+    deepest, touched = 0.0, 0
+    for _ in range(steps):
+        done = engine.step(ropes, state, engine.Drive(clamp, clamp, contacts=contacts), H)
+        state = done.state
+        assert not done.snapped.any()
+        touched = max(touched, len(done.contacts.rope))
+        deepest = max(deepest, _depth(model, state.curvatures[0], clamp, plate))
+    return deepest, touched
+
+
+@pytest.mark.parametrize("speed", [600.0, 3000.0] + ([1200.0, 1800.0, 2400.0] if LONG else []))
+def test_a_rope_swung_onto_an_edge_does_not_tunnel_at_game_speeds(speed):
+    deepest, touched = _swing(speed)
+    assert touched >= 1 and deepest <= 1.0
