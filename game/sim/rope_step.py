@@ -36,11 +36,40 @@ import math
 import numpy as np
 import pymunk
 
+from game.solver.dynamics import contact as rope_contact
 from game.solver.dynamics import engine
 from game.solver.dynamics import RopeState, clamp_reaction
 
 from .coupling import TipLink, hand_coupling
 from .rope import Rope, clamp_of
+
+ROPE_RADIUS = 3.0
+"""px: the capsule radius of a rope against the blocks (about the drawn line's half width)."""
+
+_NO_OBSTACLES = rope_contact.Obstacles.of([[(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)]], [0.0])
+
+
+def _obstacles(shapes: list) -> rope_contact.Obstacles:
+    """The solver's obstacles of pymunk polygons (world vertices, friction, the bodies' motion and inverse masses)."""
+    polygons, friction, velocity, spin, centre, inverse_mass, inverse_moment, bodies = [], [], [], [], [], [], [], []
+    order: dict = {}
+    for shape in shapes:
+        body = shape.body
+        polygons.append([tuple(body.local_to_world(v)) for v in shape.get_vertices()])
+        friction.append(shape.friction)
+        velocity.append(tuple(body.velocity))
+        spin.append(body.angular_velocity)
+        centre.append(tuple(body.local_to_world(body.center_of_gravity)))
+        dynamic = body.body_type == pymunk.Body.DYNAMIC
+        inverse_mass.append(1.0 / body.mass if dynamic else 0.0)
+        inverse_moment.append(1.0 / body.moment if dynamic and math.isfinite(body.moment) else 0.0)
+        bodies.append(order.setdefault(id(body), len(order)) if dynamic else -1)
+    obstacles = rope_contact.Obstacles.of(
+        polygons, friction, velocity=velocity, angular_velocity=spin, centre=centre,
+        inverse_mass=inverse_mass, inverse_moment=inverse_moment, body=bodies,
+    )
+    return obstacles
+
 
 def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
     """(potential, kinetic) of a dynamic body (mass px^2/s^2) in uniform ``gravity``."""
@@ -56,10 +85,17 @@ class RopeStepper:
     Parameters
     ----------
     settings : game.solver.dynamics.engine.EngineSettings
+    contact : bool, the free ropes touch the space's polygons (see :meth:`_contacts`)
+    exclude : int, collision categories the ropes never touch (the character's: see the module's README)
+    radius : float, the ropes' capsule radius (px)
     """
 
-    def __init__(self, settings: engine.EngineSettings = engine.DEFAULT_SETTINGS):
+    def __init__(self, settings: engine.EngineSettings = engine.DEFAULT_SETTINGS, *, contact: bool = False,
+                 exclude: int = 0, radius: float = ROPE_RADIUS):
         self.settings = settings
+        self.contact = contact
+        self.radius = float(radius)
+        self._filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
         self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
         self._set: engine.RopeSet | None = None
         self._reuse = engine.NO_REUSE
@@ -102,7 +138,9 @@ class RopeStepper:
             tuple(rope.calm for rope in ropes),
             tuple(rope.asleep for rope in ropes),
         )
-        drive = engine.Drive(clamp_of(starts), clamp_of(ends), forces if links else None, holds)
+        end_clamps = clamp_of(ends)
+        contacts, shapes = self._contacts(space, ropes, state, end_clamps, links, h) if self.contact else (None, ())
+        drive = engine.Drive(clamp_of(starts), end_clamps, forces if links else None, holds, contacts)
         with np.errstate(all="ignore"):
             result = engine.step(rope_set, state, drive, h, settings=self.settings, reuse=self._reuse)
         self._reuse = result.reuse
@@ -117,6 +155,8 @@ class RopeStepper:
             rope.state = RopeState(new.curvatures[k][None], new.rates[k][None])
             rope.calm, rope.asleep = new.calm[k], new.asleep[k]
             rope.snapped = bool(result.snapped[k])
+        if contacts is not None:
+            self._push_bodies(shapes, result.contacts)
         if links:
             for hand, link in enumerate(links):
                 link.force = link.force + result.held.impulse[hand] / h
@@ -130,6 +170,49 @@ class RopeStepper:
             self._project(links, index, result.held, h)
             self._guard(links, budgets, result.held, gravity, index, h)
         return [rope for rope in ropes if rope.snapped]
+
+    # ------------------------------------------------------------ contact
+    def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, links, h: float):
+        """(Contacts or None, the pymunk shapes of its obstacles): the polygons each free rope may reach this substep.
+
+        A rope's box is its centreline's samples grown by the radius and the engine's
+        speculative margin; a rope that reaches nothing costs one query and no engine work.
+        """
+        held = {id(link.rope) for link in links}
+        found: dict = {}  # shape -> obstacle index, in query order (deterministic), for this call only
+        shapes, near = [], []
+        for k, rope in enumerate(ropes):
+            if id(rope) in held or state.asleep[k]:
+                near.append(np.zeros(0, dtype=int))
+                continue
+            end = ends.take(np.array([k]))
+            lengths = rope.model.lengths[0]
+            points = rope_contact.joints(lengths, state.curvatures[k], end.position[0], float(end.angle[0]))
+            grow = self.radius + 0.5 * float(lengths.max()) + rope_contact.speculative_margin(
+                rope.model, state.rates[k], end, _NO_OBSTACLES, np.zeros(0, dtype=int), h)
+            low, high = points.min(axis=0) - grow, points.max(axis=0) + grow
+            box = pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1]))
+            mine = []
+            for shape in space.bb_query(box, self._filter):
+                if not isinstance(shape, pymunk.Poly) or shape.body is rope.clamp.body:
+                    continue
+                key = id(shape)
+                if key not in found:
+                    found[key] = len(shapes)
+                    shapes.append(shape)
+                mine.append(found[key])
+            near.append(np.array(sorted(mine), dtype=int))
+        if not shapes:
+            return None, ()
+        return rope_contact.Contacts.of(_obstacles(shapes), np.full(len(ropes), self.radius), near), shapes
+
+    @staticmethod
+    def _push_bodies(shapes, impulses) -> None:
+        """Each dynamic body a rope touched takes minus the contact's impulse, at the contact."""
+        for obstacle, point, impulse in zip(impulses.obstacle.tolist(), impulses.point.tolist(), impulses.impulse.tolist()):
+            body = shapes[obstacle].body
+            if body.body_type == pymunk.Body.DYNAMIC:
+                body.apply_impulse_at_world_point((-impulse[0], -impulse[1]), tuple(point))
 
     # ------------------------------------------------------------ the hands
     def _holds(self, links: list[TipLink], index: dict, gravity, h: float) -> engine.Holds:

@@ -74,12 +74,13 @@ class World:
         Events of the last tick.
     """
 
-    def __init__(self, level: Level, *, seed: int = 0, substeps: int = DEFAULT_SUBSTEPS):
+    def __init__(self, level: Level, *, seed: int = 0, substeps: int = DEFAULT_SUBSTEPS, contact: bool = False):
         if operator.index(substeps) < 1:
             raise ValueError(f"a world needs at least 1 substep per tick (got {substeps})")
         self.level = level
         self.seed = int(seed)
         self.substeps = operator.index(substeps)
+        self.contact = bool(contact)
         self.rng = np.random.default_rng(self.seed)
         self.tick = 0
         self.attempt = 0
@@ -127,7 +128,7 @@ class World:
         self.attempt_tick = 0
         self._time = 0.0
         self._snapped: list[int] = []
-        self._stepper = RopeStepper()
+        self._stepper = RopeStepper(contact=self.contact, exclude=CHARACTER_CATEGORY)
 
     def retry(self) -> None:
         """Start the level again (a fresh space; the tick counter goes on)."""

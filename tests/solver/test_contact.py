@@ -70,12 +70,12 @@ def test_point_jacobians_match_finite_differences_and_the_tip(n, seed):
 
 
 def test_the_arc_integrals_agree_across_the_series_threshold():
-    phi = np.array([contact.SERIES_BELOW * (1 - 1e-9), contact.SERIES_BELOW * (1 + 1e-9), -0.3, 2.0])
+    phi = 2.0 * np.array([contact.SERIES_BELOW * (1 - 1e-9), contact.SERIES_BELOW * (1 + 1e-9), -0.3, 2.0, 1e-5])
     e1, e2 = contact._arc_integrals(phi)
-    x = np.linspace(0.0, 1.0, 20001)
+    x = np.linspace(0.0, 1.0, 200001)  # the trapezoid rule to about 1e-11
     for k, p in enumerate(phi):
-        assert abs(e1[k] - np.trapezoid(np.exp(1j * p * x), x)) < 1e-8
-        assert abs(e2[k] - np.trapezoid(x * np.exp(1j * p * x), x)) < 1e-8
+        assert abs(e1[k] - np.trapezoid(np.exp(1j * p * x), x)) < 1e-10
+        assert abs(e2[k] - np.trapezoid(x * np.exp(1j * p * x), x)) < 1e-10
 
 
 def test_distances_to_a_box_inside_outside_and_at_a_corner():
@@ -176,3 +176,12 @@ def _swing(speed, steps=120):
 def test_a_rope_swung_onto_an_edge_does_not_tunnel_at_game_speeds(speed):
     deepest, touched = _swing(speed)
     assert touched >= 1 and deepest <= 1.0
+
+
+def test_the_joints_are_the_element_ends():
+    rod, model = _rope(7, (3.0, 4.0), 0.7, 0.01)
+    lengths, q = model.lengths[0], rod.curve.curvatures
+    ends = contact.joints(lengths, q, np.array([3.0, 4.0]), 0.7)
+    element = np.r_[np.arange(7), 6]
+    u = np.r_[np.zeros(7), lengths[-1]]
+    assert np.allclose(ends, contact._positions(lengths, q, np.array([3.0, 4.0]), 0.7, element, u), atol=1e-9)

@@ -63,14 +63,18 @@ DEPTH_TOLERANCE = 0.25
 CORRECTIONS = 3
 """Position-level correction passes at most."""
 
+RECOVERY = 60.0
+"""px/s: a rope that starts a step deeper than ``RECOVERY h`` inside (drawn through a block, or a
+block moved into it) is lifted out at this speed, not in one step (which would throw it)."""
+
 ITERATIONS = 60
 """Projected Gauss-Seidel sweeps at most."""
 
 CONVERGED = 1e-9
 """A sweep that changes no impulse by more than this fraction of the largest ends the iteration."""
 
-SERIES_BELOW = 0.5
-"""|phi| below which the arc integrals use their power series (the closed forms cancel)."""
+SERIES_BELOW = 0.25
+"""|phi / 2| below which the arc integrals use a power series (the closed form cancels)."""
 
 
 @dataclass(frozen=True, eq=False)
@@ -203,24 +207,21 @@ NO_IMPULSES = ContactImpulses(np.zeros(0, dtype=int), np.zeros(0, dtype=int), np
 
 # ---------------------------------------------------------------- kinematics
 def _arc_integrals(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """``E1 = int_0^1 exp(i phi x) dx`` and ``E2 = int_0^1 x exp(i phi x) dx`` (complex, phi's shape)."""
-    phi = np.asarray(phi, dtype=float)
-    small = np.abs(phi) < SERIES_BELOW
-    safe = np.where(small, 1.0, phi)
-    turn = np.exp(1j * safe)
-    e1 = (turn - 1.0) / (1j * safe)
-    e2 = (turn * (1.0 - 1j * safe) - 1.0) / (safe * safe)
-    if small.any():
-        z = 1j * np.where(small, phi, 0.0)
-        s1, s2 = np.zeros_like(z), np.zeros_like(z)
-        power, factorial = np.ones_like(z), 1.0
-        for n in range(14):
-            s1 = s1 + power / (factorial * (n + 1))
-            s2 = s2 + power / (factorial * (n + 2))
-            power = power * z
-            factorial *= n + 1
-        e1, e2 = np.where(small, s1, e1), np.where(small, s2, e2)
-    return e1, e2
+    """``E1 = int_0^1 exp(i phi x) dx`` and ``E2 = int_0^1 x exp(i phi x) dx`` (complex, phi's shape).
+
+    With ``x = phi / 2`` and ``S(x) = sin(x) / x``: ``E1 = exp(i x) S(x)`` and
+    ``E2 = -i dE1/dphi = exp(i x) (S(x) - i S'(x)) / 2``; ``S'(x) = (x cos x - sin x) / x^2``
+    cancels for small x, so below :data:`SERIES_BELOW` it is its odd power series.
+    """
+    x = 0.5 * np.asarray(phi, dtype=float)
+    turn = np.exp(1j * x)
+    sine = np.sinc(x / np.pi)
+    small = np.abs(x) < SERIES_BELOW
+    safe = np.where(small, 1.0, x)
+    x2 = x * x
+    series = x * (-1.0 / 3.0 + x2 * (1.0 / 30.0 + x2 * (-1.0 / 840.0 + x2 * (1.0 / 45360.0 - x2 / 3991680.0))))
+    slope = np.where(small, series, (safe * np.cos(safe) - np.sin(safe)) / (safe * safe))
+    return turn * sine, 0.5 * turn * (sine - 1j * slope)
 
 
 def point_jacobians(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float,
@@ -359,6 +360,15 @@ def _positions(lengths, curvatures, position, angle, element, u) -> np.ndarray:
     p1, _ = _arc_integrals(curvatures[element] * u)
     rho = gate[element] + eps[element] * u * p1
     return np.stack((rho.real + position[0], rho.imag + position[1]), axis=1)
+
+
+def joints(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float) -> np.ndarray:
+    """(N + 1, 2) the element ends of one rope (px): every point of element e is within ``l_e / 2`` of one of its ends."""
+    turn = curvatures * lengths
+    middle = angle + np.cumsum(turn) - 0.5 * turn
+    chord = lengths * np.sinc(turn / (2.0 * np.pi)) * np.exp(1j * middle)
+    ends = np.concatenate(([0.0], np.cumsum(chord)))
+    return np.stack((ends.real + position[0], ends.imag + position[1]), axis=1)
 
 
 def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
@@ -547,6 +557,11 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
         if found is None:
             margin = speculative_margin(model, v0, end, obstacles, which, h) if margin is None else margin
             found = find_contacts(lengths, q0, position, angle, radius, obstacles, which, margin)
+        # a rope already deeper than one step's recovery (and its clamp's travel in the step, which
+        # the gaps at the end clamp hold) keeps that depth, less RECOVERY h
+        travel = float(np.hypot(*end.velocity[0])) + abs(float(end.angular_velocity[0])) * float(lengths.sum())
+        allowed = max(0.0, -found.deepest - h * (RECOVERY + travel))
+        found = found._replace(gap=found.gap + allowed)
         records = []
         if len(found.gap):
             rates, vectors = _impulse(matrix, rhs, lengths, q0, end, found, obstacles, h, obstacles.friction[found.obstacle], None)
@@ -556,11 +571,11 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
         q1 = q0 + h * rates
         for _ in range(CORRECTIONS):
             deep = find_contacts(lengths, q1, position, angle, radius, obstacles, which, DEPTH_TOLERANCE)
-            if not deep.deepest < -DEPTH_TOLERANCE or not np.all(np.isfinite(q1)):
+            if not deep.deepest + allowed < -DEPTH_TOLERANCE or not np.all(np.isfinite(q1)):
                 break
             # the obstacles' own motion over the step is already in the first pass's gaps
             moved = h * (deep.normal * obstacles.point_velocity(deep.obstacle, deep.surface)).sum(axis=1)
-            deep = deep._replace(gap=deep.gap - moved)
+            deep = deep._replace(gap=deep.gap - moved + allowed)
             rates, vectors = _impulse(matrix, None, lengths, q1, end, deep, obstacles, h, np.zeros(len(deep.gap)), rates)
             records.append((deep, vectors))
             q1 = q0 + h * rates
