@@ -42,6 +42,7 @@ The step is stateless like the engine's: nothing is warm-started.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -70,8 +71,8 @@ block moved into it) is lifted out at this speed, not in one step (which would t
 ITERATIONS = 60
 """Projected Gauss-Seidel sweeps at most."""
 
-CONVERGED = 1e-9
-"""A sweep that changes no impulse by more than this fraction of the largest ends the iteration."""
+CONVERGED = 1e-4
+"""px/s: a sweep that corrects no row's velocity by more than this ends the iteration."""
 
 SERIES_BELOW = 0.25
 """|phi / 2| below which the arc integrals use a power series (the closed form cancels)."""
@@ -143,6 +144,21 @@ class Obstacles:
 
     def __len__(self) -> int:
         return len(self.count)
+
+    @cached_property
+    def edges(self) -> tuple[np.ndarray, ...]:
+        """(K, V, 2) edge starts, edge vectors, outward unit normals; (K, V) 1/|edge|^2 and 0 (-inf on padding)."""
+        start = self.vertices
+        following = np.roll(start, -1, axis=1)
+        k = np.arange(len(self.count))
+        following[k, self.count - 1] = start[:, 0]
+        real = np.arange(start.shape[1])[None, :] < self.count[:, None]
+        edge = np.where(real[..., None], following - start, 0.0)
+        square = (edge * edge).sum(axis=2)
+        inverse = np.where(square > 0.0, 1.0 / np.where(square > 0.0, square, 1.0), 0.0)
+        normal = np.stack((edge[..., 1], -edge[..., 0]), axis=-1) * np.sqrt(inverse)[..., None]
+        pad = np.where(real & (square > 0.0), 0.0, -np.inf)
+        return tuple(frozen(x) for x in (start, edge, normal, inverse, pad))
 
     @property
     def bounds(self) -> tuple[np.ndarray, np.ndarray]:
@@ -278,34 +294,25 @@ def distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> tu
     Returns distance (P, K') (negative inside), normal (P, K', 2) and the nearest surface point
     (P, K', 2). Inside, the deepest face gives both; outside, the nearest point of the boundary.
     """
-    a = obstacles.vertices[which]  # (K', V, 2)
-    b = np.roll(a, -1, axis=1)
-    v = a.shape[1]
-    real = np.arange(v)[None, :] < obstacles.count[which][:, None]  # (K', V)
-    last = obstacles.count[which] - 1
-    b[np.arange(len(which)), last] = a[:, 0]
-    edge = b - a
-    size = np.hypot(edge[..., 0], edge[..., 1])
-    size = np.where(real & (size > 0.0), size, 1.0)
-    normal = np.stack((edge[..., 1], -edge[..., 0]), axis=-1) / size[..., None]
-    rel = points[:, None, None, :] - a[None]  # (P, K', V, 2)
-    plane = np.where(real[None], (rel * normal[None]).sum(axis=-1), -np.inf)
+    start, edge, normal, inverse, pad = (part[which] for part in obstacles.edges)
+    rel = points[:, None, None, :] - start[None]  # (P, K', V, 2)
+    plane = np.einsum("pkvd,kvd->pkv", rel, normal) + pad
+    along = np.clip(np.einsum("pkvd,kvd->pkv", rel, edge) * inverse, 0.0, 1.0)
+    off = rel - along[..., None] * edge  # from the edge's nearest point to the point
+    square = np.einsum("pkvd,pkvd->pkv", off, off)
+    p, k = np.ix_(np.arange(len(points)), np.arange(len(which)))
     face = plane.argmax(axis=2)
-    depth = np.take_along_axis(plane, face[..., None], axis=2)[..., 0]
-    t = np.clip((rel * edge[None]).sum(axis=-1) / np.where(real, size * size, 1.0)[None], 0.0, 1.0)
-    near = a[None] + t[..., None] * edge[None]
-    gap = points[:, None, None, :] - near
-    far = np.where(real[None], np.hypot(gap[..., 0], gap[..., 1]), np.inf)
-    closest = far.argmin(axis=2)
-    outside_distance = np.take_along_axis(far, closest[..., None], axis=2)[..., 0]
-    outside_point = np.take_along_axis(near, closest[..., None, None], axis=2)[:, :, 0]
-    face_normal = np.take_along_axis(np.broadcast_to(normal[None], rel.shape), face[..., None, None], axis=2)[:, :, 0]
+    depth = plane[p, k, face]
+    closest = square.argmin(axis=2)
+    away = off[p, k, closest]
+    outside = np.sqrt(square[p, k, closest])
+    face_normal = normal[k, face]
     inside = depth <= 0.0
     with np.errstate(invalid="ignore", divide="ignore"):
-        outward = (points[:, None, :] - outside_point) / outside_distance[..., None]
-    normals = np.where(inside[..., None] | ~(outside_distance[..., None] > 0.0), face_normal, outward)
-    surface = np.where(inside[..., None], points[:, None, :] - depth[..., None] * face_normal, outside_point)
-    return np.where(inside, depth, outside_distance), normals, surface
+        outward = away / outside[..., None]
+    normals = np.where((inside | (outside <= 0.0))[..., None], face_normal, outward)
+    surface = np.where(inside[..., None], points[:, None, :] - depth[..., None] * face_normal, points[:, None, :] - away)
+    return np.where(inside, depth, outside), normals, surface
 
 
 def speculative_margin(model: RopeModel, rates: np.ndarray, clamp: Clamp, obstacles: Obstacles, which: np.ndarray, h: float) -> float:
@@ -369,6 +376,15 @@ def joints(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, an
     chord = lengths * np.sinc(turn / (2.0 * np.pi)) * np.exp(1j * middle)
     ends = np.concatenate(([0.0], np.cumsum(chord)))
     return np.stack((ends.real + position[0], ends.imag + position[1]), axis=1)
+
+
+def deepest(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
+            obstacles: Obstacles, which: np.ndarray) -> float:
+    """The least gap (px) of any sample of one rope to the obstacles ``which``: the depth check alone."""
+    element, u = samples(lengths, radius)
+    points = _positions(lengths, curvatures, position, angle, element, u)
+    distance, _, _ = distances(obstacles, which, points)
+    return float(distance.min()) - radius
 
 
 def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
@@ -444,33 +460,32 @@ def solve_contacts(delassus: np.ndarray, bias: np.ndarray, friction: np.ndarray)
     ``u = D lambda + bias`` (2C,): ``u_n >= 0``, ``lambda_n >= 0``, ``u_n lambda_n = 0``;
     ``|lambda_t| <= mu lambda_n`` with ``lambda_t`` opposing ``u_t`` when it slides
     (``friction`` (C,) the mu). Sweeps contact by contact, the normal row then the
-    tangent row, until no impulse changes by more than :data:`CONVERGED` of the largest.
+    tangent row, until no row's velocity is off by more than :data:`CONVERGED` px/s.
+    The problems are small (a few contacts): plain Python floats beat numpy calls here.
     """
-    count = len(friction)
-    impulse = np.zeros(2 * count)
-    velocity = bias.astype(float).copy()
-    diagonal = np.diagonal(delassus).copy()
-    diagonal[diagonal <= 0.0] = np.inf
-    columns = np.ascontiguousarray(delassus.T)
-    rows = range(2 * count)
-    mu = np.repeat(friction, 2)
+    size = len(bias)
+    matrix = delassus.tolist()
+    velocity = bias.astype(float).tolist()
+    diagonal = [d if d > 0.0 else np.inf for d in np.diagonal(delassus).tolist()]
+    bounds = np.repeat(friction, 2).tolist()
+    impulse = [0.0] * size
     for _ in range(ITERATIONS):
-        largest_change = 0.0
-        for i in rows:
+        worst = 0.0
+        for i in range(size):
+            row_velocity = sum(map(float.__mul__, matrix[i], impulse)) + velocity[i]
             old = impulse[i]
+            new = old - row_velocity / diagonal[i]
             if i % 2 == 0:
-                new = max(0.0, old - velocity[i] / diagonal[i])
+                new = new if new > 0.0 else 0.0
             else:
-                bound = mu[i] * impulse[i - 1]
-                new = min(bound, max(-bound, old - velocity[i] / diagonal[i]))
-            change = new - old
-            if change != 0.0:
+                bound = bounds[i] * impulse[i - 1]
+                new = bound if new > bound else (-bound if new < -bound else new)
+            if new != old:
                 impulse[i] = new
-                velocity += columns[i] * change
-                largest_change = max(largest_change, abs(change))
-        if largest_change <= CONVERGED * (np.abs(impulse).max() + 1e-300):
+                worst = max(worst, abs(new - old) * diagonal[i])
+        if worst <= CONVERGED:
             break
-    return impulse
+    return np.array(impulse)
 
 
 # ------------------------------------------------------------------ the step
@@ -570,6 +585,8 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
             rates = small_linalg.solve(matrix[None], rhs[None])[0]
         q1 = q0 + h * rates
         for _ in range(CORRECTIONS):
+            if not np.all(np.isfinite(q1)) or deepest(lengths, q1, position, angle, radius, obstacles, which) + allowed >= -DEPTH_TOLERANCE:
+                break
             deep = find_contacts(lengths, q1, position, angle, radius, obstacles, which, DEPTH_TOLERANCE)
             if not deep.deepest + allowed < -DEPTH_TOLERANCE or not np.all(np.isfinite(q1)):
                 break

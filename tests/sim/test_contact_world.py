@@ -1,0 +1,77 @@
+"""Ropes touching the level's blocks in the world (``World(contact=True)``): the broad phase and the engine together."""
+
+import math
+
+import numpy as np
+
+from game.sim.input import Stroke
+from game.sim.level import level_from_dict
+from game.sim.rope_step import ROPE_RADIUS
+from game.sim.world import World
+from game.solver.dynamics import contact
+
+
+def _level(block_x: float) -> dict:
+    return {
+        "format": "springline-level",
+        "version": "1.0",
+        "name": "contact",
+        "gravity": [0.0, -900.0],
+        "bounds": [0.0, 0.0, 1280.0, 720.0],
+        "arcs": {"min": 1, "max": 20, "default": 8},
+        "rope": {"rho_s": 0.0005, "margin": 1.5, "bound": "exact", "damping": 0.02, "max_length": None},
+        "blocks": [
+            {"shape": "box", "center": [1050.0, 150.0], "size": [300.0, 40.0], "angle": 0.0},
+            {"shape": "box", "center": [block_x, 400.0], "size": [120.0, 40.0], "angle": 0.0},
+        ],
+        # the anchor bobs 40 px: the rope's lower end dips onto the block under it
+        "anchors": [{"position": [300.0, 620.0], "angle": -math.pi / 2,
+                     "motion": {"amplitude": [0.0, 40.0], "period": 1.0, "phase": 0.0}}],
+        "character": {"start": [1050.0, 191.0]},
+        "goal": {"min": [50.0, 100.0], "max": [200.0, 200.0]},
+        "par_time": None,
+    }
+
+
+def _world(block_x: float, on: bool) -> World:
+    world = World(level_from_dict(_level(block_x)), contact=on)
+    x, y = world.anchor_point(0)
+    t = np.linspace(0.0, 1.0, 60)
+    event = world.add_stroke(Stroke(tuple((x + 15.0 * math.sin(3.0 * math.pi * s), y - 180.0 * s) for s in t), 8))
+    assert event.kind == "rope_made", event.detail
+    return world
+
+
+def _depth(world: World, block) -> float:
+    rope = next(iter(world.ropes.values()))
+    lengths = rope.model.lengths[0]
+    clamp = rope.clamp_now()
+    element, u = contact.samples(lengths, 0.5)
+    points = contact._positions(lengths, rope.state.curvatures[0], clamp.position[0], float(clamp.angle[0]), element, u)
+    distance, _, _ = contact.distances(block, np.array([0]), points)
+    return float(max(0.0, -(distance - ROPE_RADIUS).min()))
+
+
+def test_a_bobbing_rope_rests_on_the_block_under_it_with_contact_and_passes_through_without():
+    block = contact.Obstacles.of([[(240, 380), (360, 380), (360, 420), (240, 420)]], [0.9])
+    depths = {}
+    for on in (True, False):
+        world = _world(300.0, on)
+        deepest = 0.0
+        for _ in range(90):
+            events = world.step()
+            assert not any(e.kind == "rope_snapped" for e in events)
+            deepest = max(deepest, _depth(world, block))
+        depths[on] = deepest
+    assert depths[False] > 10.0  # without contact the rope dips into the block
+    assert depths[True] <= 1.0
+
+
+def test_a_rope_far_from_every_block_steps_bit_for_bit_as_without_contact():
+    hashes = []
+    for on in (True, False):
+        world = _world(700.0, on)
+        for _ in range(30):
+            world.step()
+        hashes.append(world.state_hash())
+    assert hashes[0] == hashes[1]
