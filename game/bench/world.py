@@ -30,6 +30,12 @@ machine's waits are not counted), and is printed as a ratio to one chain step:
   one full loop each; per rope-substep (all awake);
 - ``20 ropes, asleep``: what 20 sleeping ropes add to a tick of the same
   level without ropes (nothing, ideally), and the rope-steps they take.
+
+The third table (issue 15) is rope contact (``World(contact=True)``), median
+CPU time of a tick: one rope on an anchor bobbing 40 px so that its lower end
+dips onto a block, against the same without the block (the target: at most
+2x) and without contact; and the 20 shaken ropes, no block near any, with
+contact against without (the target: the same within the noise).
 """
 
 from __future__ import annotations
@@ -312,6 +318,60 @@ def against_chain(rounds: int, ticks: int) -> list[list]:
     return rows
 
 
+# ------------------------------------------------------------------ contact
+def _bobbing_level(block: bool) -> dict:
+    """One anchor bobbing 40 px over a 120 px block (or none) that its hanging rope's lower end dips onto."""
+    data = _level(1, False)
+    data["anchors"][0].update(position=[300.0, 620.0], motion={"amplitude": [0.0, 40.0], "period": 1.0, "phase": 0.0})
+    if block:
+        data["blocks"].append({"shape": "box", "center": [300.0, 400.0], "size": [120.0, 40.0], "angle": 0.0})
+    return data
+
+
+def _median_tick(world: World, ticks: int) -> float:
+    for _ in range(10):
+        world.step()
+    times = []
+    for _ in range(ticks):
+        start = time.thread_time()
+        world.step()
+        times.append(time.thread_time() - start)
+    return statistics.median(times)
+
+
+def contact_rows(ticks: int, rounds: int = 3) -> list[list]:
+    """Rows of the contact table (issue 15): median CPU ms of a tick, and each case against its reference."""
+    def bobbing(block: bool, on: bool) -> World:
+        world = World(level_from_dict(_bobbing_level(block)), contact=on)
+        if world.add_stroke(_hanging_stroke(*world.anchor_point(0))).kind != "rope_made":
+            raise SystemExit("bench rope refused")
+        return world
+
+    def twenty(on: bool) -> World:
+        world = World(level_from_dict(_level(20, True)), contact=on)
+        for i in range(20):
+            world.add_stroke(_hanging_stroke(*world.anchor_point(i)))
+        return world
+
+    makers = {
+        "on block": lambda: bobbing(True, True), "no block": lambda: bobbing(False, True),
+        "block off": lambda: bobbing(True, False), "far on": lambda: twenty(True), "far off": lambda: twenty(False),
+    }
+    # the cases interleaved over rounds, each its fastest round: a shared machine's load falls on all alike
+    best: dict[str, float] = {}
+    for _ in range(rounds):
+        for name, make in makers.items():
+            best[name] = min(best.get(name, math.inf), _median_tick(make(), ticks))
+    on_block, no_block, block_off, far_on, far_off = (best[name] for name in makers)
+    return [
+        ["1 rope bobbing onto a block, contact", 1e3 * on_block, on_block / no_block, "the same without the block"],
+        ["1 rope bobbing, no block, contact", 1e3 * no_block, 1.0, "-"],
+        ["1 rope bobbing onto a block, no contact", 1e3 * block_off, block_off / no_block, "the same without the block"],
+        ["20 ropes moving, no block near, contact", 1e3 * far_on, far_on / far_off, "the same without contact"],
+        ["20 ropes moving, no block near, no contact", 1e3 * far_off, 1.0, "-"],
+    ]
+
+
 def main(argv: list[str]) -> int:
     parser = argparse.ArgumentParser(prog="python -m game.bench world", description=__doc__.splitlines()[0])
     parser.add_argument("--out", default=report.DEFAULT_OUT, help="folder for the plot")
@@ -327,6 +387,8 @@ def main(argv: list[str]) -> int:
     print()
     chain_rows = against_chain(1 if args.quick else args.rounds, 5 if args.quick else args.chain_ticks)
     report.print_table(["case", "per", "CPU us", "x chain step", "rope-steps/tick", "snaps"], chain_rows)
+    print()
+    report.print_table(["case", "CPU ms/tick", "ratio", "against"], contact_rows(ticks, 1 if args.quick else args.rounds))
     plt = report.pyplot()
     if plt is not None:
         figure, axis = plt.subplots(figsize=(6, 3))

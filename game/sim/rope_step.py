@@ -46,7 +46,13 @@ from .rope import Rope, clamp_of
 ROPE_RADIUS = 3.0
 """px: the capsule radius of a rope against the blocks (about the drawn line's half width)."""
 
-_NO_OBSTACLES = rope_contact.Obstacles.of([[(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)]], [0.0])
+BODY_SPEED = 3000.0
+"""px/s: the fastest a body may close on a rope, for the broad phase's boxes."""
+
+GRAVITY_BOUND = 10_000.0
+"""px/s^2: more than any level's gravity (the broad phase's boxes grow by what it adds in a step)."""
+
+_NONE = np.zeros(0, dtype=int)
 
 
 def _obstacles(shapes: list) -> rope_contact.Obstacles:
@@ -175,25 +181,38 @@ class RopeStepper:
     def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, links, h: float):
         """(Contacts or None, the pymunk shapes of its obstacles): the polygons each free rope may reach this substep.
 
-        A rope's box is its centreline's samples grown by the radius and the engine's
-        speculative margin; a rope that reaches nothing costs one query and no engine work.
+        Two bounding-box queries per awake free rope: first the box of everything within its
+        length (and a step's travel) of its clamp, a few float operations; only where that box
+        meets a shape, the box of its element ends grown by half the longest element, the capsule
+        radius and the engine's speculative margin. A rope far from every shape costs the first
+        query and no engine work.
         """
         held = {id(link.rope) for link in links}
         found: dict = {}  # shape -> obstacle index, in query order (deterministic), for this call only
         shapes, near = [], []
+        positions, velocities = ends.position.tolist(), ends.velocity.tolist()
+        spins = ends.angular_velocity.tolist()
+        # every point moves slower than L sum |l q'| relative to the clamp: one pass over all ropes
+        lengths_all = [rope.model.lengths[0] for rope in ropes]
+        sizes = [len(lengths) for lengths in lengths_all]
+        turning = np.add.reduceat(np.abs(np.concatenate(lengths_all) * np.concatenate(state.rates)), np.cumsum([0] + sizes[:-1]))
+        totals = [float(lengths.sum()) for lengths in lengths_all]
         for k, rope in enumerate(ropes):
+            near.append(_NONE)
             if id(rope) in held or state.asleep[k]:
-                near.append(np.zeros(0, dtype=int))
+                continue
+            lengths, total = lengths_all[k], totals[k]
+            speed = total * float(turning[k]) + math.hypot(*velocities[k]) + abs(spins[k]) * total + BODY_SPEED
+            travel = 2.0 * h * (speed + h * GRAVITY_BOUND) + 1.0 + self.radius
+            (x, y), reach = positions[k], total + travel
+            if not space.bb_query(pymunk.BB(x - reach, y - reach, x + reach, y + reach), self._filter):
                 continue
             end = ends.take(np.array([k]))
-            lengths = rope.model.lengths[0]
             points = rope_contact.joints(lengths, state.curvatures[k], end.position[0], float(end.angle[0]))
-            grow = self.radius + 0.5 * float(lengths.max()) + rope_contact.speculative_margin(
-                rope.model, state.rates[k], end, _NO_OBSTACLES, np.zeros(0, dtype=int), h)
-            low, high = points.min(axis=0) - grow, points.max(axis=0) + grow
-            box = pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1]))
+            low = points.min(axis=0) - (travel + 0.5 * float(lengths.max()))
+            high = points.max(axis=0) + (travel + 0.5 * float(lengths.max()))
             mine = []
-            for shape in space.bb_query(box, self._filter):
+            for shape in space.bb_query(pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1])), self._filter):
                 if not isinstance(shape, pymunk.Poly) or shape.body is rope.clamp.body:
                     continue
                 key = id(shape)
@@ -201,7 +220,7 @@ class RopeStepper:
                     found[key] = len(shapes)
                     shapes.append(shape)
                 mine.append(found[key])
-            near.append(np.array(sorted(mine), dtype=int))
+            near[k] = np.array(sorted(mine), dtype=int)
         if not shapes:
             return None, ()
         return rope_contact.Contacts.of(_obstacles(shapes), np.full(len(ropes), self.radius), near), shapes
