@@ -185,3 +185,37 @@ def test_the_joints_are_the_element_ends():
     element = np.r_[np.arange(7), 6]
     u = np.r_[np.zeros(7), lengths[-1]]
     assert np.allclose(ends, contact._positions(lengths, q, np.array([3.0, 4.0]), 0.7, element, u), atol=1e-9)
+
+
+def test_a_game_rope_lowered_onto_a_block_comes_to_rest_on_it_and_sleeps_within_3_s():
+    from game.sim.settling import air_drag
+
+    curve = ArcCurve((0.0, 400.0), -np.pi / 2 + 0.3, np.full(10, 0.002), np.full(10, 30.0))
+    rod = rest_rod(curve, 0.0002, [0.0, -900.0], margin=20.0)  # the shipped levels' rope
+    model = RopeModel.from_rods([rod], damping=0.1, drag=air_drag(1.0, rod))
+    ropes = engine.RopeSet.of([model], [rod.curve.curvatures])
+    block = contact.Obstacles.of([[(-150, 0), (150, 0), (150, 100), (-150, 100)]], [0.9])
+    contacts = contact.Contacts.of(block, [RADIUS])
+    state = engine.EngineState.at_rest(ropes)
+    position, angle = np.array([0.0, 400.0]), rod.curve.theta0
+    deepest, asleep_after = 0.0, None
+    for k in range(600 + 3 * 240):
+        velocity = np.array([0.0, -100.0]) if k < 600 else np.zeros(2)
+        start = _clamp(position, angle, velocity)
+        position = position + H * velocity
+        end = _clamp(position, angle, velocity)
+        done = engine.step(ropes, state, engine.Drive(start, end, contacts=contacts), H)
+        state = done.state
+        deepest = max(deepest, _depth(model, state.curvatures[0], end, block))
+        if state.asleep[0]:
+            asleep_after = (k - 600) * H
+            break
+    assert asleep_after is not None and 0.0 < asleep_after <= 3.0
+    assert deepest <= 1.0
+    # asleep, on the block: not stepped, touching it
+    assert engine.step(ropes, state, engine.Drive(end, end, contacts=contacts), H).stepped == 0
+    lengths = model.lengths[0]
+    element, u = contact.samples(lengths, 1.0)
+    points = contact._positions(lengths, state.curvatures[0], position, angle, element, u)
+    distance, _, _ = contact.distances(block, np.array([0]), points)
+    assert (distance - RADIUS).min() <= 0.5
