@@ -219,3 +219,60 @@ def test_a_game_rope_lowered_onto_a_block_comes_to_rest_on_it_and_sleeps_within_
     points = contact._positions(lengths, state.curvatures[0], position, angle, element, u)
     distance, _, _ = contact.distances(block, np.array([0]), points)
     assert (distance - RADIUS).min() <= 0.5
+
+
+def _fallen_on_the_floor():
+    """A rope lowered onto a floor of friction 0.9 until it sleeps there (the floor's top at y = 0)."""
+    rod, model = _rope(10, (0.0, 304.0), -np.pi / 2, 0.0005)
+    ropes = engine.RopeSet.of([model], [rod.curve.curvatures])
+    contacts = _floor(0.9)
+    state = engine.EngineState.at_rest(ropes)
+    position, angle = np.array([0.0, 304.0]), -np.pi / 2
+    for k in range(960):
+        velocity = np.array([0.0, -100.0]) if k < 480 else np.zeros(2)
+        start = _clamp(position, angle, velocity)
+        position = position + H * velocity
+        end = _clamp(position, angle, velocity)
+        state = engine.step(ropes, state, engine.Drive(start, end, contacts=contacts), H).state
+    assert state.asleep[0]
+    return model, ropes, engine.EngineState(state.curvatures, state.rates, (0,), (False,)), end
+
+
+def _floor(friction, shift=0.0, speed=0.0):
+    box = [(-400 + shift, -100), (400 + shift, -100), (400 + shift, 0), (-400 + shift, 0)]
+    return contact.Contacts.of(contact.Obstacles.of([box], [friction], velocity=[[speed, 0.0]]), [RADIUS])
+
+
+def _lying_points(model, state, clamp):
+    lengths = model.lengths[0]
+    element, u = contact.samples(lengths, RADIUS)
+    return contact._positions(lengths, state.curvatures[0], clamp.position[0], float(clamp.angle[0]), element, u)
+
+
+def test_friction_holds_a_fallen_rope_in_place_at_0_9_and_lets_it_slide_at_0():
+    model, ropes, start, clamp = _fallen_on_the_floor()
+    before = _lying_points(model, start, clamp)
+    lying = before[:, 1] < RADIUS + 0.5
+    assert lying.sum() >= 5
+    moved = {}
+    for friction in (0.9, 0.0):
+        state = start
+        for _ in range(240):
+            state = engine.step(ropes, state, engine.Drive(clamp, clamp, contacts=_floor(friction)), H).state
+        moved[friction] = float(np.abs(_lying_points(model, state, clamp)[lying] - before[lying]).max())
+    assert moved[0.9] < 0.5  # the static friction that stopped it holds it
+    assert moved[0.0] > 10.0  # without friction it slides out of the bent shape friction held
+
+
+def test_friction_drags_a_rope_along_a_moving_belt():
+    model, ropes, state, clamp = _fallen_on_the_floor()
+    before = _lying_points(model, state, clamp)
+    lying = before[:, 1] < RADIUS + 0.5
+    shift = 0.0
+    for _ in range(240):  # one second at 30 px/s
+        belt = _floor(0.9, shift, 30.0)
+        state = engine.step(ropes, state, engine.Drive(clamp, clamp, contacts=belt), H).state
+        shift += 30.0 * H
+        assert _depth(model, state.curvatures[0], clamp, belt.obstacles) <= 1.0
+    carried = (_lying_points(model, state, clamp)[lying] - before[lying]).mean(axis=0)
+    assert abs(carried[0] - shift) < 2.0 and abs(carried[1]) < 1.0
