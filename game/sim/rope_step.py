@@ -32,6 +32,7 @@ its hand lets go (``Rope.snapped``).
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 import numpy as np
 import pymunk
@@ -94,12 +95,17 @@ class RopeStepper:
     contact : bool, the free ropes touch the space's polygons (see :meth:`_contacts`)
     exclude : int, collision categories the ropes never touch (the character's: see the module's README)
     radius : float, the ropes' capsule radius (px)
+    fixed : the space's static polygons that never move (their obstacles are made once)
     """
 
     def __init__(self, settings: engine.EngineSettings = engine.DEFAULT_SETTINGS, *, contact: bool = False,
-                 exclude: int = 0, radius: float = ROPE_RADIUS):
+                 exclude: int = 0, radius: float = ROPE_RADIUS, fixed: Sequence[pymunk.Poly] = ()):
         self.settings = settings
         self.contact = contact
+        # the static polygons that never move (a level's blocks): their obstacles are made once
+        self._fixed = tuple(fixed)
+        self._fixed_index = {id(shape): k for k, shape in enumerate(self._fixed)}
+        self._fixed_obstacles = _obstacles(list(self._fixed)) if self._fixed else None
         self.radius = float(radius)
         self._filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
         self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
@@ -181,30 +187,34 @@ class RopeStepper:
     def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, links, h: float):
         """(Contacts or None, the pymunk shapes of its obstacles): the polygons each free rope may reach this substep.
 
-        Two bounding-box queries per awake free rope: first the box of everything within its
-        length (and a step's travel) of its clamp, a few float operations; only where that box
-        meets a shape, the box of its element ends grown by half the longest element, the capsule
-        radius and the engine's speculative margin. A rope far from every shape costs the first
-        query and no engine work.
+        First one query of the box around every rope's reach (its length and a step's travel
+        about its clamp); where that meets a shape, the same box per awake free rope; where that
+        meets one, the box of its element ends grown by half the longest element, the capsule
+        radius and the step's travel. Ropes far from every shape cost one query in all and no
+        engine work.
         """
         held = {id(link.rope) for link in links}
-        found: dict = {}  # shape -> obstacle index, in query order (deterministic), for this call only
-        shapes, near = [], []
-        positions, velocities = ends.position.tolist(), ends.velocity.tolist()
-        spins = ends.angular_velocity.tolist()
-        # every point moves slower than L sum |l q'| relative to the clamp: one pass over all ropes
+        # shape -> obstacle index: the fixed polygons first, then others in query order (deterministic)
+        found = dict(self._fixed_index)
+        shapes, near, touched = list(self._fixed), [], False
+        # every point moves slower than L sum |l q'| relative to the clamp: the boxes of all ropes at once
         lengths_all = [rope.model.lengths[0] for rope in ropes]
         sizes = [len(lengths) for lengths in lengths_all]
         turning = np.add.reduceat(np.abs(np.concatenate(lengths_all) * np.concatenate(state.rates)), np.cumsum([0] + sizes[:-1]))
-        totals = [float(lengths.sum()) for lengths in lengths_all]
+        totals = np.array([rope.model.constants.total_length[0] for rope in ropes])
+        speed = totals * (turning + np.abs(ends.angular_velocity)) + np.hypot(*ends.velocity.T) + BODY_SPEED
+        reaches = totals + 2.0 * h * (speed + h * GRAVITY_BOUND) + 1.0 + self.radius
+        low, high = (ends.position - reaches[:, None]).min(axis=0), (ends.position + reaches[:, None]).max(axis=0)
+        if not space.bb_query(pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1])), self._filter):
+            return None, ()  # nothing near any rope: one query in all
+        positions, reaches = ends.position.tolist(), reaches.tolist()
         for k, rope in enumerate(ropes):
             near.append(_NONE)
             if id(rope) in held or state.asleep[k]:
                 continue
-            lengths, total = lengths_all[k], totals[k]
-            speed = total * float(turning[k]) + math.hypot(*velocities[k]) + abs(spins[k]) * total + BODY_SPEED
-            travel = 2.0 * h * (speed + h * GRAVITY_BOUND) + 1.0 + self.radius
-            (x, y), reach = positions[k], total + travel
+            lengths, reach = lengths_all[k], reaches[k]
+            (x, y) = positions[k]
+            travel = reach - totals[k]
             if not space.bb_query(pymunk.BB(x - reach, y - reach, x + reach, y + reach), self._filter):
                 continue
             end = ends.take(np.array([k]))
@@ -221,9 +231,11 @@ class RopeStepper:
                     shapes.append(shape)
                 mine.append(found[key])
             near[k] = np.array(sorted(mine), dtype=int)
-        if not shapes:
+            touched = touched or bool(mine)
+        if not touched:
             return None, ()
-        return rope_contact.Contacts.of(_obstacles(shapes), np.full(len(ropes), self.radius), near), shapes
+        obstacles = self._fixed_obstacles if len(shapes) == len(self._fixed) else _obstacles(shapes)
+        return rope_contact.Contacts.of(obstacles, np.full(len(ropes), self.radius), near), shapes
 
     @staticmethod
     def _push_bodies(shapes, impulses) -> None:

@@ -94,10 +94,12 @@ class World:
         space.gravity = level.gravity
         space.iterations = 20
         space.sleep_time_threshold = 0.5
+        blocks = []
         for block in level.blocks:
             shape = pymunk.Poly(space.static_body, block.vertices)
             shape.friction = block.friction
             space.add(shape)
+            blocks.append(shape)
         self.anchor_bodies: list[pymunk.Body] = []
         for anchor in level.anchors:
             if anchor.motion is None:
@@ -128,7 +130,7 @@ class World:
         self.attempt_tick = 0
         self._time = 0.0
         self._snapped: list[int] = []
-        self._stepper = RopeStepper(contact=self.contact, exclude=CHARACTER_CATEGORY)
+        self._stepper = RopeStepper(contact=self.contact, exclude=CHARACTER_CATEGORY, fixed=blocks if self.contact else ())
 
     def retry(self) -> None:
         """Start the level again (a fresh space; the tick counter goes on)."""
