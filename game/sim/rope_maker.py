@@ -139,7 +139,7 @@ def rope_points(stroke: Stroke, level: Level, anchors) -> RopePoints:
     return RopePoints(index, points, int(n_arcs), anchor_point, clamp_angle)
 
 
-def make_rope(stroke: Stroke, level: Level, anchors, hand) -> MadeRope:
+def make_rope(stroke: Stroke, level: Level, anchors, hand, *, blocks=None, radius: float = 3.0) -> MadeRope:
     """Turn ``stroke`` into a stable rope on ``level``.
 
     The fit comes from :func:`game.sim.fit_memory.fit`: a stroke the game
@@ -153,6 +153,10 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand) -> MadeRope:
         Current anchor positions (px) and clamp angles (rad).
     hand : ndarray (2,)
         The character's hand now (px).
+    blocks : game.solver.dynamics.contact.Obstacles or None
+        With rope contact, the blocks a rope's drawn (rest) shape may touch but not pass through.
+    radius : float
+        The ropes' capsule radius against ``blocks`` (px).
 
     Raises
     ------
@@ -186,5 +190,10 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand) -> MadeRope:
         )
     except SolverInputError as error:
         raise RopeRefused(f"cannot make a rope: {error}") from None
+    if blocks is not None:
+        from game.solver.dynamics.contact import passes_through
+
+        if passes_through(curve.lengths, curve.curvatures, curve.origin, curve.theta0, radius, blocks):
+            raise RopeRefused("the rope would pass through a block")
     attached = float(np.linalg.norm(curve.tip - np.asarray(hand, dtype=float))) <= GRAB_RADIUS
     return MadeRope(wanted.anchor, rod, attached)

@@ -29,8 +29,10 @@ import struct
 import numpy as np
 import pymunk
 
+from game.solver.dynamics.contact import Obstacles
+
 from . import rope as rope_module
-from .rope_step import RopeStepper
+from .rope_step import ROPE_RADIUS, RopeStepper
 from .coupling import AnchorPoint, TipLink
 from .input import NO_INPUT, Stroke, TickInput
 from .level import DEFAULT_SUBSTEPS, TICK, Level
@@ -131,6 +133,10 @@ class World:
         self._time = 0.0
         self._snapped: list[int] = []
         self._stepper = RopeStepper(contact=self.contact, exclude=CHARACTER_CATEGORY, fixed=blocks if self.contact else ())
+        # with contact a stroke whose rope would pass through a block is refused
+        self._blocks = None
+        if self.contact and level.blocks:
+            self._blocks = Obstacles.of([b.vertices for b in level.blocks], [b.friction for b in level.blocks])
 
     def retry(self) -> None:
         """Start the level again (a fresh space; the tick counter goes on)."""
@@ -167,7 +173,7 @@ class World:
             return Event("rope_refused", self.tick, "ropes can only be drawn before the jump")
         anchors = [(self.anchor_point(i), self.level.anchors[i].angle) for i in range(len(self.level.anchors))]
         try:
-            made = make_rope(stroke, self.level, anchors, self.hand)
+            made = make_rope(stroke, self.level, anchors, self.hand, blocks=self._blocks, radius=ROPE_RADIUS)
         except RopeRefused as refusal:
             return Event("rope_refused", self.tick, str(refusal))
         index = made.anchor

@@ -47,7 +47,7 @@ def _depth(world: World, block) -> float:
     lengths = rope.model.lengths[0]
     clamp = rope.clamp_now()
     element, u = contact.samples(lengths, 0.5)
-    points = contact._positions(lengths, rope.state.curvatures[0], clamp.position[0], float(clamp.angle[0]), element, u)
+    points = contact.positions(lengths, rope.state.curvatures[0], clamp.position[0], float(clamp.angle[0]), element, u)
     distance, _, _ = contact.distances(block, np.array([0]), points)
     return float(max(0.0, -(distance - ROPE_RADIUS).min()))
 
@@ -75,3 +75,16 @@ def test_a_rope_far_from_every_block_steps_bit_for_bit_as_without_contact():
             world.step()
         hashes.append(world.state_hash())
     assert hashes[0] == hashes[1]
+
+
+def test_with_contact_a_stroke_through_a_block_is_refused_and_one_resting_on_it_is_made():
+    world = World(level_from_dict(_level(300.0)), contact=True)
+    x, y = world.anchor_point(0)
+    down = Stroke(tuple((x, y - 260.0 * s) for s in np.linspace(0.0, 1.0, 60)), 8)  # through the block (top 420)
+    event = world.add_stroke(down)
+    assert event.kind == "rope_refused" and event.detail == "the rope would pass through a block"
+    # ending on its top (the capsule touching it) is fine
+    touching = Stroke(tuple((x, y - (200.0 - ROPE_RADIUS) * s) for s in np.linspace(0.0, 1.0, 60)), 8)
+    assert world.add_stroke(touching).kind == "rope_made"
+    # without contact the old rule stands: the stroke through the block makes a rope
+    assert World(level_from_dict(_level(300.0)), contact=False).add_stroke(down).kind == "rope_made"

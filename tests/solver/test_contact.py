@@ -33,7 +33,7 @@ def _depth(model, q, clamp, obstacles, spacing=0.5):
     """The deepest any point of the capsule is inside any obstacle (px), sampled every ``spacing`` px."""
     lengths = model.lengths[0]
     element, u = contact.samples(lengths, spacing)
-    points = contact._positions(lengths, q, clamp.position[0], float(clamp.angle[0]), element, u)
+    points = contact.positions(lengths, q, clamp.position[0], float(clamp.angle[0]), element, u)
     distance, _, _ = contact.distances(obstacles, np.arange(len(obstacles)), points)
     return float(max(0.0, -(distance - RADIUS).min()))
 
@@ -58,8 +58,8 @@ def test_point_jacobians_match_finite_differences_and_the_tip(n, seed):
         up, down = q.copy(), q.copy()
         up[j] += step
         down[j] -= step
-        slope = (contact._positions(lengths, up, position, angle, element, u)
-                 - contact._positions(lengths, down, position, angle, element, u)) / (2.0 * step)
+        slope = (contact.positions(lengths, up, position, angle, element, u)
+                 - contact.positions(lengths, down, position, angle, element, u)) / (2.0 * step)
         scale = 1.0 + np.abs(jacobian[:, :, j]).max()
         assert np.abs(slope - jacobian[:, :, j]).max() <= 1e-6 * scale
     tip, tip_jacobian = contact.point_jacobians(lengths, q, position, angle, np.array([n - 1]), lengths[-1:])
@@ -184,7 +184,7 @@ def test_the_joints_are_the_element_ends():
     ends = contact.joints(lengths, q, np.array([3.0, 4.0]), 0.7)
     element = np.r_[np.arange(7), 6]
     u = np.r_[np.zeros(7), lengths[-1]]
-    assert np.allclose(ends, contact._positions(lengths, q, np.array([3.0, 4.0]), 0.7, element, u), atol=1e-9)
+    assert np.allclose(ends, contact.positions(lengths, q, np.array([3.0, 4.0]), 0.7, element, u), atol=1e-9)
 
 
 def test_a_game_rope_lowered_onto_a_block_comes_to_rest_on_it_and_sleeps_within_3_s():
@@ -216,7 +216,7 @@ def test_a_game_rope_lowered_onto_a_block_comes_to_rest_on_it_and_sleeps_within_
     assert engine.step(ropes, state, engine.Drive(end, end, contacts=contacts), H).stepped == 0
     lengths = model.lengths[0]
     element, u = contact.samples(lengths, 1.0)
-    points = contact._positions(lengths, state.curvatures[0], position, angle, element, u)
+    points = contact.positions(lengths, state.curvatures[0], position, angle, element, u)
     distance, _, _ = contact.distances(block, np.array([0]), points)
     assert (distance - RADIUS).min() <= 0.5
 
@@ -246,7 +246,7 @@ def _floor(friction, shift=0.0, speed=0.0):
 def _lying_points(model, state, clamp):
     lengths = model.lengths[0]
     element, u = contact.samples(lengths, RADIUS)
-    return contact._positions(lengths, state.curvatures[0], clamp.position[0], float(clamp.angle[0]), element, u)
+    return contact.positions(lengths, state.curvatures[0], clamp.position[0], float(clamp.angle[0]), element, u)
 
 
 def test_friction_holds_a_fallen_rope_in_place_at_0_9_and_lets_it_slide_at_0():

@@ -8,7 +8,8 @@ One contact step of a rope (:func:`contact_step`), in the engine's linearly
 implicit Euler step ``A q'_1 = b``:
 
 1. **Points.** The centreline is sampled every :data:`SAMPLE_SPACING` radii
-   of arc (each element at least twice, the tip included); each sample's
+   of arc (each element at least twice, the tip included), from one radius
+   off the clamp on (:func:`contact_samples`); each sample's
    signed distance to every candidate obstacle (exact for a convex polygon:
    the deepest face inside, the nearest edge point outside) less ``r`` is its
    gap ``g``. Samples closer than a speculative margin (what the rope and the
@@ -277,15 +278,24 @@ def point_jacobians(lengths: np.ndarray, curvatures: np.ndarray, position: np.nd
     return points, np.stack((columns.real, columns.imag), axis=1)
 
 
-def samples(lengths: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
-    """The sample points of a rope: element (P,) and arc length into it (P,) (px), the tip included."""
-    spacing = max(SAMPLE_SPACING * radius, MIN_SPACING)
+def samples(lengths: np.ndarray, spacing: float, skip: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Points along a rope every ``spacing`` px or less (each element at least twice, the tip included),
+    from ``skip`` px of arc on: element (P,) and arc length into it (P,) (px)."""
     per = np.maximum(np.ceil(lengths / spacing).astype(int), 2)
     element = np.repeat(np.arange(len(lengths)), per)
     first = np.cumsum(per) - per
     fraction = (np.arange(len(element)) - first[element]) / per[element]
-    u = fraction * lengths[element]
-    return np.append(element, len(lengths) - 1), np.append(u, lengths[-1])
+    element, u = np.append(element, len(lengths) - 1), np.append(fraction * lengths[element], lengths[-1])
+    if skip > 0.0:
+        keep = (np.cumsum(lengths) - lengths)[element] + u >= skip
+        element, u = element[keep], u[keep]
+    return element, u
+
+
+def contact_samples(lengths: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
+    """The samples contacts are looked for at (see :func:`samples`): every :data:`SAMPLE_SPACING` radii,
+    not within one radius of the clamp (the clamp holds that part, and an anchor may sit on a block's face)."""
+    return samples(lengths, max(SAMPLE_SPACING * radius, MIN_SPACING), skip=radius)
 
 
 def distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -357,7 +367,7 @@ class Found(NamedTuple):
     deepest: float
 
 
-def _positions(lengths, curvatures, position, angle, element, u) -> np.ndarray:
+def positions(lengths, curvatures, position, angle, element, u) -> np.ndarray:
     """(P, 2) the points of one rope at ``(element, u)`` (the positions of :func:`point_jacobians` alone)."""
     turn = curvatures * lengths
     eps = np.exp(1j * (angle + np.cumsum(turn) - turn))
@@ -381,17 +391,31 @@ def joints(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, an
 def deepest(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
             obstacles: Obstacles, which: np.ndarray) -> float:
     """The least gap (px) of any sample of one rope to the obstacles ``which``: the depth check alone."""
-    element, u = samples(lengths, radius)
-    points = _positions(lengths, curvatures, position, angle, element, u)
+    element, u = contact_samples(lengths, radius)
+    points = positions(lengths, curvatures, position, angle, element, u)
     distance, _, _ = distances(obstacles, which, points)
     return float(distance.min()) - radius
+
+
+def passes_through(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
+                   obstacles: Obstacles, tolerance: float = 1.0) -> bool:
+    """Whether a rope's capsule (radius ``radius``) lies inside any obstacle by more than ``tolerance`` px.
+
+    Sampled every half radius (at most 1 px apart), from one radius off the clamp on: a rope may
+    rest touching a block, and start on its face.
+    """
+    if not len(obstacles):
+        return False
+    element, u = samples(lengths, min(0.5 * radius, 1.0), skip=radius)
+    distance, _, _ = distances(obstacles, np.arange(len(obstacles)), positions(lengths, curvatures, position, angle, element, u))
+    return bool((distance - radius).min() < -tolerance)
 
 
 def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
                   obstacles: Obstacles, which: np.ndarray, margin: float) -> Found:
     """The contacts (see the module docstring, step 1) of one rope against obstacles ``which`` within ``margin`` px."""
-    element, u = samples(lengths, radius)
-    points = _positions(lengths, curvatures, position, angle, element, u)
+    element, u = contact_samples(lengths, radius)
+    points = positions(lengths, curvatures, position, angle, element, u)
     distance, _, _ = distances(obstacles, which, points)
     gap = distance - radius  # (P, K')
     deepest = float(gap.min()) if gap.size else np.inf
@@ -406,10 +430,11 @@ def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     last = np.r_[element[1:] != element[:-1], True]
     local = (gap <= previous) & (gap <= following)
     starts = np.flatnonzero(first)
-    least = np.minimum.reduceat(gap, starts, axis=0)[element]  # (P, K') the element's least gap
+    group = np.cumsum(first) - 1  # the sampled elements, in order (the clamp's first may have none)
+    least = np.minimum.reduceat(gap, starts, axis=0)[group]  # (P, K') the element's least gap
     order = np.arange(p)[:, None]
     # the first sample of each element attaining its least gap
-    lowest = order == np.minimum.reduceat(np.where(gap == least, order, p), starts, axis=0)[element]
+    lowest = order == np.minimum.reduceat(np.where(gap == least, order, p), starts, axis=0)[group]
     keep = near & (lowest | (local & (first | last)[:, None]))
     rows, columns = np.nonzero(keep)
     # a parabola through the neighbouring samples of the same element places an interior minimum
@@ -424,7 +449,7 @@ def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
             shift = np.where(curve > 0.0, 0.5 * step * (g0 - g2) / curve, 0.0)
         u_kept[inner] = u[i] + np.clip(np.nan_to_num(shift), -step, step)
     elements = element[rows]
-    refined = _positions(lengths, curvatures, position, angle, elements, u_kept)
+    refined = positions(lengths, curvatures, position, angle, elements, u_kept)
     obstacle = which[columns]
     d, normal, surface = distances(obstacles, obstacle, refined)
     pick = np.arange(len(rows))
