@@ -37,46 +37,12 @@ from typing import Sequence
 import numpy as np
 import pymunk
 
-from game.solver.dynamics import contact as rope_contact
 from game.solver.dynamics import engine
 from game.solver.dynamics import RopeState, clamp_reaction
 
+from .contact_query import ROPE_RADIUS, Broadphase, Reach, push_bodies
 from .coupling import TipLink, hand_coupling
 from .rope import Rope, clamp_of
-
-ROPE_RADIUS = 3.0
-"""px: the capsule radius of a rope against the blocks (about the drawn line's half width)."""
-
-BODY_SPEED = 3000.0
-"""px/s: the fastest a body may close on a rope, for the broad phase's boxes."""
-
-GRAVITY_BOUND = 10_000.0
-"""px/s^2: more than any level's gravity (the broad phase's boxes grow by what it adds in a step)."""
-
-_NONE = np.zeros(0, dtype=int)
-
-
-def _obstacles(shapes: list) -> rope_contact.Obstacles:
-    """The solver's obstacles of pymunk polygons (world vertices, friction, the bodies' motion and inverse masses)."""
-    polygons, friction, velocity, spin, centre, inverse_mass, inverse_moment, bodies = [], [], [], [], [], [], [], []
-    order: dict = {}
-    for shape in shapes:
-        body = shape.body
-        polygons.append([tuple(body.local_to_world(v)) for v in shape.get_vertices()])
-        friction.append(shape.friction)
-        velocity.append(tuple(body.velocity))
-        spin.append(body.angular_velocity)
-        centre.append(tuple(body.local_to_world(body.center_of_gravity)))
-        dynamic = body.body_type == pymunk.Body.DYNAMIC
-        inverse_mass.append(1.0 / body.mass if dynamic else 0.0)
-        inverse_moment.append(1.0 / body.moment if dynamic and math.isfinite(body.moment) else 0.0)
-        bodies.append(order.setdefault(id(body), len(order)) if dynamic else -1)
-    obstacles = rope_contact.Obstacles.of(
-        polygons, friction, velocity=velocity, angular_velocity=spin, centre=centre,
-        inverse_mass=inverse_mass, inverse_moment=inverse_moment, body=bodies,
-    )
-    return obstacles
-
 
 def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
     """(potential, kinetic) of a dynamic body (mass px^2/s^2) in uniform ``gravity``."""
@@ -95,19 +61,14 @@ class RopeStepper:
     contact : bool, the free ropes touch the space's polygons (see :meth:`_contacts`)
     exclude : int, collision categories the ropes never touch (the character's: see the module's README)
     radius : float, the ropes' capsule radius (px)
-    fixed : the space's static polygons that never move (their obstacles are made once)
+    fixed : the space's static shapes that never move (their obstacles are made once)
     """
 
     def __init__(self, settings: engine.EngineSettings = engine.DEFAULT_SETTINGS, *, contact: bool = False,
-                 exclude: int = 0, radius: float = ROPE_RADIUS, fixed: Sequence[pymunk.Poly] = ()):
+                 exclude: int = 0, radius: float = ROPE_RADIUS, fixed: Sequence[pymunk.Shape] = ()):
         self.settings = settings
         self.contact = contact
-        # the static polygons that never move (a level's blocks): their obstacles are made once
-        self._fixed = tuple(fixed)
-        self._fixed_index = {id(shape): k for k, shape in enumerate(self._fixed)}
-        self._fixed_obstacles = _obstacles(list(self._fixed)) if self._fixed else None
-        self.radius = float(radius)
-        self._filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
+        self._broadphase = Broadphase(exclude=exclude, radius=radius, fixed=fixed) if contact else None
         self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
         self._set: engine.RopeSet | None = None
         self._reuse = engine.NO_REUSE
@@ -168,7 +129,7 @@ class RopeStepper:
             rope.calm, rope.asleep = new.calm[k], new.asleep[k]
             rope.snapped = bool(result.snapped[k])
         if contacts is not None:
-            self._push_bodies(shapes, result.contacts)
+            push_bodies(shapes, result.contacts)
         if links:
             for hand, link in enumerate(links):
                 link.force = link.force + result.held.impulse[hand] / h
@@ -185,65 +146,14 @@ class RopeStepper:
 
     # ------------------------------------------------------------ contact
     def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, links, h: float):
-        """(Contacts or None, the pymunk shapes of its obstacles): the polygons each free rope may reach this substep.
-
-        First one query of the box around every rope's reach (its length and a step's travel
-        about its clamp); where that meets a shape, the same box per awake free rope; where that
-        meets one, the box of its element ends grown by half the longest element, the capsule
-        radius and the step's travel. Ropes far from every shape cost one query in all and no
-        engine work.
-        """
+        """(Contacts or None, their shapes): what each awake free rope may touch this substep (:mod:`.contact_query`)."""
         held = {id(link.rope) for link in links}
-        # shape -> obstacle index: the fixed polygons first, then others in query order (deterministic)
-        found = dict(self._fixed_index)
-        shapes, near, touched = list(self._fixed), [], False
-        # every point moves slower than L sum |l q'| relative to the clamp: the boxes of all ropes at once
-        lengths_all = [rope.model.lengths[0] for rope in ropes]
-        sizes = [len(lengths) for lengths in lengths_all]
-        turning = np.add.reduceat(np.abs(np.concatenate(lengths_all) * np.concatenate(state.rates)), np.cumsum([0] + sizes[:-1]))
-        totals = np.array([rope.model.constants.total_length[0] for rope in ropes])
-        speed = totals * (turning + np.abs(ends.angular_velocity)) + np.hypot(*ends.velocity.T) + BODY_SPEED
-        reaches = totals + 2.0 * h * (speed + h * GRAVITY_BOUND) + 1.0 + self.radius
-        low, high = (ends.position - reaches[:, None]).min(axis=0), (ends.position + reaches[:, None]).max(axis=0)
-        if not space.bb_query(pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1])), self._filter):
-            return None, ()  # nothing near any rope: one query in all
-        positions, reaches = ends.position.tolist(), reaches.tolist()
-        for k, rope in enumerate(ropes):
-            near.append(_NONE)
-            if id(rope) in held or state.asleep[k]:
-                continue
-            lengths, reach = lengths_all[k], reaches[k]
-            (x, y) = positions[k]
-            travel = reach - totals[k]
-            if not space.bb_query(pymunk.BB(x - reach, y - reach, x + reach, y + reach), self._filter):
-                continue
-            end = ends.take(np.array([k]))
-            points = rope_contact.joints(lengths, state.curvatures[k], end.position[0], float(end.angle[0]))
-            low = points.min(axis=0) - (travel + 0.5 * float(lengths.max()))
-            high = points.max(axis=0) + (travel + 0.5 * float(lengths.max()))
-            mine = []
-            for shape in space.bb_query(pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1])), self._filter):
-                if not isinstance(shape, pymunk.Poly) or shape.body is rope.clamp.body:
-                    continue
-                key = id(shape)
-                if key not in found:
-                    found[key] = len(shapes)
-                    shapes.append(shape)
-                mine.append(found[key])
-            near[k] = np.array(sorted(mine), dtype=int)
-            touched = touched or bool(mine)
-        if not touched:
-            return None, ()
-        obstacles = self._fixed_obstacles if len(shapes) == len(self._fixed) else _obstacles(shapes)
-        return rope_contact.Contacts.of(obstacles, np.full(len(ropes), self.radius), near), shapes
-
-    @staticmethod
-    def _push_bodies(shapes, impulses) -> None:
-        """Each dynamic body a rope touched takes minus the contact's impulse, at the contact."""
-        for obstacle, point, impulse in zip(impulses.obstacle.tolist(), impulses.point.tolist(), impulses.impulse.tolist()):
-            body = shapes[obstacle].body
-            if body.body_type == pymunk.Body.DYNAMIC:
-                body.apply_impulse_at_world_point((-impulse[0], -impulse[1]), tuple(point))
+        reaches = [
+            Reach(rope.model.lengths[0], state.curvatures[k], state.rates[k], ends.position[k], float(ends.angle[k]),
+                  ends.velocity[k], float(ends.angular_velocity[k]), rope.clamp.body, id(rope) not in held and not state.asleep[k])
+            for k, rope in enumerate(ropes)
+        ]
+        return self._broadphase.gather(space, reaches, h)
 
     # ------------------------------------------------------------ the hands
     def _holds(self, links: list[TipLink], index: dict, gravity, h: float) -> engine.Holds:

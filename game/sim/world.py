@@ -32,7 +32,8 @@ import pymunk
 from game.solver.dynamics.contact import Obstacles
 
 from . import rope as rope_module
-from .rope_step import ROPE_RADIUS, RopeStepper
+from .contact_query import ROPE_RADIUS
+from .rope_step import RopeStepper
 from .coupling import AnchorPoint, TipLink
 from .input import NO_INPUT, Stroke, TickInput
 from .level import DEFAULT_SUBSTEPS, TICK, Level

@@ -6,7 +6,7 @@ import numpy as np
 
 from game.sim.input import Stroke
 from game.sim.level import level_from_dict
-from game.sim.rope_step import ROPE_RADIUS
+from game.sim.contact_query import ROPE_RADIUS
 from game.sim.world import World
 from game.solver.dynamics import contact
 

@@ -20,6 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pymunk
 
+from game.sim.contact_query import Broadphase
 from game.sim.level import SUBSTEPS, TICK
 
 from .bodies import BodySpec, BuiltBody, build, default_bodies
@@ -81,6 +82,7 @@ class Sandbox:
     ----------
     bodies : list of BodySpec, default :func:`~.bodies.default_bodies`
     gravity : (2,) px/s^2
+    contact : bool, the strands touch the floor, the walls and the other bodies
 
     Attributes
     ----------
@@ -88,18 +90,28 @@ class Sandbox:
     messages : list of str, what the last tick had to say (strand made or refused)
     """
 
-    def __init__(self, bodies: list[BodySpec] | None = None, gravity=GRAVITY):
+    def __init__(self, bodies: list[BodySpec] | None = None, gravity=GRAVITY, *, contact: bool = False):
         self.gravity = (float(gravity[0]), float(gravity[1]))
         space = pymunk.Space(threaded=False)
         space.gravity = self.gravity
         space.iterations = 20
         space.sleep_time_threshold = 0.5
         x0, _, x1, y1 = BOUNDS
+        slabs = []
         for a, b in (((x0 - 400, FLOOR_Y), (x1 + 400, FLOOR_Y)), ((x0, FLOOR_Y), (x0, y1 * 3)),
                      ((x1, FLOOR_Y), (x1, y1 * 3))):
             segment = pymunk.Segment(space.static_body, a, b, 4.0)
             segment.friction = 0.8
             space.add(segment)
+            slabs.append(segment)
+        # for the strands' contact the floor and the walls are thick slabs out of the scene
+        floor, left, right = slabs
+        thick = 1000.0
+        slabs = [
+            (floor, [(x0 - 400, FLOOR_Y - thick), (x1 + 400, FLOOR_Y - thick), (x1 + 400, FLOOR_Y + 4.0), (x0 - 400, FLOOR_Y + 4.0)]),
+            (left, [(x0 - thick, FLOOR_Y - thick), (x0 + 4.0, FLOOR_Y - thick), (x0 + 4.0, y1 * 3), (x0 - thick, y1 * 3)]),
+            (right, [(x1 - 4.0, FLOOR_Y - thick), (x1 + thick, FLOOR_Y - thick), (x1 + thick, y1 * 3), (x1 - 4.0, y1 * 3)]),
+        ]
         self.space = space
         self.specs = list(default_bodies() if bodies is None else bodies)
         self.bodies: list[BuiltBody] = [build(space, spec) for spec in self.specs]
@@ -115,6 +127,9 @@ class Sandbox:
         # the paper's animations); boxes and pendulums feel their strands
         self._two_way = np.array([b.neck is None for b in self.bodies], dtype=bool)
         self.motion = BodyMotion.read([b.body for b in self.bodies], None, TICK, self._two_way)
+        # with contact the strands touch the floor, the walls and every body but their own
+        self.contact = bool(contact)
+        self._broadphase = Broadphase(fixed=slabs) if contact else None
 
     # -------------------------------------------------------------- strands
     def clamp_target(self, point) -> tuple[int, np.ndarray] | None:
@@ -237,7 +252,8 @@ class Sandbox:
             self.time += h
         self.motion = BodyMotion.read([b.body for b in self.bodies], self.motion, TICK, self._two_way)
         if len(self.bank):
-            self.bank.step(self.motion, TICK)
+            touch = None if self._broadphase is None else (self.space, self._broadphase, [b.body for b in self.bodies])
+            self.bank.step(self.motion, TICK, touch)
         self.tick += 1
         self.messages = messages
         return messages

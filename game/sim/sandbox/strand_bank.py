@@ -32,8 +32,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from game.solver.dynamics import engine
+from game.solver.dynamics import contact, engine
 from game.solver.dynamics import Clamp, RopeModel, RopeState, clamp_reaction
+
+from ..contact_query import Reach, push_bodies
 
 #: a body slower than this (px/s at its farthest strand clamp) is still
 STILL_SPEED = 0.05
@@ -245,8 +247,13 @@ class StrandBank:
         return int(sum(np.count_nonzero(~g.asleep) for g in self.groups.values()))
 
     # ------------------------------------------------------------- stepping
-    def step(self, motion: BodyMotion, h: float) -> None:
-        """Advance every awake strand by ``h`` s, clamps at ``motion`` (the bodies at the end of the step)."""
+    def step(self, motion: BodyMotion, h: float, touch=None) -> None:
+        """Advance every awake strand by ``h`` s, clamps at ``motion`` (the bodies at the end of the step).
+
+        ``touch`` (space, :class:`~game.sim.contact_query.Broadphase`, the bodies' pymunk bodies in
+        order) lets the strands touch the space's shapes other than their own body's; a strand
+        with a contact takes the engine's contact step instead of the group step.
+        """
         reactions = np.zeros((len(motion.angle), 3))
         speed = np.hypot(motion.velocity[:, 0], motion.velocity[:, 1])
         accel = np.hypot(motion.acceleration[:, 0], motion.acceleration[:, 1])
@@ -268,6 +275,8 @@ class StrandBank:
             # the clamp moved from where the body was: the engine interpolates within split steps
             start = group.previous_clamp(index, clamp)
             done = engine.step_group(model, state, start, clamp, h, None, ~moving[index], self.settings)
+            if touch is not None:
+                done = self._touch(touch, group, model, state, clamp, h, index, ~moving[index], done)
             new = self._reset(group, index, done)
             group.curvatures[index] = new.curvatures
             group.rates[index] = new.rates
@@ -287,6 +296,36 @@ class StrandBank:
             # a sleeping strand still weighs on its body: its last reaction stands
             np.add.at(reactions, group.body, group.reaction)
         self.reactions = reactions
+
+    def _touch(self, touch, group: _Group, model, state, clamp: Clamp, h: float, index: np.ndarray, still: np.ndarray, done):
+        """``done`` with the strands that touch a shape stepped again with their contacts (:mod:`game.solver.dynamics.contact`)."""
+        space, broadphase, bodies = touch
+        reaches = [
+            Reach(model.lengths[r], state.curvatures[r], state.rates[r], clamp.position[r], float(clamp.angle[r]),
+                  clamp.velocity[r], float(clamp.angular_velocity[r]), bodies[group.body[i]], True)
+            for r, i in enumerate(index.tolist())
+        ]
+        contacts, shapes = broadphase.gather(space, reaches, h)
+        if contacts is None:
+            return done
+        curvatures, rates, ok = done.state.curvatures.copy(), done.state.rates.copy(), done.ok.copy()
+        obstacles = contacts.obstacles
+        for r, which in enumerate(contacts.near):
+            if not len(which):
+                continue
+            rows = np.array([r])
+            one, at = model.take(rows), clamp.take(rows)
+            margin = contact.speculative_margin(one, state.rates[r], at, obstacles, which, h)
+            found = contact.find_contacts(one.lengths[0], state.curvatures[r], at.position[0], float(at.angle[0]),
+                                          broadphase.radius, obstacles, which, margin)
+            if not len(found.gap):
+                continue
+            moving_obstacles = obstacles.velocity[which].any() or obstacles.angular_velocity[which].any()
+            stepped = contact.rope_step(one, state.take(rows), at, h, None, broadphase.radius, obstacles, which,
+                                        bool(still[r]) and not moving_obstacles, self.settings, found=found)
+            curvatures[r], rates[r], ok[r] = stepped.state.curvatures[0], stepped.state.rates[0], stepped.ok
+            push_bodies(shapes, stepped.impulses)
+        return done._replace(state=RopeState(curvatures, rates), ok=ok)
 
     def _reset(self, group: _Group, index: np.ndarray, done) -> RopeState:
         """The step's state, with any strand the engine could not follow put back at rest (counted in :attr:`resets`)."""

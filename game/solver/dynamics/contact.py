@@ -36,6 +36,13 @@ implicit Euler step ``A q'_1 = b``:
    :data:`DEPTH_TOLERANCE` (a long lever turning), the rows are made again
    at the new shape and the normal impulses needed to lift it are added
    (up to :data:`CORRECTIONS` times).
+5. **Already inside.** A sample that starts the step inside (a rope drawn
+   through a block, a body pushed into it) may end it as deep less
+   :data:`RECOVERY` ``h`` (and its clamp's travel): it is lifted out at that
+   speed, not thrown out in one step; each sample has its own floor. Where
+   the rope cannot lift a point at all (its clamp holds it inside), the normal
+   impulse is bounded (:data:`IMPULSE_SPEED`), and the position-level passes
+   only keep such a point from ending deeper than it started.
 
 The step is stateless like the engine's: nothing is warm-started.
 """
@@ -68,6 +75,10 @@ CORRECTIONS = 3
 RECOVERY = 60.0
 """px/s: a rope that starts a step deeper than ``RECOVERY h`` inside (drawn through a block, or a
 block moved into it) is lifted out at this speed, not in one step (which would throw it)."""
+
+IMPULSE_SPEED = 5000.0
+"""px/s: no contact's normal impulse in one step exceeds the rope's mass times this (where the rope
+cannot lift a point, one its clamp holds inside a block, its impulse stays bounded)."""
 
 ITERATIONS = 60
 """Projected Gauss-Seidel sweeps at most."""
@@ -353,9 +364,9 @@ class Found(NamedTuple):
     ----------
     element : (C,) int; u : (C,) arc length into it (px)
     obstacle : (C,) int, index into the :class:`Obstacles`
-    gap : (C,) distance less the radius (px, negative inside)
+    gap : (C,) distance less the radius, less the sample's floor (px, negative: deeper than allowed)
     normal : (C, 2) out of the obstacle; surface : (C, 2) the obstacle's nearest point
-    deepest : float, the least gap of any sample (px)
+    samples : (P, K') every sample's distance less the radius to each obstacle (px)
     """
 
     element: np.ndarray
@@ -364,7 +375,7 @@ class Found(NamedTuple):
     gap: np.ndarray
     normal: np.ndarray
     surface: np.ndarray
-    deepest: float
+    samples: np.ndarray
 
 
 def positions(lengths, curvatures, position, angle, element, u) -> np.ndarray:
@@ -379,22 +390,27 @@ def positions(lengths, curvatures, position, angle, element, u) -> np.ndarray:
     return np.stack((rho.real + position[0], rho.imag + position[1]), axis=1)
 
 
-def joints(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float) -> np.ndarray:
-    """(N + 1, 2) the element ends of one rope (px): every point of element e is within ``l_e / 2`` of one of its ends."""
+def joints(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: Any) -> np.ndarray:
+    """The element ends of ropes (px): every point of element e is within ``l_e / 2`` of one of its ends.
+
+    One rope: lengths, curvatures (N,), position (2,), angle -> (N + 1, 2); B ropes of one N:
+    (B, N), (B, N), (B, 2), (B,) -> (B, N + 1, 2).
+    """
     turn = curvatures * lengths
-    middle = angle + np.cumsum(turn) - 0.5 * turn
+    middle = np.asarray(angle)[..., None] + np.cumsum(turn, axis=-1) - 0.5 * turn
     chord = lengths * np.sinc(turn / (2.0 * np.pi)) * np.exp(1j * middle)
-    ends = np.concatenate(([0.0], np.cumsum(chord)))
-    return np.stack((ends.real + position[0], ends.imag + position[1]), axis=1)
+    ends = np.cumsum(chord, axis=-1)
+    ends = np.concatenate((np.zeros(ends.shape[:-1] + (1,)), ends), axis=-1)
+    position = np.asarray(position)
+    return np.stack((ends.real + position[..., 0:1], ends.imag + position[..., 1:2]), axis=-1)
 
 
-def deepest(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
-            obstacles: Obstacles, which: np.ndarray) -> float:
-    """The least gap (px) of any sample of one rope to the obstacles ``which``: the depth check alone."""
+def sample_gaps(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
+                obstacles: Obstacles, which: np.ndarray) -> np.ndarray:
+    """(P, K') each contact sample's distance less the radius to the obstacles ``which`` (px): the depth check alone."""
     element, u = contact_samples(lengths, radius)
-    points = positions(lengths, curvatures, position, angle, element, u)
-    distance, _, _ = distances(obstacles, which, points)
-    return float(distance.min()) - radius
+    distance, _, _ = distances(obstacles, which, positions(lengths, curvatures, position, angle, element, u))
+    return distance - radius
 
 
 def passes_through(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
@@ -412,17 +428,21 @@ def passes_through(lengths: np.ndarray, curvatures: np.ndarray, position: np.nda
 
 
 def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
-                  obstacles: Obstacles, which: np.ndarray, margin: float) -> Found:
-    """The contacts (see the module docstring, step 1) of one rope against obstacles ``which`` within ``margin`` px."""
+                  obstacles: Obstacles, which: np.ndarray, margin: float, floor: np.ndarray | None = None) -> Found:
+    """The contacts (see the module docstring, step 1) of one rope against obstacles ``which`` within ``margin`` px.
+
+    ``floor`` (P, K'), if given, is how deep (<= 0, px) each sample may end the step: the gaps are
+    measured from it.
+    """
     element, u = contact_samples(lengths, radius)
     points = positions(lengths, curvatures, position, angle, element, u)
     distance, _, _ = distances(obstacles, which, points)
-    gap = distance - radius  # (P, K')
-    deepest = float(gap.min()) if gap.size else np.inf
+    raw = distance - radius  # (P, K')
+    gap = raw if floor is None else raw - floor
     near = gap < margin
     if not near.any():
         return Found(np.zeros(0, dtype=int), np.zeros(0), np.zeros(0, dtype=int), np.zeros(0),
-                     np.zeros((0, 2)), np.zeros((0, 2)), deepest)
+                     np.zeros((0, 2)), np.zeros((0, 2)), raw)
     p = len(element)
     previous = np.vstack((np.full((1, gap.shape[1]), np.inf), gap[:-1]))
     following = np.vstack((gap[1:], np.full((1, gap.shape[1]), np.inf)))
@@ -453,8 +473,8 @@ def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     obstacle = which[columns]
     d, normal, surface = distances(obstacles, obstacle, refined)
     pick = np.arange(len(rows))
-    return Found(elements, u_kept, obstacle, d[pick, pick] - radius, normal[pick, pick], surface[pick, pick],
-                 min(deepest, float((d[pick, pick] - radius).min())))
+    refined_gap = d[pick, pick] - radius - (0.0 if floor is None else floor[rows, columns])
+    return Found(elements, u_kept, obstacle, refined_gap, normal[pick, pick], surface[pick, pick], raw)
 
 
 # ------------------------------------------------------------------ the solve
@@ -479,12 +499,13 @@ def body_coupling(obstacles: Obstacles, obstacle: np.ndarray, surface: np.ndarra
     return np.where(same, inverse_mass[:, None] * linear + inverse_moment[:, None] * np.outer(cross, cross), 0.0)
 
 
-def solve_contacts(delassus: np.ndarray, bias: np.ndarray, friction: np.ndarray) -> np.ndarray:
+def solve_contacts(delassus: np.ndarray, bias: np.ndarray, friction: np.ndarray, limit: float = np.inf) -> np.ndarray:
     """Impulses (2C,) (normal, tangent per contact) of the complementarity problem, by projected Gauss-Seidel.
 
     ``u = D lambda + bias`` (2C,): ``u_n >= 0``, ``lambda_n >= 0``, ``u_n lambda_n = 0``;
     ``|lambda_t| <= mu lambda_n`` with ``lambda_t`` opposing ``u_t`` when it slides
-    (``friction`` (C,) the mu). Sweeps contact by contact, the normal row then the
+    (``friction`` (C,) the mu), ``lambda_n <= limit`` (a contact the rope cannot satisfy, a point
+    the clamp holds inside, gets a bounded impulse). Sweeps contact by contact, the normal row then the
     tangent row, until no row's velocity is off by more than :data:`CONVERGED` px/s.
     The problems are small (a few contacts): plain Python floats beat numpy calls here.
     """
@@ -502,6 +523,7 @@ def solve_contacts(delassus: np.ndarray, bias: np.ndarray, friction: np.ndarray)
             new = old - row_velocity / diagonal[i]
             if i % 2 == 0:
                 new = new if new > 0.0 else 0.0
+                new = new if new < limit else limit
             else:
                 bound = bounds[i] * impulse[i - 1]
                 new = bound if new > bound else (-bound if new < -bound else new)
@@ -540,7 +562,8 @@ def _rows(lengths, q, end, found: Found):
     return rows, directions
 
 
-def _impulse(matrix, rhs, lengths, q, end, found: Found, obstacles: Obstacles, h: float, friction: np.ndarray, base_rates):
+def _impulse(matrix, rhs, lengths, q, end, found: Found, obstacles: Obstacles, h: float, friction: np.ndarray, base_rates,
+             limit: float = np.inf):
     """Rates after the contacts' impulses and the impulses (C, 2) on the rope, from the rates ``base_rates``.
 
     ``rhs`` is None for a correction pass (the rates so far are the base); otherwise the step's
@@ -564,7 +587,7 @@ def _impulse(matrix, rhs, lengths, q, end, found: Found, obstacles: Obstacles, h
         obstacle_velocity = np.repeat(obstacles.point_velocity(found.obstacle, found.surface), 2, axis=0)
         bias = rows @ rates - (directions * obstacle_velocity).sum(axis=1)
     bias[0::2] += found.gap / h
-    impulse = solve_contacts(delassus, bias, friction)
+    impulse = solve_contacts(delassus, bias, friction, limit)
     vectors = (directions * impulse[:, None]).reshape(-1, 2, 2).sum(axis=1)
     return rates + mobility @ impulse, vectors
 
@@ -594,31 +617,36 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
         system = engine.implicit_system(model, state, parts, h, end)
         matrix, rhs = system.matrix[0], system.rhs[0]
         position, angle = end.position[0], float(end.angle[0])
+        margin = speculative_margin(model, v0, end, obstacles, which, h) if margin is None else margin
         if found is None:
-            margin = speculative_margin(model, v0, end, obstacles, which, h) if margin is None else margin
             found = find_contacts(lengths, q0, position, angle, radius, obstacles, which, margin)
-        # a rope already deeper than one step's recovery (and its clamp's travel in the step, which
-        # the gaps at the end clamp hold) keeps that depth, less RECOVERY h
+        # a sample already deeper than one step's recovery (and its clamp's travel in the step, which
+        # the gaps at the end clamp hold) may end the step that deep, less RECOVERY h
         travel = float(np.hypot(*end.velocity[0])) + abs(float(end.angular_velocity[0])) * float(lengths.sum())
-        allowed = max(0.0, -found.deepest - h * (RECOVERY + travel))
-        found = found._replace(gap=found.gap + allowed)
+        floor = np.minimum(0.0, found.samples + h * (RECOVERY + travel))
+        if floor.any():
+            found = find_contacts(lengths, q0, position, angle, radius, obstacles, which, margin, floor)
+        # the position-level passes only stop a sample ending deeper than it started (a point the rope
+        # cannot lift would make them fail every step)
+        held_depth = np.minimum(0.0, found.samples)
+        limit = IMPULSE_SPEED * float(model.rho_s[0] * lengths.sum())
         records = []
         if len(found.gap):
-            rates, vectors = _impulse(matrix, rhs, lengths, q0, end, found, obstacles, h, obstacles.friction[found.obstacle], None)
+            rates, vectors = _impulse(matrix, rhs, lengths, q0, end, found, obstacles, h, obstacles.friction[found.obstacle], None, limit)
             records.append((found, vectors))
         else:
             rates = small_linalg.solve(matrix[None], rhs[None])[0]
         q1 = q0 + h * rates
         for _ in range(CORRECTIONS):
-            if not np.all(np.isfinite(q1)) or deepest(lengths, q1, position, angle, radius, obstacles, which) + allowed >= -DEPTH_TOLERANCE:
+            if not np.all(np.isfinite(q1)):
                 break
-            deep = find_contacts(lengths, q1, position, angle, radius, obstacles, which, DEPTH_TOLERANCE)
-            if not deep.deepest + allowed < -DEPTH_TOLERANCE or not np.all(np.isfinite(q1)):
+            if (sample_gaps(lengths, q1, position, angle, radius, obstacles, which) - held_depth).min() >= -DEPTH_TOLERANCE:
                 break
+            deep = find_contacts(lengths, q1, position, angle, radius, obstacles, which, DEPTH_TOLERANCE, held_depth)
             # the obstacles' own motion over the step is already in the first pass's gaps
             moved = h * (deep.normal * obstacles.point_velocity(deep.obstacle, deep.surface)).sum(axis=1)
-            deep = deep._replace(gap=deep.gap - moved + allowed)
-            rates, vectors = _impulse(matrix, None, lengths, q1, end, deep, obstacles, h, np.zeros(len(deep.gap)), rates)
+            deep = deep._replace(gap=deep.gap - moved)
+            rates, vectors = _impulse(matrix, None, lengths, q1, end, deep, obstacles, h, np.zeros(len(deep.gap)), rates, limit)
             records.append((deep, vectors))
             q1 = q0 + h * rates
         new = RopeState(q1[None], rates[None])

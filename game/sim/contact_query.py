@@ -1,0 +1,208 @@
+"""The broad phase of rope contact: which of a pymunk space's shapes each rope may reach in a step.
+
+The solver takes obstacles as arrays (:class:`game.solver.dynamics.contact.Obstacles`);
+this module finds them with pymunk's bounding-box queries and turns the shapes
+into convex polygons: a polygon as it is (its rounding radius left out), a
+segment as the rectangle of its thickness, a circle as the regular
+:data:`CIRCLE_SIDES`-gon around it. A rope's reach is the box of everything within
+its length (and a step's travel) of its clamp; where that meets a shape, the box
+of its element ends grown by half its longest element, its capsule radius and
+the step's travel. First one query of the box around every rope's reach: ropes
+far from every shape cost that one query and no engine work.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple, Sequence
+
+import numpy as np
+import pymunk
+
+from game.solver.dynamics import contact as rope_contact
+
+ROPE_RADIUS = 3.0
+"""px: the capsule radius of a rope against the blocks (about the drawn line's half width)."""
+
+BODY_SPEED = 3000.0
+"""px/s: the fastest a body may close on a rope, for the broad phase's boxes."""
+
+GRAVITY_BOUND = 10_000.0
+"""px/s^2: more than any level's gravity (the broad phase's boxes grow by what it adds in a step)."""
+
+CIRCLE_SIDES = 16
+"""Sides of the polygon a circle becomes (around it: the rope never enters the circle)."""
+
+_NONE = np.zeros(0, dtype=int)
+
+
+class Reach(NamedTuple):
+    """One rope for the broad phase.
+
+    Attributes
+    ----------
+    lengths, curvatures, rates : (N,) its elements (px), curvatures (1/px) and rates (1/(px s))
+    position : (2,) its clamp at the step's end (px); angle : rad
+    velocity : (2,) the clamp's velocity (px/s); spin : its angular velocity (rad/s)
+    body : pymunk.Body or None, the body it is clamped to (never touched)
+    active : bool, whether the rope is looked at (awake, free)
+    """
+
+    lengths: np.ndarray
+    curvatures: np.ndarray
+    rates: np.ndarray
+    position: np.ndarray
+    angle: float
+    velocity: np.ndarray
+    spin: float
+    body: object
+    active: bool
+
+
+def polygon(shape: pymunk.Shape) -> list | None:
+    """The world vertices of the convex polygon standing for ``shape``, or None for a shape ropes ignore."""
+    body = shape.body
+    if isinstance(shape, pymunk.Poly):
+        return [tuple(body.local_to_world(v)) for v in shape.get_vertices()]
+    if isinstance(shape, pymunk.Segment):
+        a, b = body.local_to_world(shape.a), body.local_to_world(shape.b)
+        d = b - a
+        if d.length == 0.0:
+            return None
+        n = d.perpendicular_normal() * shape.radius
+        return [tuple(a - n), tuple(b - n), tuple(b + n), tuple(a + n)]
+    if isinstance(shape, pymunk.Circle):
+        centre = body.local_to_world(shape.offset)
+        r = shape.radius / math.cos(math.pi / CIRCLE_SIDES)
+        return [(centre.x + r * math.cos(2.0 * math.pi * k / CIRCLE_SIDES), centre.y + r * math.sin(2.0 * math.pi * k / CIRCLE_SIDES))
+                for k in range(CIRCLE_SIDES)]
+    return None
+
+
+def obstacles_of(shapes: Sequence[pymunk.Shape], polygons: Sequence | None = None) -> rope_contact.Obstacles:
+    """The solver's obstacles of pymunk shapes (:func:`polygon` unless ``polygons`` are given, friction, the
+    bodies' motion and inverse masses)."""
+    polygons = [polygon(shape) for shape in shapes] if polygons is None else list(polygons)
+    friction, velocity, spin, centre, inverse_mass, inverse_moment, bodies = [], [], [], [], [], [], []
+    order: dict = {}
+    for shape in shapes:
+        body = shape.body
+        friction.append(shape.friction)
+        velocity.append(tuple(body.velocity))
+        spin.append(body.angular_velocity)
+        centre.append(tuple(body.local_to_world(body.center_of_gravity)))
+        dynamic = body.body_type == pymunk.Body.DYNAMIC
+        inverse_mass.append(1.0 / body.mass if dynamic else 0.0)
+        inverse_moment.append(1.0 / body.moment if dynamic and math.isfinite(body.moment) else 0.0)
+        bodies.append(order.setdefault(id(body), len(order)) if dynamic else -1)
+    return rope_contact.Obstacles.of(
+        polygons, friction, velocity=velocity, angular_velocity=spin, centre=centre,
+        inverse_mass=inverse_mass, inverse_moment=inverse_moment, body=bodies,
+    )
+
+
+class Broadphase:
+    """Finds the obstacles near ropes in a space (see the module docstring).
+
+    Parameters
+    ----------
+    exclude : int, collision categories ropes never touch
+    radius : the ropes' capsule radius (px)
+    fixed : shapes that never move (a level's blocks): their obstacles are made once, here;
+        ``(shape, vertices)`` gives such a shape another polygon (a thin floor segment as a
+        thick slab, so that nothing passes through it in a long step)
+    """
+
+    def __init__(self, *, exclude: int = 0, radius: float = ROPE_RADIUS, fixed: Sequence = ()):
+        self.radius = float(radius)
+        self._filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
+        pairs = [item if isinstance(item, tuple) else (item, polygon(item)) for item in fixed]
+        pairs = [(shape, vertices) for shape, vertices in pairs if vertices is not None]
+        self._fixed = tuple(shape for shape, _ in pairs)
+        self._fixed_index = {id(shape): k for k, shape in enumerate(self._fixed)}
+        self._fixed_obstacles = obstacles_of(self._fixed, [v for _, v in pairs]) if pairs else None
+
+    def gather(self, space: pymunk.Space, ropes: Sequence[Reach], h: float) -> tuple:
+        """(Contacts or None, the shapes of its obstacles) for ``ropes`` over a step of ``h`` s."""
+        if not ropes:
+            return None, ()
+        totals = np.array([float(r.lengths.sum()) for r in ropes])
+        turning = np.add.reduceat(
+            np.abs(np.concatenate([r.lengths * r.rates for r in ropes])), np.cumsum([0] + [len(r.lengths) for r in ropes[:-1]])
+        )
+        velocity = np.array([r.velocity for r in ropes], dtype=float).reshape(-1, 2)
+        spin = np.abs(np.array([r.spin for r in ropes], dtype=float))
+        position = np.array([r.position for r in ropes], dtype=float).reshape(-1, 2)
+        # every point moves slower than L sum |l q'| relative to the clamp
+        speed = totals * (turning + spin) + np.hypot(velocity[:, 0], velocity[:, 1]) + BODY_SPEED
+        reaches = totals + 2.0 * h * (speed + h * GRAVITY_BOUND) + 1.0 + self.radius
+        low, high = (position - reaches[:, None]).min(axis=0), (position + reaches[:, None]).max(axis=0)
+        around = [
+            shape for shape in space.bb_query(pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1])), self._filter)
+            if polygon(shape) is not None
+        ]
+        if not around:
+            return None, ()  # nothing near any rope: one query in all
+        # every candidate shape's box grown by what its body travels in 2 h, against every rope's box
+        boxes = np.array([_grown(shape, h) for shape in around])  # (S, 4) left, bottom, right, top
+        bodies: dict = {}
+        shape_body = np.array([bodies.setdefault(id(shape.body), len(bodies)) for shape in around])
+        rope_body = np.array([bodies.get(id(r.body), -1) for r in ropes])
+        active = np.array([r.active for r in ropes], dtype=bool)
+        own = (reaches - 2.0 * h * BODY_SPEED)[:, None]  # the ropes' reach without the bodies' travel
+        meets = _overlap(np.concatenate((position - own, position + own), axis=1), boxes)
+        meets &= (shape_body[None, :] != rope_body[:, None]) & active[:, None]
+        # the ropes left: the box of their element ends, in one batch per N
+        left = np.flatnonzero(meets.any(axis=1))
+        fine = np.zeros_like(meets)
+        for n in sorted({len(ropes[k].lengths) for k in left.tolist()}):
+            group = [k for k in left.tolist() if len(ropes[k].lengths) == n]
+            ends = rope_contact.joints(
+                np.array([ropes[k].lengths for k in group]), np.array([ropes[k].curvatures for k in group]),
+                position[group], np.array([ropes[k].angle for k in group]),
+            )
+            grow = (own[group, 0] - totals[group] + 0.5 * np.array([ropes[k].lengths.max() for k in group]))[:, None]
+            fine[group] = meets[group] & _overlap(np.concatenate((ends.min(axis=1) - grow, ends.max(axis=1) + grow), axis=1), boxes)
+        # shape -> obstacle index: the fixed shapes first, then others in the query's order (deterministic)
+        found = dict(self._fixed_index)
+        shapes, near = list(self._fixed), []
+        for k in range(len(ropes)):
+            mine = []
+            for j in np.flatnonzero(fine[k]).tolist():
+                key = id(around[j])
+                if key not in found:
+                    found[key] = len(shapes)
+                    shapes.append(around[j])
+                mine.append(found[key])
+            near.append(np.array(sorted(mine), dtype=int) if mine else _NONE)
+        touched = bool(fine.any())
+        if not touched:
+            return None, ()
+        if len(shapes) == len(self._fixed):
+            obstacles = self._fixed_obstacles
+        else:
+            fixed = self._fixed_obstacles
+            fixed_polygons = [] if fixed is None else [fixed.vertices[k, : fixed.count[k]] for k in range(len(fixed))]
+            obstacles = obstacles_of(shapes, fixed_polygons + [polygon(shape) for shape in shapes[len(self._fixed):]])
+        return rope_contact.Contacts.of(obstacles, np.full(len(ropes), self.radius), near), tuple(shapes)
+
+
+def _grown(shape: pymunk.Shape, h: float) -> tuple:
+    """``shape``'s bounding box (left, bottom, right, top) grown by what its body can travel in ``2 h``."""
+    bb, body = shape.bb, shape.body
+    spread = 2.0 * h * (body.velocity.length + abs(body.angular_velocity) * math.hypot(bb.right - bb.left, bb.top - bb.bottom))
+    return bb.left - spread, bb.bottom - spread, bb.right + spread, bb.top + spread
+
+
+def _overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(A, B) bool: boxes ``a`` (A, 4) meet boxes ``b`` (B, 4) (left, bottom, right, top)."""
+    return ((a[:, None, 0] <= b[None, :, 2]) & (b[None, :, 0] <= a[:, None, 2])
+            & (a[:, None, 1] <= b[None, :, 3]) & (b[None, :, 1] <= a[:, None, 3]))
+
+
+def push_bodies(shapes: Sequence[pymunk.Shape], impulses: rope_contact.ContactImpulses) -> None:
+    """Each dynamic body a rope touched takes minus the contact's impulse, at the contact."""
+    for obstacle, point, impulse in zip(impulses.obstacle.tolist(), impulses.point.tolist(), impulses.impulse.tolist()):
+        body = shapes[obstacle].body
+        if body.body_type == pymunk.Body.DYNAMIC:
+            body.apply_impulse_at_world_point((-impulse[0], -impulse[1]), tuple(point))

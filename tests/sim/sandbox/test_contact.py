@@ -1,0 +1,30 @@
+"""Sandbox strands with contact (``Sandbox(contact=True)``): a thrown box's strand lands on the floor, not through it."""
+
+import numpy as np
+
+from game.sim.sandbox.sandbox import FLOOR_Y, NO_INPUT, Sandbox
+from game.sim.sandbox.strand import StrandSettings
+
+
+def _thrown(contact: bool) -> float:
+    """The lowest any strand point got (px) while box 1, a strand on its top, is thrown up and lands."""
+    sandbox = Sandbox(contact=contact)
+    for _ in range(120):  # the boxes settle on the floor first
+        sandbox.step(NO_INPUT)
+    x, y, _ = sandbox.bodies[1].pose()
+    t = np.linspace(0.0, 1.0, 40)[:, None]
+    top = np.array((x + 30.0, y + sandbox.bodies[1].spec.size[1] / 2 + 3.0))
+    sandbox.add_stroke(top + np.hstack((100.0 * t, -70.0 * t * t)), StrandSettings(n_arcs=8))
+    sandbox.bodies[1].body.velocity = (0.0, 600.0)
+    lowest = np.inf
+    for _ in range(150):
+        sandbox.step(NO_INPUT)
+        lowest = min(lowest, min(float(view.points[..., 1].min()) for view in sandbox.strand_views(per_arc=6)))
+    return lowest
+
+
+def test_a_thrown_boxs_strand_lands_on_the_floor_with_contact_and_passes_through_without():
+    floor_top = FLOOR_Y + 4.0
+    assert _thrown(False) < floor_top - 50.0
+    # the box lands upside down on its strand's clamp: the strand leaves the clamp pressed on the floor
+    assert _thrown(True) > floor_top - 5.0
