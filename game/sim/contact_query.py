@@ -2,7 +2,7 @@
 
 The solver takes obstacles as arrays (:class:`game.solver.dynamics.contact.Obstacles`);
 this module finds them with pymunk's bounding-box queries and turns the shapes
-into convex polygons: a polygon as it is (its rounding radius left out), a
+into convex polygons: a polygon grown by its rounding radius (sharp corners), a
 segment as the rectangle of its thickness, a circle as the regular
 :data:`CIRCLE_SIDES`-gon around it. A rope's reach is the box of everything within
 its length (and a step's travel) of its clamp; where that meets a shape, the box
@@ -63,7 +63,8 @@ def polygon(shape: pymunk.Shape) -> list | None:
     """The world vertices of the convex polygon standing for ``shape``, or None for a shape ropes ignore."""
     body = shape.body
     if isinstance(shape, pymunk.Poly):
-        return [tuple(body.local_to_world(v)) for v in shape.get_vertices()]
+        vertices = np.array([tuple(body.local_to_world(v)) for v in shape.get_vertices()])
+        return [tuple(v) for v in _grow(vertices, shape.radius)] if shape.radius > 0.0 else [tuple(v) for v in vertices]
     if isinstance(shape, pymunk.Segment):
         a, b = body.local_to_world(shape.a), body.local_to_world(shape.b)
         d = b - a
@@ -77,6 +78,20 @@ def polygon(shape: pymunk.Shape) -> list | None:
         return [(centre.x + r * math.cos(2.0 * math.pi * k / CIRCLE_SIDES), centre.y + r * math.sin(2.0 * math.pi * k / CIRCLE_SIDES))
                 for k in range(CIRCLE_SIDES)]
     return None
+
+
+def _grow(vertices: np.ndarray, radius: float) -> np.ndarray:
+    """A convex polygon's vertices (V, 2) moved out so that every edge moves out by ``radius`` (a rounded
+    pymunk polygon's corners become sharp ones just outside them)."""
+    x, y = vertices[:, 0], vertices[:, 1]
+    area = float((x * np.roll(y, -1) - np.roll(x, -1) * y).sum())
+    edge = np.roll(vertices, -1, axis=0) - vertices
+    normal = np.stack((edge[:, 1], -edge[:, 0]), axis=1) / np.hypot(edge[:, 0], edge[:, 1])[:, None]
+    normal = normal if area > 0.0 else -normal  # outward for either orientation
+    before = np.roll(normal, 1, axis=0)  # the edge ending at each vertex
+    bisector = before + normal
+    # the vertex moves along the bisector until both edges are ``radius`` further out
+    return vertices + radius * bisector / (1.0 + (before * normal).sum(axis=1))[:, None]
 
 
 def obstacles_of(shapes: Sequence[pymunk.Shape], polygons: Sequence | None = None) -> rope_contact.Obstacles:

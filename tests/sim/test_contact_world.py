@@ -88,3 +88,20 @@ def test_with_contact_a_stroke_through_a_block_is_refused_and_one_resting_on_it_
     assert world.add_stroke(touching).kind == "rope_made"
     # without contact the old rule stands: the stroke through the block makes a rope
     assert World(level_from_dict(_level(300.0)), contact=False).add_stroke(down).kind == "rope_made"
+
+
+def test_pymunk_shapes_become_the_convex_polygons_around_them():
+    import pymunk
+
+    from game.sim.contact_query import polygon
+
+    body = pymunk.Body(1.0, 1.0)
+    body.position = (100.0, 50.0)
+    rounded = pymunk.Poly.create_box(body, (10.0, 4.0), radius=1.0)
+    assert sorted(polygon(rounded)) == [(94.0, 47.0), (94.0, 53.0), (106.0, 47.0), (106.0, 53.0)]
+    segment = pymunk.Segment(body, (0.0, 0.0), (10.0, 0.0), 2.0)
+    assert sorted(polygon(segment)) == [(100.0, 48.0), (100.0, 52.0), (110.0, 48.0), (110.0, 52.0)]
+    circle = np.array(polygon(pymunk.Circle(body, 5.0)))
+    distance = np.hypot(*(circle - (100.0, 50.0)).T)
+    edges = np.hypot(*(0.5 * (circle + np.roll(circle, -1, axis=0)) - (100.0, 50.0)).T)
+    assert np.all(distance > 5.0) and np.allclose(edges, 5.0)  # around the circle, touching it mid-edge
