@@ -58,8 +58,9 @@ class RopeStepper:
     Parameters
     ----------
     settings : game.solver.dynamics.engine.EngineSettings
-    contact : bool, the free ropes touch the space's polygons (see :meth:`_contacts`)
-    exclude : int, collision categories the ropes never touch (the character's: see the module's README)
+    contact : bool, the free ropes touch the space's shapes (:mod:`.contact_query` finds them; the
+        engine solves the contacts in the step; dynamic bodies take the contacts' impulses)
+    exclude : int, collision categories the ropes never touch (the character's: see game/sim/README.md)
     radius : float, the ropes' capsule radius (px)
     fixed : the space's static shapes that never move (their obstacles are made once)
     """
