@@ -276,3 +276,26 @@ def test_friction_drags_a_rope_along_a_moving_belt():
         assert _depth(model, state.curvatures[0], clamp, belt.obstacles) <= 1.0
     carried = (_lying_points(model, state, clamp)[lying] - before[lying]).mean(axis=0)
     assert abs(carried[0] - shift) < 2.0 and abs(carried[1]) < 1.0
+
+
+def test_the_bodies_part_of_the_delassus_matrix_is_the_rigid_bodys_velocity_change_per_impulse():
+    rng = np.random.default_rng(2)
+    box = [(0, 0), (40, 0), (40, 20), (0, 20)]
+    obstacles = contact.Obstacles.of([box, box, box], [0.5] * 3, centre=[[20.0, 10.0]] * 3, inverse_mass=[0.5, 0.5, 0.0],
+                                     inverse_moment=[0.01, 0.01, 0.0], body=[0, 0, -1])
+    which = np.array([0, 1, 2])  # two polygons of one dynamic body and a static one
+    surface = rng.uniform(0.0, 20.0, (3, 2))
+    directions = rng.normal(size=(6, 2))
+    coupling = contact.body_coupling(obstacles, which, surface, directions)
+    arm = np.repeat(surface - (20.0, 10.0), 2, axis=0)
+    for a in range(6):
+        for b in range(6):
+            if a >= 4 or b >= 4:
+                assert coupling[a, b] == 0.0
+                continue
+            # -P along row b at contact b on the body: its velocity at contact a, minus, along row a
+            p = directions[b]
+            spin = 0.01 * (arm[b, 0] * p[1] - arm[b, 1] * p[0])
+            change = 0.5 * p + spin * np.array((-arm[a, 1], arm[a, 0]))
+            assert np.isclose(coupling[a, b], directions[a] @ change)
+    assert contact.body_coupling(obstacles, np.array([2]), surface[:1], directions[:2]) is None
