@@ -36,27 +36,27 @@ CIRCLE_SIDES = 16
 _NONE = np.zeros(0, dtype=int)
 
 
-class Reach(NamedTuple):
-    """One rope for the broad phase.
+class Reaches(NamedTuple):
+    """R ropes for the broad phase.
 
     Attributes
     ----------
-    lengths, curvatures, rates : (N,) its elements (px), curvatures (1/px) and rates (1/(px s))
-    position : (2,) its clamp at the step's end (px); angle : rad
-    velocity : (2,) the clamp's velocity (px/s); spin : its angular velocity (rad/s)
-    body : pymunk.Body or None, the body it is clamped to (never touched)
-    active : bool, whether the rope is looked at (awake, free)
+    lengths, curvatures, rates : sequences of R (N_i,) arrays: elements (px), curvatures (1/px), rates (1/(px s))
+    position : (R, 2) the clamps at the step's end (px); angle : (R,) rad
+    velocity : (R, 2) the clamps' velocities (px/s); spin : (R,) their angular velocities (rad/s)
+    bodies : sequence of R pymunk bodies (or None) the ropes are clamped to (never touched)
+    active : (R,) bool, the ropes looked at (awake, free)
     """
 
-    lengths: np.ndarray
-    curvatures: np.ndarray
-    rates: np.ndarray
+    lengths: Sequence
+    curvatures: Sequence
+    rates: Sequence
     position: np.ndarray
-    angle: float
+    angle: np.ndarray
     velocity: np.ndarray
-    spin: float
-    body: object
-    active: bool
+    spin: np.ndarray
+    bodies: Sequence
+    active: np.ndarray
 
 
 def polygon(shape: pymunk.Shape) -> list | None:
@@ -137,19 +137,18 @@ class Broadphase:
         self._fixed_index = {id(shape): k for k, shape in enumerate(self._fixed)}
         self._fixed_obstacles = obstacles_of(self._fixed, [v for _, v in pairs]) if pairs else None
 
-    def gather(self, space: pymunk.Space, ropes: Sequence[Reach], h: float) -> tuple:
+    def gather(self, space: pymunk.Space, ropes: Reaches, h: float) -> tuple:
         """(Contacts or None, the shapes of its obstacles) for ``ropes`` over a step of ``h`` s."""
-        if not ropes:
+        count = len(ropes.lengths)
+        if not count or not ropes.active.any():
             return None, ()
-        totals = np.array([float(r.lengths.sum()) for r in ropes])
-        turning = np.add.reduceat(
-            np.abs(np.concatenate([r.lengths * r.rates for r in ropes])), np.cumsum([0] + [len(r.lengths) for r in ropes[:-1]])
-        )
-        velocity = np.array([r.velocity for r in ropes], dtype=float).reshape(-1, 2)
-        spin = np.abs(np.array([r.spin for r in ropes], dtype=float))
-        position = np.array([r.position for r in ropes], dtype=float).reshape(-1, 2)
+        sizes = [len(lengths) for lengths in ropes.lengths]
+        flat = np.concatenate(ropes.lengths)
+        totals = np.add.reduceat(flat, np.cumsum([0] + sizes[:-1]))
+        turning = np.add.reduceat(np.abs(flat * np.concatenate(ropes.rates)), np.cumsum([0] + sizes[:-1]))
+        position = ropes.position
         # every point moves slower than L sum |l q'| relative to the clamp
-        speed = totals * (turning + spin) + np.hypot(velocity[:, 0], velocity[:, 1]) + BODY_SPEED
+        speed = totals * (turning + np.abs(ropes.spin)) + np.hypot(ropes.velocity[:, 0], ropes.velocity[:, 1]) + BODY_SPEED
         reaches = totals + 2.0 * h * (speed + h * GRAVITY_BOUND) + 1.0 + self.radius
         low, high = (position - reaches[:, None]).min(axis=0), (position + reaches[:, None]).max(axis=0)
         around = [
@@ -162,26 +161,24 @@ class Broadphase:
         boxes = np.array([_grown(shape, h) for shape in around])  # (S, 4) left, bottom, right, top
         bodies: dict = {}
         shape_body = np.array([bodies.setdefault(id(shape.body), len(bodies)) for shape in around])
-        rope_body = np.array([bodies.get(id(r.body), -1) for r in ropes])
-        active = np.array([r.active for r in ropes], dtype=bool)
+        rope_body = np.array([bodies.get(id(body), -1) for body in ropes.bodies])
+        active = ropes.active
         own = (reaches - 2.0 * h * BODY_SPEED)[:, None]  # the ropes' reach without the bodies' travel
         meets = _overlap(np.concatenate((position - own, position + own), axis=1), boxes)
         meets &= (shape_body[None, :] != rope_body[:, None]) & active[:, None]
         # the ropes left: the box of their element ends, in one batch per N
         left = np.flatnonzero(meets.any(axis=1))
         fine = np.zeros_like(meets)
-        for n in sorted({len(ropes[k].lengths) for k in left.tolist()}):
-            group = [k for k in left.tolist() if len(ropes[k].lengths) == n]
-            ends = rope_contact.joints(
-                np.array([ropes[k].lengths for k in group]), np.array([ropes[k].curvatures for k in group]),
-                position[group], np.array([ropes[k].angle for k in group]),
-            )
-            grow = (own[group, 0] - totals[group] + 0.5 * np.array([ropes[k].lengths.max() for k in group]))[:, None]
+        for n in sorted({sizes[k] for k in left.tolist()}):
+            group = [k for k in left.tolist() if sizes[k] == n]
+            lengths = np.array([ropes.lengths[k] for k in group])
+            ends = rope_contact.joints(lengths, np.array([ropes.curvatures[k] for k in group]), position[group], ropes.angle[group])
+            grow = (own[group, 0] - totals[group] + 0.5 * lengths.max(axis=1))[:, None]
             fine[group] = meets[group] & _overlap(np.concatenate((ends.min(axis=1) - grow, ends.max(axis=1) + grow), axis=1), boxes)
         # shape -> obstacle index: the fixed shapes first, then others in the query's order (deterministic)
         found = dict(self._fixed_index)
         shapes, near = list(self._fixed), []
-        for k in range(len(ropes)):
+        for k in range(count):
             mine = []
             for j in np.flatnonzero(fine[k]).tolist():
                 key = id(around[j])
@@ -199,7 +196,7 @@ class Broadphase:
             fixed = self._fixed_obstacles
             fixed_polygons = [] if fixed is None else [fixed.vertices[k, : fixed.count[k]] for k in range(len(fixed))]
             obstacles = obstacles_of(shapes, fixed_polygons + [polygon(shape) for shape in shapes[len(self._fixed):]])
-        return rope_contact.Contacts.of(obstacles, np.full(len(ropes), self.radius), near), tuple(shapes)
+        return rope_contact.Contacts.of(obstacles, np.full(count, self.radius), near), tuple(shapes)
 
 
 def _grown(shape: pymunk.Shape, h: float) -> tuple:

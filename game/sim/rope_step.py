@@ -40,7 +40,7 @@ import pymunk
 from game.solver.dynamics import engine
 from game.solver.dynamics import RopeState, clamp_reaction
 
-from .contact_query import ROPE_RADIUS, Broadphase, Reach, push_bodies
+from .contact_query import ROPE_RADIUS, Broadphase, Reaches, push_bodies
 from .coupling import TipLink, hand_coupling
 from .rope import Rope, clamp_of
 
@@ -149,11 +149,11 @@ class RopeStepper:
     def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, links, h: float):
         """(Contacts or None, their shapes): what each awake free rope may touch this substep (:mod:`.contact_query`)."""
         held = {id(link.rope) for link in links}
-        reaches = [
-            Reach(rope.model.lengths[0], state.curvatures[k], state.rates[k], ends.position[k], float(ends.angle[k]),
-                  ends.velocity[k], float(ends.angular_velocity[k]), rope.clamp.body, id(rope) not in held and not state.asleep[k])
-            for k, rope in enumerate(ropes)
-        ]
+        active = np.array([id(rope) not in held and not asleep for rope, asleep in zip(ropes, state.asleep)], dtype=bool)
+        reaches = Reaches(
+            [rope.model.lengths[0] for rope in ropes], state.curvatures, state.rates, ends.position, ends.angle,
+            ends.velocity, ends.angular_velocity, [rope.clamp.body for rope in ropes], active,
+        )
         return self._broadphase.gather(space, reaches, h)
 
     # ------------------------------------------------------------ the hands

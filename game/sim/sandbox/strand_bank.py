@@ -35,7 +35,7 @@ import numpy as np
 from game.solver.dynamics import contact, engine
 from game.solver.dynamics import Clamp, RopeModel, RopeState, clamp_reaction
 
-from ..contact_query import Reach, push_bodies
+from ..contact_query import Reaches, push_bodies
 
 #: a body slower than this (px/s at its farthest strand clamp) is still
 STILL_SPEED = 0.05
@@ -300,11 +300,10 @@ class StrandBank:
     def _touch(self, touch, group: _Group, model, state, clamp: Clamp, h: float, index: np.ndarray, still: np.ndarray, done):
         """``done`` with the strands that touch a shape stepped again with their contacts (:mod:`game.solver.dynamics.contact`)."""
         space, broadphase, bodies = touch
-        reaches = [
-            Reach(model.lengths[r], state.curvatures[r], state.rates[r], clamp.position[r], float(clamp.angle[r]),
-                  clamp.velocity[r], float(clamp.angular_velocity[r]), bodies[group.body[i]], True)
-            for r, i in enumerate(index.tolist())
-        ]
+        reaches = Reaches(
+            model.lengths, state.curvatures, state.rates, clamp.position, clamp.angle, clamp.velocity,
+            clamp.angular_velocity, [bodies[b] for b in group.body[index].tolist()], np.ones(len(index), dtype=bool),
+        )
         contacts, shapes = broadphase.gather(space, reaches, h)
         if contacts is None:
             return done
