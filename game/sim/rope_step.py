@@ -35,6 +35,7 @@ its hand lets go (``Rope.snapped``).
 from __future__ import annotations
 
 import math
+from typing import Sequence
 
 import numpy as np
 import pymunk
@@ -42,6 +43,7 @@ import pymunk
 from game.solver.dynamics import engine, small_linalg
 from game.solver.dynamics import RopeState, clamp_reaction
 
+from .contact_query import ROPE_RADIUS, Broadphase, Reaches, push_bodies
 from .coupling import TipLink, hand_coupling
 from .rope import Rope, clamp_of
 
@@ -59,10 +61,18 @@ class RopeStepper:
     Parameters
     ----------
     settings : game.solver.dynamics.engine.EngineSettings
+    contact : bool, the free ropes touch the space's shapes (:mod:`.contact_query` finds them; the
+        engine solves the contacts in the step; dynamic bodies take the contacts' impulses)
+    exclude : int, collision categories the ropes never touch (the character's: see game/sim/README.md)
+    radius : float, the ropes' capsule radius (px)
+    fixed : the space's static shapes that never move (their obstacles are made once)
     """
 
-    def __init__(self, settings: engine.EngineSettings = engine.DEFAULT_SETTINGS):
+    def __init__(self, settings: engine.EngineSettings = engine.DEFAULT_SETTINGS, *, contact: bool = False,
+                 exclude: int = 0, radius: float = ROPE_RADIUS, fixed: Sequence[pymunk.Shape] = ()):
         self.settings = settings
+        self.contact = contact
+        self._broadphase = Broadphase(exclude=exclude, radius=radius, fixed=fixed) if contact else None
         self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
         self._set: engine.RopeSet | None = None
         self._reuse = engine.NO_REUSE
@@ -105,7 +115,9 @@ class RopeStepper:
             tuple(rope.calm for rope in ropes),
             tuple(rope.asleep for rope in ropes),
         )
-        drive = engine.Drive(clamp_of(starts), clamp_of(ends), forces if links else None, holds)
+        end_clamps = clamp_of(ends)
+        contacts, shapes = self._contacts(space, ropes, state, end_clamps, links, h) if self.contact else (None, ())
+        drive = engine.Drive(clamp_of(starts), end_clamps, forces if links else None, holds, contacts)
         with np.errstate(all="ignore"):
             result = engine.step(rope_set, state, drive, h, settings=self.settings, reuse=self._reuse)
         self._reuse = result.reuse
@@ -120,6 +132,8 @@ class RopeStepper:
             rope.state = RopeState(new.curvatures[k][None], new.rates[k][None])
             rope.calm, rope.asleep = new.calm[k], new.asleep[k]
             rope.snapped = bool(result.snapped[k])
+        if contacts is not None:
+            push_bodies(shapes, result.contacts)
         if links:
             for hand, link in enumerate(links):
                 link.force = link.force + result.held.impulse[hand] / h
@@ -133,6 +147,17 @@ class RopeStepper:
             self._project(links, index, result.held, h)
             self._guard(links, budgets, result.held, gravity, index, h)
         return [rope for rope in ropes if rope.snapped]
+
+    # ------------------------------------------------------------ contact
+    def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, links, h: float):
+        """(Contacts or None, their shapes): what each awake free rope may touch this substep (:mod:`.contact_query`)."""
+        held = {id(link.rope) for link in links}
+        active = np.array([id(rope) not in held and not asleep for rope, asleep in zip(ropes, state.asleep)], dtype=bool)
+        reaches = Reaches(
+            [rope.model.lengths[0] for rope in ropes], state.curvatures, state.rates, ends.position, ends.angle,
+            ends.velocity, ends.angular_velocity, [rope.clamp.body for rope in ropes], active,
+        )
+        return self._broadphase.gather(space, reaches, h)
 
     # ------------------------------------------------------------ the hands
     def _holds(self, links: list[TipLink], index: dict, gravity, h: float) -> engine.Holds:

@@ -29,7 +29,10 @@ import struct
 import numpy as np
 import pymunk
 
+from game.solver.dynamics.contact import Obstacles
+
 from . import rope as rope_module
+from .contact_query import ROPE_RADIUS
 from .rope_step import RopeStepper
 from .coupling import AnchorPoint, TipLink
 from .input import NO_INPUT, Stroke, TickInput
@@ -74,12 +77,13 @@ class World:
         Events of the last tick.
     """
 
-    def __init__(self, level: Level, *, seed: int = 0, substeps: int = DEFAULT_SUBSTEPS):
+    def __init__(self, level: Level, *, seed: int = 0, substeps: int = DEFAULT_SUBSTEPS, contact: bool = False):
         if operator.index(substeps) < 1:
             raise ValueError(f"a world needs at least 1 substep per tick (got {substeps})")
         self.level = level
         self.seed = int(seed)
         self.substeps = operator.index(substeps)
+        self.contact = bool(contact)
         self.rng = np.random.default_rng(self.seed)
         self.tick = 0
         self.attempt = 0
@@ -93,10 +97,12 @@ class World:
         space.gravity = level.gravity
         space.iterations = 20
         space.sleep_time_threshold = 0.5
+        blocks = []
         for block in level.blocks:
             shape = pymunk.Poly(space.static_body, block.vertices)
             shape.friction = block.friction
             space.add(shape)
+            blocks.append(shape)
         self.anchor_bodies: list[pymunk.Body] = []
         for anchor in level.anchors:
             if anchor.motion is None:
@@ -127,7 +133,11 @@ class World:
         self.attempt_tick = 0
         self._time = 0.0
         self._snapped: list[int] = []
-        self._stepper = RopeStepper()
+        self._stepper = RopeStepper(contact=self.contact, exclude=CHARACTER_CATEGORY, fixed=blocks if self.contact else ())
+        # with contact a stroke whose rope would pass through a block is refused
+        self._blocks = None
+        if self.contact and level.blocks:
+            self._blocks = Obstacles.of([b.vertices for b in level.blocks], [b.friction for b in level.blocks])
 
     def retry(self) -> None:
         """Start the level again (a fresh space; the tick counter goes on)."""
@@ -164,7 +174,7 @@ class World:
             return Event("rope_refused", self.tick, "ropes can only be drawn before the jump")
         anchors = [(self.anchor_point(i), self.level.anchors[i].angle) for i in range(len(self.level.anchors))]
         try:
-            made = make_rope(stroke, self.level, anchors, self.hand)
+            made = make_rope(stroke, self.level, anchors, self.hand, blocks=self._blocks, radius=ROPE_RADIUS)
         except RopeRefused as refusal:
             return Event("rope_refused", self.tick, str(refusal))
         index = made.anchor
