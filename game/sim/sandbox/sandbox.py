@@ -82,7 +82,9 @@ class Sandbox:
     ----------
     bodies : list of BodySpec, default :func:`~.bodies.default_bodies`
     gravity : (2,) px/s^2
-    contact : bool, the strands touch the floor, the walls and the other bodies
+    contact : bool, the strands touch the floor, the walls and the other bodies (default: they
+        do; a sandbox whose strands pass through the floor looks broken. ``False`` for
+        comparisons with the contact-free engine)
 
     Attributes
     ----------
@@ -90,7 +92,7 @@ class Sandbox:
     messages : list of str, what the last tick had to say (strand made or refused)
     """
 
-    def __init__(self, bodies: list[BodySpec] | None = None, gravity=GRAVITY, *, contact: bool = False):
+    def __init__(self, bodies: list[BodySpec] | None = None, gravity=GRAVITY, *, contact: bool = True):
         self.gravity = (float(gravity[0]), float(gravity[1]))
         space = pymunk.Space(threaded=False)
         space.gravity = self.gravity
