@@ -167,10 +167,26 @@ def test_scaling_to_the_budget_never_leaves_more_energy_than_it_allows(potential
     assert 0.0 <= scale <= 1.0
     after = potential + scale * scale * kinetic
     # only the kinetic part can be taken away: the potential alone may stand above what is allowed
-    allowed = budget + (slack if potential > budget else 0.0)
+    allowed = budget + min(max(potential - budget + slack, 0.0), slack)
     assert after <= max(allowed, potential) + 1e-9 * (1.0 + abs(budget) + abs(potential) + kinetic)
     if potential + kinetic <= budget:
         assert scale == 1.0
+
+
+@given(
+    potential=st.floats(-1e3, 1e3), kinetic=st.floats(1e-3, 1e3), budget=st.floats(-1e3, 1e3), slack=st.floats(0.0, 10.0)
+)
+@example(potential=0.0, kinetic=1.0, budget=0.0, slack=1.0)
+@settings(max_examples=200, deadline=None)
+def test_the_scale_is_continuous_so_rounding_cannot_switch_between_two_scalings(potential, kinetic, budget, slack):
+    # a step whose potential sat at its budget used to be scaled to 0 or to the creep allowance
+    # by which side of it rounding put the potential: replays diverged on another processor
+    nudge = 1e-9 * (1.0 + abs(potential))
+    a, b = (engine.scale_to_budget(np.array([p]), np.array([kinetic]), np.array([budget]), np.array([slack]))[0]
+            for p in (potential, potential + nudge))
+    # the kinetic energy kept moves by at most what the potential moved, twice over (the allowance
+    # and the potential itself each move by at most the nudge)
+    assert abs(a * a * kinetic - b * b * kinetic) <= 2.0001 * nudge + 1e-9 * kinetic
 
 
 def test_settings_and_sets_refuse_bad_input_with_one_line():

@@ -541,24 +541,27 @@ def guard_energy(
 
 
 def scale_to_budget(potential: np.ndarray, kinetic: np.ndarray, budget: np.ndarray, slack: np.ndarray) -> np.ndarray:
-    """(C,) velocity scale factors in [0, 1] that bring ``potential + s^2 kinetic`` down to ``budget``.
+    """(C,) velocity scale factors in [0, 1] that bring ``potential + s^2 kinetic`` down to what is allowed.
 
     For a system whose kinetic energy is a quadratic form of its velocities
     (a held rope on a still clamp and the body holding it): scaling every
     velocity by one factor keeps the hand constraint (homogeneous in the
-    velocities) and lowers the energy to the budget; 1 where nothing was
-    gained. Where the potential alone is above the budget (near rest, where
-    a position update moves it by about the body integrator's own error),
-    the velocities are only scaled down to ``budget + slack`` (C,): scaling
-    them to zero for a gain that small would freeze a swinging body.
+    velocities) and lowers the energy. The energy allowed is ``budget``
+    while the potential is at least ``slack`` (C,) below it, ``budget + slack``
+    once the potential reaches the budget, and the potential plus ``slack``
+    between: near rest a position update moves the potential by about the
+    body integrator's own error, and scaling the velocities to zero for a
+    gain that small would freeze a swinging body. The allowance is
+    continuous in every input, so that rounding cannot flip a step between
+    two different scalings (another processor would then replay it
+    differently); 1 where nothing was gained.
     """
-    tiny = 1e-13 * np.abs(budget)
-    gaining = potential + kinetic > budget + tiny
-    allowed = np.where(potential > budget, budget + slack, budget)
-    room = np.clip(allowed - potential, 0.0, None)
+    allowance = np.clip(potential - budget + slack, 0.0, slack)
+    room = np.clip(budget + allowance - potential, 0.0, None)
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
         scale = np.sqrt(room / kinetic)
-    return np.where(gaining, np.clip(np.nan_to_num(scale, nan=0.0, posinf=1.0), 0.0, 1.0), 1.0)
+    kept = potential + kinetic <= budget + allowance
+    return np.where(kept, 1.0, np.clip(np.nan_to_num(scale, nan=1.0, posinf=1.0), 0.0, 1.0))
 
 
 def _free_step(model, state, start, end, forces, h, settings, depth, known, members):
