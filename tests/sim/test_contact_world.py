@@ -10,27 +10,25 @@ from game.sim.contact_query import ROPE_RADIUS
 from game.sim.world import World
 from game.solver.dynamics import contact
 
+from .helpers import level_dict
+
 
 def _level(block_x: float) -> dict:
-    return {
-        "format": "springline-level",
-        "version": "1.0",
-        "name": "contact",
-        "gravity": [0.0, -900.0],
-        "bounds": [0.0, 0.0, 1280.0, 720.0],
-        "arcs": {"min": 1, "max": 20, "default": 8},
-        "rope": {"rho_s": 0.0005, "margin": 1.5, "bound": "exact", "damping": 0.02, "max_length": None},
-        "blocks": [
+    return level_dict(
+        name="contact",
+        arcs={"min": 1, "max": 20, "default": 8},
+        rope={"rho_s": 0.0005, "margin": 1.5, "bound": "exact", "damping": 0.02, "max_length": None},
+        blocks=[
             {"shape": "box", "center": [1050.0, 150.0], "size": [300.0, 40.0], "angle": 0.0},
             {"shape": "box", "center": [block_x, 400.0], "size": [120.0, 40.0], "angle": 0.0},
         ],
         # the anchor bobs 40 px: the rope's lower end dips onto the block under it
-        "anchors": [{"position": [300.0, 620.0], "angle": -math.pi / 2,
-                     "motion": {"amplitude": [0.0, 40.0], "period": 1.0, "phase": 0.0}}],
-        "character": {"start": [1050.0, 191.0]},
-        "goal": {"min": [50.0, 100.0], "max": [200.0, 200.0]},
-        "par_time": None,
-    }
+        anchors=[{"position": [300.0, 620.0], "angle": -math.pi / 2,
+                  "motion": {"amplitude": [0.0, 40.0], "period": 1.0, "phase": 0.0}}],
+        character={"start": [1050.0, 191.0]},
+        goal={"min": [50.0, 100.0], "max": [200.0, 200.0]},
+        par_time=None,
+    )
 
 
 def _world(block_x: float, on: bool) -> World:
