@@ -253,7 +253,7 @@ def sample_curves(curves: "list[ArcCurve] | tuple[ArcCurve, ...]", k: int) -> np
     theta0 = np.array([curve.theta0 for curve in curves])
     totals = np.array([curve.total_length for curve in curves])
     arclengths = np.linspace(0.0, totals, int(k), axis=1)
-    return _points_on_arcs(origin, theta0, curvatures, lengths, np.minimum(arclengths, totals[:, None]))
+    return _points_on_arcs(origin, theta0, curvatures, lengths, arclengths)
 
 
 def as_curve(curve: Any) -> ArcCurve:
