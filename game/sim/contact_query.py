@@ -151,10 +151,13 @@ class Broadphase:
         speed = totals * (turning + np.abs(ropes.spin)) + np.hypot(ropes.velocity[:, 0], ropes.velocity[:, 1]) + BODY_SPEED
         reaches = totals + 2.0 * h * (speed + h * GRAVITY_BOUND) + 1.0 + self.radius
         low, high = (position - reaches[:, None]).min(axis=0), (position + reaches[:, None]).max(axis=0)
-        around = [
-            shape for shape in space.bb_query(pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1])), self._filter)
-            if polygon(shape) is not None
-        ]
+        # each shape's polygon made once per step: the filter below and the obstacles share it
+        outlines = {
+            id(shape): (shape, outline)
+            for shape in space.bb_query(pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1])), self._filter)
+            if (outline := polygon(shape)) is not None
+        }
+        around = [shape for shape, _ in outlines.values()]
         if not around:
             return None, ()  # nothing near any rope: one query in all
         # every candidate shape's box grown by what its body travels in 2 h, against every rope's box
@@ -195,7 +198,7 @@ class Broadphase:
         else:
             fixed = self._fixed_obstacles
             fixed_polygons = [] if fixed is None else [fixed.vertices[k, : fixed.count[k]] for k in range(len(fixed))]
-            obstacles = obstacles_of(shapes, fixed_polygons + [polygon(shape) for shape in shapes[len(self._fixed):]])
+            obstacles = obstacles_of(shapes, fixed_polygons + [outlines[id(shape)][1] for shape in shapes[len(self._fixed):]])
         return rope_contact.Contacts.of(obstacles, np.full(count, self.radius), near), tuple(shapes)
 
 

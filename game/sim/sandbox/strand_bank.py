@@ -41,6 +41,10 @@ from ..contact_query import Reaches, push_bodies
 STILL_SPEED = 0.05
 #: nor accelerating faster than this (px/s^2)
 STILL_ACCELERATION = 0.5
+#: px: room for rounding between the batched contact screen and the per-strand detection it spares
+SCREEN_SLACK = 1e-6
+
+
 @dataclass(frozen=True, eq=False)
 class BodyMotion:
     """Pose and motion of the K bodies strands hang on, at one instant.
@@ -309,9 +313,16 @@ class StrandBank:
             return done
         curvatures, rates, ok = done.state.curvatures.copy(), done.state.rates.copy(), done.ok.copy()
         obstacles = contacts.obstacles
-        for r, which in enumerate(contacts.near):
-            if not len(which):
-                continue
+        candidates = np.array([r for r, which in enumerate(contacts.near) if len(which)], dtype=int)
+        near = np.zeros((len(candidates), len(obstacles)), dtype=bool)
+        for k, r in enumerate(candidates.tolist()):
+            near[k, contacts.near[r]] = True
+        # most strands near a shape touch nothing: one batched bound spares them the per-strand detection
+        sub, at = model.take(candidates), clamp.take(candidates)
+        bound = contact.closest_bound(sub.lengths, state.curvatures[candidates], at.position, at.angle, obstacles, near)
+        margins = contact.speculative_margins(sub, state.rates[candidates], at, obstacles, near, h)
+        for r in candidates[bound - broadphase.radius < margins + SCREEN_SLACK].tolist():
+            which = contacts.near[r]
             rows = np.array([r])
             one, at = model.take(rows), clamp.take(rows)
             margin = contact.speculative_margin(one, state.rates[r], at, obstacles, which, h)

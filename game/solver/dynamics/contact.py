@@ -405,6 +405,46 @@ def joints(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, an
     return np.stack((ends.real + position[..., 0:1], ends.imag + position[..., 1:2]), axis=-1)
 
 
+def closest_bound(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: np.ndarray,
+                  obstacles: Obstacles, near: np.ndarray) -> np.ndarray:
+    """(B,) a lower bound (px) on the signed distance from any centreline point of B ropes of one N to their obstacles.
+
+    Parameters
+    ----------
+    lengths, curvatures : (B, N) px, 1/px; position : (B, 2) clamps (px); angle : (B,) rad
+    near : (B, K) bool, the obstacles each rope may touch (+inf where it may touch none)
+
+    Every point of element e is within ``l_e / 2`` of one of its ends (:func:`joints`) and a
+    convex polygon's signed distance changes by at most the distance moved, so
+    ``min(d(end_e), d(end_e+1)) - l_e / 2`` bounds element e from below. A rope whose bound less
+    its radius is at least its speculative margin has no contact: its :func:`find_contacts` would
+    find none, which lets a caller skip the per-rope detection of ropes merely near a shape.
+    """
+    count, n = lengths.shape
+    used = np.flatnonzero(near.any(axis=0))
+    if not len(used):
+        return np.full(count, np.inf)
+    ends = joints(lengths, curvatures, position, angle)  # (B, N + 1, 2)
+    distance, _, _ = distances(obstacles, used, ends.reshape(-1, 2))
+    distance = np.where(near[:, None, used], distance.reshape(count, n + 1, len(used)), np.inf).min(axis=2)
+    return (np.minimum(distance[:, :-1], distance[:, 1:]) - 0.5 * lengths).min(axis=1)
+
+
+def speculative_margins(model: RopeModel, rates: np.ndarray, clamp: Clamp, obstacles: Obstacles, near: np.ndarray,
+                        h: float) -> np.ndarray:
+    """(B,) :func:`speculative_margin` of B ropes of one N at once (``near`` (B, K) bool), to rounding."""
+    lengths = model.lengths
+    total = lengths.sum(axis=1)
+    own = np.abs(np.cumsum(lengths * rates, axis=1)).max(axis=1) * total
+    own += np.hypot(clamp.velocity[:, 0], clamp.velocity[:, 1]) + np.abs(clamp.angular_velocity) * total
+    own += h * np.hypot(model.gravity[:, 0], model.gravity[:, 1])
+    low, high = obstacles.bounds
+    reach = np.hypot(*(high - low).T)
+    speed = np.hypot(*obstacles.velocity.T) + np.abs(obstacles.angular_velocity) * reach
+    own += np.where(near, speed[None, :], 0.0).max(axis=1, initial=0.0)
+    return 2.0 * h * own + 1.0
+
+
 def sample_gaps(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
                 obstacles: Obstacles, which: np.ndarray) -> np.ndarray:
     """(P, K') each contact sample's distance less the radius to the obstacles ``which`` (px): the depth check alone."""

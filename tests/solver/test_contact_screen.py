@@ -1,0 +1,68 @@
+"""The batched contact screen: a true lower bound on the ropes' distances, and margins equal to the per-rope ones."""
+
+import numpy as np
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
+
+from game.solver.dynamics import Clamp, RopeModel, contact
+
+BOXES = [
+    [(-40.0, -300.0), (40.0, -300.0), (40.0, -220.0), (-40.0, -220.0)],
+    [(100.0, -50.0), (180.0, -80.0), (160.0, 20.0)],
+    [(-400.0, -500.0), (400.0, -500.0), (400.0, -460.0), (-400.0, -460.0)],
+]
+
+
+def _ropes(rng, count, n):
+    lengths = rng.uniform(5.0, 60.0, (count, n))
+    curvatures = rng.normal(0.0, 0.04, (count, n))
+    curvatures[rng.random((count, n)) < 0.3] = 0.0
+    position = rng.normal(0.0, 80.0, (count, 2))
+    angle = rng.uniform(-np.pi, np.pi, count)
+    return lengths, curvatures, position, angle
+
+
+@settings(max_examples=30, deadline=None)
+@given(st.integers(1, 6), st.integers(1, 9), st.integers(0, 2**31 - 1))
+@example(3, 9, 0)
+@example(1, 1, 5)
+def test_the_bound_is_below_every_point_of_each_rope(count, n, seed):
+    rng = np.random.default_rng(seed)
+    lengths, curvatures, position, angle = _ropes(rng, count, n)
+    obstacles = contact.Obstacles.of(BOXES, [0.5] * len(BOXES))
+    near = rng.random((count, len(BOXES))) < 0.7
+    bound = contact.closest_bound(lengths, curvatures, position, angle, obstacles, near)
+    for r in range(count):
+        which = np.flatnonzero(near[r])
+        if not len(which):
+            assert bound[r] == np.inf
+            continue
+        element, u = contact.samples(lengths[r], 0.25)
+        points = contact.positions(lengths[r], curvatures[r], position[r], angle[r], element, u)
+        distance, _, _ = contact.distances(obstacles, which, points)
+        least = float(distance.min())
+        assert bound[r] <= least + 1e-9
+        # and not uselessly low: within half the longest element of the truth
+        assert bound[r] >= least - 0.5 * lengths[r].max() - 1e-9
+
+
+@settings(max_examples=20, deadline=None)
+@given(st.integers(1, 5), st.integers(1, 8), st.integers(0, 2**31 - 1))
+@example(4, 8, 1)
+def test_batched_margins_equal_the_per_rope_margins(count, n, seed):
+    rng = np.random.default_rng(seed)
+    lengths, curvatures, position, angle = _ropes(rng, count, n)
+    model = RopeModel(lengths, np.full(count, 1e3), np.full(count, 0.01), np.tile([0.0, -900.0], (count, 1)),
+                      curvatures, np.zeros((count, 2)), np.full(count, 0.02), np.zeros(count))
+    rates = rng.normal(0.0, 1e-3, (count, n))
+    clamp = Clamp(position, angle, rng.normal(0.0, 50.0, (count, 2)), rng.normal(0.0, 1.0, count),
+                  np.zeros((count, 2)), np.zeros(count))
+    obstacles = contact.Obstacles.of(BOXES, [0.5] * len(BOXES), velocity=rng.normal(0.0, 30.0, (len(BOXES), 2)),
+                                     angular_velocity=rng.normal(0.0, 0.5, len(BOXES)))
+    near = rng.random((count, len(BOXES))) < 0.6
+    h = 1.0 / 60.0
+    batched = contact.speculative_margins(model, rates, clamp, obstacles, near, h)
+    for r in range(count):
+        one = contact.speculative_margin(model.take(np.array([r])), rates[r],
+                                         clamp.take(np.array([r])), obstacles, np.flatnonzero(near[r]), h)
+        assert abs(batched[r] - one) <= 1e-9 * one
