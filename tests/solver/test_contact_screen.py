@@ -61,7 +61,7 @@ def test_batched_margins_equal_the_per_rope_margins(count, n, seed):
                                      angular_velocity=rng.normal(0.0, 0.5, len(BOXES)))
     near = rng.random((count, len(BOXES))) < 0.6
     h = 1.0 / 60.0
-    batched = contact.speculative_margins(model, rates, clamp, obstacles, near, h)
+    batched = contact.speculative_margins(model.lengths, model.gravity, rates, clamp, obstacles, near, h)
     for r in range(count):
         one = contact.speculative_margin(model.take(np.array([r])), rates[r],
                                          clamp.take(np.array([r])), obstacles, np.flatnonzero(near[r]), h)

@@ -318,9 +318,9 @@ class StrandBank:
         for k, r in enumerate(candidates.tolist()):
             near[k, contacts.near[r]] = True
         # most strands near a shape touch nothing: one batched bound spares them the per-strand detection
-        sub, at = model.take(candidates), clamp.take(candidates)
-        bound = contact.closest_bound(sub.lengths, state.curvatures[candidates], at.position, at.angle, obstacles, near)
-        margins = contact.speculative_margins(sub, state.rates[candidates], at, obstacles, near, h)
+        lengths, at = model.lengths[candidates], clamp.take(candidates)
+        bound = contact.closest_bound(lengths, state.curvatures[candidates], at.position, at.angle, obstacles, near)
+        margins = contact.speculative_margins(lengths, model.gravity[candidates], state.rates[candidates], at, obstacles, near, h)
         for r in candidates[bound - broadphase.radius < margins + SCREEN_SLACK].tolist():
             which = contacts.near[r]
             rows = np.array([r])

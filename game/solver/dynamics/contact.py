@@ -430,14 +430,16 @@ def closest_bound(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     return (np.minimum(distance[:, :-1], distance[:, 1:]) - 0.5 * lengths).min(axis=1)
 
 
-def speculative_margins(model: RopeModel, rates: np.ndarray, clamp: Clamp, obstacles: Obstacles, near: np.ndarray,
-                        h: float) -> np.ndarray:
-    """(B,) :func:`speculative_margin` of B ropes of one N at once (``near`` (B, K) bool), to rounding."""
-    lengths = model.lengths
+def speculative_margins(lengths: np.ndarray, gravity: np.ndarray, rates: np.ndarray, clamp: Clamp, obstacles: Obstacles,
+                        near: np.ndarray, h: float) -> np.ndarray:
+    """(B,) :func:`speculative_margin` of B ropes of one N at once, to rounding.
+
+    ``lengths``, ``rates`` (B, N) and ``gravity`` (B, 2) are the ropes' model rows; ``near`` (B, K) bool.
+    """
     total = lengths.sum(axis=1)
     own = np.abs(np.cumsum(lengths * rates, axis=1)).max(axis=1) * total
     own += np.hypot(clamp.velocity[:, 0], clamp.velocity[:, 1]) + np.abs(clamp.angular_velocity) * total
-    own += h * np.hypot(model.gravity[:, 0], model.gravity[:, 1])
+    own += h * np.hypot(gravity[:, 0], gravity[:, 1])
     low, high = obstacles.bounds
     reach = np.hypot(*(high - low).T)
     speed = np.hypot(*obstacles.velocity.T) + np.abs(obstacles.angular_velocity) * reach
