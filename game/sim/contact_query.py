@@ -209,6 +209,45 @@ def _grown(shape: pymunk.Shape, h: float) -> tuple:
     return bb.left - spread, bb.bottom - spread, bb.right + spread, bb.top + spread
 
 
+class MovingShapes(NamedTuple):
+    r"""The shapes ropes touch whose bodies move (:func:`moving_shapes`): S of them.
+
+    Attributes
+    ----------
+    shapes : list of S pymunk shapes; outlines : the polygon of each (:func:`polygon`)
+    boxes : (S, 4) their boxes (left, bottom, right, top) grown by their travel in ``2 h``
+    owner : (S,) int, the index of each one's body in the bodies asked about
+    """
+
+    shapes: list
+    outlines: list
+    boxes: np.ndarray
+    owner: np.ndarray
+
+
+def moving_shapes(bodies: Sequence, still_speed: float, h: float) -> MovingShapes:
+    """The shapes of ``bodies`` (None for none) that move faster than ``still_speed`` (px/s at their
+    farthest corner) over a step of ``h`` s."""
+    shapes, outlines, boxes, owner = [], [], [], []
+    for k, body in enumerate(bodies):
+        if body is None:
+            continue
+        for shape in body.shapes:
+            bb = shape.bb
+            fast = body.velocity.length + abs(body.angular_velocity) * math.hypot(bb.right - bb.left, bb.top - bb.bottom)
+            if fast > still_speed and (outline := polygon(shape)) is not None:
+                shapes.append(shape)
+                outlines.append(outline)
+                boxes.append(_grown(shape, h))
+                owner.append(k)
+    return MovingShapes(shapes, outlines, np.array(boxes).reshape(-1, 4), np.array(owner, dtype=int))
+
+
+def boxes_meeting(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """(A, B) bool: boxes ``a`` (A, 4) meet boxes ``b`` (B, 4) (left, bottom, right, top)."""
+    return _overlap(a, b)
+
+
 def _overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(A, B) bool: boxes ``a`` (A, 4) meet boxes ``b`` (B, 4) (left, bottom, right, top)."""
     return ((a[:, None, 0] <= b[None, :, 2]) & (b[None, :, 0] <= a[:, None, 2])

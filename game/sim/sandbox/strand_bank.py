@@ -35,7 +35,7 @@ import numpy as np
 from game.solver.dynamics import contact, engine
 from game.solver.dynamics import Clamp, RopeModel, RopeState, clamp_reaction
 
-from ..contact_query import Reaches, push_bodies
+from ..contact_query import Reaches, boxes_meeting, moving_shapes, obstacles_of, push_bodies
 
 #: a body slower than this (px/s at its farthest strand clamp) is still
 STILL_SPEED = 0.05
@@ -262,6 +262,8 @@ class StrandBank:
         speed = np.hypot(motion.velocity[:, 0], motion.velocity[:, 1])
         accel = np.hypot(motion.acceleration[:, 0], motion.acceleration[:, 1])
         self.stepped = 0
+        if touch is not None:
+            self._wake(touch, motion, h)
         for group in self.groups.values():
             reach = np.hypot(*group.local_point.T) if len(group.ids) else np.zeros(0)
             b = group.body
@@ -300,6 +302,41 @@ class StrandBank:
             # a sleeping strand still weighs on its body: its last reaction stands
             np.add.at(reactions, group.body, group.reaction)
         self.reactions = reactions
+
+    def _wake(self, touch, motion: BodyMotion, h: float) -> None:
+        """Wake the sleeping strands a moving shape may reach within the step (a box thrown onto still hair).
+
+        The batched bound of the contact step (:meth:`_touch`) against the shapes whose bodies
+        move, other than the strand's own: a strand asleep on a still shape (the floor) stays asleep.
+        """
+        _, broadphase, bodies = touch
+        moving = moving_shapes(bodies, STILL_SPEED, h)
+        if not moving.shapes:
+            return
+        obstacles = None
+        for group in self.groups.values():
+            index = np.flatnonzero(group.asleep)
+            if not index.size:
+                continue
+            # the box of each strand's element ends first: most sleeping strands are far from what moves
+            clamp = group.clamp(motion, index)
+            lengths, curvatures = group.model.lengths[index], group.curvatures[index]
+            ends = contact.joints(lengths, curvatures, clamp.position, clamp.angle)
+            grow = (0.5 * lengths.max(axis=1) + broadphase.radius + 1.0)[:, None]
+            near = boxes_meeting(np.concatenate((ends.min(axis=1) - grow, ends.max(axis=1) + grow), axis=1), moving.boxes)
+            near &= moving.owner[None, :] != group.body[index][:, None]
+            rows = np.flatnonzero(near.any(axis=1))
+            if not rows.size:
+                continue
+            index, clamp, lengths, curvatures, near = index[rows], clamp.take(rows), lengths[rows], curvatures[rows], near[rows]
+            obstacles = obstacles_of(moving.shapes, moving.outlines) if obstacles is None else obstacles
+            bound = contact.closest_bound(lengths, curvatures, clamp.position, clamp.angle, obstacles, near)
+            margins = contact.speculative_margins(
+                lengths, group.model.gravity[index], np.zeros_like(curvatures), clamp, obstacles, near, h
+            )
+            woken = index[bound - broadphase.radius < margins + SCREEN_SLACK]
+            group.asleep[woken] = False
+            group.calm[woken] = 0
 
     def _touch(self, touch, group: _Group, model, state, clamp: Clamp, h: float, index: np.ndarray, still: np.ndarray, done):
         """``done`` with the strands that touch a shape stepped again with their contacts (:mod:`game.solver.dynamics.contact`)."""
