@@ -46,7 +46,7 @@ class Rope:
     ----------
     model : RopeModel of this one rope
     state : RopeState (1, N)
-    motion : ClampMotion, the clamp now
+    motion : ClampMotion, the clamp now (setting it makes :meth:`clamp_now` the solver's clamp of it)
     held : bool, a hand holds the tip (set by the world)
     asleep : bool
     calm : int, substeps in a row the rope met the engine's sleep rule
@@ -71,6 +71,15 @@ class Rope:
         self.snapped = False
         self.reaction: tuple[np.ndarray, float] | None = None
 
+    @property
+    def motion(self) -> ClampMotion:
+        return self._motion
+
+    @motion.setter
+    def motion(self, motion: ClampMotion) -> None:
+        self._motion = motion
+        self._clamp_now: Clamp | None = None
+
     # ------------------------------------------------------------- reading
     @property
     def curvatures(self) -> np.ndarray:
@@ -83,8 +92,15 @@ class Rope:
         return self.state.rates[0]
 
     def clamp_now(self) -> Clamp:
-        """The solver's clamp (1,) now."""
-        return clamp_of([self.motion])
+        """The solver's clamp (1,) now: one object per :attr:`motion`, made when first asked.
+
+        The energy guard evaluates a held rope at it and the next substep
+        starts from it, so the engine finds its evaluation's clamp to be the
+        same object and compares nothing.
+        """
+        if self._clamp_now is None:
+            self._clamp_now = clamp_of([self._motion])
+        return self._clamp_now
 
     def shape(self) -> ArcCurve:
         """The rope's centre line now: clamp pose now, curvatures now."""

@@ -115,9 +115,11 @@ class RopeStepper:
             tuple(rope.calm for rope in ropes),
             tuple(rope.asleep for rope in ropes),
         )
-        end_clamps = clamp_of(ends)
+        start_clamps = ropes[0].clamp_now() if len(ropes) == 1 else clamp_of(starts)
+        # clamps on still bodies end the substep where they start (the same motion): one Clamp for both
+        end_clamps = start_clamps if all(e is s for e, s in zip(ends, starts)) else clamp_of(ends)
         contacts, shapes = self._contacts(space, ropes, state, end_clamps, links, h) if self.contact else (None, ())
-        drive = engine.Drive(clamp_of(starts), end_clamps, forces if links else None, holds, contacts)
+        drive = engine.Drive(start_clamps, end_clamps, forces if links else None, holds, contacts)
         with np.errstate(all="ignore"):
             result = engine.step(rope_set, state, drive, h, settings=self.settings, reuse=self._reuse)
         self._reuse = result.reuse

@@ -38,6 +38,7 @@ One step, for the awake ropes, grouped by their number of elements N:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any, NamedTuple, Sequence
@@ -464,6 +465,9 @@ class EngineStep:
 
 # ------------------------------------------------------------------- stepping
 def _clamp_take(clamp: Clamp, index: Sequence[int]) -> Clamp:
+    """The clamps at ``index`` (increasing, distinct rows): ``clamp`` itself when that is all of them."""
+    if len(index) == len(clamp.angle):
+        return clamp
     index = np.asarray(index)
     return Clamp.unchecked(*(frozen(getattr(clamp, name)[index]) for name in _CLAMP_FIELDS))
 
@@ -475,7 +479,7 @@ def _clamp_between(start: Clamp, end: Clamp, w: float) -> Clamp:
 
 
 def _same_clamp(a: Clamp, b: Clamp) -> bool:
-    return all(np.array_equal(getattr(a, f), getattr(b, f)) for f in _CLAMP_FIELDS)
+    return a is b or all(np.array_equal(getattr(a, f), getattr(b, f)) for f in _CLAMP_FIELDS)
 
 
 def _healthy(state: RopeState, lengths: np.ndarray, limit: float) -> np.ndarray:
@@ -556,12 +560,30 @@ def scale_to_budget(potential: np.ndarray, kinetic: np.ndarray, budget: np.ndarr
     two different scalings (another processor would then replay it
     differently); 1 where nothing was gained.
     """
-    allowance = np.clip(potential - budget + slack, 0.0, slack)
-    room = np.clip(budget + allowance - potential, 0.0, None)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        scale = np.sqrt(room / kinetic)
-    kept = potential + kinetic <= budget + allowance
-    return np.where(kept, 1.0, np.clip(np.nan_to_num(scale, nan=1.0, posinf=1.0), 0.0, 1.0))
+    rows = zip(*(np.asarray(a, dtype=float).tolist() for a in (potential, kinetic, budget, slack)))
+    return np.array([_scale_to_budget(*row) for row in rows], dtype=float)
+
+
+def _clip(x: float, low: float, high: float) -> float:
+    """``numpy.clip`` of one float: NaN stays NaN, and an equal bound (a zero of either sign) gives the bound."""
+    if x != x:
+        return x
+    x = x if x > low else low
+    return x if x < high else high
+
+
+def _scale_to_budget(potential: float, kinetic: float, budget: float, slack: float) -> float:
+    """One cluster of :func:`scale_to_budget`, in floats (a substep has a cluster or two: numpy's wrappers cost more than the sums)."""
+    allowance = _clip(potential - budget + slack, 0.0, slack)
+    room = _clip(budget + allowance - potential, 0.0, math.inf)
+    if potential + kinetic <= budget + allowance:
+        return 1.0
+    if kinetic == 0.0 or room != room or kinetic != kinetic:
+        return 1.0  # room / 0 is infinite or NaN: numpy's NaN and inf both give 1
+    ratio = room / kinetic
+    if ratio < 0.0 or ratio != ratio or ratio == math.inf:
+        return 1.0
+    return _clip(math.sqrt(ratio), 0.0, 1.0)
 
 
 def _free_step(model, state, start, end, forces, h, settings, depth, known, members):
@@ -694,10 +716,13 @@ def step(
     if holds is not None:
         held[holds.ropes] = True
     pushed = np.zeros(r, dtype=bool) if forces is None else (forces != 0.0).any(axis=1)
-    start_still, end_still = drive.start.still, drive.end.still
-    still = start_still & end_still
-    moved = ~np.all([np.equal(getattr(drive.start, f), getattr(drive.end, f)).reshape(r, -1).all(axis=1) for f in _CLAMP_FIELDS], axis=0)
-    still &= ~moved
+    if drive.start is drive.end:
+        # one Clamp for both ends of the step: it cannot have moved
+        still = drive.end.still.copy()
+    else:
+        still = drive.start.still & drive.end.still
+        moved = ~np.all([np.equal(getattr(drive.start, f), getattr(drive.end, f)).reshape(r, -1).all(axis=1) for f in _CLAMP_FIELDS], axis=0)
+        still &= ~moved
     asleep = np.array(state.asleep, dtype=bool)
     wake = held | pushed | ~still
     awake = ~asleep | wake
