@@ -860,12 +860,23 @@ def tip_positions(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     """
     turn = curvatures * lengths
     middle = np.cumsum(turn, axis=1) - 0.5 * turn + angle[:, None]
-    chord = lengths * np.sinc(turn / (2.0 * np.pi))
-    return position + np.stack(((chord * np.cos(middle)).sum(axis=1), (chord * np.sin(middle)).sum(axis=1)), axis=1)
+    # numpy's sinc(turn / 2 pi) written out (the Newton iterations call this often: its wrapper costs more)
+    half = np.pi * (turn / (2.0 * np.pi))
+    half = np.where(half, half, _SINC_EPS)
+    chord = lengths * (np.sin(half) / half)
+    offset = np.empty((len(turn), 2))
+    offset[:, 0] = (chord * np.cos(middle)).sum(axis=1)
+    offset[:, 1] = (chord * np.sin(middle)).sum(axis=1)
+    return position + offset
+
+
+_SINC_EPS = np.finfo(float).eps
 
 
 def _tips(ropes: RopeSet, holds: Holds, q: list, ends: list) -> np.ndarray:
     """Tip positions (H, 2) of the held ropes at curvatures ``q`` (list of (N,))."""
+    if len(q) == 1:
+        return tip_positions(ropes.models[int(holds.ropes[0])].lengths, q[0][None], ends[0].position, ends[0].angle)
     return np.concatenate([
         tip_positions(ropes.models[rope].lengths, q[k][None], ends[k].position, ends[k].angle)
         for k, rope in enumerate(holds.ropes.tolist())
