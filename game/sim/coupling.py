@@ -156,17 +156,23 @@ def hand_coupling(hands: list[tuple[pymunk.Body, np.ndarray]]) -> np.ndarray:
     for a, (body_a, point_a) in enumerate(hands):
         if body_a.body_type != pymunk.Body.DYNAMIC:
             continue
-        centre = body_a.local_to_world(body_a.center_of_gravity)
-        ra = (float(point_a[0]) - centre.x, float(point_a[1]) - centre.y)
+        inverse_mass, moment = 1.0 / body_a.mass, body_a.moment
+        spins = math.isfinite(moment)
+        if spins:
+            centre = body_a.local_to_world(body_a.center_of_gravity)
+            ra = (float(point_a[0]) - centre.x, float(point_a[1]) - centre.y)
         for b, (body_b, point_b) in enumerate(hands):
             if body_b is not body_a:
                 continue
-            rb = (float(point_b[0]) - centre.x, float(point_b[1]) - centre.y)
-            block = np.eye(2) / body_a.mass
-            if math.isfinite(body_a.moment):
-                # v_a += (omega x r_a), omega = (r_b x P) / I
-                block += np.array(((ra[1] * rb[1], -ra[1] * rb[0]), (-ra[0] * rb[1], ra[0] * rb[0]))) / body_a.moment
-            coupling[a, b] = block
+            if spins:
+                # v_a += (omega x r_a), omega = (r_b x P) / I (in floats: a few numbers per hand)
+                rb = (float(point_b[0]) - centre.x, float(point_b[1]) - centre.y)
+                coupling[a, b] = (
+                    (inverse_mass + ra[1] * rb[1] / moment, 0.0 + -ra[1] * rb[0] / moment),
+                    (0.0 + -ra[0] * rb[1] / moment, inverse_mass + ra[0] * rb[0] / moment),
+                )
+            else:
+                coupling[a, b, 0, 0] = coupling[a, b, 1, 1] = inverse_mass
     return coupling
 
 

@@ -21,13 +21,13 @@ def clamp_of(motions: list[ClampMotion]) -> Clamp:
     """The solver's clamps (B,) of clamp motions.
 
     Every substep builds a few: the values go into one array checked at once
-    (a non-finite one gets the validating constructor and its one-line error).
+    (a non-finite one gets the validating constructor and its one-line error),
+    and the fields are read-only views of it.
     """
     values = np.array([motion.as_row() for motion in motions], dtype=float)
-    columns = (values[:, 0:2], values[:, 2], values[:, 3:5], values[:, 5], values[:, 6:8], values[:, 8])
-    if not np.isfinite(values).all():
-        return Clamp(*columns)
-    return Clamp.unchecked(*(frozen(column.copy()) for column in columns))
+    constructor = Clamp if not np.isfinite(values).all() else Clamp.unchecked
+    frozen(values)
+    return constructor(values[:, 0:2], values[:, 2], values[:, 3:5], values[:, 5], values[:, 6:8], values[:, 8])
 
 
 class Rope:

@@ -488,6 +488,11 @@ def _healthy(state: RopeState, lengths: np.ndarray, limit: float) -> np.ndarray:
     return np.isfinite(state.curvatures).all(axis=1) & (fastest <= limit)
 
 
+def _equal(a: np.ndarray, b: np.ndarray) -> bool:
+    """``numpy.array_equal`` of two float arrays (NaN unequal), without its wrapper's conversions."""
+    return a.shape == b.shape and bool((a == b).all())
+
+
 def _evaluation(model, state, clamp, forces, gyroscopic, known, members):
     """The evaluation at the step's start: the last step's where it is the same, else a new one."""
     entry = known.groups.get(members)
@@ -495,10 +500,10 @@ def _evaluation(model, state, clamp, forces, gyroscopic, known, members):
         q, v, at, f, parts = entry
         if (
             (parts.gyroscopic is not None or not gyroscopic)
-            and np.array_equal(q, state.curvatures)
-            and np.array_equal(v, state.rates)
+            and _equal(q, state.curvatures)
+            and _equal(v, state.rates)
             and _same_clamp(at, clamp)
-            and ((f is None and forces is None) or (f is not None and forces is not None and np.array_equal(f, forces)))
+            and ((f is None and forces is None) or (f is not None and forces is not None and _equal(f, forces)))
         ):
             return parts
     return evaluate(model, state, clamp, forces, gyroscopic=gyroscopic)
@@ -771,10 +776,12 @@ def step(
                 solved = small_linalg.solve_columns(system.matrix, columns)
             rates = solved[:, :, 0]
             result = RopeState(group_state.curvatures + h * rates, rates)
-            ok = _healthy(result, model.lengths, settings.max_turn_rate)
+            ok = None if group_held.all() else _healthy(result, model.lengths, settings.max_turn_rate)
             for row, rope in enumerate(members):
                 if group_held[row]:
                     held_rows[rope] = (row, rates[row], solved[row, :, 1:], parts, group_state, end)
+            if group_held.all():
+                continue  # the hands' solve finishes these ropes
         curvatures, velocities = frozen(np.array(result.curvatures)), frozen(np.array(result.rates))
         speeds[index] = shape_speed(model.lengths, velocities)
         for row, rope in enumerate(members):
@@ -795,14 +802,17 @@ def step(
     if holds is not None:
         held_tips = _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings)
 
-    stepped = np.flatnonzero(awake)
-    counts, now_asleep = sleep_rule(
-        np.array([calm[rope] for rope in stepped], dtype=int), speeds[stepped], (still & ~held & ~pushed)[stepped], settings
-    )
-    for rope, count, asleep_now in zip(stepped.tolist(), counts.tolist(), now_asleep.tolist()):
-        calm[rope], sleeping[rope] = count, asleep_now
-        if asleep_now and new_v[rope].any():
-            new_v[rope] = frozen(np.zeros_like(new_v[rope]))
+    for rope in np.flatnonzero(held).tolist():
+        calm[rope], sleeping[rope] = 0, False  # a held rope never sleeps
+    stepped = np.flatnonzero(awake & ~held)
+    if stepped.size:
+        counts, now_asleep = sleep_rule(
+            np.array([calm[rope] for rope in stepped], dtype=int), speeds[stepped], (still & ~pushed)[stepped], settings
+        )
+        for rope, count, asleep_now in zip(stepped.tolist(), counts.tolist(), now_asleep.tolist()):
+            calm[rope], sleeping[rope] = count, asleep_now
+            if asleep_now and new_v[rope].any():
+                new_v[rope] = frozen(np.zeros_like(new_v[rope]))
     new_state = EngineState(tuple(new_q), tuple(new_v), tuple(calm), tuple(bool(s) for s in sleeping))
     return EngineStep(new_state, Reuse(new_reuse), held_tips, snapped, int(awake.sum()), energies, tips, impulses)
 
