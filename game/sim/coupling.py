@@ -98,7 +98,8 @@ class AnchorPoint:
         if last is None:
             ax = ay = angular_acceleration = 0.0
         else:
-            ax, ay = (vx - float(last.velocity[0])) / h, (vy - float(last.velocity[1])) / h
+            last_vx, last_vy = last.velocity.tolist()
+            ax, ay = (vx - last_vx) / h, (vy - last_vy) / h
             angular_acceleration = (angular_velocity - last.angular_velocity) / h
         motion = ClampMotion(
             np.array((x, y)), float(body.angle) + self.local_angle, np.array((vx, vy)), angular_velocity,
@@ -112,19 +113,23 @@ class AnchorPoint:
         body = self.body
         if body.body_type == pymunk.Body.STATIC:
             return self.motion(h) if self._last is None else self._last
+        # each of pymunk's properties read once (a read is a foreign call and a new vector)
         omega = float(body.angular_velocity)
         angle = float(body.angle) + omega * h
-        px, py = float(body.position.x) + float(body.velocity.x) * h, float(body.position.y) + float(body.velocity.y) * h
+        (x0, y0), (bvx, bvy) = body.position, body.velocity
+        bvx, bvy = float(bvx), float(bvy)
+        px, py = float(x0) + bvx * h, float(y0) + bvy * h
         c, s = math.cos(angle), math.sin(angle)
         lx, ly = self.local_point
         x, y = px + c * lx - s * ly, py + s * lx + c * ly
-        cog = body.center_of_gravity
-        cx, cy = px + c * cog.x - s * cog.y, py + s * cog.x + c * cog.y
-        vx, vy = float(body.velocity.x) - omega * (y - cy), float(body.velocity.y) + omega * (x - cx)
+        gx, gy = body.center_of_gravity
+        cx, cy = px + c * gx - s * gy, py + s * gx + c * gy
+        vx, vy = bvx - omega * (y - cy), bvy + omega * (x - cx)
         last = self._last if self._last is not None else self.motion(h)
+        last_vx, last_vy = last.velocity.tolist()
         return ClampMotion(
             np.array((x, y)), angle + self.local_angle, np.array((vx, vy)), omega,
-            np.array(((vx - float(last.velocity[0])) / h, (vy - float(last.velocity[1])) / h)),
+            np.array(((vx - last_vx) / h, (vy - last_vy) / h)),
             (omega - last.angular_velocity) / h,
         )
 
