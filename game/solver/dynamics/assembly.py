@@ -387,9 +387,12 @@ def _potential(model: RopeModel, state: RopeState, clamp: Clamp, geo: Geometry) 
     return elastic - gravity - (const.tip_load_conj * (r0 + geo.tip)).real
 
 
-def _kinetic(model: RopeModel, state: RopeState, clamp: Clamp, geo: Geometry) -> np.ndarray:
+def _kinetic(model: RopeModel, state: RopeState, clamp: Clamp, geo: Geometry, momentum: np.ndarray | None = None) -> np.ndarray:
+    """``rhoS / 2 int |r'|^2 ds`` (B,); ``momentum`` (B, N) is ``M q'`` where the caller has it."""
     v = state.rates
-    relative = 0.5 * ((geo.mass @ v[:, :, None])[:, :, 0] * v).sum(axis=1)
+    if momentum is None:
+        momentum = (geo.mass @ v[:, :, None])[:, :, 0]
+    relative = 0.5 * (momentum * v).sum(axis=1)
     if clamp.all_still:
         # the clamp's terms are products with its zero velocities
         return relative

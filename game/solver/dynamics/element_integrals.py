@@ -146,7 +146,7 @@ _SAME, _TURNED = _doubling_tables()
 _LEFT = np.array([a for a, _ in PAIRS])
 _RIGHT = np.array([b for _, b in PAIRS])
 _MEANS_LEFT, _MEANS_RIGHT = 4 + _LEFT, 4 + _RIGHT
-_PRODUCT_SCALE = np.array([2.0 ** -(a + b + 3) for a, b in PAIRS])[:, None]
+_PRODUCT_SCALE = np.array([2.0 ** -(a + b + 3) for a, b in PAIRS])[:, None] + 0j
 
 
 def _doubled(half: np.ndarray, half_turn: np.ndarray) -> np.ndarray:
@@ -171,9 +171,10 @@ def _doubled(half: np.ndarray, half_turn: np.ndarray) -> np.ndarray:
     return np.concatenate((whole, np.conj(whole[_L01 : _L01 + 1])))
 
 
-# turned[:, 4 + k] carries 2^-(k+2); the products want B_k itself
-_LEFT_RESCALE = 2.0 ** (_LEFT + 2.0)[:, None]
-_RIGHT_RESCALE = 2.0 ** (_RIGHT + 2.0)[:, None]
+# turned[:, 4 + k] carries 2^-(k+2); the products want B_k itself. The scales are
+# complex (numpy would cast them for every product: the same numbers, a slower loop)
+_LEFT_RESCALE = 2.0 ** (_LEFT + 2.0)[:, None] + 0j
+_RIGHT_RESCALE = 2.0 ** (_RIGHT + 2.0)[:, None] + 0j
 
 
 def element_columns(turn: np.ndarray) -> np.ndarray:

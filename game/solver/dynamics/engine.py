@@ -148,7 +148,7 @@ def evaluate(
         gyroscopic=parts.gyroscopic,
         momentum=momentum,
         potential=_potential(model, state, clamp, geo),
-        kinetic=_kinetic(model, state, clamp, geo),
+        kinetic=_kinetic(model, state, clamp, geo, momentum),
         tip_jacobian=jacobian,
         tip_position=clamp.position + geo.tip_pairs,
         tip_velocity=velocity,
