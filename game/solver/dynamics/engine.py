@@ -189,12 +189,15 @@ class ImplicitSystem(NamedTuple):
     rhs: np.ndarray
 
 
-def implicit_system(model: RopeModel, state: RopeState, parts: Evaluation, h: float, clamp: Clamp) -> ImplicitSystem:
+def implicit_system(
+    model: RopeModel, state: RopeState, parts: Evaluation, h: float, clamp: Clamp, *, spinning_rows: np.ndarray | None = None
+) -> ImplicitSystem:
     """``A = M + h (C - G) + h^2 H`` and ``(M + h (C - G)) q' + h f`` (B, N, N) and (B, N).
 
     The unstable modes of H are explicit (:func:`stable_stiffness`); ``G``
-    only for the ropes that spin (:func:`spinning`), so that a rope's step
-    does not depend on the ropes batched with it.
+    only for the ropes that spin (:func:`spins`, or ``spinning_rows`` (B,)
+    where the caller has them), so that a rope's step does not depend on the
+    ropes batched with it.
     """
     v = state.rates
     matrix = parts.mass + (h * h) * stable_stiffness(parts.stiffness, parts.mass)
@@ -203,7 +206,8 @@ def implicit_system(model: RopeModel, state: RopeState, parts: Evaluation, h: fl
         matrix = matrix + h * parts.damping
         rhs = rhs + h * (parts.damping @ v[:, :, None])[:, :, 0]
     if parts.gyroscopic is not None:
-        gyroscopic = parts.gyroscopic * spins(model, state, h, clamp)[:, None, None]
+        rows = spins(model, state, h, clamp) if spinning_rows is None else spinning_rows
+        gyroscopic = parts.gyroscopic * rows[:, None, None]
         matrix = matrix - h * gyroscopic
         rhs = rhs - h * (gyroscopic @ v[:, :, None])[:, :, 0]
     return ImplicitSystem(matrix, rhs)
@@ -597,10 +601,10 @@ def _free_step(model, state, start, end, forces, h, settings, depth, known, memb
     Returns the new state, which ropes are good (B,), and the evaluation of
     the start state.
     """
-    gyro = spinning(model, state, end, h)
+    rows = spins(model, state, h, end)
     with np.errstate(all="ignore"):
-        parts = _evaluation(model, state, end, forces, gyro, known, members)
-        system = implicit_system(model, state, parts, h, end)
+        parts = _evaluation(model, state, end, forces, bool(rows.any()), known, members)
+        system = implicit_system(model, state, parts, h, end, spinning_rows=rows)
         rates = small_linalg.solve(system.matrix, system.rhs)
         new = RopeState(state.curvatures + h * rates, rates)
     ok = _healthy(new, model.lengths, settings.max_turn_rate)
@@ -768,10 +772,10 @@ def step(
         else:
             # held ropes are not split: their hands' solve spans every group; a free rope
             # sharing their N is stepped with them, unguarded
-            gyro = spinning(model, group_state, end, h)
+            rows = spins(model, group_state, h, end)
             with np.errstate(all="ignore"):
-                parts = _evaluation(model, group_state, end, group_forces, gyro, reuse, members)
-                system = implicit_system(model, group_state, parts, h, end)
+                parts = _evaluation(model, group_state, end, group_forces, bool(rows.any()), reuse, members)
+                system = implicit_system(model, group_state, parts, h, end, spinning_rows=rows)
                 columns = np.concatenate((system.rhs[:, :, None], np.swapaxes(parts.tip_jacobian, 1, 2)), axis=2)
                 solved = small_linalg.solve_columns(system.matrix, columns)
             rates = solved[:, :, 0]
