@@ -24,6 +24,7 @@ from game.solver.dynamics import (
     tip_motion,
 )
 from game.solver.dynamics.element_integrals import SERIES_TURN_LIMIT, element_columns
+from game.solver.dynamics.model import ModelConstants
 from game.solver.errors import SolverInputError
 from game.solver.statics.gauss import gauss_unit
 from game.solver.special import psi
@@ -251,3 +252,28 @@ def test_bad_parameters_raise_one_line_errors():
         RopeModel([[1.0]], [1.0], [1.0], [[0, -1]], [[0]], [[0, 0]], [-0.1], [0.0])
     with pytest.raises(SolverInputError):
         Clamp.fixed([[0.0, math.nan]], [0.0])
+
+
+@pytest.mark.parametrize("rows", [[0], [1, 3], [2, 4, 5, 6], [0, 1, 2, 3, 4, 5, 6]])
+def test_a_taken_models_constants_are_those_it_would_build(rows):
+    # the ropes differ in every parameter, and only some are damped, dragged or loaded
+    rng = np.random.default_rng(3)
+    count, n = 7, 9
+    model = RopeModel(
+        rng.uniform(1.0, 50.0, (count, n)), rng.uniform(1.0, 1e4, count), rng.uniform(1e-4, 1e-2, count),
+        rng.normal(size=(count, 2)) * 900.0, rng.normal(size=(count, n)) * 0.01,
+        np.where(rng.random((count, 1)) < 0.5, 0.0, rng.normal(size=(count, 2))),
+        np.where(rng.random(count) < 0.5, 0.0, 0.02), np.where(rng.random(count) < 0.5, 0.0, 1e-4),
+    )
+    index = np.array(rows)
+    taken = model.take(index)
+    built = ModelConstants.of(RopeModel(*(getattr(model, name)[index] for name in RopeModel.__dataclass_fields__)))
+    for name in ModelConstants.__dataclass_fields__:
+        mine, theirs = getattr(taken.constants, name), getattr(built, name)
+        if isinstance(theirs, bool):
+            assert mine == theirs, name
+        else:
+            assert mine.shape == theirs.shape and mine.dtype == theirs.dtype, name
+            assert mine.tobytes() == theirs.tobytes(), name
+    for name in RopeModel.__dataclass_fields__:
+        assert np.array_equal(getattr(taken, name), getattr(model, name)[index]), name

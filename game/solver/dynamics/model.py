@@ -108,8 +108,18 @@ class RopeModel:
         return int(self.lengths.shape[1])
 
     def take(self, index: np.ndarray) -> "RopeModel":
-        """The sub-model of the ropes at ``index`` (integer array)."""
-        return RopeModel(*(getattr(self, name)[index] for name in _MODEL_FIELDS))
+        """The sub-model of the ropes at ``index`` (integer array).
+
+        Its arrays are rows of these, already checked; its constants are the
+        rows of these constants (:meth:`ModelConstants.take`): a step split
+        in halves takes sub-models every substep, and building constants
+        costs more than the step.
+        """
+        model = object.__new__(RopeModel)
+        for name in _MODEL_FIELDS:
+            object.__setattr__(model, name, frozen(getattr(self, name)[index]))
+        model.__dict__["constants"] = self.constants.take(index, model)
+        return model
 
     @cached_property
     def constants(self) -> "ModelConstants":
@@ -205,6 +215,27 @@ class ModelConstants:
     loaded: bool
     all_ropes: np.ndarray
 
+    def take(self, index: np.ndarray, model: "RopeModel") -> "ModelConstants":
+        """The constants of ``model``, the ropes at ``index`` of this one, as rows of these.
+
+        The same numbers as :meth:`of` (each rope's constants are computed
+        from that rope alone, tested); the flags are found again from ``model``.
+        """
+        values = {}
+        for name in ModelConstants.__dataclass_fields__:
+            value = getattr(self, name)
+            if name in _SHARED_CONSTANTS:
+                values[name] = value
+            elif name not in _FLAGS:
+                axis = _ROPE_AXIS.get(name, 0)
+                values[name] = frozen(value[(slice(None),) * axis + (index,)])
+        return ModelConstants(
+            **values,
+            damped=bool(np.any(model.damping) or np.any(model.drag)),
+            drag=bool(np.any(model.drag)),
+            loaded=bool(np.any(model.tip_load)),
+        )
+
     @classmethod
     def of(cls, model: "RopeModel") -> "ModelConstants":
         """The constants of ``model``."""
@@ -260,6 +291,13 @@ class ModelConstants:
             loaded=bool(np.any(model.tip_load)),
             all_ropes=frozen(np.ones(model.n_ropes, dtype=bool)),
         )
+
+
+# the constants of :class:`ModelConstants` that are the same for every rope, the flags,
+# and the axis of the rope index where it is not the first
+_SHARED_CONSTANTS = frozenset(("beyond_real", "beyond_complex", "i_beyond", "before", "before_complex", "up_to", "upper"))
+_FLAGS = frozenset(("damped", "drag", "loaded"))
+_ROPE_AXIS = {"column_scales": 1, "coefficient_scales": 2}
 
 
 @dataclass(frozen=True, eq=False)
