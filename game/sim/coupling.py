@@ -89,6 +89,8 @@ class AnchorPoint:
     def motion(self, h: float) -> ClampMotion:
         """The clamp's motion now; ``h`` is the substep just taken (for the accelerations)."""
         body = self.body
+        if self._last is not None and body.body_type == pymunk.Body.STATIC:
+            return self._last  # a static body never moves: the same numbers, so the same motion
         # every rope asks every substep: plain floats, one small array per field
         point = body.local_to_world(self.local_point)
         moving = body.velocity_at_world_point(point)

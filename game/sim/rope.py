@@ -77,8 +77,9 @@ class Rope:
 
     @motion.setter
     def motion(self, motion: ClampMotion) -> None:
-        self._motion = motion
-        self._clamp_now: Clamp | None = None
+        if motion is not getattr(self, "_motion", None):
+            self._motion = motion
+            self._clamp_now: Clamp | None = None
 
     # ------------------------------------------------------------- reading
     @property
