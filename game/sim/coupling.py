@@ -27,40 +27,53 @@ import pymunk
 
 @dataclass(frozen=True)
 class ClampMotion:
-    """The clamp's motion at one instant (px, rad, s).
+    """The clamp's motion at one instant (px, rad, s), as the nine floats of :attr:`row`.
+
+    Every rope reads its clamp every substep: the numbers are kept as floats,
+    and the vectors are made when asked.
 
     Attributes
     ----------
-    position : ndarray (2,)
-    angle : float
-    velocity : ndarray (2,)
-    angular_velocity : float
-    acceleration : ndarray (2,)
-    angular_acceleration : float
+    row : tuple of 9 floats (x, y, angle, vx, vy, angular velocity, ax, ay, angular acceleration)
+    position, velocity, acceleration : ndarray (2,) (properties)
+    angle, angular_velocity, angular_acceleration : float (properties)
     """
 
-    position: np.ndarray
-    angle: float
-    velocity: np.ndarray
-    angular_velocity: float
-    acceleration: np.ndarray
-    angular_acceleration: float
+    row: tuple
+
+    @property
+    def position(self) -> np.ndarray:
+        return np.array(self.row[0:2])
+
+    @property
+    def angle(self) -> float:
+        return self.row[2]
+
+    @property
+    def velocity(self) -> np.ndarray:
+        return np.array(self.row[3:5])
+
+    @property
+    def angular_velocity(self) -> float:
+        return self.row[5]
+
+    @property
+    def acceleration(self) -> np.ndarray:
+        return np.array(self.row[6:8])
+
+    @property
+    def angular_acceleration(self) -> float:
+        return self.row[8]
 
     def as_row(self) -> tuple:
         """The nine numbers (x, y, angle, vx, vy, angular velocity, ax, ay, angular acceleration), as floats."""
-        x, y = self.position.tolist()
-        vx, vy = self.velocity.tolist()
-        ax, ay = self.acceleration.tolist()
-        return x, y, self.angle, vx, vy, self.angular_velocity, ax, ay, self.angular_acceleration
+        return self.row
 
     @property
     def still(self) -> bool:
         """No velocity and no acceleration: a rope on it may sleep."""
-        v, a = self.velocity, self.acceleration
-        return (
-            v[0] == 0.0 and v[1] == 0.0 and a[0] == 0.0 and a[1] == 0.0
-            and self.angular_velocity == 0.0 and self.angular_acceleration == 0.0
-        )
+        _, _, _, vx, vy, w, ax, ay, alpha = self.row
+        return vx == 0.0 and vy == 0.0 and ax == 0.0 and ay == 0.0 and w == 0.0 and alpha == 0.0
 
 
 def _vec(v) -> np.ndarray:
@@ -100,13 +113,10 @@ class AnchorPoint:
         if last is None:
             ax = ay = angular_acceleration = 0.0
         else:
-            last_vx, last_vy = last.velocity.tolist()
+            _, _, _, last_vx, last_vy, last_w, _, _, _ = last.row
             ax, ay = (vx - last_vx) / h, (vy - last_vy) / h
-            angular_acceleration = (angular_velocity - last.angular_velocity) / h
-        motion = ClampMotion(
-            np.array((x, y)), float(body.angle) + self.local_angle, np.array((vx, vy)), angular_velocity,
-            np.array((ax, ay)), angular_acceleration,
-        )
+            angular_acceleration = (angular_velocity - last_w) / h
+        motion = ClampMotion((x, y, float(body.angle) + self.local_angle, vx, vy, angular_velocity, ax, ay, angular_acceleration))
         self._last = motion
         return motion
 
@@ -128,12 +138,8 @@ class AnchorPoint:
         cx, cy = px + c * gx - s * gy, py + s * gx + c * gy
         vx, vy = bvx - omega * (y - cy), bvy + omega * (x - cx)
         last = self._last if self._last is not None else self.motion(h)
-        last_vx, last_vy = last.velocity.tolist()
-        return ClampMotion(
-            np.array((x, y)), angle + self.local_angle, np.array((vx, vy)), omega,
-            np.array(((vx - last_vx) / h, (vy - last_vy) / h)),
-            (omega - last.angular_velocity) / h,
-        )
+        _, _, _, last_vx, last_vy, last_w, _, _, _ = last.row
+        return ClampMotion((x, y, angle + self.local_angle, vx, vy, omega, (vx - last_vx) / h, (vy - last_vy) / h, (omega - last_w) / h))
 
     @property
     def dynamic(self) -> bool:
