@@ -1,5 +1,7 @@
 """The rope engine: one stateless step for every rope (mixed N), holds solved in the implicit step, sleep, resets."""
 
+import math
+
 import numpy as np
 import pytest
 from hypothesis import example, given, settings
@@ -187,6 +189,33 @@ def test_the_scale_is_continuous_so_rounding_cannot_switch_between_two_scalings(
     # the kinetic energy kept moves by at most what the potential moved, twice over (the allowance
     # and the potential itself each move by at most the nudge)
     assert abs(a * a * kinetic - b * b * kinetic) <= 2.0001 * nudge + 1e-9 * kinetic
+
+
+def _numpy_scale(potential, kinetic, budget, slack):
+    """The scaling written in numpy (how the engine had it): the reference its float version matches bit for bit."""
+    allowance = np.clip(potential - budget + slack, 0.0, slack)
+    room = np.clip(budget + allowance - potential, 0.0, None)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        scale = np.sqrt(room / kinetic)
+    kept = potential + kinetic <= budget + allowance
+    return np.where(kept, 1.0, np.clip(np.nan_to_num(scale, nan=1.0, posinf=1.0), 0.0, 1.0))
+
+
+_SPECIAL = (0.0, -0.0, 1.0, -1.0, 1e-300, -1e-300, 2.5, math.inf, -math.inf, math.nan)
+
+
+@given(values=st.lists(st.one_of(st.sampled_from(_SPECIAL), st.floats(-1e6, 1e6)), min_size=4, max_size=4))
+@example(values=[0.0, 1.0, -0.0, -0.0])
+@example(values=[-0.0, -1.0, 0.0, 0.0])
+@example(values=[1.0, 0.0, 0.0, 0.0])
+@example(values=[math.nan, 1.0, 0.0, 1.0])
+@example(values=[2.0, -1.0, 0.0, 0.0])
+@settings(max_examples=300, deadline=None)
+def test_the_float_scaling_is_numpys_to_the_bit(values):
+    arrays = [np.array([v]) for v in values]
+    with np.errstate(all="ignore"):
+        expected = _numpy_scale(*arrays)
+    assert engine.scale_to_budget(*arrays).tobytes() == expected.tobytes()
 
 
 def test_settings_and_sets_refuse_bad_input_with_one_line():

@@ -574,24 +574,26 @@ def scale_to_budget(potential: np.ndarray, kinetic: np.ndarray, budget: np.ndarr
 
 
 def _clip(x: float, low: float, high: float) -> float:
-    """``numpy.clip`` of one float: NaN stays NaN, and an equal bound (a zero of either sign) gives the bound."""
-    if x != x:
-        return x
-    x = x if x > low else low
-    return x if x < high else high
+    """``numpy.clip`` of one float, to the bit: NaN anywhere gives NaN; a value equal to a bound (a zero of either sign) stays."""
+    if x != x or low != low or high != high:
+        return math.nan
+    x = low if x < low else x
+    return high if x > high else x
 
 
 def _scale_to_budget(potential: float, kinetic: float, budget: float, slack: float) -> float:
-    """One cluster of :func:`scale_to_budget`, in floats (a substep has a cluster or two: numpy's wrappers cost more than the sums)."""
+    """One cluster of :func:`scale_to_budget` in floats, to the bit (a substep has a cluster or two: numpy's wrappers cost more than the sums)."""
     allowance = _clip(potential - budget + slack, 0.0, slack)
-    room = _clip(budget + allowance - potential, 0.0, math.inf)
+    excess = budget + allowance - potential
+    # numpy.clip(excess, 0.0, None) is numpy.maximum(excess, 0.0): 0.0 where equal
+    room = excess if (excess > 0.0 or excess != excess) else 0.0
     if potential + kinetic <= budget + allowance:
         return 1.0
     if kinetic == 0.0 or room != room or kinetic != kinetic:
         return 1.0  # room / 0 is infinite or NaN: numpy's NaN and inf both give 1
     ratio = room / kinetic
     if ratio < 0.0 or ratio != ratio or ratio == math.inf:
-        return 1.0
+        return 1.0  # the square root of a negative ratio is NaN
     return _clip(math.sqrt(ratio), 0.0, 1.0)
 
 
