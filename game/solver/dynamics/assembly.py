@@ -13,7 +13,7 @@ The generalized coordinates are the curvatures ``q = kappa`` of the N elements
 
 Positions are complex numbers. The shape alone (``q``, ``theta0``) gives the
 mass matrix and every per-element integral (:func:`~game.solver.dynamics.geometry.geometry`,
-built once per shape and remembered); this module adds what depends on the
+built once per evaluation); this module adds what depends on the
 rates, the clamp's motion and the loads. The centripetal field ``sigma`` is,
 inside element e, ``sigma_e + eps_e S(x)`` with ``S = k0 I0 + k1 I1 + k2 I2``
 linear in three coefficients per element: its generalized force is a linear
@@ -455,8 +455,7 @@ def tip_motion(model: RopeModel, state: RopeState, clamp: Clamp) -> TipMotion:
     """Tip position, velocity and Jacobian of B ropes: kinematics, no solve.
 
     The same fields as :func:`tip_coupling`, bit for bit, from the shape's
-    :func:`~game.solver.dynamics.geometry.geometry` (remembered: after a step that
-    checked its energy at the new shape, nothing is built again).
+    :func:`~game.solver.dynamics.geometry.geometry` (the chain alone: no mass matrix).
     """
     return _tip_motion(state, clamp, geometry(model, state.curvatures, clamp.angle))
 

@@ -15,10 +15,8 @@ the elements beyond: ``M_ij = rhoS (l_i P_j + Re(conj(d_i) Z_j))`` for
 ``i < j`` with ``P_j = int rho x J_j ds`` and ``-Z_j = int J_j ds``, built in
 O(N^2) without quadrature nodes.
 
-:func:`geometry` remembers its last results (keyed by the model object and
-the exact bytes of ``q`` and ``theta0``): a step that checks its energy at
-the new shape builds the geometry the next step, the tip coupling and the
-energy read again, once.
+:func:`geometry` is a pure function and remembers nothing: what a step can
+reuse of a shape, the engine passes on by value (its ``Reuse``).
 """
 
 from __future__ import annotations
@@ -30,8 +28,6 @@ import numpy as np
 
 from .element_integrals import element_columns
 from .model import RopeModel, frozen
-
-"""Geometries :func:`geometry` keeps (most recently used first out last)."""
 
 # columns of the centripetal table: per k, I_k(1), J_k, int conj(I0) I_k dx and
 # int conj(I1) I_k dx; column 12 is L_10 = int conj(I1) I0 dx
