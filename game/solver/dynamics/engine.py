@@ -875,14 +875,14 @@ def tip_positions(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     operations, without the Jacobian or the mass matrix.
     """
     turn = curvatures * lengths
-    middle = np.cumsum(turn, axis=1) - 0.5 * turn + angle[:, None]
-    # numpy's sinc(turn / 2 pi) written out (the Newton iterations call this often: its wrapper costs more)
+    middle = turn.cumsum(axis=1) - 0.5 * turn + angle[:, None]
+    # numpy's sinc(turn / 2 pi) and sums written out (the Newton iterations call this often: the wrappers cost more)
     half = np.pi * (turn / (2.0 * np.pi))
     half = np.where(half, half, _SINC_EPS)
     chord = lengths * (np.sin(half) / half)
     offset = np.empty((len(turn), 2))
-    offset[:, 0] = (chord * np.cos(middle)).sum(axis=1)
-    offset[:, 1] = (chord * np.sin(middle)).sum(axis=1)
+    np.add.reduce(chord * np.cos(middle), axis=1, out=offset[:, 0])
+    np.add.reduce(chord * np.sin(middle), axis=1, out=offset[:, 1])
     return position + offset
 
 
