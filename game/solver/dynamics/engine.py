@@ -758,7 +758,10 @@ def step(
         index = np.flatnonzero(plain & (sizes == n))
         members = tuple(index.tolist())
         model = ropes.stacked(members)
-        group_state = RopeState(np.stack([state.curvatures[i] for i in members]), np.stack([state.rates[i] for i in members]))
+        if len(members) == 1:  # one rope: its own arrays (read, never written)
+            group_state = RopeState(state.curvatures[members[0]][None], state.rates[members[0]][None])
+        else:
+            group_state = RopeState(np.stack([state.curvatures[i] for i in members]), np.stack([state.rates[i] for i in members]))
         start, end = _clamp_take(drive.start, index), _clamp_take(drive.end, index)
         group_forces = None if forces is None or not pushed[index].any() else forces[index]
         group_held = held[index]
