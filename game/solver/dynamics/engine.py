@@ -169,9 +169,10 @@ def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     """
     with np.errstate(invalid="ignore"):
         last = small_linalg.cholesky(stiffness)[:, -1, -1]
-    bad = np.flatnonzero(np.isnan(last))
-    if not bad.size:
+    failed = np.isnan(last)
+    if not failed.any():
         return stiffness
+    bad = np.flatnonzero(failed)
     fixed = stiffness.copy()
     # H x = lambda M x with M = L L^T: the symmetric problem L^-1 H L^-T
     factor = np.linalg.cholesky(mass[bad])
@@ -751,7 +752,8 @@ def step(
     # ropes with a contact in the step take their own step (contact.step_touching); the others, this
     touching = {} if drive.contacts is None else contact.touching(ropes, state, drive.end, drive.contacts, h, awake & ~held)
     plain = awake.copy()
-    plain[list(touching)] = False
+    if touching:
+        plain[list(touching)] = False
 
     sizes = ropes.sizes
     for n in sorted(set(sizes[plain].tolist())):
