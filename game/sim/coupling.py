@@ -85,12 +85,18 @@ class AnchorPoint:
 
     Accelerations are the change of the clamp's velocity over the last
     substep (exact for the piecewise-constant velocities pymunk integrates).
+
+    Attributes
+    ----------
+    static : bool, the body is static (read once: a body carrying an anchor
+        keeps its type, and every sleeping rope asks every substep)
     """
 
     def __init__(self, body: pymunk.Body, local_point, local_angle: float):
         self.body = body
         self.local_point = (float(local_point[0]), float(local_point[1]))
         self.local_angle = float(local_angle)
+        self.static = body.body_type == pymunk.Body.STATIC
         self._last: ClampMotion | None = None
 
     @classmethod
@@ -102,7 +108,7 @@ class AnchorPoint:
     def motion(self, h: float) -> ClampMotion:
         """The clamp's motion now; ``h`` is the substep just taken (for the accelerations)."""
         body = self.body
-        if self._last is not None and body.body_type == pymunk.Body.STATIC:
+        if self._last is not None and self.static:
             return self._last  # a static body never moves: the same numbers, so the same motion
         # every rope asks every substep: plain floats, one small array per field
         point = body.local_to_world(self.local_point)
@@ -123,7 +129,7 @@ class AnchorPoint:
     def predicted(self, h: float) -> ClampMotion:
         """The clamp's motion ``h`` s from now, the body moving at its velocity (pymunk's position update)."""
         body = self.body
-        if body.body_type == pymunk.Body.STATIC:
+        if self.static:
             return self.motion(h) if self._last is None else self._last
         # each of pymunk's properties read once (a read is a foreign call and a new vector)
         omega = float(body.angular_velocity)
@@ -144,10 +150,6 @@ class AnchorPoint:
     @property
     def dynamic(self) -> bool:
         return self.body.body_type == pymunk.Body.DYNAMIC
-
-    @property
-    def static(self) -> bool:
-        return self.body.body_type == pymunk.Body.STATIC
 
     def apply_reaction(self, force, torque: float) -> None:
         """Apply the rope's pull on the clamp (force px*mass/s^2 at the clamp, torque) to a dynamic body."""
