@@ -27,40 +27,53 @@ import pymunk
 
 @dataclass(frozen=True)
 class ClampMotion:
-    """The clamp's motion at one instant (px, rad, s).
+    """The clamp's motion at one instant (px, rad, s), as the nine floats of :attr:`row`.
+
+    Every rope reads its clamp every substep: the numbers are kept as floats,
+    and the vectors are made when asked.
 
     Attributes
     ----------
-    position : ndarray (2,)
-    angle : float
-    velocity : ndarray (2,)
-    angular_velocity : float
-    acceleration : ndarray (2,)
-    angular_acceleration : float
+    row : tuple of 9 floats (x, y, angle, vx, vy, angular velocity, ax, ay, angular acceleration)
+    position, velocity, acceleration : ndarray (2,) (properties)
+    angle, angular_velocity, angular_acceleration : float (properties)
     """
 
-    position: np.ndarray
-    angle: float
-    velocity: np.ndarray
-    angular_velocity: float
-    acceleration: np.ndarray
-    angular_acceleration: float
+    row: tuple
+
+    @property
+    def position(self) -> np.ndarray:
+        return np.array(self.row[0:2])
+
+    @property
+    def angle(self) -> float:
+        return self.row[2]
+
+    @property
+    def velocity(self) -> np.ndarray:
+        return np.array(self.row[3:5])
+
+    @property
+    def angular_velocity(self) -> float:
+        return self.row[5]
+
+    @property
+    def acceleration(self) -> np.ndarray:
+        return np.array(self.row[6:8])
+
+    @property
+    def angular_acceleration(self) -> float:
+        return self.row[8]
 
     def as_row(self) -> tuple:
         """The nine numbers (x, y, angle, vx, vy, angular velocity, ax, ay, angular acceleration), as floats."""
-        x, y = self.position.tolist()
-        vx, vy = self.velocity.tolist()
-        ax, ay = self.acceleration.tolist()
-        return x, y, self.angle, vx, vy, self.angular_velocity, ax, ay, self.angular_acceleration
+        return self.row
 
     @property
     def still(self) -> bool:
         """No velocity and no acceleration: a rope on it may sleep."""
-        v, a = self.velocity, self.acceleration
-        return (
-            v[0] == 0.0 and v[1] == 0.0 and a[0] == 0.0 and a[1] == 0.0
-            and self.angular_velocity == 0.0 and self.angular_acceleration == 0.0
-        )
+        _, _, _, vx, vy, w, ax, ay, alpha = self.row
+        return vx == 0.0 and vy == 0.0 and ax == 0.0 and ay == 0.0 and w == 0.0 and alpha == 0.0
 
 
 def _vec(v) -> np.ndarray:
@@ -72,12 +85,18 @@ class AnchorPoint:
 
     Accelerations are the change of the clamp's velocity over the last
     substep (exact for the piecewise-constant velocities pymunk integrates).
+
+    Attributes
+    ----------
+    static : bool, the body is static (read once: a body carrying an anchor
+        keeps its type, and every sleeping rope asks every substep)
     """
 
     def __init__(self, body: pymunk.Body, local_point, local_angle: float):
         self.body = body
         self.local_point = (float(local_point[0]), float(local_point[1]))
         self.local_angle = float(local_angle)
+        self.static = body.body_type == pymunk.Body.STATIC
         self._last: ClampMotion | None = None
 
     @classmethod
@@ -89,6 +108,8 @@ class AnchorPoint:
     def motion(self, h: float) -> ClampMotion:
         """The clamp's motion now; ``h`` is the substep just taken (for the accelerations)."""
         body = self.body
+        if self._last is not None and self.static:
+            return self._last  # a static body never moves: the same numbers, so the same motion
         # every rope asks every substep: plain floats, one small array per field
         point = body.local_to_world(self.local_point)
         moving = body.velocity_at_world_point(point)
@@ -98,43 +119,37 @@ class AnchorPoint:
         if last is None:
             ax = ay = angular_acceleration = 0.0
         else:
-            ax, ay = (vx - float(last.velocity[0])) / h, (vy - float(last.velocity[1])) / h
-            angular_acceleration = (angular_velocity - last.angular_velocity) / h
-        motion = ClampMotion(
-            np.array((x, y)), float(body.angle) + self.local_angle, np.array((vx, vy)), angular_velocity,
-            np.array((ax, ay)), angular_acceleration,
-        )
+            _, _, _, last_vx, last_vy, last_w, _, _, _ = last.row
+            ax, ay = (vx - last_vx) / h, (vy - last_vy) / h
+            angular_acceleration = (angular_velocity - last_w) / h
+        motion = ClampMotion((x, y, float(body.angle) + self.local_angle, vx, vy, angular_velocity, ax, ay, angular_acceleration))
         self._last = motion
         return motion
 
     def predicted(self, h: float) -> ClampMotion:
         """The clamp's motion ``h`` s from now, the body moving at its velocity (pymunk's position update)."""
         body = self.body
-        if body.body_type == pymunk.Body.STATIC:
+        if self.static:
             return self.motion(h) if self._last is None else self._last
+        # each of pymunk's properties read once (a read is a foreign call and a new vector)
         omega = float(body.angular_velocity)
         angle = float(body.angle) + omega * h
-        px, py = float(body.position.x) + float(body.velocity.x) * h, float(body.position.y) + float(body.velocity.y) * h
+        (x0, y0), (bvx, bvy) = body.position, body.velocity
+        bvx, bvy = float(bvx), float(bvy)
+        px, py = float(x0) + bvx * h, float(y0) + bvy * h
         c, s = math.cos(angle), math.sin(angle)
         lx, ly = self.local_point
         x, y = px + c * lx - s * ly, py + s * lx + c * ly
-        cog = body.center_of_gravity
-        cx, cy = px + c * cog.x - s * cog.y, py + s * cog.x + c * cog.y
-        vx, vy = float(body.velocity.x) - omega * (y - cy), float(body.velocity.y) + omega * (x - cx)
+        gx, gy = body.center_of_gravity
+        cx, cy = px + c * gx - s * gy, py + s * gx + c * gy
+        vx, vy = bvx - omega * (y - cy), bvy + omega * (x - cx)
         last = self._last if self._last is not None else self.motion(h)
-        return ClampMotion(
-            np.array((x, y)), angle + self.local_angle, np.array((vx, vy)), omega,
-            np.array(((vx - float(last.velocity[0])) / h, (vy - float(last.velocity[1])) / h)),
-            (omega - last.angular_velocity) / h,
-        )
+        _, _, _, last_vx, last_vy, last_w, _, _, _ = last.row
+        return ClampMotion((x, y, angle + self.local_angle, vx, vy, omega, (vx - last_vx) / h, (vy - last_vy) / h, (omega - last_w) / h))
 
     @property
     def dynamic(self) -> bool:
         return self.body.body_type == pymunk.Body.DYNAMIC
-
-    @property
-    def static(self) -> bool:
-        return self.body.body_type == pymunk.Body.STATIC
 
     def apply_reaction(self, force, torque: float) -> None:
         """Apply the rope's pull on the clamp (force px*mass/s^2 at the clamp, torque) to a dynamic body."""
@@ -156,17 +171,23 @@ def hand_coupling(hands: list[tuple[pymunk.Body, np.ndarray]]) -> np.ndarray:
     for a, (body_a, point_a) in enumerate(hands):
         if body_a.body_type != pymunk.Body.DYNAMIC:
             continue
-        centre = body_a.local_to_world(body_a.center_of_gravity)
-        ra = (float(point_a[0]) - centre.x, float(point_a[1]) - centre.y)
+        inverse_mass, moment = 1.0 / body_a.mass, body_a.moment
+        spins = math.isfinite(moment)
+        if spins:
+            centre = body_a.local_to_world(body_a.center_of_gravity)
+            ra = (float(point_a[0]) - centre.x, float(point_a[1]) - centre.y)
         for b, (body_b, point_b) in enumerate(hands):
             if body_b is not body_a:
                 continue
-            rb = (float(point_b[0]) - centre.x, float(point_b[1]) - centre.y)
-            block = np.eye(2) / body_a.mass
-            if math.isfinite(body_a.moment):
-                # v_a += (omega x r_a), omega = (r_b x P) / I
-                block += np.array(((ra[1] * rb[1], -ra[1] * rb[0]), (-ra[0] * rb[1], ra[0] * rb[0]))) / body_a.moment
-            coupling[a, b] = block
+            if spins:
+                # v_a += (omega x r_a), omega = (r_b x P) / I (in floats: a few numbers per hand)
+                rb = (float(point_b[0]) - centre.x, float(point_b[1]) - centre.y)
+                coupling[a, b] = (
+                    (inverse_mass + ra[1] * rb[1] / moment, 0.0 + -ra[1] * rb[0] / moment),
+                    (0.0 + -ra[0] * rb[1] / moment, inverse_mass + ra[0] * rb[0] / moment),
+                )
+            else:
+                coupling[a, b, 0, 0] = coupling[a, b, 1, 1] = inverse_mass
     return coupling
 
 

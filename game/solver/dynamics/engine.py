@@ -38,6 +38,7 @@ One step, for the awake ropes, grouped by their number of elements N:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Any, NamedTuple, Sequence
@@ -147,7 +148,7 @@ def evaluate(
         gyroscopic=parts.gyroscopic,
         momentum=momentum,
         potential=_potential(model, state, clamp, geo),
-        kinetic=_kinetic(model, state, clamp, geo),
+        kinetic=_kinetic(model, state, clamp, geo, momentum),
         tip_jacobian=jacobian,
         tip_position=clamp.position + geo.tip_pairs,
         tip_velocity=velocity,
@@ -168,9 +169,10 @@ def stable_stiffness(stiffness: np.ndarray, mass: np.ndarray) -> np.ndarray:
     """
     with np.errstate(invalid="ignore"):
         last = small_linalg.cholesky(stiffness)[:, -1, -1]
-    bad = np.flatnonzero(np.isnan(last))
-    if not bad.size:
+    failed = np.isnan(last)
+    if not failed.any():
         return stiffness
+    bad = np.flatnonzero(failed)
     fixed = stiffness.copy()
     # H x = lambda M x with M = L L^T: the symmetric problem L^-1 H L^-T
     factor = np.linalg.cholesky(mass[bad])
@@ -188,12 +190,15 @@ class ImplicitSystem(NamedTuple):
     rhs: np.ndarray
 
 
-def implicit_system(model: RopeModel, state: RopeState, parts: Evaluation, h: float, clamp: Clamp) -> ImplicitSystem:
+def implicit_system(
+    model: RopeModel, state: RopeState, parts: Evaluation, h: float, clamp: Clamp, *, spinning_rows: np.ndarray | None = None
+) -> ImplicitSystem:
     """``A = M + h (C - G) + h^2 H`` and ``(M + h (C - G)) q' + h f`` (B, N, N) and (B, N).
 
     The unstable modes of H are explicit (:func:`stable_stiffness`); ``G``
-    only for the ropes that spin (:func:`spinning`), so that a rope's step
-    does not depend on the ropes batched with it.
+    only for the ropes that spin (:func:`spins`, or ``spinning_rows`` (B,)
+    where the caller has them), so that a rope's step does not depend on the
+    ropes batched with it.
     """
     v = state.rates
     matrix = parts.mass + (h * h) * stable_stiffness(parts.stiffness, parts.mass)
@@ -202,7 +207,8 @@ def implicit_system(model: RopeModel, state: RopeState, parts: Evaluation, h: fl
         matrix = matrix + h * parts.damping
         rhs = rhs + h * (parts.damping @ v[:, :, None])[:, :, 0]
     if parts.gyroscopic is not None:
-        gyroscopic = parts.gyroscopic * spins(model, state, h, clamp)[:, None, None]
+        rows = spins(model, state, h, clamp) if spinning_rows is None else spinning_rows
+        gyroscopic = parts.gyroscopic * rows[:, None, None]
         matrix = matrix - h * gyroscopic
         rhs = rhs - h * (gyroscopic @ v[:, :, None])[:, :, 0]
     return ImplicitSystem(matrix, rhs)
@@ -464,6 +470,9 @@ class EngineStep:
 
 # ------------------------------------------------------------------- stepping
 def _clamp_take(clamp: Clamp, index: Sequence[int]) -> Clamp:
+    """The clamps at ``index`` (increasing, distinct rows): ``clamp`` itself when that is all of them."""
+    if len(index) == len(clamp.angle):
+        return clamp
     index = np.asarray(index)
     return Clamp.unchecked(*(frozen(getattr(clamp, name)[index]) for name in _CLAMP_FIELDS))
 
@@ -475,13 +484,18 @@ def _clamp_between(start: Clamp, end: Clamp, w: float) -> Clamp:
 
 
 def _same_clamp(a: Clamp, b: Clamp) -> bool:
-    return all(np.array_equal(getattr(a, f), getattr(b, f)) for f in _CLAMP_FIELDS)
+    return a is b or all(np.array_equal(getattr(a, f), getattr(b, f)) for f in _CLAMP_FIELDS)
 
 
 def _healthy(state: RopeState, lengths: np.ndarray, limit: float) -> np.ndarray:
     """(B,) finite curvatures and turn rates no faster than ``limit`` (a NaN rate fails the comparison)."""
     fastest = np.abs(state.rates * lengths).max(axis=1)
     return np.isfinite(state.curvatures).all(axis=1) & (fastest <= limit)
+
+
+def _equal(a: np.ndarray, b: np.ndarray) -> bool:
+    """``numpy.array_equal`` of two float arrays (NaN unequal), without its wrapper's conversions."""
+    return a.shape == b.shape and bool((a == b).all())
 
 
 def _evaluation(model, state, clamp, forces, gyroscopic, known, members):
@@ -491,10 +505,10 @@ def _evaluation(model, state, clamp, forces, gyroscopic, known, members):
         q, v, at, f, parts = entry
         if (
             (parts.gyroscopic is not None or not gyroscopic)
-            and np.array_equal(q, state.curvatures)
-            and np.array_equal(v, state.rates)
+            and _equal(q, state.curvatures)
+            and _equal(v, state.rates)
             and _same_clamp(at, clamp)
-            and ((f is None and forces is None) or (f is not None and forces is not None and np.array_equal(f, forces)))
+            and ((f is None and forces is None) or (f is not None and forces is not None and _equal(f, forces)))
         ):
             return parts
     return evaluate(model, state, clamp, forces, gyroscopic=gyroscopic)
@@ -556,12 +570,32 @@ def scale_to_budget(potential: np.ndarray, kinetic: np.ndarray, budget: np.ndarr
     two different scalings (another processor would then replay it
     differently); 1 where nothing was gained.
     """
-    allowance = np.clip(potential - budget + slack, 0.0, slack)
-    room = np.clip(budget + allowance - potential, 0.0, None)
-    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-        scale = np.sqrt(room / kinetic)
-    kept = potential + kinetic <= budget + allowance
-    return np.where(kept, 1.0, np.clip(np.nan_to_num(scale, nan=1.0, posinf=1.0), 0.0, 1.0))
+    rows = zip(*(np.asarray(a, dtype=float).tolist() for a in (potential, kinetic, budget, slack)))
+    return np.array([_scale_to_budget(*row) for row in rows], dtype=float)
+
+
+def _clip(x: float, low: float, high: float) -> float:
+    """``numpy.clip`` of one float, to the bit: NaN anywhere gives NaN; a value equal to a bound (a zero of either sign) stays."""
+    if x != x or low != low or high != high:
+        return math.nan
+    x = low if x < low else x
+    return high if x > high else x
+
+
+def _scale_to_budget(potential: float, kinetic: float, budget: float, slack: float) -> float:
+    """One cluster of :func:`scale_to_budget` in floats, to the bit (a substep has a cluster or two: numpy's wrappers cost more than the sums)."""
+    allowance = _clip(potential - budget + slack, 0.0, slack)
+    excess = budget + allowance - potential
+    # numpy.clip(excess, 0.0, None) is numpy.maximum(excess, 0.0): 0.0 where equal
+    room = excess if (excess > 0.0 or excess != excess) else 0.0
+    if potential + kinetic <= budget + allowance:
+        return 1.0
+    if kinetic == 0.0 or room != room or kinetic != kinetic:
+        return 1.0  # room / 0 is infinite or NaN: numpy's NaN and inf both give 1
+    ratio = room / kinetic
+    if ratio < 0.0 or ratio != ratio or ratio == math.inf:
+        return 1.0  # the square root of a negative ratio is NaN
+    return _clip(math.sqrt(ratio), 0.0, 1.0)
 
 
 def _free_step(model, state, start, end, forces, h, settings, depth, known, members):
@@ -570,10 +604,10 @@ def _free_step(model, state, start, end, forces, h, settings, depth, known, memb
     Returns the new state, which ropes are good (B,), and the evaluation of
     the start state.
     """
-    gyro = spinning(model, state, end, h)
+    rows = spins(model, state, h, end)
     with np.errstate(all="ignore"):
-        parts = _evaluation(model, state, end, forces, gyro, known, members)
-        system = implicit_system(model, state, parts, h, end)
+        parts = _evaluation(model, state, end, forces, bool(rows.any()), known, members)
+        system = implicit_system(model, state, parts, h, end, spinning_rows=rows)
         rates = small_linalg.solve(system.matrix, system.rhs)
         new = RopeState(state.curvatures + h * rates, rates)
     ok = _healthy(new, model.lengths, settings.max_turn_rate)
@@ -694,10 +728,13 @@ def step(
     if holds is not None:
         held[holds.ropes] = True
     pushed = np.zeros(r, dtype=bool) if forces is None else (forces != 0.0).any(axis=1)
-    start_still, end_still = drive.start.still, drive.end.still
-    still = start_still & end_still
-    moved = ~np.all([np.equal(getattr(drive.start, f), getattr(drive.end, f)).reshape(r, -1).all(axis=1) for f in _CLAMP_FIELDS], axis=0)
-    still &= ~moved
+    if drive.start is drive.end:
+        # one Clamp for both ends of the step: it cannot have moved
+        still = drive.end.still.copy()
+    else:
+        still = drive.start.still & drive.end.still
+        moved = ~np.all([np.equal(getattr(drive.start, f), getattr(drive.end, f)).reshape(r, -1).all(axis=1) for f in _CLAMP_FIELDS], axis=0)
+        still &= ~moved
     asleep = np.array(state.asleep, dtype=bool)
     wake = held | pushed | ~still
     awake = ~asleep | wake
@@ -715,14 +752,18 @@ def step(
     # ropes with a contact in the step take their own step (contact.step_touching); the others, this
     touching = {} if drive.contacts is None else contact.touching(ropes, state, drive.end, drive.contacts, h, awake & ~held)
     plain = awake.copy()
-    plain[list(touching)] = False
+    if touching:
+        plain[list(touching)] = False
 
     sizes = ropes.sizes
     for n in sorted(set(sizes[plain].tolist())):
         index = np.flatnonzero(plain & (sizes == n))
         members = tuple(index.tolist())
         model = ropes.stacked(members)
-        group_state = RopeState(np.stack([state.curvatures[i] for i in members]), np.stack([state.rates[i] for i in members]))
+        if len(members) == 1:  # one rope: its own arrays (read, never written)
+            group_state = RopeState(state.curvatures[members[0]][None], state.rates[members[0]][None])
+        else:
+            group_state = RopeState(np.stack([state.curvatures[i] for i in members]), np.stack([state.rates[i] for i in members]))
         start, end = _clamp_take(drive.start, index), _clamp_take(drive.end, index)
         group_forces = None if forces is None or not pushed[index].any() else forces[index]
         group_held = held[index]
@@ -738,18 +779,20 @@ def step(
         else:
             # held ropes are not split: their hands' solve spans every group; a free rope
             # sharing their N is stepped with them, unguarded
-            gyro = spinning(model, group_state, end, h)
+            rows = spins(model, group_state, h, end)
             with np.errstate(all="ignore"):
-                parts = _evaluation(model, group_state, end, group_forces, gyro, reuse, members)
-                system = implicit_system(model, group_state, parts, h, end)
+                parts = _evaluation(model, group_state, end, group_forces, bool(rows.any()), reuse, members)
+                system = implicit_system(model, group_state, parts, h, end, spinning_rows=rows)
                 columns = np.concatenate((system.rhs[:, :, None], np.swapaxes(parts.tip_jacobian, 1, 2)), axis=2)
                 solved = small_linalg.solve_columns(system.matrix, columns)
             rates = solved[:, :, 0]
             result = RopeState(group_state.curvatures + h * rates, rates)
-            ok = _healthy(result, model.lengths, settings.max_turn_rate)
+            ok = None if group_held.all() else _healthy(result, model.lengths, settings.max_turn_rate)
             for row, rope in enumerate(members):
                 if group_held[row]:
                     held_rows[rope] = (row, rates[row], solved[row, :, 1:], parts, group_state, end)
+            if group_held.all():
+                continue  # the hands' solve finishes these ropes
         curvatures, velocities = frozen(np.array(result.curvatures)), frozen(np.array(result.rates))
         speeds[index] = shape_speed(model.lengths, velocities)
         for row, rope in enumerate(members):
@@ -770,14 +813,17 @@ def step(
     if holds is not None:
         held_tips = _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings)
 
-    stepped = np.flatnonzero(awake)
-    counts, now_asleep = sleep_rule(
-        np.array([calm[rope] for rope in stepped], dtype=int), speeds[stepped], (still & ~held & ~pushed)[stepped], settings
-    )
-    for rope, count, asleep_now in zip(stepped.tolist(), counts.tolist(), now_asleep.tolist()):
-        calm[rope], sleeping[rope] = count, asleep_now
-        if asleep_now and new_v[rope].any():
-            new_v[rope] = frozen(np.zeros_like(new_v[rope]))
+    for rope in np.flatnonzero(held).tolist():
+        calm[rope], sleeping[rope] = 0, False  # a held rope never sleeps
+    stepped = np.flatnonzero(awake & ~held)
+    if stepped.size:
+        counts, now_asleep = sleep_rule(
+            np.array([calm[rope] for rope in stepped], dtype=int), speeds[stepped], (still & ~pushed)[stepped], settings
+        )
+        for rope, count, asleep_now in zip(stepped.tolist(), counts.tolist(), now_asleep.tolist()):
+            calm[rope], sleeping[rope] = count, asleep_now
+            if asleep_now and new_v[rope].any():
+                new_v[rope] = frozen(np.zeros_like(new_v[rope]))
     new_state = EngineState(tuple(new_q), tuple(new_v), tuple(calm), tuple(bool(s) for s in sleeping))
     return EngineStep(new_state, Reuse(new_reuse), held_tips, snapped, int(awake.sum()), energies, tips, impulses)
 
@@ -834,13 +880,24 @@ def tip_positions(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     operations, without the Jacobian or the mass matrix.
     """
     turn = curvatures * lengths
-    middle = np.cumsum(turn, axis=1) - 0.5 * turn + angle[:, None]
-    chord = lengths * np.sinc(turn / (2.0 * np.pi))
-    return position + np.stack(((chord * np.cos(middle)).sum(axis=1), (chord * np.sin(middle)).sum(axis=1)), axis=1)
+    middle = turn.cumsum(axis=1) - 0.5 * turn + angle[:, None]
+    # numpy's sinc(turn / 2 pi) and sums written out (the Newton iterations call this often: the wrappers cost more)
+    half = np.pi * (turn / (2.0 * np.pi))
+    half = np.where(half, half, _SINC_EPS)
+    chord = lengths * (np.sin(half) / half)
+    offset = np.empty((len(turn), 2))
+    np.add.reduce(chord * np.cos(middle), axis=1, out=offset[:, 0])
+    np.add.reduce(chord * np.sin(middle), axis=1, out=offset[:, 1])
+    return position + offset
+
+
+_SINC_EPS = np.finfo(float).eps
 
 
 def _tips(ropes: RopeSet, holds: Holds, q: list, ends: list) -> np.ndarray:
     """Tip positions (H, 2) of the held ropes at curvatures ``q`` (list of (N,))."""
+    if len(q) == 1:
+        return tip_positions(ropes.models[int(holds.ropes[0])].lengths, q[0][None], ends[0].position, ends[0].angle)
     return np.concatenate([
         tip_positions(ropes.models[rope].lengths, q[k][None], ends[k].position, ends[k].angle)
         for k, rope in enumerate(holds.ropes.tolist())
