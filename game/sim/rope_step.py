@@ -116,7 +116,7 @@ class RopeStepper:
             tuple(rope.asleep for rope in ropes),
         )
         end_clamps = clamp_of(ends)
-        contacts, shapes = self._contacts(space, ropes, state, end_clamps, links, h) if self.contact else (None, ())
+        contacts, shapes = self._contacts(space, ropes, state, end_clamps, h) if self.contact else (None, ())
         drive = engine.Drive(clamp_of(starts), end_clamps, forces if links else None, holds, contacts)
         with np.errstate(all="ignore"):
             result = engine.step(rope_set, state, drive, h, settings=self.settings, reuse=self._reuse)
@@ -149,10 +149,9 @@ class RopeStepper:
         return [rope for rope in ropes if rope.snapped]
 
     # ------------------------------------------------------------ contact
-    def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, links, h: float):
-        """(Contacts or None, their shapes): what each awake free rope may touch this substep (:mod:`.contact_query`)."""
-        held = {id(link.rope) for link in links}
-        active = np.array([id(rope) not in held and not asleep for rope, asleep in zip(ropes, state.asleep)], dtype=bool)
+    def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, h: float):
+        """(Contacts or None, their shapes): what each awake rope may touch this substep (:mod:`.contact_query`)."""
+        active = ~np.array(state.asleep, dtype=bool)
         reaches = Reaches(
             [rope.model.lengths[0] for rope in ropes], state.curvatures, state.rates, ends.position, ends.angle,
             ends.velocity, ends.angular_velocity, [rope.clamp.body for rope in ropes], active,

@@ -44,7 +44,7 @@ from typing import Any, NamedTuple, Sequence
 
 import numpy as np
 
-from . import contact, small_linalg
+from . import contact, held_contact, small_linalg
 from .assembly import _kinetic, _potential, assemble, energy, energy_parts, tip_motion
 from .model import Clamp, RopeModel, RopeState, frozen
 from ..errors import SolverInputError
@@ -365,8 +365,8 @@ class Drive:
     tip_force : (R, 2) or None, external forces at the tips held over the step
         (a held tip's force found so far: the hand impulses then add to it)
     holds : Holds or None
-    contacts : game.solver.dynamics.contact.Contacts or None, what the free ropes may touch
-        (a held rope does not touch: its hand's solve is the step's only constraint)
+    contacts : game.solver.dynamics.contact.Contacts or None, what the ropes may touch (a held
+        rope's contacts are solved with its hand: :mod:`.held_contact`)
     """
 
     start: Clamp
@@ -710,10 +710,12 @@ def step(
     snapped = np.zeros(r, dtype=bool)
     new_reuse: dict = {}
     speeds = np.zeros(r)  # the shape speeds (px/s) the sleep rule reads; held ropes never sleep
-    held_rows: dict[int, tuple] = {}  # rope -> (group members, row, system matrix, free rates, parts, group state)
+    held_rows: dict[int, tuple] = {}  # rope -> (row, free rates, A^-1 J^T, parts, group state, end clamps, A)
 
     # ropes with a contact in the step take their own step (contact.step_touching); the others, this
     touching = {} if drive.contacts is None else contact.touching(ropes, state, drive.end, drive.contacts, h, awake & ~held)
+    # a held rope's contacts are solved with its hand (held_contact), after its free step
+    held_touching = {} if drive.contacts is None or holds is None else contact.touching(ropes, state, drive.end, drive.contacts, h, held)
     plain = awake.copy()
     plain[list(touching)] = False
 
@@ -749,7 +751,7 @@ def step(
             ok = _healthy(result, model.lengths, settings.max_turn_rate)
             for row, rope in enumerate(members):
                 if group_held[row]:
-                    held_rows[rope] = (row, rates[row], solved[row, :, 1:], parts, group_state, end)
+                    held_rows[rope] = (row, rates[row], solved[row, :, 1:], parts, group_state, end, system.matrix[row])
         curvatures, velocities = frozen(np.array(result.curvatures)), frozen(np.array(result.rates))
         speeds[index] = shape_speed(model.lengths, velocities)
         for row, rope in enumerate(members):
@@ -768,7 +770,10 @@ def step(
 
     held_tips = None
     if holds is not None:
-        held_tips = _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings)
+        held_tips, held_impulses = _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings, drive.contacts, held_touching)
+        if len(held_impulses.rope):
+            impulses = held_impulses if impulses is None or not len(impulses.rope) else contact.ContactImpulses(
+                *(np.concatenate((getattr(impulses, f), getattr(held_impulses, f))) for f in contact.ContactImpulses._fields))
 
     stepped = np.flatnonzero(awake)
     counts, now_asleep = sleep_rule(
@@ -855,7 +860,8 @@ def _tip_jacobians(ropes: RopeSet, holds: Holds, q: list, ends: list) -> list:
     ]
 
 
-def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) -> HeldTips:
+def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings, contacts=None, touching=None) -> tuple:
+    """The hands' solve (:class:`HeldTips`) and the held ropes' contact impulses (:mod:`.held_contact`)."""
     count = len(holds.ropes)
     mobility = []
     inverse_mass = np.zeros((count, 2, 2))
@@ -865,7 +871,7 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
     start_energy = np.zeros(count)
     free_rates, starts, ends = [], [], []
     for k, rope in enumerate(holds.ropes.tolist()):
-        row, rates, mob, parts, group_state, end = held_rows[rope]
+        row, rates, mob, parts, group_state, end, _ = held_rows[rope]
         jac = parts.tip_jacobian[row]
         mobility.append(mob)
         inverse_mass[k] = jac @ mob
@@ -880,6 +886,10 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
         free_velocity[k] = jac @ rates + clamp_velocity[k]
     # the tip at the step's end, to first order, is where the hand will be
     target = holds.velocity + (holds.position - start_tip) / h - free_velocity
+    contact_impulses = contact.NO_IMPULSES
+    if touching:
+        free_rates, target, contact_impulses = _held_contacts(
+            ropes, holds, held_rows, h, contacts, touching, free_rates, target, inverse_mass)
     impulse = solve_holds(inverse_mass, holds.coupling, target)
     flat = holds.coupling.transpose(0, 2, 1, 3).reshape(2 * count, 2 * count)
 
@@ -940,7 +950,37 @@ def _solve_holds(ropes, holds, held_rows, h, new_q, new_v, snapped, settings) ->
     return HeldTips(
         impulse, tuple(mobility), symmetric, tips, clamp_velocity, start_energy, distance, hand_velocity,
         models, curvatures, tuple(ends),
-    )
+    ), contact_impulses
+
+
+def _held_contacts(ropes, holds, held_rows, h, contacts, touching, free_rates, target, inverse_mass):
+    """The held ropes' free rates and the hands' target with the contacts of the ropes in ``touching`` solved in."""
+    count = len(holds.ropes)
+    system = holds.coupling.transpose(0, 2, 1, 3).reshape(2 * count, 2 * count).copy()
+    for k in range(count):
+        system[2 * k: 2 * k + 2, 2 * k: 2 * k + 2] += inverse_mass[k]
+    entries = []
+    for k, rope in enumerate(holds.ropes.tolist()):
+        if rope not in touching:
+            continue
+        row, _, mob, parts, group_state, end, matrix = held_rows[rope]
+        clamp = _clamp_take(end, [row])
+        which = contacts.near[rope]
+        model = ropes.models[rope]
+        margin = contact.speculative_margin(model, group_state.rates[row], clamp, contacts.obstacles, which, h)
+        entries.append(held_contact.HeldRope(
+            k, model, group_state.curvatures[row], clamp, matrix, mob, parts.tip_jacobian[row], touching[rope],
+            which, float(contacts.radius[rope]), margin))
+    hands = [entry.hand for entry in entries]
+    rates, impulses = held_contact.held_contacts(entries, [free_rates[k] for k in hands], system, target.reshape(-1),
+                                                 contacts.obstacles, h)
+    free_rates = list(free_rates)
+    target = target.copy()
+    for entry, k, v in zip(entries, hands, rates):
+        target[k] -= entry.tip_jacobian @ (v - free_rates[k])
+        free_rates[k] = v
+    rope_index = holds.ropes[np.array(hands, dtype=int)]
+    return free_rates, target, impulses._replace(rope=rope_index[impulses.rope])
 
 
 def with_rates(state: EngineState, rows: dict) -> EngineState:
