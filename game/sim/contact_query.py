@@ -161,7 +161,10 @@ class Broadphase:
         boxes = np.array([_grown(shape, h) for shape in around])  # (S, 4) left, bottom, right, top
         bodies: dict = {}
         shape_body = np.array([bodies.setdefault(id(shape.body), len(bodies)) for shape in around])
-        rope_body = np.array([bodies.get(id(body), -1) for body in ropes.bodies])
+        # a rope does not touch the body it is clamped to, unless that is the space's static body, which
+        # every block shares (a clamp on it touches the blocks: only its first radius is left out)
+        rope_body = np.array([-1 if body is None or body.body_type == pymunk.Body.STATIC else bodies.get(id(body), -1)
+                              for body in ropes.bodies])
         active = ropes.active
         own = (reaches - 2.0 * h * BODY_SPEED)[:, None]  # the ropes' reach without the bodies' travel
         meets = _overlap(np.concatenate((position - own, position + own), axis=1), boxes)

@@ -103,3 +103,47 @@ def test_pymunk_shapes_become_the_convex_polygons_around_them():
     distance = np.hypot(*(circle - (100.0, 50.0)).T)
     edges = np.hypot(*(0.5 * (circle + np.roll(circle, -1, axis=0)) - (100.0, 50.0)).T)
     assert np.all(distance > 5.0) and np.allclose(edges, 5.0)  # around the circle, touching it mid-edge
+
+
+def test_a_held_rope_swung_across_a_peg_wraps_on_it_and_the_pull_never_gains_energy():
+    """Level 1's solution, with a 24 px peg where the rope's lower loop sweeps through during the swing.
+
+    The anchor is on the space's static body, like the peg: a static clamp still touches the blocks.
+    """
+    import pathlib
+
+    from game.sim.level import TICK, Block, load_level
+    from game.sim.replay import load_replay
+    from game.sim.rules import PULLED
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    base = load_level(root / "levels" / "01_first_swing.json")
+    replay = load_replay(root / "tests" / "replays" / "01_first_swing.replay.json")
+    level = base.with_changes(blocks=base.blocks + (Block(center=(770.0, 200.0), size=(24.0, 24.0), friction=0.5),))
+    peg = contact.Obstacles.of([[(758, 188), (782, 188), (782, 212), (758, 212)]], [0.5])
+    mass, g, h = level.character.mass, math.hypot(*level.gravity), TICK / 4
+    # what pymunk's integrator adds in free flight, and rounding (tests/sim/test_held_rope_energy.py)
+    allowed = 4 * 0.5 * mass * (g * h) ** 2 + 1e-6 * mass * g * (level.bounds[3] - level.bounds[1])
+    results = {}
+    for on in (True, False):
+        world = World(level, seed=replay.seed, substeps=4, contact=on)
+        input_at = replay.tick_inputs()
+        deepest, rise, pulled = 0.0, -math.inf, 0
+        before = world.energy()
+        for tick in range(replay.ticks):
+            events = world.step(input_at(tick))
+            assert not any(e.kind == "rope_snapped" for e in events)
+            after = world.energy()
+            if world.phase == PULLED and world.links:
+                pulled += 1
+                rise = max(rise, after - before)
+                deepest = max(deepest, _depth(world, peg))
+            elif pulled:
+                break
+            before = after
+        results[on] = (deepest, rise, pulled)
+    assert results[False][0] > 10.0  # without contact the rope sweeps through the peg
+    deepest, rise, pulled = results[True]
+    assert pulled >= 60
+    assert deepest <= 1.0
+    assert rise <= allowed
