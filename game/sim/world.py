@@ -64,6 +64,8 @@ class World:
         Seed of :attr:`rng`.
     substeps : int
         Substeps per tick (at least 1), each of ``TICK / substeps``.
+    contact : bool
+        The ropes touch the blocks (the default, what the game plays: game/sim/README.md).
 
     Attributes
     ----------
@@ -77,7 +79,7 @@ class World:
         Events of the last tick.
     """
 
-    def __init__(self, level: Level, *, seed: int = 0, substeps: int = DEFAULT_SUBSTEPS, contact: bool = False):
+    def __init__(self, level: Level, *, seed: int = 0, substeps: int = DEFAULT_SUBSTEPS, contact: bool = True):
         if operator.index(substeps) < 1:
             raise ValueError(f"a world needs at least 1 substep per tick (got {substeps})")
         self.level = level
