@@ -3,21 +3,36 @@
 Used by the settle test and by ``tests/replays/find_solutions.py``, which keeps
 only solutions whose rope settles: the shipped levels then settle by
 construction, and the test checks it again from the committed replays.
+
+A rope settles when, 5 s after letting go, it is back within 2 px of its rest
+shape, or (with contact) it has come to rest against a block: it touches one
+(its capsule within :data:`TOUCHING` px) and no point of it moved more than
+:data:`STILL` px over the last second. Its drawn shape is then out of reach: a
+rope that springs back from below the climber's ledge catches under it, and
+contact holds it there (measured: 21 of the 27 shipped solutions' ropes end so
+once contact is on, 3 to 80 px from their drawn shapes).
 """
 
 import dataclasses
+import math
 
 import numpy as np
 
 from game.app.camera import Camera
+from game.sim.contact_query import ROPE_RADIUS
 from game.sim.level import TICK
 from game.sim.world import World
 from game.solver.curve import ArcCurve
+from game.solver.dynamics import contact
 
 #: a settled rope is this close (px) to its rest shape everywhere ...
 SETTLED = 2.0
 #: ... this long (s) after letting go
 SETTLE_TIME = 5.0
+#: ... or still: no point moved more than this (px) over the last second ...
+STILL = 0.5
+#: ... while touching a block: its capsule within this (px) of one
+TOUCHING = 1.0
 #: the window the ropes must stay in (the camera shows the bounds with a margin round them)
 SCREEN = (1280, 720)
 
@@ -42,12 +57,32 @@ def still(level):
 @dataclasses.dataclass(frozen=True)
 class Settling:
     """What a released rope did: its largest departure (px) right after letting go and
-    ``SETTLE_TIME`` later, and the highest any rope point reached against the top of the screen."""
+    ``SETTLE_TIME`` later, and the highest any rope point reached against the top of the screen;
+    ``drift``, the farthest any rope point moved over the last second (px), and ``gap``, the
+    least distance of a rope's capsule to a block at the end (px, negative inside; inf without
+    blocks or ropes)."""
 
     first: float
     last: float
     highest: float
     screen_top: float
+    drift: float = math.inf
+    gap: float = math.inf
+
+
+def _points(world) -> np.ndarray:
+    """(P, 2) points along every rope of ``world`` (px)."""
+    shapes = [rope.shape().sample(64) for rope in world.ropes.values()]
+    return np.concatenate(shapes) if shapes else np.zeros((0, 2))
+
+
+def _gap(level, points: np.ndarray) -> float:
+    """Least distance (px) of the capsules around ``points`` to the level's blocks."""
+    if not len(points) or not level.blocks:
+        return math.inf
+    blocks = contact.Obstacles.of([b.vertices for b in level.blocks], [b.friction for b in level.blocks])
+    distance, _, _ = contact.distances(blocks, np.arange(len(blocks)), points)
+    return float(distance.min() - ROPE_RADIUS)
 
 
 def settling(level, inputs, ticks: int) -> Settling | None:
@@ -62,14 +97,23 @@ def settling(level, inputs, ticks: int) -> Settling | None:
     else:
         return None
     departures, heights = [], []
-    for _ in range(round(SETTLE_TIME / TICK)):
+    ticks = round(SETTLE_TIME / TICK)
+    second = ticks - round(1.0 / TICK)
+    before = None
+    for tick in range(ticks):
         world.step()
         departures.append(max((departure(rope) for rope in world.ropes.values()), default=0.0))
         heights.append(max((float(rope.shape().sample(32)[:, 1].max()) for rope in world.ropes.values()), default=0.0))
+        if tick == second:
+            before = _points(world)
     top = float(Camera(level.bounds, SCREEN).to_world((SCREEN[0] / 2, 0.0))[1])
-    return Settling(departures[0], departures[-1], max(heights), top)
+    after = _points(world)
+    drift = float(np.hypot(*(after - before).T).max()) if len(after) and len(after) == len(before) else math.inf
+    return Settling(departures[0], departures[-1], max(heights), top, drift, _gap(level, after))
 
 
 def settles(result: Settling | None) -> bool:
-    """Whether a watched rope settled in time and stayed on screen."""
-    return result is not None and result.last < SETTLED and result.highest < result.screen_top
+    """Whether a watched rope settled in time (back at rest, or still against a block) and stayed on screen."""
+    if result is None or result.highest >= result.screen_top:
+        return False
+    return result.last < SETTLED or (result.drift < STILL and result.gap < TOUCHING)

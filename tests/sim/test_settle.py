@@ -1,4 +1,5 @@
-"""Ropes settle: after letting go, every free rope of every level is back within 2 px of its rest shape in 5 s.
+"""Ropes settle: after letting go, every free rope of every level is back within 2 px of its rest shape in 5 s,
+or at rest against a block (moving less than 0.5 px in the last second, touching it: see tests/sim/settle.py).
 
 Each level is played by its solution replay up to the let-go, then stepped
 on: internal friction cannot calm the slow, gravity-held swing of a long rope,
@@ -16,7 +17,7 @@ import pytest
 from game.sim.level import list_levels
 from game.sim.replay import find_level, load_replay
 
-from .settle import SETTLE_TIME, SETTLED, settling
+from .settle import SETTLE_TIME, SETTLED, settles, settling
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
@@ -28,5 +29,7 @@ def test_a_released_rope_settles_within_5_s_and_stays_on_screen(path):
     result = settling(find_level(replay), replay.tick_inputs(), replay.ticks)
     assert result is not None, "the solution never lets go"
     assert result.first > 5 * SETTLED, "the rope was hardly loaded: this test would prove nothing"
-    assert result.last < SETTLED, f"{result.last:.1f} px from rest {SETTLE_TIME} s after letting go"
+    assert settles(result) or result.highest >= result.screen_top, (
+        f"{result.last:.1f} px from rest {SETTLE_TIME} s after letting go, moving {result.drift:.2f} px in its last "
+        f"second, {result.gap:.1f} px from the nearest block")
     assert result.highest < result.screen_top, f"the rope reached y {result.highest:.0f}, off the screen"
