@@ -221,3 +221,38 @@ def push_bodies(shapes: Sequence[pymunk.Shape], impulses: rope_contact.ContactIm
         body = shapes[obstacle].body
         if body.body_type == pymunk.Body.DYNAMIC:
             body.apply_impulse_at_world_point((-impulse[0], -impulse[1]), tuple(point))
+
+
+def woken(space: pymunk.Space, ropes: Sequence, exclude: int, radius: float, h: float) -> list[bool]:
+    """Which of the sleeping ``ropes`` (:class:`game.sim.rope.Rope`) a moving dynamic body may touch in a step.
+
+    A sleeping rope is not stepped, so it would not see a body coming at it: one ``bb_query`` of
+    the box of its element ends (grown by half its longest element and ``radius``) finds the
+    shapes near it; a dynamic body among them (not the rope's own, not of the ``exclude``
+    categories) that is awake and moves, its box grown by what it travels in two steps, wakes it.
+    """
+    shape_filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
+    result = []
+    for rope in ropes:
+        lengths = rope.model.lengths[0]
+        motion = rope.motion
+        ends = rope_contact.joints(lengths, rope.state.curvatures[0], np.asarray(motion.position, dtype=float),
+                                   float(motion.angle))
+        grow = 0.5 * float(lengths.max()) + radius
+        low, high = ends.min(axis=0) - grow, ends.max(axis=0) + grow
+        box = pymunk.BB(float(low[0]) - BODY_SPEED * 2.0 * h, float(low[1]) - BODY_SPEED * 2.0 * h,
+                        float(high[0]) + BODY_SPEED * 2.0 * h, float(high[1]) + BODY_SPEED * 2.0 * h)
+        own = rope.clamp.body
+        wake = False
+        for shape in space.bb_query(box, shape_filter):
+            body = shape.body
+            if body is own or body.body_type != pymunk.Body.DYNAMIC or body.is_sleeping:
+                continue
+            if body.velocity.length == 0.0 and body.angular_velocity == 0.0:
+                continue
+            left, bottom, right, top = _grown(shape, h)
+            if left <= high[0] and low[0] <= right and bottom <= high[1] and low[1] <= top:
+                wake = True
+                break
+        result.append(wake)
+    return result

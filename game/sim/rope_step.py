@@ -43,7 +43,7 @@ import pymunk
 from game.solver.dynamics import engine, small_linalg
 from game.solver.dynamics import RopeState, clamp_reaction
 
-from .contact_query import ROPE_RADIUS, Broadphase, Reaches, push_bodies
+from .contact_query import ROPE_RADIUS, Broadphase, Reaches, push_bodies, woken
 from .coupling import TipLink, hand_coupling
 from .rope import Rope, clamp_of
 
@@ -61,8 +61,9 @@ class RopeStepper:
     Parameters
     ----------
     settings : game.solver.dynamics.engine.EngineSettings
-    contact : bool, the free ropes touch the space's shapes (:mod:`.contact_query` finds them; the
-        engine solves the contacts in the step; dynamic bodies take the contacts' impulses)
+    contact : bool, the ropes touch the space's shapes (:mod:`.contact_query` finds them; the
+        engine solves the contacts in the step; dynamic bodies take the contacts' impulses; a
+        sleeping rope a moving dynamic body comes near is woken)
     exclude : int, collision categories the ropes never touch (the character's: see game/sim/README.md)
     radius : float, the ropes' capsule radius (px)
     fixed : the space's static shapes that never move (their obstacles are made once)
@@ -73,6 +74,7 @@ class RopeStepper:
         self.settings = settings
         self.contact = contact
         self._broadphase = Broadphase(exclude=exclude, radius=radius, fixed=fixed) if contact else None
+        self._exclude = exclude
         self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
         self._set: engine.RopeSet | None = None
         self._reuse = engine.NO_REUSE
@@ -91,6 +93,13 @@ class RopeStepper:
             # a rope weighs on a dynamic anchor with its last reaction, asleep or not
             if rope.reaction is not None:
                 rope.clamp.apply_reaction(*rope.reaction)
+        if self.contact:
+            # a sleeping rope does not see a body coming at it: a moving one near it wakes it
+            dormant = [rope for rope in ropes if rope.dormant]
+            if dormant:
+                for rope, wake in zip(dormant, woken(space, dormant, self._exclude, self._broadphase.radius, h)):
+                    if wake:
+                        rope.asleep, rope.calm = False, 0
         # a sleeping rope on a clamp that does not move costs nothing, not even a look at its clamp
         ropes = [rope for rope in ropes if not rope.dormant]
         if not ropes:

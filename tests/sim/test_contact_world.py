@@ -147,3 +147,30 @@ def test_a_held_rope_swung_across_a_peg_wraps_on_it_and_the_pull_never_gains_ene
     assert pulled >= 60
     assert deepest <= 1.0
     assert rise <= allowed
+
+
+def test_a_sleeping_rope_is_woken_by_a_body_falling_on_it_and_holds_it_up():
+    import pymunk
+
+    world = World(level_from_dict(level_dict(name="wake")), contact=True)  # a still anchor at (800, 500)
+    x, y = world.anchor_point(0)
+    # a rope curling out sideways from the anchor, its free tip far from the hand
+    t = np.linspace(0.0, 1.0, 60)
+    event = world.add_stroke(Stroke(tuple((x - 200.0 * s, y - 60.0 * math.sin(math.pi * s)) for s in t), 8))
+    assert event.kind == "rope_made" and "held" not in event.detail, event.detail
+    rope = next(iter(world.ropes.values()))
+    for _ in range(60):
+        world.step()
+    assert rope.asleep
+    box = pymunk.Body(0.05, pymunk.moment_for_box(0.05, (20.0, 20.0)))
+    box.position = (x - 120.0, y + 20.0)
+    world.space.add(box, pymunk.Poly.create_box(box, (20.0, 20.0)))
+    lowest, woke = box.position.y, False
+    for _ in range(90):
+        world.step()
+        woke = woke or not rope.asleep
+        lowest = min(lowest, box.position.y)
+    assert woke
+    # the rope under it (y - 60 sin(0.6 pi) there) holds the box up instead of letting it fall through
+    under = y - 60.0 * math.sin(math.pi * 0.6)
+    assert lowest > under - 30.0
