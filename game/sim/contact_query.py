@@ -30,6 +30,10 @@ BODY_SPEED = 3000.0
 GRAVITY_BOUND = 10_000.0
 """px/s^2: more than any level's gravity (the broad phase's boxes grow by what it adds in a step)."""
 
+WAKE_SPEED = 1.0
+"""px/s: a dynamic body moving slower than this (its centre, and its spin times its size) does not
+wake a sleeping rope near it: a body resting on a block jitters by less."""
+
 CIRCLE_SIDES = 16
 """Sides of the polygon a circle becomes (around it: the rope never enters the circle)."""
 
@@ -229,7 +233,8 @@ def woken(space: pymunk.Space, ropes: Sequence, exclude: int, radius: float, h: 
     A sleeping rope is not stepped, so it would not see a body coming at it: one ``bb_query`` of
     the box of its element ends (grown by half its longest element and ``radius``) finds the
     shapes near it; a dynamic body among them (not the rope's own, not of the ``exclude``
-    categories) that is awake and moves, its box grown by what it travels in two steps, wakes it.
+    categories) that is awake and moves (:data:`WAKE_SPEED`), its box grown by what it travels in
+    two steps, wakes it.
     """
     shape_filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
     result = []
@@ -248,7 +253,8 @@ def woken(space: pymunk.Space, ropes: Sequence, exclude: int, radius: float, h: 
             body = shape.body
             if body is own or body.body_type != pymunk.Body.DYNAMIC or body.is_sleeping:
                 continue
-            if body.velocity.length == 0.0 and body.angular_velocity == 0.0:
+            size = math.hypot(shape.bb.right - shape.bb.left, shape.bb.top - shape.bb.bottom)
+            if body.velocity.length + abs(body.angular_velocity) * size < WAKE_SPEED:
                 continue
             left, bottom, right, top = _grown(shape, h)
             if left <= high[0] and low[0] <= right and bottom <= high[1] and low[1] <= top:

@@ -35,7 +35,7 @@ import numpy as np
 from game.solver.dynamics import contact, engine
 from game.solver.dynamics import Clamp, RopeModel, RopeState, clamp_reaction
 
-from ..contact_query import Reaches, push_bodies
+from ..contact_query import WAKE_SPEED, Reaches, push_bodies
 
 #: a body slower than this (px/s at its farthest strand clamp) is still
 STILL_SPEED = 0.05
@@ -265,6 +265,8 @@ class StrandBank:
             moving |= accel[b] + np.abs(motion.angular_acceleration[b]) * reach > STILL_ACCELERATION
             group.asleep &= ~moving
             group.calm[moving] = 0
+            if touch is not None and group.asleep.any():
+                self._wake(touch, group, motion, h)
             index = np.flatnonzero(~group.asleep)
             if index.size == 0:
                 continue
@@ -325,6 +327,35 @@ class StrandBank:
             curvatures[r], rates[r], ok[r] = stepped.state.curvatures[0], stepped.state.rates[0], stepped.ok
             push_bodies(shapes, stepped.impulses)
         return done._replace(state=RopeState(curvatures, rates), ok=ok)
+
+    @staticmethod
+    def _wake(touch, group: _Group, motion: BodyMotion, h: float) -> None:
+        """Wake the sleeping strands of ``group`` that a moving dynamic body (not their own) may touch in the step.
+
+        A sleeping strand is not stepped, so it would not see a body coming at it; the broad phase
+        of its sleeping shape finds the obstacles near it, and one whose body is dynamic and moves
+        (faster than :data:`game.sim.contact_query.WAKE_SPEED`) wakes it.
+        """
+        space, broadphase, bodies = touch
+        sleeping = np.flatnonzero(group.asleep)
+        model = group.submodel(sleeping)
+        clamp = group.clamp(motion, sleeping)
+        reaches = Reaches(
+            model.lengths, group.curvatures[sleeping], group.rates[sleeping], clamp.position, clamp.angle, clamp.velocity,
+            clamp.angular_velocity, [bodies[b] for b in group.body[sleeping].tolist()], np.ones(len(sleeping), dtype=bool),
+        )
+        contacts, _ = broadphase.gather(space, reaches, h)
+        if contacts is None:
+            return
+        obstacles = contacts.obstacles
+        low, high = obstacles.bounds
+        size = np.hypot(*(high - low).T)
+        speed = np.hypot(*obstacles.velocity.T) + np.abs(obstacles.angular_velocity) * size
+        moving = (obstacles.inverse_mass > 0.0) & (speed >= WAKE_SPEED)
+        for r, which in enumerate(contacts.near):
+            if len(which) and moving[which].any():
+                group.asleep[sleeping[r]] = False
+                group.calm[sleeping[r]] = 0
 
     def _reset(self, group: _Group, index: np.ndarray, done) -> RopeState:
         """The step's state, with any strand the engine could not follow put back at rest (counted in :attr:`resets`)."""

@@ -28,3 +28,28 @@ def test_a_thrown_boxs_strand_lands_on_the_floor_with_contact_and_passes_through
     assert _thrown(False) < floor_top - 50.0
     # the box lands upside down on its strand's clamp: the strand leaves the clamp pressed on the floor
     assert _thrown(True) > floor_top - 5.0
+
+
+def test_a_sleeping_strand_wakes_when_a_thrown_box_comes_at_it():
+    sandbox = Sandbox(contact=True)
+    for _ in range(120):  # the boxes settle on the floor first
+        sandbox.step(NO_INPUT)
+    x, y, _ = sandbox.bodies[1].pose()
+    t = np.linspace(0.0, 1.0, 40)[:, None]
+    top = np.array((x + 30.0, y + sandbox.bodies[1].spec.size[1] / 2 + 3.0))
+    # a strand standing up off box 1's top, left to fall asleep
+    sandbox.add_stroke(top + np.hstack((10.0 * t, 120.0 * t)), StrandSettings(n_arcs=6))
+    strand = max(view.ids[-1] for view in sandbox.strand_views(per_arc=2))
+    for _ in range(240):
+        sandbox.step(NO_INPUT)
+    bank = sandbox.bank
+    assert bank.asleep(strand)
+    # box 2 thrown at the strand's middle
+    other = sandbox.bodies[2].body
+    other.position = (top[0] - 150.0, top[1] + 60.0)
+    other.velocity = (900.0, 0.0)
+    woke = False
+    for _ in range(30):
+        sandbox.step(NO_INPUT)
+        woke = woke or not bank.asleep(strand)
+    assert woke
