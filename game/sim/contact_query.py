@@ -30,6 +30,10 @@ BODY_SPEED = 3000.0
 GRAVITY_BOUND = 10_000.0
 """px/s^2: more than any level's gravity (the broad phase's boxes grow by what it adds in a step)."""
 
+WAKE_SPEED = 1.0
+"""px/s: a dynamic body moving slower than this (its centre, and its spin times its size) does not
+wake a sleeping rope near it: a body resting on a block jitters by less."""
+
 CIRCLE_SIDES = 16
 """Sides of the polygon a circle becomes (around it: the rope never enters the circle)."""
 
@@ -164,7 +168,10 @@ class Broadphase:
         boxes = np.array([_grown(shape, h) for shape in around])  # (S, 4) left, bottom, right, top
         bodies: dict = {}
         shape_body = np.array([bodies.setdefault(id(shape.body), len(bodies)) for shape in around])
-        rope_body = np.array([bodies.get(id(body), -1) for body in ropes.bodies])
+        # a rope does not touch the body it is clamped to, unless that is the space's static body, which
+        # every block shares (a clamp on it touches the blocks: only its first radius is left out)
+        rope_body = np.array([-1 if body is None or body.body_type == pymunk.Body.STATIC else bodies.get(id(body), -1)
+                              for body in ropes.bodies])
         active = ropes.active
         own = (reaches - 2.0 * h * BODY_SPEED)[:, None]  # the ropes' reach without the bodies' travel
         meets = _overlap(np.concatenate((position - own, position + own), axis=1), boxes)
@@ -260,3 +267,40 @@ def push_bodies(shapes: Sequence[pymunk.Shape], impulses: rope_contact.ContactIm
         body = shapes[obstacle].body
         if body.body_type == pymunk.Body.DYNAMIC:
             body.apply_impulse_at_world_point((-impulse[0], -impulse[1]), tuple(point))
+
+
+def woken(space: pymunk.Space, ropes: Sequence, exclude: int, radius: float, h: float) -> list[bool]:
+    """Which of the sleeping ``ropes`` (:class:`game.sim.rope.Rope`) a moving dynamic body may touch in a step.
+
+    A sleeping rope is not stepped, so it would not see a body coming at it: one ``bb_query`` of
+    the box of its element ends (grown by half its longest element and ``radius``) finds the
+    shapes near it; a dynamic body among them (not the rope's own, not of the ``exclude``
+    categories) that is awake and moves (:data:`WAKE_SPEED`), its box grown by what it travels in
+    two steps, wakes it.
+    """
+    shape_filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
+    result = []
+    for rope in ropes:
+        lengths = rope.model.lengths[0]
+        motion = rope.motion
+        ends = rope_contact.joints(lengths, rope.state.curvatures[0], np.asarray(motion.position, dtype=float),
+                                   float(motion.angle))
+        grow = 0.5 * float(lengths.max()) + radius
+        low, high = ends.min(axis=0) - grow, ends.max(axis=0) + grow
+        box = pymunk.BB(float(low[0]) - BODY_SPEED * 2.0 * h, float(low[1]) - BODY_SPEED * 2.0 * h,
+                        float(high[0]) + BODY_SPEED * 2.0 * h, float(high[1]) + BODY_SPEED * 2.0 * h)
+        own = rope.clamp.body
+        wake = False
+        for shape in space.bb_query(box, shape_filter):
+            body = shape.body
+            if body is own or body.body_type != pymunk.Body.DYNAMIC or body.is_sleeping:
+                continue
+            size = math.hypot(shape.bb.right - shape.bb.left, shape.bb.top - shape.bb.bottom)
+            if body.velocity.length + abs(body.angular_velocity) * size < WAKE_SPEED:
+                continue
+            left, bottom, right, top = _grown(shape, h)
+            if left <= high[0] and low[0] <= right and bottom <= high[1] and low[1] <= top:
+                wake = True
+                break
+        result.append(wake)
+    return result

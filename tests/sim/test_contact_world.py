@@ -103,3 +103,74 @@ def test_pymunk_shapes_become_the_convex_polygons_around_them():
     distance = np.hypot(*(circle - (100.0, 50.0)).T)
     edges = np.hypot(*(0.5 * (circle + np.roll(circle, -1, axis=0)) - (100.0, 50.0)).T)
     assert np.all(distance > 5.0) and np.allclose(edges, 5.0)  # around the circle, touching it mid-edge
+
+
+def test_a_held_rope_swung_across_a_peg_wraps_on_it_and_the_pull_never_gains_energy():
+    """Level 1's solution, with a 24 px peg where the rope's lower loop sweeps through during the swing.
+
+    The anchor is on the space's static body, like the peg: a static clamp still touches the blocks.
+    """
+    import pathlib
+
+    from game.sim.level import TICK, Block, load_level
+    from game.sim.replay import load_replay
+    from game.sim.rules import PULLED
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    base = load_level(root / "levels" / "01_first_swing.json")
+    replay = load_replay(root / "tests" / "replays" / "01_first_swing.replay.json")
+    level = base.with_changes(blocks=base.blocks + (Block(center=(770.0, 200.0), size=(24.0, 24.0), friction=0.5),))
+    peg = contact.Obstacles.of([[(758, 188), (782, 188), (782, 212), (758, 212)]], [0.5])
+    mass, g, h = level.character.mass, math.hypot(*level.gravity), TICK / 4
+    # what pymunk's integrator adds in free flight, and rounding (tests/sim/test_held_rope_energy.py)
+    allowed = 4 * 0.5 * mass * (g * h) ** 2 + 1e-6 * mass * g * (level.bounds[3] - level.bounds[1])
+    results = {}
+    for on in (True, False):
+        world = World(level, seed=replay.seed, substeps=4, contact=on)
+        input_at = replay.tick_inputs()
+        deepest, rise, pulled = 0.0, -math.inf, 0
+        before = world.energy()
+        for tick in range(replay.ticks):
+            events = world.step(input_at(tick))
+            assert not any(e.kind == "rope_snapped" for e in events)
+            after = world.energy()
+            if world.phase == PULLED and world.links:
+                pulled += 1
+                rise = max(rise, after - before)
+                deepest = max(deepest, _depth(world, peg))
+            elif pulled:
+                break
+            before = after
+        results[on] = (deepest, rise, pulled)
+    assert results[False][0] > 10.0  # without contact the rope sweeps through the peg
+    deepest, rise, pulled = results[True]
+    assert pulled >= 60
+    assert deepest <= 1.0
+    assert rise <= allowed
+
+
+def test_a_sleeping_rope_is_woken_by_a_body_falling_on_it_and_holds_it_up():
+    import pymunk
+
+    world = World(level_from_dict(level_dict(name="wake")), contact=True)  # a still anchor at (800, 500)
+    x, y = world.anchor_point(0)
+    # a rope curling out sideways from the anchor, its free tip far from the hand
+    t = np.linspace(0.0, 1.0, 60)
+    event = world.add_stroke(Stroke(tuple((x - 200.0 * s, y - 60.0 * math.sin(math.pi * s)) for s in t), 8))
+    assert event.kind == "rope_made" and "held" not in event.detail, event.detail
+    rope = next(iter(world.ropes.values()))
+    for _ in range(60):
+        world.step()
+    assert rope.asleep
+    box = pymunk.Body(0.05, pymunk.moment_for_box(0.05, (20.0, 20.0)))
+    box.position = (x - 120.0, y + 20.0)
+    world.space.add(box, pymunk.Poly.create_box(box, (20.0, 20.0)))
+    lowest, woke = box.position.y, False
+    for _ in range(90):
+        world.step()
+        woke = woke or not rope.asleep
+        lowest = min(lowest, box.position.y)
+    assert woke
+    # the rope under it (y - 60 sin(0.6 pi) there) holds the box up instead of letting it fall through
+    under = y - 60.0 * math.sin(math.pi * 0.6)
+    assert lowest > under - 30.0
