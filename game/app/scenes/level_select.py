@@ -21,7 +21,7 @@ MIN_CARD_HEIGHT = 60
 #: height of a world's title above its cards
 WORLD_TITLE = 30
 WORLDS = {1: "World 1: arches, loops and timing", 2: "World 2: moving and twin anchors",
-          3: "World 3: low gravity, heavy climbers, fixed clamps"}
+          3: "World 3: low gravity, heavy climbers, fixed clamps, ropes over blocks"}
 
 
 class LevelSelectScene(Scene):
