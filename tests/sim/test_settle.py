@@ -29,7 +29,7 @@ LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
 #: 400 candidates hold no win whose rope settles, 22 and 11 min); remove a name once its new replay is committed.
 NOT_YET_AT_REST = {
     "02_mind_the_gap.json", "11_high_arch.json",
-    "24_one_still_one_moving.json", "27_swinging_post.json", "37_last_leap.json", "39_heavier_clamp.json",
+    "24_one_still_one_moving.json", "37_last_leap.json",
 }
 
 
