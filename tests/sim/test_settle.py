@@ -25,8 +25,9 @@ LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
 #: their released ropes now bounce off a block (mostly the climber's ledge) on the way back and are
 #: still moving (1 to 10 px in the last second) 5 s after letting go. Each needs its solution searched
 #: again (``python tests/replays/find_solutions.py levels/NAME.json``, a few minutes to a quarter of an
-#: hour each: 35_heavy_clamp, 14_step_down, 15_low_swing and 23_twin_posts took 1 to 3 min, done; 02_mind_the_gap's and 11_high_arch's
-#: 400 candidates hold no win whose rope settles, 22 and 11 min); remove a name once its new replay is committed.
+#: hour each: 35_heavy_clamp, 14_step_down, 15_low_swing, 23_twin_posts, 27_swinging_post and 39_heavier_clamp took
+#: 1 to 3 min, done; the 400 candidates of 02_mind_the_gap, 11_high_arch, 24_one_still_one_moving and 37_last_leap
+#: hold no win whose rope settles); remove a name once its new replay is committed.
 NOT_YET_AT_REST = {
     "02_mind_the_gap.json", "11_high_arch.json",
     "24_one_still_one_moving.json", "37_last_leap.json",
