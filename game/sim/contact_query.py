@@ -272,13 +272,25 @@ def push_bodies(shapes: Sequence[pymunk.Shape], impulses: rope_contact.ContactIm
 def woken(space: pymunk.Space, ropes: Sequence, exclude: int, radius: float, h: float) -> list[bool]:
     """Which of the sleeping ``ropes`` (:class:`game.sim.rope.Rope`) a moving dynamic body may touch in a step.
 
-    A sleeping rope is not stepped, so it would not see a body coming at it: one ``bb_query`` of
-    the box of its element ends (grown by half its longest element and ``radius``) finds the
-    shapes near it; a dynamic body among them (not the rope's own, not of the ``exclude``
-    categories) that is awake and moves (:data:`WAKE_SPEED`), its box grown by what it travels in
-    two steps, wakes it.
+    A sleeping rope is not stepped, so it would not see a body coming at it. The shapes of the
+    space's awake dynamic bodies that move (:data:`WAKE_SPEED`) and that ropes touch (not of the
+    ``exclude`` categories) are found first, once: in a level with no such body (every shipped
+    one: blocks are static, the character is excluded) that is all waking costs. A rope whose
+    box of element ends (grown by half its longest element and ``radius``) meets one of their
+    boxes, grown by what its body travels in two steps, wakes (not by its own body).
     """
-    shape_filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
+    shapes = []
+    for body in space.bodies:
+        if body.body_type != pymunk.Body.DYNAMIC or body.is_sleeping:
+            continue
+        for shape in body.shapes:
+            if not shape.filter.categories & ~exclude or not shape.filter.mask:
+                continue
+            size = math.hypot(shape.bb.right - shape.bb.left, shape.bb.top - shape.bb.bottom)
+            if body.velocity.length + abs(body.angular_velocity) * size >= WAKE_SPEED:
+                shapes.append((body, _grown(shape, h)))
+    if not shapes:
+        return [False] * len(ropes)
     result = []
     for rope in ropes:
         lengths = rope.model.lengths[0]
@@ -287,20 +299,9 @@ def woken(space: pymunk.Space, ropes: Sequence, exclude: int, radius: float, h: 
                                    float(motion.angle))
         grow = 0.5 * float(lengths.max()) + radius
         low, high = ends.min(axis=0) - grow, ends.max(axis=0) + grow
-        box = pymunk.BB(float(low[0]) - BODY_SPEED * 2.0 * h, float(low[1]) - BODY_SPEED * 2.0 * h,
-                        float(high[0]) + BODY_SPEED * 2.0 * h, float(high[1]) + BODY_SPEED * 2.0 * h)
         own = rope.clamp.body
-        wake = False
-        for shape in space.bb_query(box, shape_filter):
-            body = shape.body
-            if body is own or body.body_type != pymunk.Body.DYNAMIC or body.is_sleeping:
-                continue
-            size = math.hypot(shape.bb.right - shape.bb.left, shape.bb.top - shape.bb.bottom)
-            if body.velocity.length + abs(body.angular_velocity) * size < WAKE_SPEED:
-                continue
-            left, bottom, right, top = _grown(shape, h)
-            if left <= high[0] and low[0] <= right and bottom <= high[1] and low[1] <= top:
-                wake = True
-                break
-        result.append(wake)
+        result.append(any(
+            body is not own and left <= high[0] and low[0] <= right and bottom <= high[1] and low[1] <= top
+            for body, (left, bottom, right, top) in shapes
+        ))
     return result
