@@ -29,6 +29,16 @@ def _clamp(position, angle, velocity=(0.0, 0.0)):
     return Clamp([position], [angle], [velocity], [0.0], [[0.0, 0.0]], [0.0])
 
 
+def _lowering_step(ropes, state, position, angle, contacts, k):
+    """Step ``k`` of a clamp lowered at 100 px/s for 600 steps, then still: (the engine's step, the clamp's new
+    position, its end clamp)."""
+    velocity = np.array([0.0, -100.0]) if k < 600 else np.zeros(2)
+    start = _clamp(position, angle, velocity)
+    position = position + H * velocity
+    end = _clamp(position, angle, velocity)
+    return engine.step(ropes, state, engine.Drive(start, end, contacts=contacts), H), position, end
+
+
 def _depth(model, q, clamp, obstacles, spacing=0.5):
     """The deepest any point of the capsule is inside any obstacle (px), sampled every ``spacing`` px."""
     lengths = model.lengths[0]
@@ -121,11 +131,7 @@ def test_a_rope_lowered_onto_a_block_folds_on_it_without_entering_snapping_or_ga
     position, angle = np.array([0.0, 400.0]), rod.curve.theta0
     deepest, touched, after_stop = 0.0, 0, []
     for k in range(600 + 240):
-        velocity = np.array([0.0, -100.0]) if k < 600 else np.zeros(2)
-        start = _clamp(position, angle, velocity)
-        position = position + H * velocity
-        end = _clamp(position, angle, velocity)
-        done = engine.step(ropes, state, engine.Drive(start, end, contacts=contacts), H)
+        done, position, end = _lowering_step(ropes, state, position, angle, contacts, k)
         state = done.state
         assert not done.snapped.any()
         touched = max(touched, len(done.contacts.rope))
@@ -200,11 +206,7 @@ def test_a_game_rope_lowered_onto_a_block_comes_to_rest_on_it_and_sleeps_within_
     position, angle = np.array([0.0, 400.0]), rod.curve.theta0
     deepest, asleep_after = 0.0, None
     for k in range(600 + 3 * 240):
-        velocity = np.array([0.0, -100.0]) if k < 600 else np.zeros(2)
-        start = _clamp(position, angle, velocity)
-        position = position + H * velocity
-        end = _clamp(position, angle, velocity)
-        done = engine.step(ropes, state, engine.Drive(start, end, contacts=contacts), H)
+        done, position, end = _lowering_step(ropes, state, position, angle, contacts, k)
         state = done.state
         deepest = max(deepest, _depth(model, state.curvatures[0], end, block))
         if state.asleep[0]:

@@ -6,14 +6,19 @@ from game.sim.sandbox.sandbox import FLOOR_Y, NO_INPUT, Sandbox
 from game.sim.sandbox.strand import StrandSettings
 
 
-def _thrown(contact: bool) -> float:
-    """The lowest any strand point got (px) while box 1, a strand on its top, is thrown up and lands."""
+def _settled_box(contact: bool):
+    """A sandbox whose boxes have settled on the floor, a stroke parameter t (40, 1) and a point just above box 1's top."""
     sandbox = Sandbox(contact=contact)
-    for _ in range(120):  # the boxes settle on the floor first
+    for _ in range(120):
         sandbox.step(NO_INPUT)
     x, y, _ = sandbox.bodies[1].pose()
     t = np.linspace(0.0, 1.0, 40)[:, None]
-    top = np.array((x + 30.0, y + sandbox.bodies[1].spec.size[1] / 2 + 3.0))
+    return sandbox, t, np.array((x + 30.0, y + sandbox.bodies[1].spec.size[1] / 2 + 3.0))
+
+
+def _thrown(contact: bool) -> float:
+    """The lowest any strand point got (px) while box 1, a strand on its top, is thrown up and lands."""
+    sandbox, t, top = _settled_box(contact)
     sandbox.add_stroke(top + np.hstack((100.0 * t, -70.0 * t * t)), StrandSettings(n_arcs=8))
     sandbox.bodies[1].body.velocity = (0.0, 600.0)
     lowest = np.inf
@@ -31,12 +36,7 @@ def test_a_thrown_boxs_strand_lands_on_the_floor_with_contact_and_passes_through
 
 
 def test_a_sleeping_strand_wakes_when_a_thrown_box_comes_at_it():
-    sandbox = Sandbox(contact=True)
-    for _ in range(120):  # the boxes settle on the floor first
-        sandbox.step(NO_INPUT)
-    x, y, _ = sandbox.bodies[1].pose()
-    t = np.linspace(0.0, 1.0, 40)[:, None]
-    top = np.array((x + 30.0, y + sandbox.bodies[1].spec.size[1] / 2 + 3.0))
+    sandbox, t, top = _settled_box(True)
     # a strand standing up off box 1's top, left to fall asleep
     sandbox.add_stroke(top + np.hstack((10.0 * t, 120.0 * t)), StrandSettings(n_arcs=6))
     strand = max(view.ids[-1] for view in sandbox.strand_views(per_arc=2))
