@@ -174,7 +174,7 @@ class Broadphase:
                               for body in ropes.bodies])
         active = ropes.active
         own = (reaches - 2.0 * h * BODY_SPEED)[:, None]  # the ropes' reach without the bodies' travel
-        meets = _overlap(np.concatenate((position - own, position + own), axis=1), boxes)
+        meets = boxes_meeting(np.concatenate((position - own, position + own), axis=1), boxes)
         meets &= (shape_body[None, :] != rope_body[:, None]) & active[:, None]
         # the ropes left: the box of their element ends, in one batch per N
         left = np.flatnonzero(meets.any(axis=1))
@@ -184,7 +184,7 @@ class Broadphase:
             lengths = np.array([ropes.lengths[k] for k in group])
             ends = rope_contact.joints(lengths, np.array([ropes.curvatures[k] for k in group]), position[group], ropes.angle[group])
             grow = (own[group, 0] - totals[group] + 0.5 * lengths.max(axis=1))[:, None]
-            fine[group] = meets[group] & _overlap(np.concatenate((ends.min(axis=1) - grow, ends.max(axis=1) + grow), axis=1), boxes)
+            fine[group] = meets[group] & boxes_meeting(np.concatenate((ends.min(axis=1) - grow, ends.max(axis=1) + grow), axis=1), boxes)
         # shape -> obstacle index: the fixed shapes first, then others in the query's order (deterministic)
         found = dict(self._fixed_index)
         shapes, near = list(self._fixed), []
@@ -251,11 +251,6 @@ def moving_shapes(bodies: Sequence, still_speed: float, h: float) -> MovingShape
 
 
 def boxes_meeting(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """(A, B) bool: boxes ``a`` (A, 4) meet boxes ``b`` (B, 4) (left, bottom, right, top)."""
-    return _overlap(a, b)
-
-
-def _overlap(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """(A, B) bool: boxes ``a`` (A, 4) meet boxes ``b`` (B, 4) (left, bottom, right, top)."""
     return ((a[:, None, 0] <= b[None, :, 2]) & (b[None, :, 0] <= a[:, None, 2])
             & (a[:, None, 1] <= b[None, :, 3]) & (b[None, :, 1] <= a[:, None, 3]))
