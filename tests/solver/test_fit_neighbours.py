@@ -76,9 +76,6 @@ def _random_exact_curve(seed):
     return ArcCurve(rng.uniform(0.0, 400.0, 2), rng.uniform(-3.0, 3.0), kappa, lengths)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 18 open: in a series 5 of 50 stop in a local minimum "
-                   "(0.12 to 0.36 px), each N alone 13 of 50; the segmentation spends two gates on the "
-                   "smoothed ramp of one curvature jump and none on a small jump beside it")
 def test_fifty_random_exact_arc_curves_are_recovered_to_a_tenth_of_a_pixel():
     gaps = []
     for seed in range(50):

@@ -38,10 +38,10 @@ import numpy as np
 
 from ..curve import ArcCurve
 from ..errors import SolverInputError
-from .neighbours import adapted
+from .neighbours import adapted, moved_gate
 from .paper import paper_curve
 from .reconstruct import floating_lengths
-from .refine import StrokeTargets, objectives, refine, sample_curve
+from .refine import StrokeTargets, arc_misfits, objectives, refine, sample_curve
 from .segment import curvature_misfits, ours_costs, paper_costs, segment
 from .stroke import PreparedStroke, prepare_stroke, resample_polyline
 
@@ -59,6 +59,10 @@ RANKING_STRIDE = 4
 POLYLINE_POINTS = 320
 #: Samples of the fitted curve and of the stroke for counting self-crossings.
 LOOP_SAMPLES = 100
+#: Most gate moves (:func:`~game.solver.fitting.neighbours.moved_gate`) tried per N in :func:`fit_series`.
+GATE_MOVES = 1
+#: Pairs of neighbours tried for the merge of a gate move, the most alike first.
+GATE_PAIRS = 2
 #: Shortest arc, as a fraction of the mean arc length L / N: shorter arcs add
 #: nothing a player can see, slow the refinement down, and stiffen the rope
 #: (the stability threshold grows as the shortest element shrinks).
@@ -342,6 +346,15 @@ def fit_series(points, arc_counts) -> dict[int, FitResult]:
             refit = problems[n].refined(adapted(fits[previous].curve, n), fits[n].gates)
             if refit.better_than(fits[n]):
                 fits[n] = refit
+    for n in counts:
+        for _ in range(GATE_MOVES if n >= 2 else 0):
+            misfits = arc_misfits(fits[n].curve, sides.stroke)
+            refits = [problems[n].refined(moved_gate(fits[n].curve, misfits, rank), fits[n].gates)
+                      for rank in range(min(GATE_PAIRS, n - 1))]
+            refit = min(refits, key=lambda fit: (fit.added_loop, fit.cost))
+            if not refit.better_than(fits[n]):
+                break
+            fits[n] = refit
     return {n: fits[n] for n in counts}
 
 

@@ -66,3 +66,37 @@ def adapted(curve: ArcCurve, n_arcs: int) -> ArcCurve:
     if curve.n_arcs <= n_arcs:
         return split_longest(curve, n_arcs)
     return merge_alike(curve, n_arcs)
+
+
+def moved_gate(curve: ArcCurve, misfits: np.ndarray, rank: int = 0) -> ArcCurve:
+    """``curve`` with one gate moved: its most alike neighbours merged, its worst other arc split in halves.
+
+    A refinement cannot carry a gate across a long arc: when the segmentation
+    spends two gates on one curvature jump of the stroke (on the smoother's
+    ramp) and none on a small jump elsewhere, the fit keeps two arcs on one
+    circle and one arc across the small jump. Merging the alike pair (as in
+    :func:`merge_alike`) frees a gate; the arc with the largest misfit, other
+    than the merged one, takes it at its middle. The arc count stays.
+
+    Parameters
+    ----------
+    curve : ArcCurve with at least 2 arcs
+    misfits : ndarray, shape (N,)
+        Each arc's misfit to the stroke (any monotone measure; see
+        :func:`~game.solver.fitting.refine.arc_misfits`).
+
+    Returns
+    -------
+    ArcCurve with the same origin, start angle, total length, total turning and arc count.
+    """
+    kappa, lengths = np.array(curve.curvatures), np.array(curve.lengths)
+    k = int(np.argsort(np.abs(np.diff(kappa)) * lengths[:-1] * lengths[1:], kind="stable")[rank])
+    total = lengths[k] + lengths[k + 1]
+    turning = kappa[k] * lengths[k] + kappa[k + 1] * lengths[k + 1]
+    kappa = np.concatenate((kappa[:k], [turning / total], kappa[k + 2 :]))
+    lengths = np.concatenate((lengths[:k], [total], lengths[k + 2 :]))
+    others = np.concatenate((misfits[:k], [-np.inf], misfits[k + 2 :]))
+    j = int(np.argmax(others))
+    kappa = np.concatenate((kappa[: j + 1], kappa[j:]))
+    lengths = np.concatenate((lengths[:j], [0.5 * lengths[j]] * 2, lengths[j + 1 :]))
+    return ArcCurve(curve.origin, curve.theta0, kappa, lengths)

@@ -60,6 +60,13 @@ MAX_STEP = 0.5
 #: Gentle factors measured better than aggressive ones (0.1 / 4) on sparse strokes,
 #: whose cost valleys are long and curved.
 DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
+#: Geodesic acceleration (see :func:`_accelerated`): the probe's fraction of the step, and the
+#: largest ratio of the acceleration to the step (Transtrum and Sethna's alpha).
+ACCELERATION_PROBE, ACCELERATION_RATIO = 0.1, 0.75
+#: Newton steps on the foot points after an accelerated step: it goes further along the valley
+#: than a plain one, and a foot point left short of its perpendicular understates its normal
+#: distance, so that the next steps all fail against a cost that was too low.
+ACCELERATED_FOOT_STEPS = 3
 #: Newton steps on the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
 #: Points along the curve measured against the stroke (the curve-to-stroke side of the objective).
@@ -445,6 +452,42 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     return jac
 
 
+def _accelerated(x: np.ndarray, trial_x: np.ndarray, shape: _Shape, z0: complex, feet: tuple,
+                 jac: np.ndarray, damped: np.ndarray, metric: np.ndarray, held: np.ndarray, n: int,
+                 log_min: float) -> np.ndarray:
+    """The step ``v = trial_x - x`` with its geodesic acceleration (Transtrum and Sethna 2012), as a new trial point.
+
+    The cost valleys of a chain of arcs are curved: a change of one arc's
+    curvature or length turns everything after it, and the tail's points move
+    on circles, quadratically in the step, by about ``r alpha^2 / 2`` on a
+    lever ``r``; where two neighbours have nearly equal curvatures, moving
+    their common gate is such a valley, and a plain Gauss-Newton step is
+    held back by the damping to a few hundredths, one step per iteration (a
+    curve of exact arcs then stops 0.1 to 0.4 px short of its minimum). The
+    second directional derivative of the residuals along ``v``, by a finite
+    difference ``r_vv = (2 / h) ((r(x + h v) - r(x)) / h - J v)`` with the
+    foot points and their directions held, gives the acceleration
+    ``a = -(J^T J + lambda D)^{-1} J^T r_vv`` and the step ``v + a / 2``,
+    which follows the valley's bend. The acceleration is used only while
+    ``|a|_D <= ACCELERATION_RATIO |v|_D`` (the parabola is trusted that far);
+    otherwise the plain step is kept. The trust region caps ``v``; the
+    accelerated step can exceed it by at most half that ratio.
+    """
+    v = trial_x - x
+    probe = _Shape(z0, x + ACCELERATION_PROBE * v, n)
+    element, u, point, _, direction = feet
+    moved, _, _ = probe.at(element, u * (probe.lengths_flat[element] / shape.lengths_flat[element]))
+    tip = TIP_WEIGHT * (probe.gates[0, -1] - shape.gates[0, -1])
+    change = np.concatenate(((np.conj(direction) * (moved - point)).real, [tip.real, tip.imag]))
+    second = (2.0 / ACCELERATION_PROBE) * (change / ACCELERATION_PROBE - jac @ v)
+    rhs = -(jac.T @ second)
+    rhs[held] = 0.0
+    acceleration = np.linalg.solve(damped, rhs)
+    if float(acceleration**2 @ metric) > ACCELERATION_RATIO**2 * float(v**2 @ metric):
+        return trial_x
+    return _feasible(x + v + 0.5 * acceleration, n, log_min)
+
+
 def sample_curve(curve: ArcCurve, count: int) -> np.ndarray:
     """``count >= 2`` points of ``curve`` evenly in arclength, ends included, shape (count, 2).
 
@@ -483,6 +526,22 @@ def objectives(curves, targets: np.ndarray, polyline: np.ndarray | None = None) 
                                  _samples(shape, stroke))
         r, _ = _residuals(shape, stroke, foot, sampled)
     return np.einsum("bk,bk->b", r, r) / len(stroke.q)
+
+
+def arc_misfits(curve, stroke: StrokeTargets) -> np.ndarray:
+    """Squared distances of the targets whose foot points lie on each arc, summed per arc (unit squared), (N,).
+
+    Fresh foot points, as :func:`objectives` finds them; where a curve misses a
+    curvature jump of the stroke, the arc spanning it collects the misfit.
+    """
+    n = len(curve.curvatures)
+    x = np.concatenate(([curve.theta0], curve.curvatures, np.log(curve.lengths)))
+    shape = _Shape(complex(curve.origin[0], curve.origin[1]), x, n)
+    with np.errstate(over="ignore", invalid="ignore"):
+        foot, sampled = _project(shape, stroke.q, _even(shape.total, len(stroke.q)), FOOT_STEPS + 2,
+                                 _samples(shape, stroke))
+        r, _ = _residuals(shape, stroke, foot, sampled)
+    return np.bincount(foot[1][0], weights=r[0, : len(stroke.q)] ** 2, minlength=n)
 
 
 def refine(curve: ArcCurve, targets: np.ndarray, *, polyline: np.ndarray | None = None,
@@ -550,6 +609,7 @@ def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter:
         gradient = jac.T @ r
         diag = normal.diagonal().copy()
         diag = np.maximum(diag, 1e-12 * max(1.0, float(diag.max())))
+        metric = diag.copy()
         # a parameter on a bound that the gradient pushes further out stays where it is:
         # projecting the unconstrained step instead ruins it (the step is rejected, and the
         # iteration creeps at high damping)
@@ -576,10 +636,13 @@ def _refine(curve: ArcCurve, stroke: StrokeTargets, min_length: float, max_iter:
             if not float(linear @ linear) <= cost:
                 damping *= DAMPING_UP
                 continue
+            plain = trial_x
+            trial_x = _accelerated(x, trial_x, shape, z0, feet, jac, damped, metric, held, n, log_min)
+            foot_steps = FOOT_STEPS if trial_x is plain else ACCELERATED_FOOT_STEPS
             trial = _Shape(z0, trial_x, n)
             # keep each foot point at the same fraction of its element, then re-project
             trial_sigma = trial.start_s[element] + u * (trial.lengths_flat[element] / shape.lengths_flat[element])
-            trial_foot, sampled = _project(trial, q, trial_sigma, FOOT_STEPS, samples, element)
+            trial_foot, sampled = _project(trial, q, trial_sigma, foot_steps, samples, element)
             trial_r, trial_parts = _residuals(trial, stroke, trial_foot, sampled)
             trial_r = trial_r[0]
             trial_cost = float(trial_r @ trial_r)
