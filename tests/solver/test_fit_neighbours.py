@@ -11,7 +11,8 @@ from hypothesis import strategies as st
 from game.bench.stroke_corpus import synthetic_strokes
 from game.solver.curve import ArcCurve
 from game.solver.fitting.fit import fit_series
-from game.solver.fitting.neighbours import merge_alike, split_longest
+from game.solver.fitting.neighbours import merge_alike, moved_gate, split_longest
+from game.solver.fitting.refine import StrokeTargets, arc_misfits
 
 
 def _curve(kappa, lengths):
@@ -52,6 +53,41 @@ def test_two_equal_neighbours_merge_into_one_arc_of_the_same_circle():
     merged = merge_alike(curve, 3)
     assert merged.curvatures.tolist() == pytest.approx([0.01, 0.03, -0.02])
     assert merged.lengths.tolist() == pytest.approx([40.0, 80.0, 50.0])
+
+
+@given(arcs.filter(lambda pieces: len(pieces) >= 2), st.integers(0, 2 ** 32 - 1))
+@example([(0.01, 50.0), (0.03, 60.0), (0.03, 20.0), (-0.02, 50.0)], 0)
+@settings(max_examples=60, deadline=None)
+def test_a_gate_move_keeps_the_count_the_length_and_the_turning(pieces, seed):
+    kappa, lengths = map(list, zip(*pieces, strict=True))
+    curve = _curve(kappa, lengths)
+    misfits = np.random.default_rng(seed).random(curve.n_arcs)
+    moved = moved_gate(curve, misfits)
+    assert moved.n_arcs == curve.n_arcs
+    assert moved.total_length == pytest.approx(curve.total_length, rel=1e-12)
+    turning = float(np.dot(curve.curvatures, curve.lengths))
+    assert float(np.dot(moved.curvatures, moved.lengths)) == pytest.approx(turning, abs=1e-9)
+
+
+def test_a_gate_move_merges_the_alike_pair_and_splits_the_worst_other_arc():
+    curve = _curve([0.01, 0.03, 0.03, -0.02], [40.0, 60.0, 20.0, 50.0])
+    # the merged pair (1, 2) has the largest misfit; the worst other arc is 0
+    moved = moved_gate(curve, np.array([0.5, 9.0, 9.0, 0.1]))
+    assert moved.curvatures.tolist() == pytest.approx([0.01, 0.01, 0.03, -0.02])
+    assert moved.lengths.tolist() == pytest.approx([20.0, 20.0, 80.0, 50.0])
+    # the next most alike pair is (0, 1) when asked for rank 1
+    second = moved_gate(curve, np.array([0.5, 9.0, 1.0, 0.1]), rank=1)
+    assert second.lengths.tolist() == pytest.approx([100.0, 10.0, 10.0, 50.0])
+
+
+def test_the_misfit_of_a_wrong_last_arc_lies_on_that_arc():
+    true = _curve([0.01, -0.015, 0.02], [120.0, 100.0, 110.0])
+    stroke = StrokeTargets(true.sample(160), true.sample(320))
+    assert arc_misfits(true, stroke).max() < 1e-12
+    wrong = _curve([0.01, -0.015, 0.024], [120.0, 100.0, 110.0])
+    misfits = arc_misfits(wrong, stroke)
+    assert int(np.argmax(misfits)) == 2
+    assert misfits[:2].max() < 1e-9 < misfits[2]
 
 
 @pytest.mark.parametrize("index", [0, 5, 9, 12])
