@@ -66,7 +66,7 @@ ACCELERATION_PROBE, ACCELERATION_RATIO = 0.1, 0.75
 #: Newton steps on the foot points after an accelerated step: it goes further along the valley
 #: than a plain one, and a foot point left short of its perpendicular understates its normal
 #: distance, so that the next steps all fail against a cost that was too low.
-ACCELERATED_FOOT_STEPS = 2
+ACCELERATED_FOOT_STEPS = 3
 #: Newton steps on the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
 #: Points along the curve measured against the stroke (the curve-to-stroke side of the objective).
