@@ -321,11 +321,14 @@ def fit_series(points, arc_counts) -> dict[int, FitResult]:
     """Fits of one stroke at several N, each a start for its neighbours: the objective falls with N.
 
     Every N is first fitted on its own; then, from the largest N down, the
-    next larger fit with its most alike arcs merged is tried as a start, and
-    from the smallest up, the next smaller fit with its longest arcs split.
-    A refit is kept when it is better (:meth:`FitResult.better_than`). The
-    last pass starts each N from the same curve as the N below it, so the
-    objective never rises with N (among fits without an added loop).
+    next larger fit with its most alike arcs merged is tried as a start; then
+    each N tries up to ``GATE_MOVES`` gate moves
+    (:func:`~game.solver.fitting.neighbours.moved_gate`, with the
+    ``GATE_PAIRS`` most alike pairs); last, from the smallest N up, the next
+    smaller fit with its longest arcs split. A refit is kept when it is better
+    (:meth:`FitResult.better_than`). The last pass starts each N from the same
+    curve as the N below it, so the objective never rises with N (among fits
+    without an added loop).
 
     Parameters
     ----------
@@ -341,21 +344,27 @@ def fit_series(points, arc_counts) -> dict[int, FitResult]:
     sides = _Sides(prepared)
     problems = {n: _Problem(sides, n) for n in counts}
     fits = {n: _fit(prepared, problems[n], True, ()) for n in counts}
-    for order in (counts[::-1], counts):
-        for previous, n in itertools.pairwise(order):
-            refit = problems[n].refined(adapted(fits[previous].curve, n), fits[n].gates)
-            if refit.better_than(fits[n]):
-                fits[n] = refit
+    for previous, n in itertools.pairwise(counts[::-1]):
+        _keep_better(fits, n, problems[n].refined(adapted(fits[previous].curve, n), fits[n].gates))
     for n in counts:
         for _ in range(GATE_MOVES if n >= 2 else 0):
             misfits = arc_misfits(fits[n].curve, sides.stroke)
             refits = [problems[n].refined(moved_gate(fits[n].curve, misfits, rank), fits[n].gates)
                       for rank in range(min(GATE_PAIRS, n - 1))]
-            refit = min(refits, key=lambda fit: (fit.added_loop, fit.cost))
-            if not refit.better_than(fits[n]):
+            if not _keep_better(fits, n, min(refits, key=lambda fit: (fit.added_loop, fit.cost))):
                 break
-            fits[n] = refit
+    # last, so that each N starts from the final fit below it: the objective never rises with N
+    for previous, n in itertools.pairwise(counts):
+        _keep_better(fits, n, problems[n].refined(adapted(fits[previous].curve, n), fits[n].gates))
     return {n: fits[n] for n in counts}
+
+
+def _keep_better(fits: dict, n: int, refit: FitResult) -> bool:
+    """Put ``refit`` in ``fits[n]`` if it is better (:meth:`FitResult.better_than`); whether it was."""
+    better = refit.better_than(fits[n])
+    if better:
+        fits[n] = refit
+    return better
 
 
 def fit_arcs(points, n_arcs: int) -> ArcCurve:
