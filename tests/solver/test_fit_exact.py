@@ -171,6 +171,38 @@ def test_refinement_jacobian_matches_finite_differences(seed):
     assert np.allclose(jac, numeric, rtol=1e-6, atol=1e-6 * np.abs(jac).max())
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_refinement_second_derivative_matches_central_differences(seed):
+    # the geodesic acceleration's r_vv against (r(x + e v) - 2 r(x) + r(x - e v)) / e^2, feet held
+    rng = np.random.default_rng(10 + seed)
+    n = 3 + seed
+    x = np.concatenate(([rng.uniform(-3, 3)], rng.normal(0.0, 0.02, n), np.log(rng.uniform(40.0, 120.0, n))))
+    z0 = complex(*rng.normal(size=2))
+    shape = refine_module._Shape(z0, x, n)
+    stroke = refine_module.StrokeTargets(rng.uniform(-100, 100, (30, 2)), None)
+    sigma = np.sort(rng.uniform(0.0, shape.total[0, 0], 30))
+    element, u = shape.locate(sigma[None])
+    point, tangent, _ = shape.at(element, u)
+    sample_element, fraction = refine_module._samples(shape, stroke)
+    sample_u = fraction * shape.lengths_flat[sample_element]
+    sample_point, sample_tangent, _ = shape.at(sample_element, sample_u)
+    _, rows = refine_module._residuals(shape, stroke, (sigma[None], element, u, point, tangent),
+                                       (sample_element, sample_u, sample_point, sample_tangent))
+    rows = refine_module._rows(rows)
+    jac = refine_module.jacobian(shape, z0, *rows)
+    v = rng.normal(0.0, 1.0, x.size) * np.concatenate(([1e-3], 1e-5 * np.ones(n), 1e-3 * np.ones(n)))
+    estimate = refine_module.second_derivative(shape, z0, x, v, rows, jac)
+    element, u, point, _, direction = rows
+    fraction = u / shape.lengths_flat[element]
+    foot = np.concatenate((stroke.q, point[30:] - stroke.nearest(point[None, 30:])[0], [stroke.tip]))
+    e = 0.5
+    central = (_residual_with_fixed_feet(x + e * v, z0, n, element, fraction, direction, foot)
+               - 2.0 * _residual_with_fixed_feet(x, z0, n, element, fraction, direction, foot)
+               + _residual_with_fixed_feet(x - e * v, z0, n, element, fraction, direction, foot)) / e**2
+    assert np.abs(central).max() > 1e-4  # a curved direction: the test can tell a wrong r_vv
+    assert np.allclose(estimate, central, rtol=1e-3, atol=1e-3 * np.abs(central).max())
+
+
 def test_arc_moment_matches_the_series_module():
     from game.solver.special import psi
 

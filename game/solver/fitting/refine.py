@@ -452,6 +452,23 @@ def jacobian(shape: _Shape, z0: complex, element: np.ndarray, u: np.ndarray, poi
     return jac
 
 
+def second_derivative(shape: _Shape, z0: complex, x: np.ndarray, v: np.ndarray, feet: tuple,
+                      jac: np.ndarray) -> np.ndarray:
+    """Second directional derivative of the residuals along ``v`` with the feet held, shape (T + K + 2,).
+
+    ``r_vv = (2 / h) ((r(x + h v) - r(x)) / h - J v)`` with ``h = ACCELERATION_PROBE``:
+    the curve's points at the same element and fraction of it, measured along the
+    same directions as :func:`jacobian`'s rows (``feet``, from :func:`_rows`), and
+    the tip. The error is of order ``h |v|^3``.
+    """
+    probe = _Shape(z0, x + ACCELERATION_PROBE * v, shape.n)
+    element, u, point, _, direction = feet
+    moved, _, _ = probe.at(element, u * (probe.lengths_flat[element] / shape.lengths_flat[element]))
+    tip = TIP_WEIGHT * (probe.gates[0, -1] - shape.gates[0, -1])
+    change = np.concatenate(((np.conj(direction) * (moved - point)).real, [tip.real, tip.imag]))
+    return (2.0 / ACCELERATION_PROBE) * (change / ACCELERATION_PROBE - jac @ v)
+
+
 def _accelerated(x: np.ndarray, trial_x: np.ndarray, shape: _Shape, z0: complex, feet: tuple,
                  jac: np.ndarray, damped: np.ndarray, metric: np.ndarray, held: np.ndarray, n: int,
                  log_min: float) -> np.ndarray:
@@ -474,13 +491,7 @@ def _accelerated(x: np.ndarray, trial_x: np.ndarray, shape: _Shape, z0: complex,
     accelerated step can exceed it by at most half that ratio.
     """
     v = trial_x - x
-    probe = _Shape(z0, x + ACCELERATION_PROBE * v, n)
-    element, u, point, _, direction = feet
-    moved, _, _ = probe.at(element, u * (probe.lengths_flat[element] / shape.lengths_flat[element]))
-    tip = TIP_WEIGHT * (probe.gates[0, -1] - shape.gates[0, -1])
-    change = np.concatenate(((np.conj(direction) * (moved - point)).real, [tip.real, tip.imag]))
-    second = (2.0 / ACCELERATION_PROBE) * (change / ACCELERATION_PROBE - jac @ v)
-    rhs = -(jac.T @ second)
+    rhs = -(jac.T @ second_derivative(shape, z0, x, v, feet, jac))
     rhs[held] = 0.0
     acceleration = np.linalg.solve(damped, rhs)
     if float(acceleration**2 @ metric) > ACCELERATION_RATIO**2 * float(v**2 @ metric):
