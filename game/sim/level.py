@@ -234,7 +234,7 @@ class RopeSettings:
 
 
 #: the rope settings of the shipped levels and of a new level in the editor
-SHIPPED_ROPE = RopeSettings(rho_s=0.0002, margin=20.0, damping=0.1, drag=1.0)
+SHIPPED_ROPE = RopeSettings(rho_s=0.0002, margin=60.0, damping=0.2, drag=1.0)
 
 
 @dataclass(frozen=True)
