@@ -1,14 +1,12 @@
-"""A rope made with the shipped settings (what a new level in the editor should start from) settles within 5 s.
+"""A rope made with the shipped settings (what a new level in the editor starts from) settles within 5 s.
 
-Not yet: measured, this 553 px rope (slowest motion 0.90 rad/s, critically
-damped by the default drag) is back within 2 px only about 8.5 s after letting
-go. Critical damping calms a motion of angular frequency omega at best like
-``(1 + omega t) exp(-omega t)``: 5 s needs omega of about 1.6 rad/s, a stiffer
-default than the shipped margin of 20 (the shipped levels pass because their
-solutions are searched for ropes that settle).
+The shipped rope is stiff and damped enough for it (``SHIPPED_ROPE``: margin 60,
+damping 0.2, critical air drag). Critical damping calms a motion of angular
+frequency omega at best like ``(1 + omega t) exp(-omega t)``; measured on this
+553 px rope (2026-12-17), the distance from rest 5 s after letting go was
+25.9 px at the old margin 20 and damping 0.1, 2.0 px at margin 50 and damping
+0.2, 1.4 px at the shipped 60 and 0.2.
 """
-
-import pytest
 
 import dataclasses
 
@@ -23,7 +21,6 @@ PULL = WALK + 1
 LET_GO = PULL + 60
 
 
-@pytest.mark.xfail(strict=True, reason="settles in about 8.5 s with the shipped margin; see the module docstring")
 def test_a_new_levels_rope_settles_within_5_s():
     level = new_level()  # the shipped rope and a climber of mass 0.1 (tests/app/editor/test_fields_and_save_as.py)
     start = level.character.start

@@ -197,8 +197,8 @@ def test_a_game_rope_lowered_onto_a_block_comes_to_rest_on_it_and_sleeps_within_
     from game.sim.settling import air_drag
 
     curve = ArcCurve((0.0, 400.0), -np.pi / 2 + 0.3, np.full(10, 0.002), np.full(10, 30.0))
-    rod = rest_rod(curve, 0.0002, [0.0, -900.0], margin=20.0)  # the shipped levels' rope
-    model = RopeModel.from_rods([rod], damping=0.1, drag=air_drag(1.0, rod))
+    rod = rest_rod(curve, 0.0002, [0.0, -900.0], margin=60.0)  # the shipped levels' rope
+    model = RopeModel.from_rods([rod], damping=0.2, drag=air_drag(1.0, rod))
     ropes = engine.RopeSet.of([model], [rod.curve.curvatures])
     block = contact.Obstacles.of([[(-150, 0), (150, 0), (150, 100), (-150, 100)]], [0.9])
     contacts = contact.Contacts.of(block, [RADIUS])

@@ -28,7 +28,7 @@ class Range:
         return value
 
 
-#: shipped levels: gravity 900 px/s^2, positions within 0..1280, rho_s 2e-4, margin 20, damping 0.1, drag 1, mass 0.1
+#: shipped levels: gravity 900 px/s^2, positions within 0..1280, rho_s 2e-4, margin 60, damping 0.2, drag 1, mass 0.1
 LIMITS = {
     "gravity": Range(-5000.0, 5000.0, "px/s^2"),
     "position": Range(-20000.0, 20000.0, "px"),

@@ -68,8 +68,8 @@ def build(d: Driver) -> None:
     d.press(pygame.K_o)
     d.drag((440, 140), (720, 230))           # over the top of the landing ledge, below the swing
     d.press(pygame.K_v)
-    # the rope and the climber keep a new level's settings, the shipped levels' (rho_s 0.0002, margin 20,
-    # damping 0.1, air drag 1, mass 0.1): ropes that settle after letting go
+    # the rope and the climber keep a new level's settings, the shipped levels' (rho_s 0.0002, margin 60,
+    # damping 0.2, air drag 1, mass 0.1): ropes that settle after letting go
     for key, text in (("name", "Editor's Leap"), ("par_time", "6"), ("arcs.1", "12"), ("arcs.0", "2"),
                       ("arcs.2", "10"), ("max_length", "600")):
         d.click_screen(field_position(d, key))
