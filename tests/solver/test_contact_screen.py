@@ -66,3 +66,32 @@ def test_batched_margins_equal_the_per_rope_margins(count, n, seed):
         one = contact.speculative_margin(model.take(np.array([r])), rates[r],
                                          clamp.take(np.array([r])), obstacles, np.flatnonzero(near[r]), h)
         assert abs(batched[r] - one) <= 1e-9 * one
+
+
+@settings(max_examples=40, deadline=None)
+@given(st.integers(1, 5), st.integers(1, 8), st.floats(0.5, 6.0), st.integers(0, 2**31 - 1))
+@example(4, 8, 3.0, 1)
+@example(1, 1, 0.5, 7)
+def test_a_rope_the_screen_lets_pass_has_no_contact(count, n, radius, seed):
+    rng = np.random.default_rng(seed)
+    lengths, curvatures, position, angle = _ropes(rng, count, n)
+    model = RopeModel(lengths, np.full(count, 1e3), np.full(count, 0.01), np.tile([0.0, -900.0], (count, 1)),
+                      curvatures, np.zeros((count, 2)), np.full(count, 0.02), np.zeros(count))
+    rates = rng.normal(0.0, 1e-3, (count, n))
+    clamp = Clamp(position, angle, rng.normal(0.0, 50.0, (count, 2)), rng.normal(0.0, 1.0, count),
+                  np.zeros((count, 2)), np.zeros(count))
+    obstacles = contact.Obstacles.of(BOXES, [0.5] * len(BOXES))
+    near = rng.random((count, len(BOXES))) < 0.7
+    h = 1.0 / 240.0
+    may = contact.may_touch(lengths, curvatures, rates, model.gravity, clamp, radius, obstacles, near, h)
+    margins = contact.speculative_margins(lengths, model.gravity, rates, clamp, obstacles, near, h)
+    one_piece = contact.closest_bound(lengths, curvatures, position, angle, obstacles, near) - radius
+    for r in range(count):
+        which = np.flatnonzero(near[r])
+        found = contact.find_contacts(lengths[r], curvatures[r], position[r], float(angle[r]), radius, obstacles,
+                                      which, float(margins[r]))
+        if len(found.gap):
+            assert may[r]
+        # the pieces only ever screen out more than whole elements would
+        if one_piece[r] >= margins[r] + contact.SCREEN_SLACK:
+            assert not may[r]

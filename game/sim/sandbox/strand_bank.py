@@ -41,8 +41,6 @@ from ..contact_query import Reaches, boxes_meeting, moving_shapes, obstacles_of,
 STILL_SPEED = 0.05
 #: nor accelerating faster than this (px/s^2)
 STILL_ACCELERATION = 0.5
-#: px: room for rounding between the batched contact screen and the per-strand detection it spares
-SCREEN_SLACK = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -330,11 +328,8 @@ class StrandBank:
                 continue
             index, clamp, lengths, curvatures, near = index[rows], clamp.take(rows), lengths[rows], curvatures[rows], near[rows]
             obstacles = obstacles_of(moving.shapes, moving.outlines) if obstacles is None else obstacles
-            bound = contact.closest_bound(lengths, curvatures, clamp.position, clamp.angle, obstacles, near)
-            margins = contact.speculative_margins(
-                lengths, group.model.gravity[index], np.zeros_like(curvatures), clamp, obstacles, near, h
-            )
-            woken = index[bound - broadphase.radius < margins + SCREEN_SLACK]
+            woken = index[contact.may_touch(lengths, curvatures, np.zeros_like(curvatures), group.model.gravity[index],
+                                            clamp, broadphase.radius, obstacles, near, h)]
             group.asleep[woken] = False
             group.calm[woken] = 0
 
@@ -356,9 +351,9 @@ class StrandBank:
             near[k, contacts.near[r]] = True
         # most strands near a shape touch nothing: one batched bound spares them the per-strand detection
         lengths, at = model.lengths[candidates], clamp.take(candidates)
-        bound = contact.closest_bound(lengths, state.curvatures[candidates], at.position, at.angle, obstacles, near)
-        margins = contact.speculative_margins(lengths, model.gravity[candidates], state.rates[candidates], at, obstacles, near, h)
-        for r in candidates[bound - broadphase.radius < margins + SCREEN_SLACK].tolist():
+        reach = contact.may_touch(lengths, state.curvatures[candidates], state.rates[candidates], model.gravity[candidates],
+                                  at, broadphase.radius, obstacles, near, h)
+        for r in candidates[reach].tolist():
             which = contacts.near[r]
             rows = np.array([r])
             one, at = model.take(rows), clamp.take(rows)

@@ -447,6 +447,29 @@ def speculative_margins(lengths: np.ndarray, gravity: np.ndarray, rates: np.ndar
     return 2.0 * h * own + 1.0
 
 
+#: px: room for rounding between the batched contact screen and the per-rope detection it spares
+SCREEN_SLACK = 1e-6
+#: the screen bounds each element as this many equal pieces: the bound's loss, half a piece, is what
+#: lets a rope near a block through to the detection (level 1's held pull: 437 detections of 588
+#: bounds at one piece, 100 at four, 68 at eight; none found a contact)
+SCREEN_PIECES = 4
+
+
+def may_touch(lengths: np.ndarray, curvatures: np.ndarray, rates: np.ndarray, gravity: np.ndarray, clamp: Clamp,
+              radius: float, obstacles: Obstacles, near: np.ndarray, h: float) -> np.ndarray:
+    """(B,) bool: which of B ropes of one N may have a contact in the step (the others surely have none).
+
+    ``lengths``, ``curvatures``, ``rates`` (B, N) and ``gravity`` (B, 2) are the ropes' rows, ``clamp``
+    their B clamps, ``radius`` their capsule radius (px) and ``near`` (B, K) bool the obstacles each may
+    touch. A rope screened out is one whose :func:`closest_bound` less its radius is at least its
+    :func:`speculative_margins`: its :func:`find_contacts` would find nothing.
+    """
+    pieces = np.repeat(lengths / SCREEN_PIECES, SCREEN_PIECES, axis=1)
+    bound = closest_bound(pieces, np.repeat(curvatures, SCREEN_PIECES, axis=1), clamp.position, clamp.angle, obstacles, near)
+    margins = speculative_margins(lengths, gravity, rates, clamp, obstacles, near, h)
+    return bound - radius < margins + SCREEN_SLACK
+
+
 def sample_gaps(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
                 obstacles: Obstacles, which: np.ndarray) -> np.ndarray:
     """(P, K') each contact sample's distance less the radius to the obstacles ``which`` (px): the depth check alone."""
@@ -725,9 +748,16 @@ def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, c
             continue
         model = ropes.models[rope]
         clamp = end.take(np.array([rope]))
+        radius = float(contacts.radius[rope])
+        near = np.zeros((1, len(contacts.obstacles)), dtype=bool)
+        near[0, which] = True
+        # a rope merely near a shape (most are) is spared the detection by one cheap bound
+        if not may_touch(model.lengths, state.curvatures[rope][None], state.rates[rope][None], model.gravity, clamp,
+                         radius, contacts.obstacles, near, h)[0]:
+            continue
         margin = speculative_margin(model, state.rates[rope], clamp, contacts.obstacles, which, h)
         found = find_contacts(model.lengths[0], state.curvatures[rope], clamp.position[0], float(clamp.angle[0]),
-                              float(contacts.radius[rope]), contacts.obstacles, which, margin)
+                              radius, contacts.obstacles, which, margin)
         if len(found.gap):
             result[rope] = found
     return result
