@@ -140,6 +140,8 @@ class Broadphase:
         self._fixed = tuple(shape for shape, _ in pairs)
         self._fixed_index = {id(shape): k for k, shape in enumerate(self._fixed)}
         self._fixed_obstacles = obstacles_of(self._fixed, [v for _, v in pairs]) if pairs else None
+        # a fixed shape's box never changes: read once, not in every step's filter
+        self._fixed_boxes = {id(shape): _box(shape.cache_bb()) for shape in self._fixed}
 
     def gather(self, space: pymunk.Space, ropes: Reaches, h: float) -> tuple:
         """(Contacts or None, the shapes of its obstacles) for ``ropes`` over a step of ``h`` s."""
@@ -156,16 +158,17 @@ class Broadphase:
         reaches = totals + 2.0 * h * (speed + h * GRAVITY_BOUND) + 1.0 + self.radius
         low, high = (position - reaches[:, None]).min(axis=0), (position + reaches[:, None]).max(axis=0)
         # each shape's polygon made once per step: the filter below and the obstacles share it
+        fixed = self._fixed_boxes
         outlines = {
             id(shape): (shape, outline)
             for shape in space.bb_query(pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1])), self._filter)
-            if (outline := polygon(shape)) is not None
+            if (outline := None if id(shape) in fixed else polygon(shape)) is not None or id(shape) in fixed
         }
         around = [shape for shape, _ in outlines.values()]
         if not around:
             return None, ()  # nothing near any rope: one query in all
         # every candidate shape's box grown by what its body travels in 2 h, against every rope's box
-        boxes = np.array([_grown(shape, h) for shape in around])  # (S, 4) left, bottom, right, top
+        boxes = np.array([fixed.get(id(shape)) or _grown(shape, h) for shape in around])  # (S, 4) left, bottom, right, top
         bodies: dict = {}
         shape_body = np.array([bodies.setdefault(id(shape.body), len(bodies)) for shape in around])
         # a rope does not touch the body it is clamped to, unless that is the space's static body, which
@@ -207,6 +210,10 @@ class Broadphase:
             fixed_polygons = [] if fixed is None else [fixed.vertices[k, : fixed.count[k]] for k in range(len(fixed))]
             obstacles = obstacles_of(shapes, fixed_polygons + [outlines[id(shape)][1] for shape in shapes[len(self._fixed):]])
         return rope_contact.Contacts.of(obstacles, np.full(count, self.radius), near), tuple(shapes)
+
+
+def _box(bb: pymunk.BB) -> tuple:
+    return bb.left, bb.bottom, bb.right, bb.top
 
 
 def _grown(shape: pymunk.Shape, h: float) -> tuple:
