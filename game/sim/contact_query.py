@@ -21,8 +21,12 @@ import pymunk
 
 from game.solver.dynamics import contact as rope_contact
 
-ROPE_RADIUS = 3.0
-"""px: the capsule radius of a rope against the blocks (about the drawn line's half width)."""
+ROPE_RADII = (4.5, 1.5)
+"""px: a level rope's capsule radius against the blocks at its clamp and at its tip, linear in arc
+length between: the drawn strip's half widths (it tapers from 9 to 3 px)."""
+
+STRAND_RADIUS = 3.0
+"""px: a sandbox strand's one capsule radius (the strand bank screens and batches strands with one)."""
 
 BODY_SPEED = 3000.0
 """px/s: the fastest a body may close on a rope, for the broad phase's boxes."""
@@ -126,14 +130,16 @@ class Broadphase:
     Parameters
     ----------
     exclude : int, collision categories ropes never touch
-    radius : the ropes' capsule radius (px)
+    radius : the ropes' capsule radius (px): one, or (at the clamp, at the tip)
+        (:func:`game.solver.dynamics.contact.radii`); ``radius`` keeps the largest, the boxes' growth
     fixed : shapes that never move (a level's blocks): their obstacles are made once, here;
         ``(shape, vertices)`` gives such a shape another polygon (a thin floor segment as a
         thick slab, so that nothing passes through it in a long step)
     """
 
-    def __init__(self, *, exclude: int = 0, radius: float = ROPE_RADIUS, fixed: Sequence = ()):
-        self.radius = float(radius)
+    def __init__(self, *, exclude: int = 0, radius=STRAND_RADIUS, fixed: Sequence = ()):
+        self.radii = rope_contact.radii(radius)
+        self.radius = max(self.radii)
         self._filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
         pairs = [item if isinstance(item, tuple) else (item, polygon(item)) for item in fixed]
         pairs = [(shape, vertices) for shape, vertices in pairs if vertices is not None]
@@ -209,7 +215,7 @@ class Broadphase:
             fixed = self._fixed_obstacles
             fixed_polygons = [] if fixed is None else [fixed.vertices[k, : fixed.count[k]] for k in range(len(fixed))]
             obstacles = obstacles_of(shapes, fixed_polygons + [outlines[id(shape)][1] for shape in shapes[len(self._fixed):]])
-        return rope_contact.Contacts.of(obstacles, np.full(count, self.radius), near), tuple(shapes)
+        return rope_contact.Contacts.of(obstacles, np.tile(self.radii, (count, 1)), near), tuple(shapes)
 
 
 def _box(bb: pymunk.BB) -> tuple:

@@ -24,6 +24,7 @@ import numpy as np
 from game.solver import SolverInputError
 from game.solver.curve import ArcCurve
 
+from .contact_query import ROPE_RADII
 from .input import Stroke
 from .level import Level
 
@@ -139,7 +140,7 @@ def rope_points(stroke: Stroke, level: Level, anchors) -> RopePoints:
     return RopePoints(index, points, int(n_arcs), anchor_point, clamp_angle)
 
 
-def make_rope(stroke: Stroke, level: Level, anchors, hand, *, blocks=None, radius: float = 3.0) -> MadeRope:
+def make_rope(stroke: Stroke, level: Level, anchors, hand, *, blocks=None, radius=ROPE_RADII) -> MadeRope:
     """Turn ``stroke`` into a stable rope on ``level``.
 
     The fit comes from :func:`game.sim.fit_memory.fit`: a stroke the game
@@ -155,8 +156,8 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand, *, blocks=None, radiu
         The character's hand now (px).
     blocks : game.solver.dynamics.contact.Obstacles or None
         With rope contact, the blocks a rope's drawn (rest) shape may touch but not pass through.
-    radius : float
-        The ropes' capsule radius against ``blocks`` (px).
+    radius : float or (2,)
+        The ropes' capsule radius against ``blocks`` (px): one, or at the clamp and at the tip.
 
     Raises
     ------

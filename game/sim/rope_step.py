@@ -43,7 +43,7 @@ import pymunk
 from game.solver.dynamics import engine, small_linalg
 from game.solver.dynamics import RopeState, clamp_reaction
 
-from .contact_query import ROPE_RADIUS, Broadphase, Reaches, push_bodies, woken
+from .contact_query import ROPE_RADII, Broadphase, Reaches, push_bodies, woken
 from .coupling import TipLink, hand_coupling
 from .rope import Rope, clamp_of
 
@@ -65,12 +65,12 @@ class RopeStepper:
         engine solves the contacts in the step; dynamic bodies take the contacts' impulses; a
         sleeping rope a moving dynamic body comes near is woken)
     exclude : int, collision categories the ropes never touch (the character's: see game/sim/README.md)
-    radius : float, the ropes' capsule radius (px)
+    radius : the ropes' capsule radius (px) at the clamp and at the tip (or one for both)
     fixed : the space's static shapes that never move (their obstacles are made once)
     """
 
     def __init__(self, settings: engine.EngineSettings = engine.DEFAULT_SETTINGS, *, contact: bool = False,
-                 exclude: int = 0, radius: float = ROPE_RADIUS, fixed: Sequence[pymunk.Shape] = ()):
+                 exclude: int = 0, radius=ROPE_RADII, fixed: Sequence[pymunk.Shape] = ()):
         self.settings = settings
         self.contact = contact
         self._broadphase = Broadphase(exclude=exclude, radius=radius, fixed=fixed) if contact else None

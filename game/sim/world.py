@@ -32,7 +32,7 @@ import pymunk
 from game.solver.dynamics.contact import Obstacles
 
 from . import rope as rope_module
-from .contact_query import ROPE_RADIUS
+from .contact_query import ROPE_RADII
 from .rope_step import RopeStepper
 from .coupling import AnchorPoint, TipLink
 from .input import NO_INPUT, Stroke, TickInput
@@ -176,7 +176,7 @@ class World:
             return Event("rope_refused", self.tick, "ropes can only be drawn before the jump")
         anchors = [(self.anchor_point(i), self.level.anchors[i].angle) for i in range(len(self.level.anchors))]
         try:
-            made = make_rope(stroke, self.level, anchors, self.hand, blocks=self._blocks, radius=ROPE_RADIUS)
+            made = make_rope(stroke, self.level, anchors, self.hand, blocks=self._blocks, radius=ROPE_RADII)
         except RopeRefused as refusal:
             return Event("rope_refused", self.tick, str(refusal))
         index = made.anchor

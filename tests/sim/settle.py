@@ -19,7 +19,7 @@ import math
 import numpy as np
 
 from game.app.camera import Camera
-from game.sim.contact_query import ROPE_RADIUS
+from game.sim.contact_query import ROPE_RADII
 from game.sim.level import TICK
 from game.sim.world import World
 from game.solver.curve import ArcCurve
@@ -70,19 +70,25 @@ class Settling:
     gap: float = math.inf
 
 
+#: points each rope is watched at, evenly in arc length from the clamp to the tip
+WATCHED = 64
+
+
 def _points(world) -> np.ndarray:
-    """(P, 2) points along every rope of ``world`` (px)."""
-    shapes = [rope.shape().sample(64) for rope in world.ropes.values()]
+    """(P, 2) points along every rope of ``world`` (px), :data:`WATCHED` per rope."""
+    shapes = [rope.shape().sample(WATCHED) for rope in world.ropes.values()]
     return np.concatenate(shapes) if shapes else np.zeros((0, 2))
 
 
 def _gap(level, points: np.ndarray) -> float:
-    """Least distance (px) of the capsules around ``points`` to the level's blocks."""
+    """Least distance (px) of the tapered capsules around ``points`` (from :func:`_points`) to the level's blocks."""
     if not len(points) or not level.blocks:
         return math.inf
     blocks = contact.Obstacles.of([b.vertices for b in level.blocks], [b.friction for b in level.blocks])
     distance, _, _ = contact.distances(blocks, np.arange(len(blocks)), points)
-    return float(distance.min() - ROPE_RADIUS)
+    start, tip = ROPE_RADII
+    radius = np.tile(np.linspace(start, tip, WATCHED), len(points) // WATCHED)
+    return float((distance.min(axis=1) - radius).min())
 
 
 def settling(level, inputs, ticks: int) -> Settling | None:

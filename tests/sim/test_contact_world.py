@@ -6,7 +6,7 @@ import numpy as np
 
 from game.sim.input import Stroke
 from game.sim.level import level_from_dict
-from game.sim.contact_query import ROPE_RADIUS
+from game.sim.contact_query import ROPE_RADII
 from game.sim.world import World
 from game.solver.dynamics import contact
 
@@ -47,7 +47,7 @@ def _depth(world: World, block) -> float:
     element, u = contact.samples(lengths, 0.5)
     points = contact.positions(lengths, rope.state.curvatures[0], clamp.position[0], float(clamp.angle[0]), element, u)
     distance, _, _ = contact.distances(block, np.array([0]), points)
-    return float(max(0.0, -(distance - ROPE_RADIUS).min()))
+    return float(max(0.0, -(distance[:, 0] - contact.radius_along(lengths, ROPE_RADII, element, u)).min()))
 
 
 def test_a_bobbing_rope_rests_on_the_block_under_it_with_contact_and_passes_through_without():
@@ -81,8 +81,8 @@ def test_with_contact_a_stroke_through_a_block_is_refused_and_one_resting_on_it_
     down = Stroke(tuple((x, y - 260.0 * s) for s in np.linspace(0.0, 1.0, 60)), 8)  # through the block (top 420)
     event = world.add_stroke(down)
     assert event.kind == "rope_refused" and event.detail == "the rope would pass through a block"
-    # ending on its top (the capsule touching it) is fine
-    touching = Stroke(tuple((x, y - (200.0 - ROPE_RADIUS) * s) for s in np.linspace(0.0, 1.0, 60)), 8)
+    # ending on its top (the capsule's thin tip touching it) is fine
+    touching = Stroke(tuple((x, y - (200.0 - ROPE_RADII[1]) * s) for s in np.linspace(0.0, 1.0, 60)), 8)
     assert world.add_stroke(touching).kind == "rope_made"
     # without contact the old rule stands: the stroke through the block makes a rope
     assert World(level_from_dict(_level(300.0)), contact=False).add_stroke(down).kind == "rope_made"

@@ -13,6 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from game.sim.contact_query import ROPE_RADII
 from game.solver.curve import sample_curves
 
 from ..camera import Camera
@@ -22,7 +23,8 @@ from .strip import draw_dashed, fill_strip, strip_outline
 
 ROPE_SAMPLES = 96
 ROPE_COLOUR = (52, 36, 40)
-ROPE_WIDTH = (9.0, 3.0)
+#: px at the clamp and at the tip: the capsule the blocks hold off, so a rope on a block is drawn on it
+ROPE_WIDTH = (2.0 * ROPE_RADII[0], 2.0 * ROPE_RADII[1])
 GHOST_COLOUR = (255, 255, 255)
 
 

@@ -1,6 +1,7 @@
 """Rope contact: ropes against convex obstacles, unilateral with Coulomb friction, inside the implicit step.
 
-A rope is a capsule of radius ``r`` around its centreline. An obstacle is a
+A rope is a capsule around its centreline whose radius ``r`` may taper linearly
+along the arc, from the clamp to the tip (:func:`radii`), as the rope is drawn. An obstacle is a
 convex polygon (:class:`Obstacles`, arrays only: the solver never sees
 pymunk) that may move and, for a dynamic body, take impulses.
 
@@ -8,10 +9,11 @@ One contact step of a rope (:func:`contact_step`), in the engine's linearly
 implicit Euler step ``A q'_1 = b``:
 
 1. **Points.** The centreline is sampled every :data:`SAMPLE_SPACING` radii
-   of arc (each element at least twice, the tip included), from one radius
-   off the clamp on (:func:`contact_samples`); each sample's
-   signed distance to every candidate obstacle (exact for a convex polygon:
-   the deepest face inside, the nearest edge point outside) less ``r`` is its
+   of arc (the element's least radius; each element at least twice, the tip
+   included), from one clamp radius off the clamp on (:func:`contact_samples`);
+   each sample's signed distance to every candidate obstacle (exact for a convex
+   polygon: the deepest face inside, the nearest edge point outside) less the
+   radius there is its
    gap ``g``. Samples closer than a speculative margin (what the rope and the
    obstacle can travel in the step, :func:`speculative_margin`) are
    candidates; of those, per element and obstacle, the sample of least gap
@@ -191,7 +193,7 @@ class Contacts:
     Attributes
     ----------
     obstacles : Obstacles (K)
-    radius : (R,) each rope's capsule radius (px), > 0
+    radius : (R, 2) each rope's capsule radius at its clamp and at its tip (px), > 0 (:func:`radii`)
     near : tuple of R int arrays, the obstacles each rope may reach in the step (the caller's
         broad phase; an empty array: the rope is stepped as without contact, bit for bit)
     """
@@ -202,8 +204,10 @@ class Contacts:
 
     @classmethod
     def of(cls, obstacles: Obstacles, radius: Any, near: Any = None) -> "Contacts":
-        """Contacts of R ropes; ``near`` defaults to every obstacle for every rope."""
-        radius = np.array(radius, dtype=float).reshape(-1)
+        """Contacts of R ropes; ``radius`` (R,) one radius per rope or (R, 2) tapering ones; ``near``
+        defaults to every obstacle for every rope."""
+        radius = np.array(radius, dtype=float)
+        radius = radius if radius.ndim == 2 and radius.shape[1] == 2 else np.repeat(radius.reshape(-1, 1), 2, axis=1)
         if not (np.isfinite(radius).all() and np.all(radius > 0.0)):
             raise SolverInputError("rope radii must be finite and > 0")
         every = np.arange(len(obstacles))
@@ -289,9 +293,27 @@ def point_jacobians(lengths: np.ndarray, curvatures: np.ndarray, position: np.nd
     return points, np.stack((columns.real, columns.imag), axis=1)
 
 
-def samples(lengths: np.ndarray, spacing: float, skip: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
-    """Points along a rope every ``spacing`` px or less (each element at least twice, the tip included),
-    from ``skip`` px of arc on: element (P,) and arc length into it (P,) (px)."""
+def radii(radius: Any) -> tuple[float, float]:
+    """A rope's capsule radius (px) at its clamp and at its tip from one radius or such a pair.
+
+    Between the two it changes linearly with arc length, as the drawn strip's half width does.
+    """
+    start, tip = np.broadcast_to(np.asarray(radius, dtype=float), (2,)).tolist()
+    return start, tip
+
+
+def radius_along(lengths: np.ndarray, radius: Any, element: np.ndarray, u: np.ndarray) -> np.ndarray:
+    """(P,) the capsule radius (px) at points ``(element, u)`` of a rope of element ``lengths`` (N,)."""
+    start, tip = radii(radius)
+    if start == tip:
+        return np.full(len(element), start)
+    return start + (tip - start) * (((np.cumsum(lengths) - lengths)[element] + u) / lengths.sum())
+
+
+def samples(lengths: np.ndarray, spacing: Any, skip: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
+    """Points along a rope every ``spacing`` px or less (one spacing, or one per element (N,); each
+    element at least twice, the tip included), from ``skip`` px of arc on: element (P,) and arc
+    length into it (P,) (px)."""
     per = np.maximum(np.ceil(lengths / spacing).astype(int), 2)
     element = np.repeat(np.arange(len(lengths)), per)
     first = np.cumsum(per) - per
@@ -303,10 +325,22 @@ def samples(lengths: np.ndarray, spacing: float, skip: float = 0.0) -> tuple[np.
     return element, u
 
 
-def contact_samples(lengths: np.ndarray, radius: float) -> tuple[np.ndarray, np.ndarray]:
-    """The samples contacts are looked for at (see :func:`samples`): every :data:`SAMPLE_SPACING` radii,
-    not within one radius of the clamp (the clamp holds that part, and an anchor may sit on a block's face)."""
-    return samples(lengths, max(SAMPLE_SPACING * radius, MIN_SPACING), skip=radius)
+def _least_radii(lengths: np.ndarray, radius: Any) -> Any:
+    """Each element's least capsule radius (N,) (px), or the one radius of a rope that does not taper."""
+    start, tip = radii(radius)
+    if start == tip:
+        return start
+    ends = np.concatenate(([0.0], np.cumsum(lengths))) / lengths.sum()
+    along = start + (tip - start) * ends
+    return np.minimum(along[:-1], along[1:])
+
+
+def contact_samples(lengths: np.ndarray, radius: Any) -> tuple[np.ndarray, np.ndarray]:
+    """The samples contacts are looked for at (see :func:`samples`): every :data:`SAMPLE_SPACING` of
+    each element's least radii, not within the clamp's radius of the clamp (the clamp holds that part,
+    and an anchor may sit on a block's face). ``radius``: one radius or (clamp, tip) (:func:`radii`)."""
+    return samples(lengths, np.maximum(SAMPLE_SPACING * np.asarray(_least_radii(lengths, radius)), MIN_SPACING),
+                   skip=radii(radius)[0])
 
 
 def distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -460,7 +494,7 @@ def may_touch(lengths: np.ndarray, curvatures: np.ndarray, rates: np.ndarray, gr
     """(B,) bool: which of B ropes of one N may have a contact in the step (the others surely have none).
 
     ``lengths``, ``curvatures``, ``rates`` (B, N) and ``gravity`` (B, 2) are the ropes' rows, ``clamp``
-    their B clamps, ``radius`` their capsule radius (px) and ``near`` (B, K) bool the obstacles each may
+    their B clamps, ``radius`` their largest capsule radius (px) and ``near`` (B, K) bool the obstacles each may
     touch. A rope screened out is one whose :func:`closest_bound` less its radius is at least its
     :func:`speculative_margins`: its :func:`find_contacts` would find nothing.
     """
@@ -470,31 +504,34 @@ def may_touch(lengths: np.ndarray, curvatures: np.ndarray, rates: np.ndarray, gr
     return bound - radius < margins + SCREEN_SLACK
 
 
-def sample_gaps(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
+def sample_gaps(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: Any,
                 obstacles: Obstacles, which: np.ndarray) -> np.ndarray:
-    """(P, K') each contact sample's distance less the radius to the obstacles ``which`` (px): the depth check alone."""
+    """(P, K') each contact sample's distance less the radius there to the obstacles ``which`` (px): the depth check alone."""
     element, u = contact_samples(lengths, radius)
     distance, _, _ = distances(obstacles, which, positions(lengths, curvatures, position, angle, element, u))
-    return distance - radius
+    return distance - radius_along(lengths, radius, element, u)[:, None]
 
 
-def passes_through(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
+def passes_through(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: Any,
                    obstacles: Obstacles, tolerance: float = 1.0) -> bool:
-    """Whether a rope's capsule (radius ``radius``) lies inside any obstacle by more than ``tolerance`` px.
+    """Whether a rope's capsule (``radius``: one, or (clamp, tip)) lies inside any obstacle by more than ``tolerance`` px.
 
-    Sampled every half radius (at most 1 px apart), from one radius off the clamp on: a rope may
-    rest touching a block, and start on its face.
+    Sampled every half of its least radius (at most 1 px apart), from the clamp's radius off the
+    clamp on: a rope may rest touching a block, and start on its face.
     """
     if not len(obstacles):
         return False
-    element, u = samples(lengths, min(0.5 * radius, 1.0), skip=radius)
+    start, tip = radii(radius)
+    element, u = samples(lengths, min(0.5 * min(start, tip), 1.0), skip=start)
     distance, _, _ = distances(obstacles, np.arange(len(obstacles)), positions(lengths, curvatures, position, angle, element, u))
-    return bool((distance - radius).min() < -tolerance)
+    return bool((distance - radius_along(lengths, radius, element, u)[:, None]).min() < -tolerance)
 
 
-def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: float,
+def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: Any,
                   obstacles: Obstacles, which: np.ndarray, margin: float, floor: np.ndarray | None = None) -> Found:
     """The contacts (see the module docstring, step 1) of one rope against obstacles ``which`` within ``margin`` px.
+
+    ``radius``: the rope's capsule radius, one or (clamp, tip) (:func:`radii`).
 
     ``floor`` (P, K'), if given, is how deep (<= 0, px) each sample may end the step: the gaps are
     measured from it.
@@ -502,7 +539,7 @@ def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     element, u = contact_samples(lengths, radius)
     points = positions(lengths, curvatures, position, angle, element, u)
     distance, _, _ = distances(obstacles, which, points)
-    raw = distance - radius  # (P, K')
+    raw = distance - radius_along(lengths, radius, element, u)[:, None]  # (P, K')
     gap = raw if floor is None else raw - floor
     near = gap < margin
     if not near.any():
@@ -538,7 +575,7 @@ def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     obstacle = which[columns]
     d, normal, surface = distances(obstacles, obstacle, refined)
     pick = np.arange(len(rows))
-    refined_gap = d[pick, pick] - radius - (0.0 if floor is None else floor[rows, columns])
+    refined_gap = d[pick, pick] - radius_along(lengths, radius, elements, u_kept) - (0.0 if floor is None else floor[rows, columns])
     return Found(elements, u_kept, obstacle, refined_gap, normal[pick, pick], surface[pick, pick], raw)
 
 
@@ -657,7 +694,7 @@ def _impulse(matrix, rhs, lengths, q, end, found: Found, obstacles: Obstacles, h
     return rates + mobility @ impulse, vectors
 
 
-def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: np.ndarray | None, radius: float,
+def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: np.ndarray | None, radius: Any,
               obstacles: Obstacles, which: np.ndarray, guarded: bool, settings: Any, found: Found | None = None,
               margin: float | None = None) -> RopeContactStep:
     """The linearly implicit step of one free rope (model and state of one rope) with its contacts.
@@ -666,7 +703,7 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
     ----------
     end : Clamp (1,) at the step's end (the system is assembled with it, as the engine's)
     force : (1, 2) or None, a tip force over the step
-    radius : the rope's capsule radius (px)
+    radius : the rope's capsule radius (px): one, or (clamp, tip) (:func:`radii`)
     which : (K',) the obstacles it may touch
     guarded : the rope must not gain energy (still clamp, no tip force, still obstacles)
     settings : the engine's EngineSettings
@@ -748,12 +785,12 @@ def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, c
             continue
         model = ropes.models[rope]
         clamp = end.take(np.array([rope]))
-        radius = float(contacts.radius[rope])
+        radius = contacts.radius[rope]
         near = np.zeros((1, len(contacts.obstacles)), dtype=bool)
         near[0, which] = True
         # a rope merely near a shape (most are) is spared the detection by one cheap bound
         if not may_touch(model.lengths, state.curvatures[rope][None], state.rates[rope][None], model.gravity, clamp,
-                         radius, contacts.obstacles, near, h)[0]:
+                         float(radius.max()), contacts.obstacles, near, h)[0]:
             continue
         margin = speculative_margin(model, state.rates[rope], clamp, contacts.obstacles, which, h)
         found = find_contacts(model.lengths[0], state.curvatures[rope], clamp.position[0], float(clamp.angle[0]),
@@ -784,7 +821,7 @@ def step_touching(ropes: Any, state: Any, drive: Any, h: float, settings: Any, f
         end = drive.end.take(index)
         force = None if drive.tip_force is None or not drive.tip_force[rope].any() else drive.tip_force[index]
         still = not (obstacles.velocity[which].any() or obstacles.angular_velocity[which].any())
-        done = rope_step(model, state.rope(rope), end, h, force, float(contacts.radius[rope]), obstacles, which,
+        done = rope_step(model, state.rope(rope), end, h, force, contacts.radius[rope], obstacles, which,
                          bool(quiet[rope]) and still, settings, found=rope_found)
         if done.ok:
             new_q[rope] = frozen(np.array(done.state.curvatures[0]))

@@ -1027,7 +1027,7 @@ def _held_contacts(ropes, holds, held_rows, h, contacts, touching, free_rates, t
         margin = contact.speculative_margin(model, group_state.rates[row], clamp, contacts.obstacles, which, h)
         entries.append(held_contact.HeldRope(
             k, model, group_state.curvatures[row], clamp, matrix, mob, parts.tip_jacobian[row], touching[rope],
-            which, float(contacts.radius[rope]), margin))
+            which, contacts.radius[rope], margin))
     hands = [entry.hand for entry in entries]
     rates, impulses = held_contact.held_contacts(entries, [free_rates[k] for k in hands], system, target.reshape(-1),
                                                  contacts.obstacles, h)

@@ -65,7 +65,7 @@ class HeldRope(NamedTuple):
     tip_jacobian : (2, N) ``J_tip`` at the step's start
     found : contact.Found, its contacts at the step's start
     which : (K',) int, the obstacles it may touch
-    radius : its capsule radius (px)
+    radius : (2,) its capsule radius at the clamp and at the tip (px)
     margin : the speculative margin ``found`` was found with (px)
     """
 
@@ -78,7 +78,7 @@ class HeldRope(NamedTuple):
     tip_jacobian: np.ndarray
     found: contact.Found
     which: np.ndarray
-    radius: float
+    radius: np.ndarray
     margin: float
 
 
