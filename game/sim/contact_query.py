@@ -21,8 +21,12 @@ import pymunk
 
 from game.solver.dynamics import contact as rope_contact
 
-ROPE_RADIUS = 3.0
-"""px: the capsule radius of a rope against the blocks (about the drawn line's half width)."""
+ROPE_RADII = (4.5, 1.5)
+"""px: a level rope's capsule radius against the blocks at its clamp and at its tip, linear in arc
+length between: the drawn strip's half widths (it tapers from 9 to 3 px)."""
+
+STRAND_RADIUS = 3.0
+"""px: a sandbox strand's one capsule radius (the strand bank screens and batches strands with one)."""
 
 BODY_SPEED = 3000.0
 """px/s: the fastest a body may close on a rope, for the broad phase's boxes."""
@@ -126,20 +130,24 @@ class Broadphase:
     Parameters
     ----------
     exclude : int, collision categories ropes never touch
-    radius : the ropes' capsule radius (px)
+    radius : the ropes' capsule radius (px): one, or (at the clamp, at the tip)
+        (:func:`game.solver.dynamics.contact.radii`); ``radius`` keeps the largest, the boxes' growth
     fixed : shapes that never move (a level's blocks): their obstacles are made once, here;
         ``(shape, vertices)`` gives such a shape another polygon (a thin floor segment as a
         thick slab, so that nothing passes through it in a long step)
     """
 
-    def __init__(self, *, exclude: int = 0, radius: float = ROPE_RADIUS, fixed: Sequence = ()):
-        self.radius = float(radius)
+    def __init__(self, *, exclude: int = 0, radius=STRAND_RADIUS, fixed: Sequence = ()):
+        self.radii = rope_contact.radii(radius)
+        self.radius = max(self.radii)
         self._filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
         pairs = [item if isinstance(item, tuple) else (item, polygon(item)) for item in fixed]
         pairs = [(shape, vertices) for shape, vertices in pairs if vertices is not None]
         self._fixed = tuple(shape for shape, _ in pairs)
         self._fixed_index = {id(shape): k for k, shape in enumerate(self._fixed)}
         self._fixed_obstacles = obstacles_of(self._fixed, [v for _, v in pairs]) if pairs else None
+        # a fixed shape's box never changes: read once, not in every step's filter
+        self._fixed_boxes = {id(shape): _box(shape.cache_bb()) for shape in self._fixed}
 
     def gather(self, space: pymunk.Space, ropes: Reaches, h: float) -> tuple:
         """(Contacts or None, the shapes of its obstacles) for ``ropes`` over a step of ``h`` s."""
@@ -156,16 +164,17 @@ class Broadphase:
         reaches = totals + 2.0 * h * (speed + h * GRAVITY_BOUND) + 1.0 + self.radius
         low, high = (position - reaches[:, None]).min(axis=0), (position + reaches[:, None]).max(axis=0)
         # each shape's polygon made once per step: the filter below and the obstacles share it
+        fixed = self._fixed_boxes
         outlines = {
             id(shape): (shape, outline)
             for shape in space.bb_query(pymunk.BB(float(low[0]), float(low[1]), float(high[0]), float(high[1])), self._filter)
-            if (outline := polygon(shape)) is not None
+            if (outline := None if id(shape) in fixed else polygon(shape)) is not None or id(shape) in fixed
         }
         around = [shape for shape, _ in outlines.values()]
         if not around:
             return None, ()  # nothing near any rope: one query in all
         # every candidate shape's box grown by what its body travels in 2 h, against every rope's box
-        boxes = np.array([_grown(shape, h) for shape in around])  # (S, 4) left, bottom, right, top
+        boxes = np.array([fixed.get(id(shape)) or _grown(shape, h) for shape in around])  # (S, 4) left, bottom, right, top
         bodies: dict = {}
         shape_body = np.array([bodies.setdefault(id(shape.body), len(bodies)) for shape in around])
         # a rope does not touch the body it is clamped to, unless that is the space's static body, which
@@ -206,7 +215,11 @@ class Broadphase:
             fixed = self._fixed_obstacles
             fixed_polygons = [] if fixed is None else [fixed.vertices[k, : fixed.count[k]] for k in range(len(fixed))]
             obstacles = obstacles_of(shapes, fixed_polygons + [outlines[id(shape)][1] for shape in shapes[len(self._fixed):]])
-        return rope_contact.Contacts.of(obstacles, np.full(count, self.radius), near), tuple(shapes)
+        return rope_contact.Contacts.of(obstacles, np.tile(self.radii, (count, 1)), near), tuple(shapes)
+
+
+def _box(bb: pymunk.BB) -> tuple:
+    return bb.left, bb.bottom, bb.right, bb.top
 
 
 def _grown(shape: pymunk.Shape, h: float) -> tuple:
