@@ -52,7 +52,8 @@ pulling at which to let go, or null). ``rope.drag`` is the rope's air drag as a 
 the drag that critically damps its pendulum swing (default 0, none; see
 :mod:`game.sim.settling`): internal friction cannot calm the slow,
 gravity-held swing of a long rope, drag does. :data:`SHIPPED_ROPE` are the
-settings the shipped levels use (ropes settle within 5 s of letting go).
+settings a new level gets and most shipped levels use (ropes settle within 5 s of letting go);
+a few keep :data:`SOFT_ROPE`.
 """
 
 from __future__ import annotations
@@ -233,8 +234,13 @@ class RopeSettings:
     extra: Mapping[str, Any] = field(default_factory=lambda: _EMPTY, compare=False)
 
 
-#: the rope settings of the shipped levels and of a new level in the editor
+#: the rope settings of a new level in the editor and of most shipped levels (a new level's rope
+#: settles within 5 s on them: tests/app/test_editor_defaults_settle.py)
 SHIPPED_ROPE = RopeSettings(rho_s=0.0002, margin=60.0, damping=0.2, drag=1.0)
+#: the springier rope of the first round, kept by the shipped levels whose searches found no win on
+#: :data:`SHIPPED_ROPE` whose rope settles (their solutions need its longer pull; the list is in
+#: game/sim/README.md)
+SOFT_ROPE = RopeSettings(rho_s=0.0002, margin=20.0, damping=0.1, drag=1.0)
 
 
 @dataclass(frozen=True)

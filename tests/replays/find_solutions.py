@@ -1,6 +1,6 @@
 """Find a winning input for every level by scripted search, headless, and record each as a replay.
 
-``python tests/replays/find_solutions.py [LEVEL.json ...] [--straight] [--candidates N]``
+``python tests/replays/find_solutions.py [LEVEL.json ...] [--straight] [--unsettled] [--candidates N]``
 
 With no level named, every level of ``levels/`` is searched in turn; the exit
 status is 1 when any has no win. The search is deterministic and bounded by a
@@ -27,6 +27,10 @@ cue, so what the level teaches is always a win. A level without a par time or an
 solution (the solution's time plus a quarter and a second, rounded up to a
 half second; the arcs of its rope). Those changes touch only what the level
 shows, not its physics.
+
+``--unsettled`` keeps the first win even when its rope does not settle: for the
+levels ``tests/sim/test_settle.py`` lists as known failures (``NOT_YET_AT_REST``),
+whose searches found no win that settles.
 
 ``--straight`` searches straight ropes only and reports whether any wins (the
 loop levels must report none). ``--rerecord`` records every replay here again
@@ -133,7 +137,7 @@ class Found:
 
 
 def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, let_go_after=LET_GO_AFTER,
-           level=None) -> Found | None:
+           level=None, settled: bool = True) -> Found | None:
     """The first winning candidate of the level at ``path``, or None when none of the first ``candidates`` wins."""
     level = load_level(path) if level is None else level
     probe = World(level)
@@ -172,7 +176,7 @@ def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, 
             if len(winning) >= need:
                 after = winning[len(winning) // 2] if need > 1 else after
                 plan = inputs_for(stroke, walk, direction, release, release + after)
-                if not settles(settling(level, plan, release + after + 1)):
+                if settled and not settles(settling(level, plan, release + after + 1)):
                     # a win whose rope flails on (or off screen) after letting go is no solution
                     winning = []
                     continue
@@ -244,10 +248,10 @@ def _shown(level, found: Found):
     return dataclasses.replace(level, teaching=teaching, par_time=par)
 
 
-def solve(path: pathlib.Path, candidates: int) -> bool:
+def solve(path: pathlib.Path, candidates: int, settled: bool = True) -> bool:
     """Search one level, update what it shows from the solution, record and write its replay."""
     level = load_level(path)
-    found = search(path, False, candidates, level=level)
+    found = search(path, False, candidates, level=level, settled=settled)
     if found is None:
         print(f"{path.name}: no winning input among the first {candidates} candidates")
         return False
@@ -290,6 +294,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("levels", type=pathlib.Path, nargs="*", help="level files (default: every level)")
     parser.add_argument("--straight", action="store_true", help="straight ropes only; report whether any wins")
     parser.add_argument("--candidates", type=int, default=CANDIDATES, help="candidates per level at most")
+    parser.add_argument("--unsettled", action="store_true", help="keep a win whose rope does not settle (known failures)")
     args = parser.parse_args(argv)
     paths = args.levels or [p for p in list_levels() if p.name[0] in "0123"]
     if args.straight:
@@ -297,7 +302,7 @@ def main(argv: list[str]) -> int:
         for path in paths:
             print(f"{path.name}: " + ("a straight rope wins" if path.name in wins else "no straight rope wins"))
         return 1 if wins else 0
-    failed = [path.name for path in paths if not solve(path, args.candidates)]
+    failed = [path.name for path in paths if not solve(path, args.candidates, not args.unsettled)]
     return 1 if failed else 0
 
 

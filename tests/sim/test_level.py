@@ -8,7 +8,9 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from game.sim.atomic_io import AtomicWriteError
-from game.sim.level import Level, LevelError, level_from_dict, level_problems, list_levels, load_level, save_level
+from game.sim.level import (
+    SHIPPED_ROPE, SOFT_ROPE, Level, LevelError, level_from_dict, level_problems, list_levels, load_level, save_level,
+)
 
 from .helpers import corrupted, item_paths, json_values, level_dict, make_level
 
@@ -207,3 +209,11 @@ def test_any_corrupted_value_gives_a_level_error_or_a_valid_level(path, value):
         assert "\n" not in str(error) and str(error)
         return
     assert level_from_dict(level.to_dict()) == level
+
+
+def test_every_level_of_the_worlds_has_the_shipped_rope_or_the_soft_one():
+    # (90_editor_made is its maker's: the editor's rope with a length limit)
+    ropes = {path.name: load_level(path).rope for path in list_levels() if path.name[0] in "0123"}
+    assert all(rope in (SHIPPED_ROPE, SOFT_ROPE) for rope in ropes.values()), ropes
+    # most play the rope a new level gets
+    assert sum(rope == SHIPPED_ROPE for rope in ropes.values()) > len(ropes) / 2
