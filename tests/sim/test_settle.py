@@ -21,22 +21,22 @@ from .settle import SETTLE_TIME, SETTLED, settles, settling
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
-#: Known failures since contact is on (2026-12-17): these solutions were searched without contact, and
-#: their released ropes now bounce off a block (mostly the climber's ledge) on the way back and are
-#: still moving (1 to 10 px in the last second) 5 s after letting go. Each needs its solution searched
-#: again (``python tests/replays/find_solutions.py levels/NAME.json``, a few minutes to a quarter of an
-#: hour each: 35_heavy_clamp, 14_step_down, 15_low_swing, 23_twin_posts, 27_swinging_post and 39_heavier_clamp took
-#: 1 to 3 min, done; the 400 candidates of 02_mind_the_gap, 11_high_arch, 24_one_still_one_moving and 37_last_leap
-#: hold no win whose rope settles); remove a name once its new replay is committed.
+#: Known failures (2026-12-17): for these levels the search (``python tests/replays/find_solutions.py
+#: levels/NAME.json``, 400 candidates) found no win whose released rope settles, on the shipped rope
+#: (margin 60, damping 0.2) nor on SOFT_ROPE (margin 20, damping 0.1: 13 and 24 searched on it with the
+#: tapered capsule, 02, 11 and 37 the session before, without it); their committed wins are on the
+#: shipped rope (``--unsettled``). Each rope drapes over a block (mostly the climber's ledge) and its
+#: free end swings on: 13_far_shore's moves 10 px in the second before 5 s, 0.3 px at 10 s. Remove a
+#: name once a settling solution is committed.
 NOT_YET_AT_REST = {
-    "02_mind_the_gap.json", "11_high_arch.json",
+    "02_mind_the_gap.json", "11_high_arch.json", "13_far_shore.json",
     "24_one_still_one_moving.json", "37_last_leap.json",
 }
 
 
 def _case(path):
     if path.name in NOT_YET_AT_REST:
-        reason = "searched without contact: its rope bounces off a block and is not at rest in 5 s (NOT_YET_AT_REST)"
+        reason = "no searched win whose rope settles: it drapes over a block and swings on past 5 s (NOT_YET_AT_REST)"
         return pytest.param(path, id=path.name, marks=pytest.mark.xfail(strict=True, reason=reason))
     return pytest.param(path, id=path.name)
 
