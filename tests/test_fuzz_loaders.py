@@ -118,6 +118,10 @@ def hostile_replays(draw):
 @example(corrupted(REPLAY, ("level", "file"), "../../etc/passwd"))
 @example(corrupted(REPLAY, ("inputs", 0, "strokes", 0, "n_arcs"), 10**6))
 @example(corrupted(REPLAY, ("fixed_step",), 10**400))  # found by this test: an OverflowError once
+@example(corrupted(REPLAY, ("inputs", 0, "strokes", 0, "fit", "lengths", 0), 1e308))
+@example(corrupted(REPLAY, ("inputs", 0, "strokes", 0, "fit", "curvatures", 0), -1e308))
+@example(corrupted(REPLAY, ("inputs", 0, "strokes", 0, "fit", "lengths"), [50.0]))
+@example(corrupted(REPLAY, ("inputs", 0, "strokes", 0, "fit", "theta0"), "north"))
 @settings(FUZZ, max_examples=150)
 def test_a_hostile_replay_is_refused_in_one_line_or_plays(document):
     try:

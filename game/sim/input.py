@@ -19,6 +19,61 @@ class InputError(ValueError):
 
 
 @dataclass(frozen=True)
+class ArcFit:
+    """The arcs a stroke was fitted with, kept so that the same stroke makes the same rope everywhere.
+
+    A fit is an optimisation: where two of its candidates nearly tie, another
+    processor's rounding can pick the other one (a 443 px rope here, 444 px
+    there) and everything after differs. So a replay records the fit the game
+    made, and playing it back builds the rope from these arcs instead of
+    fitting again. The rope starts at the stroke's anchor (wherever the
+    anchor is when the stroke is made): the curve is moved there from
+    ``origin``; a clamp angle still bends the first arc.
+
+    Attributes
+    ----------
+    origin : tuple of 2 float
+        Where the fit started the curve (px): within rounding of the anchor.
+        Kept so that moving it to the anchor rounds as it did when the game
+        made the rope.
+    theta0 : float
+        Tangent angle at the start (rad).
+    curvatures : tuple of float, length N
+        Each arc's curvature (1/px).
+    lengths : tuple of float, length N
+        Each arc's length (px), all positive.
+    """
+
+    origin: tuple[float, float]
+    theta0: float
+    curvatures: tuple[float, ...]
+    lengths: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        origin = tuple(float(v) for v in self.origin)
+        if len(origin) != 2:
+            raise InputError("a fit's origin is one point (x, y)")
+        curvatures = tuple(float(k) for k in self.curvatures)
+        lengths = tuple(float(s) for s in self.lengths)
+        theta0 = float(self.theta0)
+        if not curvatures or len(curvatures) != len(lengths):
+            raise InputError("a fit needs as many curvatures as lengths, at least one")
+        if not all(math.isfinite(v) for v in (*origin, theta0, *curvatures, *lengths)):
+            raise InputError("a fit's numbers must be finite")
+        if not all(s > 0.0 for s in lengths):
+            raise InputError("a fit's arc lengths must be positive")
+        object.__setattr__(self, "origin", origin)
+        object.__setattr__(self, "theta0", theta0)
+        object.__setattr__(self, "curvatures", curvatures)
+        object.__setattr__(self, "lengths", lengths)
+
+    @property
+    def n_arcs(self) -> int:
+        """Number of arcs N."""
+        return len(self.lengths)
+
+
+@dataclass(frozen=True)
 class Stroke:
     """A finished mouse stroke.
 
@@ -29,10 +84,14 @@ class Stroke:
         stroke started.
     n_arcs : int or None
         Arcs the player chose for the fit; None takes the level's default.
+    fit : ArcFit or None
+        The arcs this stroke was already fitted with (a replay's record);
+        None fits the points. A fit must have the stroke's number of arcs.
     """
 
     points: tuple[tuple[float, float], ...]
     n_arcs: int | None = None
+    fit: ArcFit | None = None
 
     def __post_init__(self) -> None:
         points = tuple((float(x), float(y)) for x, y in self.points)
@@ -40,6 +99,8 @@ class Stroke:
             raise InputError("stroke points must be finite numbers")
         if self.n_arcs is not None and (isinstance(self.n_arcs, bool) or not isinstance(self.n_arcs, int)):
             raise InputError("a stroke's number of arcs must be a whole number")
+        if self.fit is not None and self.n_arcs is not None and self.fit.n_arcs != self.n_arcs:
+            raise InputError(f"a stroke of {self.n_arcs} arcs cannot carry a fit of {self.fit.n_arcs}")
         object.__setattr__(self, "points", points)
 
 

@@ -13,9 +13,13 @@ File format (``"format": "springline-replay"``, ``"version": "1.0"``), JSON:
 - ``inputs``: a list of entries ``{tick, held, pressed, strokes}`` written only
   for ticks where something changed. ``held`` (keys down) lasts until the next
   entry; ``pressed`` (keys that went down) and ``strokes`` (each
-  ``{points: [[x, y], ...], n_arcs}``, finished during that tick) hold for
+  ``{points: [[x, y], ...], n_arcs, fit}``, finished during that tick) hold for
   that tick only. The entry for tick ``t`` drives the step from ``t`` to
-  ``t + 1``;
+  ``t + 1``. A stroke that made a rope carries its ``fit`` ({``origin``,
+  ``theta0``, ``curvatures``, ``lengths``}, :class:`~game.sim.input.ArcFit`):
+  playing back makes the rope from those arcs, not from a fresh fit, because
+  a fit's near ties can fall the other way on another processor (version
+  1.1; a 1.0 replay's strokes are fitted again);
 - ``checkpoint_every`` K and ``checkpoints``: after every K-th tick and after
   the last, ``{tick, hash, state}``: the world's exact :meth:`World.state_hash`
   and its toleranced :meth:`World.snapshot` (phase, each body's x, y, angle,
@@ -28,7 +32,10 @@ of the levels folder and nothing else; ``seed`` from 0 to 2**63 - 1; ``checkpoin
 ``ticks`` at most :data:`MAX_IDLE_TICKS` after the tick of its last input
 (a replay cannot make the player wait for days); stroke points within the
 level format's ``coordinate`` range, at most :data:`MAX_STROKE_POINTS` of
-them, and ``n_arcs`` from 1 to :data:`~game.sim.level.MAX_ARCS`.
+them, and ``n_arcs`` from 1 to :data:`~game.sim.level.MAX_ARCS`; a fit of
+that many arcs, starting within the ``coordinate`` range, its lengths
+positive and at most the range's width, its curvatures at most
+:data:`MAX_FIT_CURVATURE`.
 
 What is exact and what is toleranced: on one machine with the same pymunk and
 numpy a replay reproduces every hash bit for bit (``--exact`` demands it).
@@ -45,7 +52,7 @@ import math
 import os
 import pathlib
 import sys
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import metadata
 from typing import Any, Callable
 
@@ -54,15 +61,18 @@ import pymunk
 
 from .atomic_io import write_text_atomic
 from ..json_file import load_json
-from .input import KEYS, InputError, Stroke, TickInput
+from .input import KEYS, ArcFit, InputError, Stroke, TickInput
 from .level import DEFAULT_SUBSTEPS, MAX_ARCS, RANGES, TICK, Level, default_levels_dir, load_level
 from .world import World
 
 FORMAT_NAME = "springline-replay"
-FORMAT_VERSION = (1, 0)
+FORMAT_VERSION = (1, 1)
 DEFAULT_EVERY = 60
 #: most ticks a replay may run after its last input: one minute of play
 MAX_IDLE_TICKS = 3600
+#: largest curvature a recorded fit may hold (1/px): a fit of points at least
+#: half a pixel apart bends far less
+MAX_FIT_CURVATURE = 100.0
 #: most points of one stroke (a mouse stroke of a few seconds has a few hundred)
 MAX_STROKE_POINTS = 10_000
 #: most substeps a replay may ask for (a bound on the work a file can demand)
@@ -148,10 +158,19 @@ def _input_dict(tick: int, value: TickInput) -> dict:
         "tick": tick,
         "held": sorted(value.held),
         "pressed": sorted(value.pressed),
-        "strokes": [
-            {"points": [[x, y] for x, y in s.points], "n_arcs": s.n_arcs} for s in value.strokes
-        ],
+        "strokes": [_stroke_dict(s) for s in value.strokes],
     }
+
+
+def _stroke_dict(stroke: Stroke) -> dict:
+    entry: dict = {"points": [[x, y] for x, y in stroke.points], "n_arcs": stroke.n_arcs}
+    if stroke.fit is not None:
+        fit = stroke.fit
+        entry["fit"] = {
+            "origin": list(fit.origin), "theta0": fit.theta0,
+            "curvatures": list(fit.curvatures), "lengths": list(fit.lengths),
+        }
+    return entry
 
 
 # ------------------------------------------------------------------ read
@@ -215,7 +234,29 @@ def _stroke(raw: dict) -> Stroke:
     n_arcs = raw.get("n_arcs")
     if n_arcs is not None and (isinstance(n_arcs, bool) or not isinstance(n_arcs, int) or not 1 <= n_arcs <= MAX_ARCS):
         raise InputError(f"a stroke's n_arcs must be a whole number from 1 to {MAX_ARCS}")
-    return Stroke(points, n_arcs)
+    return Stroke(points, n_arcs, _fit(raw["fit"]) if "fit" in raw else None)
+
+
+def _fit(raw: Any) -> ArcFit:
+    """A stroke's recorded fit; InputError (one line) for anything the game would not have recorded."""
+    if not isinstance(raw, dict):
+        raise InputError("a stroke's fit must be an object")
+    origin, curvatures, lengths = raw.get("origin"), raw.get("curvatures"), raw.get("lengths")
+    if not isinstance(origin, list) or not isinstance(curvatures, list) or not isinstance(lengths, list):
+        raise InputError("a stroke's fit needs origin, curvatures and lengths as lists")
+    if not 1 <= len(lengths) <= MAX_ARCS:
+        raise InputError(f"a stroke's fit has 1 to {MAX_ARCS} arcs")
+    numbers = [*origin, raw.get("theta0"), *curvatures, *lengths]
+    if not all(_finite(v) for v in numbers):
+        raise InputError("a stroke's fit must hold finite numbers")
+    low, high = RANGES["coordinate"]
+    if not all(low <= v <= high for v in origin):
+        raise InputError(f"a stroke's fit must start from {low:g} to {high:g} px")
+    if not all(0.0 < v <= high - low for v in lengths):
+        raise InputError(f"a stroke's fit has arc lengths above 0 and at most {high - low:g} px")
+    if not all(abs(v) <= MAX_FIT_CURVATURE for v in curvatures):
+        raise InputError(f"a stroke's fit has curvatures of at most {MAX_FIT_CURVATURE:g} 1/px")
+    return ArcFit(tuple(origin), raw["theta0"], tuple(curvatures), tuple(lengths))
 
 
 def replay_from_dict(data: Any) -> Replay:
@@ -359,11 +400,13 @@ class Recorder:
         self._held: frozenset = frozenset()
 
     def step(self, tick_input: TickInput) -> list:
-        """Step the world under ``tick_input`` and record it."""
-        if tick_input.held != self._held or tick_input.pressed or tick_input.strokes:
-            self.inputs.append((self.world.tick, tick_input))
-            self._held = tick_input.held
+        """Step the world under ``tick_input`` and record it (each stroke that made a rope with its fit)."""
+        tick = self.world.tick
         events = self.world.step(tick_input)
+        if tick_input.held != self._held or tick_input.pressed or tick_input.strokes:
+            taken = tuple(e.stroke for e in events if e.stroke is not None)
+            self.inputs.append((tick, replace(tick_input, strokes=taken)))
+            self._held = tick_input.held
         if self.world.tick % self.every == 0:
             self._checkpoint()
         return events

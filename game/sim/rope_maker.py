@@ -7,7 +7,8 @@ clamp direction is fitted with it, and the fitted curve's first arc is bent so
 that the curve starts exactly at the clamp angle (the later arcs keep their
 tangents). The stroke is fitted with
 the chosen number of arcs (the level's default unless the player chose one,
-always within the level's range) by :func:`game.solver.fit_arcs`, checked
+always within the level's range) by :func:`game.solver.fit_arcs` (or, for a
+stroke that carries its fit, as a replay's do, taken from those arcs), checked
 against the level's longest rope, and turned into a stable rope by
 :func:`game.solver.rest_rod` (the level's threshold and margin, 1.5 and the
 exact threshold unless it says otherwise). The tip is held by the character
@@ -25,7 +26,7 @@ from game.solver import SolverInputError
 from game.solver.curve import ArcCurve
 
 from .contact_query import ROPE_RADII
-from .input import Stroke
+from .input import ArcFit, Stroke
 from .level import Level
 
 #: a stroke starting this close to an anchor (px) snaps to it
@@ -58,11 +59,15 @@ class MadeRope:
         The stable rod from :func:`game.solver.rest_rod`.
     attached : bool
         Whether its tip ends near the character's hand.
+    fit : ArcFit
+        The arcs the stroke was fitted with, before the clamp angle bent the
+        first one: what a replay records so as to make this rope again.
     """
 
     anchor: int
     rod: object
     attached: bool
+    fit: ArcFit
 
 
 def _clean(points) -> np.ndarray:
@@ -171,8 +176,15 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand, *, blocks=None, radiu
 
     from . import fit_memory
 
+    if stroke.fit is not None and stroke.fit.n_arcs != wanted.n_arcs:
+        raise RopeRefused(f"the stroke's recorded fit has {stroke.fit.n_arcs} arcs, not {wanted.n_arcs}")
     try:
-        curve = fit_memory.fit(wanted.points, wanted.n_arcs)
+        if stroke.fit is None:
+            fitted = fit_memory.fit(wanted.points, wanted.n_arcs)
+            fit = ArcFit(tuple(fitted.origin), fitted.theta0, tuple(fitted.curvatures), tuple(fitted.lengths))
+        else:
+            fit = stroke.fit
+        curve = ArcCurve(np.array(fit.origin), fit.theta0, np.array(fit.curvatures), np.array(fit.lengths))
         curve = curve.transformed(offset=anchor_point - curve.origin)
         if clamp_angle is not None:
             # Start exactly at the clamp angle by bending the first arc only:
@@ -197,4 +209,4 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand, *, blocks=None, radiu
         if passes_through(curve.lengths, curve.curvatures, curve.origin, curve.theta0, radius, blocks):
             raise RopeRefused("the rope would pass through a block")
     attached = float(np.linalg.norm(curve.tip - np.asarray(hand, dtype=float))) <= GRAB_RADIUS
-    return MadeRope(wanted.anchor, rod, attached)
+    return MadeRope(wanted.anchor, rod, attached, fit)

@@ -21,6 +21,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from .input import Stroke
 from .level import TICK, Level
 
 STANDING, PULLED, FLYING, WON, LOST = "standing", "pulled", "flying", "won", "lost"
@@ -73,12 +74,17 @@ class Event:
         Player-facing text: the refusal's reason, why the level was lost, ...
     rope : int or None
         Index of the anchor whose rope it concerns.
+    stroke : Stroke or None
+        For ``rope_made`` and ``rope_refused``: the stroke, a made rope's
+        with the fit it was made from (what a replay records, so that it
+        makes the same rope on any processor).
     """
 
     kind: str
     tick: int
     detail: str = ""
     rope: int | None = None
+    stroke: Stroke | None = None
 
 
 class Rules:

@@ -25,6 +25,7 @@ import hashlib
 import math
 import operator
 import struct
+from dataclasses import replace
 
 import numpy as np
 import pymunk
@@ -173,19 +174,19 @@ class World:
     def add_stroke(self, stroke: Stroke) -> Event:
         """Turn a stroke into a rope (replacing the anchor's previous rope) or refuse it."""
         if not self.rules.may_draw:
-            return Event("rope_refused", self.tick, "ropes can only be drawn before the jump")
+            return Event("rope_refused", self.tick, "ropes can only be drawn before the jump", stroke=stroke)
         anchors = [(self.anchor_point(i), self.level.anchors[i].angle) for i in range(len(self.level.anchors))]
         try:
             made = make_rope(stroke, self.level, anchors, self.hand, blocks=self._blocks, radius=ROPE_RADII)
         except RopeRefused as refusal:
-            return Event("rope_refused", self.tick, str(refusal))
+            return Event("rope_refused", self.tick, str(refusal), stroke=stroke)
         index = made.anchor
         clamp = AnchorPoint.at_world(self.anchor_bodies[index], made.rod.curve.origin, made.rod.curve.theta0)
         self.add_rope(made.rod, clamp, key=index, hold=made.attached)
         detail = f"{made.rod.curve.n_arcs} arcs, {made.rod.curve.total_length:.0f} px"
         if made.attached:
             detail += ", held"
-        return Event("rope_made", self.tick, detail, index)
+        return Event("rope_made", self.tick, detail, index, replace(stroke, fit=made.fit))
 
     def add_rope(self, rod, clamp: AnchorPoint, *, key: int, hold: bool = False) -> rope_module.Rope:
         """Put a rope (any rod, clamped at ``clamp``) into the world under ``key``, replacing any there.

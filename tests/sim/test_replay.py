@@ -8,7 +8,8 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from game.sim.input import TickInput
+from game.sim import fit_memory
+from game.sim.input import ArcFit, Stroke, TickInput
 from game.sim.level import save_level
 from game.sim.replay import (
     ReplayError,
@@ -20,7 +21,9 @@ from game.sim.replay import (
     save_replay,
     state_departure,
 )
+from game.sim.rope_maker import rope_points
 from game.sim.world import World
+from game.solver import fit_arcs
 
 from .helpers import corrupted, item_paths, json_values, make_level
 
@@ -206,3 +209,50 @@ def test_any_corrupted_value_gives_a_replay_error_or_a_replay(path, value):
         play(replay, make_level())
     except ReplayError as error:
         assert "\n" not in str(error)
+
+
+def _drawn(level, ticks=40):
+    recorder = Recorder(World(level), "test.json", every=20)
+    stroke = Stroke(((800.0, 500.0), (880.0, 420.0), (900.0, 330.0), (1000.0, 201.0)), 3)
+    for tick in range(ticks):
+        recorder.step(TickInput(strokes=(stroke,) if tick == 2 else ()))
+    return recorder.finish()
+
+
+def test_a_made_rope_is_recorded_with_its_fit_and_played_back_without_fitting(monkeypatch):
+    level = make_level()
+    replay = _drawn(level)
+    (stroke,) = dict(replay.inputs)[2].strokes
+    fresh = fit_arcs(rope_points(stroke, level, [(a.position, a.angle) for a in level.anchors]).points, 3)
+    assert stroke.fit == ArcFit(tuple(fresh.origin), fresh.theta0, tuple(fresh.curvatures), tuple(fresh.lengths))
+    again = replay_from_dict(json.loads(json.dumps(replay.to_dict())))
+    assert dict(again.inputs)[2].strokes == (stroke,)
+
+    def no_fit(*_):
+        raise AssertionError("a recorded stroke was fitted again")
+
+    fit_memory.forget()
+    monkeypatch.setattr("game.solver.fit_arcs", no_fit)
+    result = play(again, level, exact=True)
+    assert result.ok and result.exact
+
+
+def test_a_recorded_fit_is_the_rope_made_not_the_points():
+    level = make_level()
+    data = _drawn(level).to_dict()
+    fit = data["inputs"][0]["strokes"][0]["fit"]
+    fit["lengths"] = [0.8 * s for s in fit["lengths"]]
+    world = World(level)
+    (event,) = world.step(TickInput(strokes=dict(replay_from_dict(data).inputs)[2].strokes))
+    assert event.kind == "rope_made", event.detail
+    assert world.ropes[0].rod.curve.total_length == pytest.approx(sum(fit["lengths"]), rel=1e-12)
+
+
+def test_a_fit_of_another_count_than_its_stroke_is_refused_in_one_line():
+    data = _drawn(make_level()).to_dict()
+    stroke = data["inputs"][0]["strokes"][0]
+    stroke["fit"]["lengths"] = stroke["fit"]["lengths"][:2]
+    stroke["fit"]["curvatures"] = stroke["fit"]["curvatures"][:2]
+    with pytest.raises(ReplayError, match="cannot carry a fit of 2") as error:
+        replay_from_dict(data)
+    assert "\n" not in str(error.value)
