@@ -22,6 +22,17 @@ def _ropes(rng, count, n):
     return lengths, curvatures, position, angle
 
 
+def _moving(rng, lengths, curvatures, position, angle):
+    """(model, rates (B, N), clamp) of B ropes moving at random, their clamps too."""
+    count = len(lengths)
+    model = RopeModel(lengths, np.full(count, 1e3), np.full(count, 0.01), np.tile([0.0, -900.0], (count, 1)),
+                      curvatures, np.zeros((count, 2)), np.full(count, 0.02), np.zeros(count))
+    rates = rng.normal(0.0, 1e-3, lengths.shape)
+    clamp = Clamp(position, angle, rng.normal(0.0, 50.0, (count, 2)), rng.normal(0.0, 1.0, count),
+                  np.zeros((count, 2)), np.zeros(count))
+    return model, rates, clamp
+
+
 @settings(max_examples=30, deadline=None)
 @given(st.integers(1, 6), st.integers(1, 9), st.integers(0, 2**31 - 1))
 @example(3, 9, 0)
@@ -52,11 +63,7 @@ def test_the_bound_is_below_every_point_of_each_rope(count, n, seed):
 def test_batched_margins_equal_the_per_rope_margins(count, n, seed):
     rng = np.random.default_rng(seed)
     lengths, curvatures, position, angle = _ropes(rng, count, n)
-    model = RopeModel(lengths, np.full(count, 1e3), np.full(count, 0.01), np.tile([0.0, -900.0], (count, 1)),
-                      curvatures, np.zeros((count, 2)), np.full(count, 0.02), np.zeros(count))
-    rates = rng.normal(0.0, 1e-3, (count, n))
-    clamp = Clamp(position, angle, rng.normal(0.0, 50.0, (count, 2)), rng.normal(0.0, 1.0, count),
-                  np.zeros((count, 2)), np.zeros(count))
+    model, rates, clamp = _moving(rng, lengths, curvatures, position, angle)
     obstacles = contact.Obstacles.of(BOXES, [0.5] * len(BOXES), velocity=rng.normal(0.0, 30.0, (len(BOXES), 2)),
                                      angular_velocity=rng.normal(0.0, 0.5, len(BOXES)))
     near = rng.random((count, len(BOXES))) < 0.6
@@ -75,11 +82,7 @@ def test_batched_margins_equal_the_per_rope_margins(count, n, seed):
 def test_a_rope_the_screen_lets_pass_has_no_contact(count, n, radius, seed):
     rng = np.random.default_rng(seed)
     lengths, curvatures, position, angle = _ropes(rng, count, n)
-    model = RopeModel(lengths, np.full(count, 1e3), np.full(count, 0.01), np.tile([0.0, -900.0], (count, 1)),
-                      curvatures, np.zeros((count, 2)), np.full(count, 0.02), np.zeros(count))
-    rates = rng.normal(0.0, 1e-3, (count, n))
-    clamp = Clamp(position, angle, rng.normal(0.0, 50.0, (count, 2)), rng.normal(0.0, 1.0, count),
-                  np.zeros((count, 2)), np.zeros(count))
+    model, rates, clamp = _moving(rng, lengths, curvatures, position, angle)
     obstacles = contact.Obstacles.of(BOXES, [0.5] * len(BOXES))
     near = rng.random((count, len(BOXES))) < 0.7
     h = 1.0 / 240.0
