@@ -25,8 +25,12 @@ ROPE_RADII = (4.5, 1.5)
 """px: a level rope's capsule radius against the blocks at its clamp and at its tip, linear in arc
 length between: the drawn strip's half widths (it tapers from 9 to 3 px)."""
 
-STRAND_RADIUS = 3.0
-"""px: a sandbox strand's one capsule radius (the strand bank screens and batches strands with one)."""
+STRAND_RADII = (3.5, 1.25)
+"""px: a sandbox strand's capsule radius at its clamp and at its tip (the sandbox draws it 7 to 2.5 px wide)."""
+
+HAIR_RADII = (1.6, 0.45)
+"""px: the same for a strand on a head, hair (drawn 3.2 to 0.9 px wide): the samples are then as
+fine as :data:`game.solver.dynamics.contact.MIN_SPACING` allows."""
 
 BODY_SPEED = 3000.0
 """px/s: the fastest a body may close on a rope, for the broad phase's boxes."""
@@ -137,7 +141,7 @@ class Broadphase:
         thick slab, so that nothing passes through it in a long step)
     """
 
-    def __init__(self, *, exclude: int = 0, radius=STRAND_RADIUS, fixed: Sequence = ()):
+    def __init__(self, *, exclude: int = 0, radius=STRAND_RADII, fixed: Sequence = ()):
         self.radii = rope_contact.radii(radius)
         self.radius = max(self.radii)
         self._filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)

@@ -13,6 +13,7 @@ from functools import lru_cache
 import numpy as np
 import pygame
 
+from game.sim.contact_query import HAIR_RADII, STRAND_RADII
 from game.sim.sandbox.sandbox import FLOOR_Y
 
 from ..camera import Camera
@@ -20,9 +21,10 @@ from ..render import ui
 from ..render.strip import draw_dashed, draw_strip
 
 HAIR = (70, 44, 30)
-HAIR_WIDTH = (3.2, 0.9)
+# each strand is drawn as wide as its contact capsule
+HAIR_WIDTH = (2.0 * HAIR_RADII[0], 2.0 * HAIR_RADII[1])
 ROPE = (52, 36, 40)
-ROPE_WIDTH = (7.0, 2.5)
+ROPE_WIDTH = (2.0 * STRAND_RADII[0], 2.0 * STRAND_RADII[1])
 SELECTED = ui.ACCENT
 GHOST = (255, 255, 255)
 SKIN = (250, 206, 170)
@@ -60,7 +62,7 @@ def draw_strands(surface, camera: Camera, sandbox, *, ghosts: bool = False, sele
     """Every strand (and its rest ghost); returns how many were drawn."""
     size = surface.get_size()
     scale = camera.scale
-    heads = {i for i, b in enumerate(sandbox.bodies) if b.spec.kind == "head"}
+    heads = [i for i in range(len(sandbox.bodies)) if sandbox.is_hair(i)]
     drawn = 0
     if ghosts:
         for view in sandbox.strand_views(PER_ARC, rest=True):
@@ -70,7 +72,7 @@ def draw_strands(surface, camera: Camera, sandbox, *, ghosts: bool = False, sele
     for view in sandbox.strand_views(PER_ARC):
         screen = camera.to_screen(view.points)
         shown = visible(screen, size)
-        hair = np.isin(view.bodies, list(heads))
+        hair = np.isin(view.bodies, heads)
         # hair: one polygon per strand (a thin strand seldom crosses itself);
         # ropes: chunked strips, whose loops stay filled
         outlines = strip_polygons(screen, HAIR_WIDTH[0] * scale, HAIR_WIDTH[1] * scale)

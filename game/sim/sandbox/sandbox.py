@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 import numpy as np
 import pymunk
 
-from game.sim.contact_query import Broadphase
+from game.sim.contact_query import HAIR_RADII, STRAND_RADII, Broadphase
 from game.sim.level import SUBSTEPS, TICK
 
 from .bodies import BodySpec, BuiltBody, build, default_bodies
@@ -167,8 +167,16 @@ class Sandbox:
     def _insert(self, strand: Strand, curvatures=None) -> None:
         self.strands[strand.id] = strand
         self.next_id = max(self.next_id, strand.id + 1)
-        self.bank.add(strand, curvatures)
+        self.bank.add(strand, curvatures, self.strand_radii(strand.body))
         self._update_coupling()
+
+    def is_hair(self, body: int) -> bool:
+        """Whether strands on body ``body`` are hair (thin, on a head) rather than ropes."""
+        return self.bodies[body].spec.kind == "head"
+
+    def strand_radii(self, body: int) -> tuple[float, float]:
+        """A strand's capsule radius (px) at its clamp and at its tip on body ``body``: as it is drawn."""
+        return HAIR_RADII if self.is_hair(body) else STRAND_RADII
 
     def delete_strand(self, strand_id: int) -> None:
         self.strands.pop(strand_id, None)

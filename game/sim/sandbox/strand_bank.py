@@ -35,7 +35,7 @@ import numpy as np
 from game.solver.dynamics import contact, engine
 from game.solver.dynamics import Clamp, RopeModel, RopeState, clamp_reaction
 
-from ..contact_query import Reaches, boxes_meeting, moving_shapes, obstacles_of, push_bodies
+from ..contact_query import STRAND_RADII, Reaches, boxes_meeting, moving_shapes, obstacles_of, push_bodies
 
 #: a body slower than this (px/s at its farthest strand clamp) is still
 STILL_SPEED = 0.05
@@ -124,6 +124,8 @@ class _Group:
         # angular acceleration); NaN before its first
         self.last_clamp = np.zeros((0, 9))
         self.reaction = np.zeros((0, 3))
+        # each strand's capsule radius at its clamp and at its tip (px)
+        self.radius = np.zeros((0, 2))
         self.model: RopeModel | None = None
         self._sub: tuple[bytes, RopeModel] | None = None
 
@@ -188,8 +190,11 @@ class StrandBank:
         return strand_id in self.where
 
     # ------------------------------------------------------------ editing
-    def add(self, strand, curvatures: np.ndarray | None = None) -> None:
-        """Add a strand (:class:`~.strand.Strand`) at its rest (or at ``curvatures``), awake."""
+    def add(self, strand, curvatures: np.ndarray | None = None, radius=STRAND_RADII) -> None:
+        """Add a strand (:class:`~.strand.Strand`) at its rest (or at ``curvatures``), awake.
+
+        ``radius`` is its capsule radius (px) against the shapes, at its clamp and at its tip.
+        """
         if strand.id in self.where:
             self.remove(strand.id)
         n = strand.rod.n_arcs
@@ -207,6 +212,7 @@ class StrandBank:
         group.calm = np.append(group.calm, 0)
         group.last_clamp = np.vstack((group.last_clamp, np.full(9, np.nan)))
         group.reaction = np.vstack((group.reaction, np.zeros(3)))
+        group.radius = np.vstack((group.radius, contact.radii(radius)))
         group.rebuild()
         self.where[strand.id] = (n, len(group.ids) - 1)
 
@@ -218,7 +224,7 @@ class StrandBank:
         group = self.groups[n]
         keep = np.arange(len(group.ids)) != row
         del group.ids[row], group.rods[row], group.damping[row]
-        for name in ("body", "local_point", "local_angle", "curvatures", "rates", "asleep", "calm", "last_clamp", "reaction"):
+        for name in ("body", "local_point", "local_angle", "curvatures", "rates", "asleep", "calm", "last_clamp", "reaction", "radius"):
             setattr(group, name, getattr(group, name)[keep])
         if not group.ids:
             del self.groups[n]
@@ -359,11 +365,11 @@ class StrandBank:
             one, at = model.take(rows), clamp.take(rows)
             margin = contact.speculative_margin(one, state.rates[r], at, obstacles, which, h)
             found = contact.find_contacts(one.lengths[0], state.curvatures[r], at.position[0], float(at.angle[0]),
-                                          broadphase.radius, obstacles, which, margin)
+                                          group.radius[index[r]], obstacles, which, margin)
             if not len(found.gap):
                 continue
             moving_obstacles = obstacles.velocity[which].any() or obstacles.angular_velocity[which].any()
-            stepped = contact.rope_step(one, state.take(rows), at, h, None, broadphase.radius, obstacles, which,
+            stepped = contact.rope_step(one, state.take(rows), at, h, None, group.radius[index[r]], obstacles, which,
                                         bool(still[r]) and not moving_obstacles, self.settings, found=found)
             curvatures[r], rates[r], ok[r] = stepped.state.curvatures[0], stepped.state.rates[0], stepped.ok
             push_bodies(shapes, stepped.impulses)

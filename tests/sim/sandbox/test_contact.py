@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from game.sim.contact_query import HAIR_RADII, STRAND_RADII
 from game.sim.sandbox.sandbox import FLOOR_Y, NO_INPUT, Sandbox
 from game.sim.sandbox.strand import StrandSettings
 
@@ -53,3 +54,20 @@ def test_a_sleeping_strand_wakes_when_a_thrown_box_comes_at_it():
         sandbox.step(NO_INPUT)
         woke = woke or not bank.asleep(strand)
     assert woke
+
+
+def test_a_strand_on_the_floor_rests_on_its_tapered_capsule_and_hair_is_thinner():
+    sandbox, t, top = _settled_box(True)
+    floor_top = FLOOR_Y + 4.0
+    # from box 1's top out and down until its tip lies on the floor
+    stroke = top + np.hstack((160.0 * t, -(top[1] - floor_top - 10.0) * np.sqrt(t)))
+    strand = sandbox.add_stroke(stroke, StrandSettings(n_arcs=8))
+    for _ in range(300):
+        sandbox.step(NO_INPUT)
+    (view,) = [v for v in sandbox.strand_views(per_arc=8) if strand.id in v.ids]
+    tip = view.points[view.ids.index(strand.id), -1]
+    # the tip rests on the floor at the capsule's tip radius, not at its clamp radius
+    assert STRAND_RADII[1] < STRAND_RADII[0] - 1.0
+    assert abs((tip[1] - floor_top) - STRAND_RADII[1]) < 0.25
+    head = next(i for i, b in enumerate(sandbox.bodies) if b.spec.kind == "head")
+    assert sandbox.strand_radii(head) == HAIR_RADII and all(h < s for h, s in zip(HAIR_RADII, STRAND_RADII))
