@@ -93,15 +93,16 @@ class RopeStepper:
             # a rope weighs on a dynamic anchor with its last reaction, asleep or not
             if rope.reaction is not None:
                 rope.clamp.apply_reaction(*rope.reaction)
-        if self.contact:
-            # a sleeping rope does not see a body coming at it: a moving one near it wakes it
-            dormant = [rope for rope in ropes if rope.dormant]
-            if dormant:
-                for rope, wake in zip(dormant, woken(space, dormant, self._exclude, self._broadphase.radius, h)):
+        # a sleeping rope on a clamp that does not move costs nothing, not even a look at its clamp
+        dormant = [rope.dormant for rope in ropes]
+        if any(dormant):
+            if self.contact:
+                # a sleeping rope does not see a body coming at it: a moving one near it wakes it
+                sleeping = [rope for rope, still in zip(ropes, dormant) if still]
+                for rope, wake in zip(sleeping, woken(space, sleeping, self._exclude, self._broadphase.radius, h)):
                     if wake:
                         rope.asleep, rope.calm = False, 0
-        # a sleeping rope on a clamp that does not move costs nothing, not even a look at its clamp
-        ropes = [rope for rope in ropes if not rope.dormant]
+            ropes = [rope for rope, still in zip(ropes, dormant) if not (still and rope.asleep)]
         if not ropes:
             space.step(h)
             return []
