@@ -5,6 +5,8 @@ import math
 import numpy as np
 import pygame
 import pytest
+from hypothesis import given
+from hypothesis import strategies as st
 
 from game.app.render.strip import CHUNK_TURN, chunks, draw_strip, strip_outline
 from game.app.stroke import ERROR_SAMPLES, StrokeDraft, fit_error
@@ -137,8 +139,14 @@ def test_batched_outlines_equal_one_at_a_time():
         np.testing.assert_array_equal(right[i], one_right)
 
 
+def _direction_span(points: np.ndarray) -> float:
+    step = np.diff(points[:, 0] + 1j * points[:, 1])
+    direction = np.concatenate(([0.0], np.cumsum(np.angle(step[1:] * np.conj(step[:-1])))))
+    return float(direction.max() - direction.min())
+
+
 @pytest.mark.parametrize("turns", [0.0, 0.3, 1.0, 2.5])
-def test_strip_chunks_cover_the_strip_and_none_turns_past_a_quarter(turns):
+def test_strip_chunks_cover_the_strip_and_none_spans_past_chunk_turn(turns):
     angle = np.linspace(0.0, 2.0 * np.pi * turns, 96)
     points = np.stack((40.0 * np.cos(angle) + 3.0 * angle, 40.0 * np.sin(angle)), axis=1)
     if turns == 0.0:
@@ -147,7 +155,19 @@ def test_strip_chunks_cover_the_strip_and_none_turns_past_a_quarter(turns):
     assert slices[0][0] == 0 and slices[-1][1] == len(points)
     assert all(a[1] - 1 == b[0] for a, b in zip(slices, slices[1:]))
     for start, stop in slices:
-        step = np.diff(points[start:stop, 0] + 1j * points[start:stop, 1])
-        turned = np.abs(np.angle(step[1:] * np.conj(step[:-1]))).sum()
-        assert turned <= CHUNK_TURN + 1e-12 or stop - start == 2
+        assert _direction_span(points[start:stop]) <= CHUNK_TURN + 1e-12 or stop - start == 2
     assert len(slices) >= int(2 * np.pi * turns / CHUNK_TURN)
+
+
+@given(st.floats(0.0, 1.3), st.integers(1, 6), st.floats(-1.0, 1.0))
+def test_a_wavy_strip_is_one_chunk_and_a_chunk_never_spans_past_chunk_turn(sway, waves, lean):
+    # a rope that sways from side to side turns a lot in all, but never far from one direction
+    t = np.linspace(0.0, 1.0, 120)
+    direction = lean + sway * np.sin(2.0 * np.pi * waves * t)
+    points = np.cumsum(np.stack((np.cos(direction), np.sin(direction)), axis=1), axis=0)
+    slices = chunks(points)
+    assert slices[0][0] == 0 and slices[-1][1] == len(points)
+    for start, stop in slices:
+        assert _direction_span(points[start:stop]) <= CHUNK_TURN + 1e-12 or stop - start == 2
+    if 2.0 * sway <= CHUNK_TURN - 0.05:
+        assert slices == [(0, len(points))]

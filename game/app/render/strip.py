@@ -2,8 +2,9 @@
 
 The strip is cut into overlapping chunks, each filled as one polygon:
 pygame fills polygons even-odd, so one polygon for a looping rope would
-leave a hole where the rope crosses itself. A chunk turns by at most a
-quarter turn, so it cannot cross itself; a gently curved rope is one or two
+leave a hole where the rope crosses itself. Within a chunk the direction of
+travel spans at most three eighths of a turn, so the chunk moves steadily along one
+direction and cannot cross itself; a gently curved or wavy rope is one or two
 chunks (a few draw calls), a loop a handful.
 """
 
@@ -14,8 +15,10 @@ import math
 import numpy as np
 import pygame
 
-#: a chunk's segments turn by at most this in all (rad): a quarter turn cannot cross itself
-CHUNK_TURN = math.pi / 2
+#: the directions of a chunk's segments span at most this (rad): a chunk whose directions span less
+#: than a half turn advances along their bisector all the way (here at least cos(3 pi / 8), 0.38
+#: of its length), so it cannot cross itself
+CHUNK_TURN = 0.75 * math.pi
 #: the core line is the strip's colour this far towards white, drawn where the strip is this wide (px)
 CORE_LIGHTEN, CORE_MIN_WIDTH = 0.3, 5.0
 
@@ -46,17 +49,20 @@ def strip_outline(points: np.ndarray, width_start: float, width_end: float) -> t
 def chunks(points: np.ndarray) -> list[tuple[int, int]]:
     """Point slices ``(start, stop)`` of the chunks of a strip along ``points`` (k, 2), k >= 2.
 
-    Consecutive chunks share their end point; each chunk's segments turn by at
-    most :data:`CHUNK_TURN` in all (a single segment is a chunk of its own).
+    Consecutive chunks share their end point; the directions of each chunk's
+    segments span at most :data:`CHUNK_TURN` (a single segment is a chunk of its own).
     """
     p = np.asarray(points, dtype=float)
     step = np.diff(p[:, 0] + 1j * p[:, 1])
-    # turned[i]: the turning before segment i, from the first segment on
-    turned = np.concatenate(([0.0], np.cumsum(np.abs(np.angle(step[1:] * np.conj(step[:-1]))))))
+    # direction[i]: segment i's direction, unwrapped (signed turning from the first segment)
+    direction = np.concatenate(([0.0], np.cumsum(np.angle(step[1:] * np.conj(step[:-1])))))
     segments = len(step)
     slices, start = [], 0
     while start < segments:
-        end = max(start + 1, int(np.searchsorted(turned, turned[start] + CHUNK_TURN, side="right")))
+        ahead = direction[start:]
+        # the span of the directions from this segment on, never decreasing
+        span = np.maximum.accumulate(ahead) - np.minimum.accumulate(ahead)
+        end = start + max(1, int(np.searchsorted(span, CHUNK_TURN, side="right")))
         end = min(end, segments)
         slices.append((start, end + 1))
         start = end

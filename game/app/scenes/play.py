@@ -72,6 +72,8 @@ class PlayScene(Scene):
         self.level = self.entry.level
         self.world = World(self.level, seed=0)
         self.camera = Camera(self.level.bounds, app.size)
+        # the level's screen rectangles, for the camera they were made for (they change only with it)
+        self._level_rects: tuple = (None, [])
         self.layer = LevelLayer(app.assets, app.backdrop, self.level)
         self.draft = StrokeDraft(
             self.level.min_arcs, self.level.max_arcs, self.level.default_arcs, self._fit, ready=self._fit_ready
@@ -286,7 +288,11 @@ class PlayScene(Scene):
         """Where this frame's panels go (they never cover the level: :mod:`game.app.render.hud_layout`)."""
         showing = self.message is not None and self.message[2] > self.world.tick
         preview = [text for text, _ in preview_lines(self.draft)] if self.draft.state == "preview" else None
-        return play_hud(self.app.assets, size, level_rects(self.level, self.camera),
+        camera, rects = self._level_rects
+        if camera != self.camera:
+            rects = level_rects(self.level, self.camera)
+            self._level_rects = (self.camera, rects)
+        return play_hud(self.app.assets, size, rects,
                         title=self.title(), lines=self.hud_lines(view),
                         keys=KEYS if self.draft.state == "empty" else None,
                         message=self.message[0] if showing else None, hint=self.hint() or None,
