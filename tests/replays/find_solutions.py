@@ -1,6 +1,6 @@
 """Find a winning input for every level by scripted search, headless, and record each as a replay.
 
-``python tests/replays/find_solutions.py [LEVEL.json ...] [--straight] [--unsettled] [--candidates N]``
+``python tests/replays/find_solutions.py [LEVEL.json ...] [--straight] [--unsettled] [--wide] [--candidates N]``
 
 With no level named, every level of ``levels/`` is searched in turn; the exit
 status is 1 when any has no win. The search is deterministic and bounded by a
@@ -27,6 +27,11 @@ cue, so what the level teaches is always a win. A level without a par time or an
 solution (the solution's time plus a quarter and a second, rounded up to a
 half second; the arcs of its rope). Those changes touch only what the level
 shows, not its physics.
+
+``--wide`` tries only the candidates the standard search does not (more walks,
+arch heights and loop radii: :data:`WIDE_WALKS`, :data:`WIDE_ARCHES`,
+:data:`WIDE_LOOPS`), for a level whose standard search (every candidate of a
+one-anchor level: 9 plans x 23 strokes) found no win that settles.
 
 ``--unsettled`` keeps the first win even when its rope does not settle: for the
 levels ``tests/sim/test_settle.py`` lists as known failures (``NOT_YET_AT_REST``),
@@ -63,18 +68,35 @@ HORIZON = 300
 CANDIDATES = 400
 
 
-def strokes(level, world, straight: bool):
-    """(anchor index, stroke) candidates, simplest first; the ghost stroke leads when there is one."""
-    hand = world.hand
-    # a teaching level's strokes are fitted with the default arcs, as a player tracing its ghost gets them
-    teaching = level.teaching.release_cue is not None
-    if level.teaching.ghost and not straight:
-        yield _nearest_anchor(level, level.teaching.ghost[0]), Stroke(level.teaching.ghost, level.default_arcs)
-    n_default = level.default_arcs
+#: ``--wide``: the walks (ticks), arch heights and loop radii (px) the standard search does not try
+WIDE_WALKS = (30, 50, 10, 75, 120)
+WIDE_ARCHES = (210.0, 110.0, 330.0)
+WIDE_LOOPS = (45.0, 22.0, 70.0)
+
+
+def _shapes(straight: bool, wide: bool) -> list:
+    if wide:
+        return ([("arch", 0, height, side) for height, side in itertools.product(WIDE_ARCHES, (1.0, -1.0))]
+                + [("loop", *c) for c in itertools.product((2, 1, 3), WIDE_LOOPS, (1.0, -1.0))])
     shapes = [("straight", 0, 0.0, 1.0)]
     if not straight:
         shapes += [("arch", 0, height, side) for height, side in itertools.product((160.0, 260.0), (1.0, -1.0))]
         shapes += [("loop", *c) for c in itertools.product((2, 1, 3), (40.0, 30.0, 55.0), (1.0, -1.0))]
+    return shapes
+
+
+def strokes(level, world, straight: bool, wide: bool = False):
+    """(anchor index, stroke) candidates, simplest first; the ghost stroke leads when there is one.
+
+    ``wide``: the other shapes only (:data:`WIDE_ARCHES`, :data:`WIDE_LOOPS`), no ghost.
+    """
+    hand = world.hand
+    # a teaching level's strokes are fitted with the default arcs, as a player tracing its ghost gets them
+    teaching = level.teaching.release_cue is not None
+    if level.teaching.ghost and not straight and not wide:
+        yield _nearest_anchor(level, level.teaching.ghost[0]), Stroke(level.teaching.ghost, level.default_arcs)
+    n_default = level.default_arcs
+    shapes = _shapes(straight, wide)
     for index, anchor in enumerate(level.anchors):
         start = tuple(world.anchor_point(index))  # a moving anchor starts on its motion law
         # a fixed clamp is left along its arrow
@@ -97,9 +119,9 @@ def _nearest_anchor(level, point) -> int:
     return min(range(len(level.anchors)), key=lambda i: math.dist(level.anchors[i].position, point))
 
 
-def plans(level):
+def plans(level, walks=WALKS):
     """(walk ticks, direction) plans."""
-    for walk, direction in itertools.product(WALKS, ("left", "right")):
+    for walk, direction in itertools.product(walks, ("left", "right")):
         if walk == 0 and direction == "right":
             continue
         yield walk, direction
@@ -137,12 +159,21 @@ class Found:
 
 
 def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, let_go_after=LET_GO_AFTER,
-           level=None, settled: bool = True) -> Found | None:
-    """The first winning candidate of the level at ``path``, or None when none of the first ``candidates`` wins."""
+           level=None, settled: bool = True, wide: bool = False) -> Found | None:
+    """The first winning candidate of the level at ``path``, or None when none of the first ``candidates`` wins.
+
+    ``wide``: only the candidates the standard search does not try: the standard walks with the
+    other shapes, then the other walks (:data:`WIDE_WALKS`) with every shape.
+    """
     level = load_level(path) if level is None else level
     probe = World(level)
     # every stroke with the likeliest plan first: most levels are won walking 40 ticks left
     pairs = itertools.product(list(plans(level)), list(strokes(level, probe, straight)))
+    if wide:
+        other = list(strokes(level, probe, straight, wide=True))
+        every = list(strokes(level, probe, straight)) + other
+        pairs = itertools.chain(itertools.product(list(plans(level)), other),
+                                itertools.product(list(plans(level, WIDE_WALKS)), every))
     for tried, ((walk, direction), (anchor, stroke)) in enumerate(itertools.islice(pairs, candidates), 1):
         world = World(level)
         event = world.step(inputs_for(stroke, walk, direction, -1, -1)(0))[0]
@@ -248,10 +279,10 @@ def _shown(level, found: Found):
     return dataclasses.replace(level, teaching=teaching, par_time=par)
 
 
-def solve(path: pathlib.Path, candidates: int, settled: bool = True) -> bool:
+def solve(path: pathlib.Path, candidates: int, settled: bool = True, wide: bool = False) -> bool:
     """Search one level, update what it shows from the solution, record and write its replay."""
     level = load_level(path)
-    found = search(path, False, candidates, level=level, settled=settled)
+    found = search(path, False, candidates, level=level, settled=settled, wide=wide)
     if found is None:
         print(f"{path.name}: no winning input among the first {candidates} candidates")
         return False
@@ -295,6 +326,7 @@ def main(argv: list[str]) -> int:
     parser.add_argument("--straight", action="store_true", help="straight ropes only; report whether any wins")
     parser.add_argument("--candidates", type=int, default=CANDIDATES, help="candidates per level at most")
     parser.add_argument("--unsettled", action="store_true", help="keep a win whose rope does not settle (known failures)")
+    parser.add_argument("--wide", action="store_true", help="only the walks and shapes the standard search does not try")
     args = parser.parse_args(argv)
     paths = args.levels or [p for p in list_levels() if p.name[0] in "0123"]
     if args.straight:
@@ -302,7 +334,7 @@ def main(argv: list[str]) -> int:
         for path in paths:
             print(f"{path.name}: " + ("a straight rope wins" if path.name in wins else "no straight rope wins"))
         return 1 if wins else 0
-    failed = [path.name for path in paths if not solve(path, args.candidates, not args.unsettled)]
+    failed = [path.name for path in paths if not solve(path, args.candidates, not args.unsettled, args.wide)]
     return 1 if failed else 0
 
 
