@@ -26,8 +26,9 @@ LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
 #: (margin 60, damping 0.2) nor on SOFT_ROPE (margin 20, damping 0.1: 13 and 24 searched on it with the
 #: tapered capsule, 02, 11 and 37 the session before, without it); their committed wins are on the
 #: shipped rope (``--unsettled``). Each rope drapes over a block (mostly the climber's ledge) and its
-#: free end swings on: 13_far_shore's moves 10 px in the second before 5 s, 0.3 px at 10 s. Remove a
-#: name once a settling solution is committed.
+#: free end swings on: 13_far_shore's moves 10 px in the second before 5 s, 0.3 px at 10 s. The wider
+#: search (``--wide``, 450 more candidates) found none for 02, 13, 24 and 37 either (2026-12-17).
+#: Remove a name once a settling solution is committed.
 NOT_YET_AT_REST = {
     "02_mind_the_gap.json", "11_high_arch.json", "13_far_shore.json",
     "24_one_still_one_moving.json", "37_last_leap.json",
