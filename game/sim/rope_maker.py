@@ -150,6 +150,8 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand, *, blocks=None, radiu
 
     The fit comes from :func:`game.sim.fit_memory.fit`: a stroke the game
     already previewed (with the same anchor position) is not fitted again.
+    A stroke that carries its fit (:class:`~game.sim.input.ArcFit`, a
+    replay's) is made from those arcs and never fitted.
 
     Parameters
     ----------
