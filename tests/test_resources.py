@@ -27,10 +27,16 @@ def test_the_wheel_maps_each_folder_and_ships_every_file_in_it(name):
     setuptools = PYPROJECT["tool"]["setuptools"]
     package = f"game._{name}"
     assert setuptools["package-dir"][package] == name
-    assert package in (ROOT / "setup.py").read_text(encoding="utf-8")
+    assert package in setuptools["packages"]
     patterns = setuptools["package-data"][package]
     files = [p.name for p in (ROOT / name).iterdir() if p.is_file() and p.suffix != ".py"]
     assert files and all(any(fnmatch.fnmatch(f, pattern) for pattern in patterns) for f in files), files
+
+
+def test_the_wheel_lists_every_package_folder_of_the_game():
+    folders = {".".join(init.parent.relative_to(ROOT).parts) for init in (ROOT / "game").rglob("__init__.py")}
+    listed = set(PYPROJECT["tool"]["setuptools"]["packages"])
+    assert listed == folders | {"game._levels", "game._assets"}
 
 
 def test_the_version_is_written_once():
