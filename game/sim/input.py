@@ -11,6 +11,9 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass, field
 
+from game.solver.curve import ArcCurve
+from game.solver.errors import SolverInputError
+
 KEYS = ("left", "right", "action", "retry")
 
 
@@ -50,22 +53,25 @@ class ArcFit:
     lengths: tuple[float, ...]
 
     def __post_init__(self) -> None:
-        origin = tuple(float(v) for v in self.origin)
-        if len(origin) != 2:
-            raise InputError("a fit's origin is one point (x, y)")
-        curvatures = tuple(float(k) for k in self.curvatures)
-        lengths = tuple(float(s) for s in self.lengths)
-        theta0 = float(self.theta0)
-        if not curvatures or len(curvatures) != len(lengths):
-            raise InputError("a fit needs as many curvatures as lengths, at least one")
-        if not all(math.isfinite(v) for v in (*origin, theta0, *curvatures, *lengths)):
-            raise InputError("a fit's numbers must be finite")
-        if not all(s > 0.0 for s in lengths):
-            raise InputError("a fit's arc lengths must be positive")
-        object.__setattr__(self, "origin", origin)
-        object.__setattr__(self, "theta0", theta0)
-        object.__setattr__(self, "curvatures", curvatures)
-        object.__setattr__(self, "lengths", lengths)
+        # the curve's own checks (finite numbers, one origin, matching counts, positive lengths)
+        curve = self.curve()
+        object.__setattr__(self, "origin", tuple(curve.origin.tolist()))
+        object.__setattr__(self, "theta0", curve.theta0)
+        object.__setattr__(self, "curvatures", tuple(curve.curvatures.tolist()))
+        object.__setattr__(self, "lengths", tuple(curve.lengths.tolist()))
+
+    @classmethod
+    def of(cls, curve: ArcCurve) -> "ArcFit":
+        """The fit that ``curve`` (what :func:`game.solver.fit_arcs` returned) is."""
+        return cls(tuple(curve.origin.tolist()), curve.theta0, tuple(curve.curvatures.tolist()),
+                   tuple(curve.lengths.tolist()))
+
+    def curve(self) -> ArcCurve:
+        """The fitted curve, where the fit started it (InputError, one line, for numbers no curve has)."""
+        try:
+            return ArcCurve(self.origin, self.theta0, self.curvatures, self.lengths)
+        except (SolverInputError, TypeError, ValueError) as error:
+            raise InputError(f"a stroke's fit: {error}") from None
 
     @property
     def n_arcs(self) -> int:

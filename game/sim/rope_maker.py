@@ -183,10 +183,10 @@ def make_rope(stroke: Stroke, level: Level, anchors, hand, *, blocks=None, radiu
     try:
         if stroke.fit is None:
             fitted = fit_memory.fit(wanted.points, wanted.n_arcs)
-            fit = ArcFit(tuple(fitted.origin), fitted.theta0, tuple(fitted.curvatures), tuple(fitted.lengths))
+            fit = ArcFit.of(fitted)
         else:
             fit = stroke.fit
-        curve = ArcCurve(np.array(fit.origin), fit.theta0, np.array(fit.curvatures), np.array(fit.lengths))
+        curve = fit.curve()
         curve = curve.transformed(offset=anchor_point - curve.origin)
         if clamp_angle is not None:
             # Start exactly at the clamp angle by bending the first arc only:

@@ -168,12 +168,12 @@ def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, 
     level = load_level(path) if level is None else level
     probe = World(level)
     # every stroke with the likeliest plan first: most levels are won walking 40 ticks left
-    pairs = itertools.product(list(plans(level)), list(strokes(level, probe, straight)))
+    standard = list(strokes(level, probe, straight))
+    pairs = itertools.product(list(plans(level)), standard)
     if wide:
         other = list(strokes(level, probe, straight, wide=True))
-        every = list(strokes(level, probe, straight)) + other
         pairs = itertools.chain(itertools.product(list(plans(level)), other),
-                                itertools.product(list(plans(level, WIDE_WALKS)), every))
+                                itertools.product(list(plans(level, WIDE_WALKS)), standard + other))
     for tried, ((walk, direction), (anchor, stroke)) in enumerate(itertools.islice(pairs, candidates), 1):
         world = World(level)
         event = world.step(inputs_for(stroke, walk, direction, -1, -1)(0))[0]
