@@ -96,6 +96,27 @@ def test_distances_to_a_box_inside_outside_and_at_a_corner():
     assert np.allclose(surface[:, 0], [[5, 4], [5, 4], [10, 4], [0, 2]])
 
 
+
+@given(st.integers(0, 2**31 - 1))
+@example(seed=0)
+@settings(max_examples=40, deadline=None)
+def test_each_points_distance_to_its_own_obstacle_is_the_diagonal_of_all_distances_to_the_bit(seed):
+    rng = np.random.default_rng(seed)
+    square = [(0, 0), (10, 0), (10, 10), (0, 10)]
+    polygons = [np.array(square) * rng.uniform(0.5, 3.0) + rng.uniform(-20, 20, 2),
+                [(0, 0), (12, 2), (6, 9)], [(1, 1), (8, 0), (11, 5), (6, 10), (0, 7)]]
+    obstacles = contact.Obstacles.of(polygons, [0.5, 0.2, 0.9])
+    points = rng.uniform(-30.0, 40.0, (7, 2))
+    points[0] = obstacles.vertices[1, 0]  # on a corner: the distance is zero and the normal the face's
+    which = rng.integers(0, 3, 7)
+    distance, normal, surface = contact.distances(obstacles, which, points)
+    pick = np.arange(7)
+    paired = contact.paired_distances(obstacles, which, points)
+    assert np.array_equal(paired[0], distance[pick, pick])
+    assert np.array_equal(paired[1], normal[pick, pick])
+    assert np.array_equal(paired[2], surface[pick, pick])
+    assert np.all(np.isfinite(paired[1])) and np.allclose(np.hypot(*paired[1].T), 1.0)
+
 def test_bad_obstacles_are_refused_with_one_line():
     with pytest.raises(SolverInputError, match="3 vertices"):
         contact.Obstacles.of([[(0, 0), (1, 0)]], [0.5])

@@ -247,13 +247,29 @@ def _arc_integrals(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
     x = 0.5 * np.asarray(phi, dtype=float)
     turn = np.exp(1j * x)
-    sine = np.sinc(x / np.pi)
+    sine = _sinc(x)
     small = np.abs(x) < SERIES_BELOW
     safe = np.where(small, 1.0, x)
     x2 = x * x
     series = x * (-1.0 / 3.0 + x2 * (1.0 / 30.0 + x2 * (-1.0 / 840.0 + x2 * (1.0 / 45360.0 - x2 / 3991680.0))))
     slope = np.where(small, series, (safe * np.cos(safe) - np.sin(safe)) / (safe * safe))
     return turn * sine, 0.5 * turn * (sine - 1j * slope)
+
+
+_EPS = np.finfo(float).eps
+
+
+def _sinc(x: np.ndarray) -> np.ndarray:
+    """``sin(x) / x`` as ``numpy.sinc(x / pi)`` gives it, to the bit (without its wrapper's cost)."""
+    y = np.pi * (x / np.pi)
+    y = np.where(y, y, _EPS)
+    return np.sin(y) / y
+
+
+def _first_integral(phi: np.ndarray) -> np.ndarray:
+    """``E1`` of :func:`_arc_integrals` alone (what positions need)."""
+    x = 0.5 * phi
+    return np.exp(1j * x) * _sinc(x)
 
 
 def point_jacobians(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float,
@@ -343,30 +359,87 @@ def contact_samples(lengths: np.ndarray, radius: Any) -> tuple[np.ndarray, np.nd
                    skip=radii(radius)[0])
 
 
+class ContactSamples(NamedTuple):
+    """A rope's contact samples (:func:`contact_samples`) and what detection reads of them (P samples, E elements).
+
+    All fixed by the rope's element lengths and radii (:func:`sampling`): a caller stepping a rope
+    many times makes them once.
+
+    Attributes
+    ----------
+    element : (P,) int; u : (P,) arc length into it (px)
+    radius : (P,) the capsule radius at each (px) (:func:`radius_along`)
+    first, last : (P,) bool, the first and the last sample of its element
+    starts : (E,) int, the first sample of each sampled element; group : (P,) int, each sample's place in ``starts``
+    """
+
+    element: np.ndarray
+    u: np.ndarray
+    radius: np.ndarray
+    first: np.ndarray
+    last: np.ndarray
+    starts: np.ndarray
+    group: np.ndarray
+
+
+def sampling(lengths: np.ndarray, radius: Any) -> ContactSamples:
+    """The :class:`ContactSamples` of a rope of element ``lengths`` (N,) and ``radius`` (one, or (clamp, tip))."""
+    element, u = contact_samples(lengths, radius)
+    change = element[1:] != element[:-1]
+    first = np.concatenate(([True], change))
+    last = np.concatenate((change, [True]))
+    return ContactSamples(frozen(element), frozen(u), frozen(radius_along(lengths, radius, element, u)), frozen(first),
+                          frozen(last), frozen(np.flatnonzero(first)), frozen(np.cumsum(first) - 1))
+
+
 def distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """Signed distances (P, K') of ``points`` (P, 2) to obstacles ``which`` (K',), outward normals and surface points.
 
     Returns distance (P, K') (negative inside), normal (P, K', 2) and the nearest surface point
     (P, K', 2). Inside, the deepest face gives both; outside, the nearest point of the boundary.
     """
-    start, edge, normal, inverse, pad = (part[which] for part in obstacles.edges)
-    rel = points[:, None, None, :] - start[None]  # (P, K', V, 2)
-    plane = np.einsum("pkvd,kvd->pkv", rel, normal) + pad
-    along = np.clip(np.einsum("pkvd,kvd->pkv", rel, edge) * inverse, 0.0, 1.0)
-    off = rel - along[..., None] * edge  # from the edge's nearest point to the point
-    square = np.einsum("pkvd,pkvd->pkv", off, off)
-    p, k = np.ix_(np.arange(len(points)), np.arange(len(which)))
-    face = plane.argmax(axis=2)
-    depth = plane[p, k, face]
-    closest = square.argmin(axis=2)
-    away = off[p, k, closest]
-    outside = np.sqrt(square[p, k, closest])
-    face_normal = normal[k, face]
+    edges = obstacles.edges
+    if len(which) != len(obstacles) or np.any(which != np.arange(len(obstacles))):
+        edges = tuple(part[which] for part in edges)
+    return _nearest(points[:, 0, None, None], points[:, 1, None, None], points[:, None, :], *edges)
+
+
+def paired_distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`distances` of each point (C, 2) to its own obstacle ``which`` (C,): (C,), (C, 2), (C, 2).
+
+    The same numbers as the diagonal of ``distances(obstacles, which, points)``, without the rest.
+    """
+    edges = tuple(part[which] for part in obstacles.edges)
+    return _nearest(points[:, 0, None], points[:, 1, None], points, *edges)
+
+
+def _nearest(px, py, points, start, edge, normal, inverse, pad):
+    """Signed distances, normals and surface points of points against polygons, over their last axis (V).
+
+    ``px``, ``py`` broadcast against the polygons' (..., V) edge arrays (:attr:`Obstacles.edges`);
+    ``points`` (..., 2) against the result's (..., 2). x and y apart, and flat indices: on these
+    small arrays einsum, take_along_axis and clip cost more than the arithmetic.
+    """
+    rx = px - start[..., 0]
+    ry = py - start[..., 1]
+    plane = rx * normal[..., 0] + ry * normal[..., 1] + pad
+    along = np.minimum(np.maximum((rx * edge[..., 0] + ry * edge[..., 1]) * inverse, 0.0), 1.0)
+    ox = rx - along * edge[..., 0]  # from the edge's nearest point to the point
+    oy = ry - along * edge[..., 1]
+    square = ox * ox + oy * oy
+    shape, width = plane.shape[:-1], plane.shape[-1]
+    depth = plane.max(axis=-1)
+    face = plane.argmax(axis=-1)
+    closest = (square.argmin(axis=-1) + width * np.arange(square.size // width).reshape(shape)).ravel()
+    away = np.stack((ox.ravel()[closest], oy.ravel()[closest]), axis=1).reshape(shape + (2,))
+    outside = np.sqrt(square.ravel()[closest]).reshape(shape)
+    # the polygon of each result is its last index (the obstacles of a (P, K') result, the pairs of a (C,) one)
+    face_normal = normal.reshape(-1, 2)[face + width * np.arange(shape[-1])]
     inside = depth <= 0.0
-    with np.errstate(invalid="ignore", divide="ignore"):
-        outward = away / outside[..., None]
-    normals = np.where((inside | (outside <= 0.0))[..., None], face_normal, outward)
-    surface = np.where(inside[..., None], points[:, None, :] - depth[..., None] * face_normal, points[:, None, :] - away)
+    flat = inside | (outside <= 0.0)
+    outward = np.divide(away, outside[..., None], out=np.zeros_like(away), where=~flat[..., None])
+    normals = np.where(flat[..., None], face_normal, outward)
+    surface = np.where(inside[..., None], points - depth[..., None] * face_normal, points - away)
     return np.where(inside, depth, outside), normals, surface
 
 
@@ -416,10 +489,9 @@ def positions(lengths, curvatures, position, angle, element, u) -> np.ndarray:
     """(P, 2) the points of one rope at ``(element, u)`` (the positions of :func:`point_jacobians` alone)."""
     turn = curvatures * lengths
     eps = np.exp(1j * (angle + np.cumsum(turn) - turn))
-    e1, _ = _arc_integrals(turn)
-    chord = eps * lengths * e1
+    chord = eps * lengths * _first_integral(turn)
     gate = np.cumsum(chord) - chord
-    p1, _ = _arc_integrals(curvatures[element] * u)
+    p1 = _first_integral(curvatures[element] * u)
     rho = gate[element] + eps[element] * u * p1
     return np.stack((rho.real + position[0], rho.imag + position[1]), axis=1)
 
@@ -505,11 +577,14 @@ def may_touch(lengths: np.ndarray, curvatures: np.ndarray, rates: np.ndarray, gr
 
 
 def sample_gaps(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: Any,
-                obstacles: Obstacles, which: np.ndarray) -> np.ndarray:
-    """(P, K') each contact sample's distance less the radius there to the obstacles ``which`` (px): the depth check alone."""
-    element, u = contact_samples(lengths, radius)
-    distance, _, _ = distances(obstacles, which, positions(lengths, curvatures, position, angle, element, u))
-    return distance - radius_along(lengths, radius, element, u)[:, None]
+                obstacles: Obstacles, which: np.ndarray, sampled: ContactSamples | None = None) -> np.ndarray:
+    """(P, K') each contact sample's distance less the radius there to the obstacles ``which`` (px): the depth check alone.
+
+    ``sampled``: the rope's :func:`sampling`, if the caller has it.
+    """
+    sampled = sampling(lengths, radius) if sampled is None else sampled
+    distance, _, _ = distances(obstacles, which, positions(lengths, curvatures, position, angle, sampled.element, sampled.u))
+    return distance - sampled.radius[:, None]
 
 
 def passes_through(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: Any,
@@ -528,18 +603,20 @@ def passes_through(lengths: np.ndarray, curvatures: np.ndarray, position: np.nda
 
 
 def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float, radius: Any,
-                  obstacles: Obstacles, which: np.ndarray, margin: float, floor: np.ndarray | None = None) -> Found:
+                  obstacles: Obstacles, which: np.ndarray, margin: float, floor: np.ndarray | None = None,
+                  sampled: ContactSamples | None = None) -> Found:
     """The contacts (see the module docstring, step 1) of one rope against obstacles ``which`` within ``margin`` px.
 
     ``radius``: the rope's capsule radius, one or (clamp, tip) (:func:`radii`).
 
     ``floor`` (P, K'), if given, is how deep (<= 0, px) each sample may end the step: the gaps are
-    measured from it.
+    measured from it. ``sampled``: the rope's :func:`sampling`, if the caller has it.
     """
-    element, u = contact_samples(lengths, radius)
+    sampled = sampling(lengths, radius) if sampled is None else sampled
+    element, u = sampled.element, sampled.u
     points = positions(lengths, curvatures, position, angle, element, u)
     distance, _, _ = distances(obstacles, which, points)
-    raw = distance - radius_along(lengths, radius, element, u)[:, None]  # (P, K')
+    raw = distance - sampled.radius[:, None]  # (P, K')
     gap = raw if floor is None else raw - floor
     near = gap < margin
     if not near.any():
@@ -548,11 +625,8 @@ def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     p = len(element)
     previous = np.vstack((np.full((1, gap.shape[1]), np.inf), gap[:-1]))
     following = np.vstack((gap[1:], np.full((1, gap.shape[1]), np.inf)))
-    first = np.r_[True, element[1:] != element[:-1]]
-    last = np.r_[element[1:] != element[:-1], True]
+    first, last, starts, group = sampled.first, sampled.last, sampled.starts, sampled.group
     local = (gap <= previous) & (gap <= following)
-    starts = np.flatnonzero(first)
-    group = np.cumsum(first) - 1  # the sampled elements, in order (the clamp's first may have none)
     least = np.minimum.reduceat(gap, starts, axis=0)[group]  # (P, K') the element's least gap
     order = np.arange(p)[:, None]
     # the first sample of each element attaining its least gap
@@ -573,10 +647,9 @@ def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     elements = element[rows]
     refined = positions(lengths, curvatures, position, angle, elements, u_kept)
     obstacle = which[columns]
-    d, normal, surface = distances(obstacles, obstacle, refined)
-    pick = np.arange(len(rows))
-    refined_gap = d[pick, pick] - radius_along(lengths, radius, elements, u_kept) - (0.0 if floor is None else floor[rows, columns])
-    return Found(elements, u_kept, obstacle, refined_gap, normal[pick, pick], surface[pick, pick], raw)
+    d, normal, surface = paired_distances(obstacles, obstacle, refined)
+    refined_gap = d - radius_along(lengths, radius, elements, u_kept) - (0.0 if floor is None else floor[rows, columns])
+    return Found(elements, u_kept, obstacle, refined_gap, normal, surface, raw)
 
 
 # ------------------------------------------------------------------ the solve
@@ -696,7 +769,7 @@ def _impulse(matrix, rhs, lengths, q, end, found: Found, obstacles: Obstacles, h
 
 def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: np.ndarray | None, radius: Any,
               obstacles: Obstacles, which: np.ndarray, guarded: bool, settings: Any, found: Found | None = None,
-              margin: float | None = None) -> RopeContactStep:
+              margin: float | None = None, sampled: ContactSamples | None = None) -> RopeContactStep:
     """The linearly implicit step of one free rope (model and state of one rope) with its contacts.
 
     Parameters
@@ -708,12 +781,14 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
     guarded : the rope must not gain energy (still clamp, no tip force, still obstacles)
     settings : the engine's EngineSettings
     found, margin : its contacts at the step's start and the margin they were found with, if known
+    sampled : its :func:`sampling`, if known
     """
     from . import engine
     from .assembly import energy_parts
 
     q0, v0 = state.curvatures[0], state.rates[0]
     lengths = model.lengths[0]
+    sampled = sampling(lengths, radius) if sampled is None else sampled
     with np.errstate(all="ignore"):
         parts = engine.evaluate(model, state, end, force, gyroscopic=engine.spinning(model, state, end, h))
         system = engine.implicit_system(model, state, parts, h, end)
@@ -721,13 +796,13 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
         position, angle = end.position[0], float(end.angle[0])
         margin = speculative_margin(model, v0, end, obstacles, which, h) if margin is None else margin
         if found is None:
-            found = find_contacts(lengths, q0, position, angle, radius, obstacles, which, margin)
+            found = find_contacts(lengths, q0, position, angle, radius, obstacles, which, margin, sampled=sampled)
         # a sample already deeper than one step's recovery (and its clamp's travel in the step, which
         # the gaps at the end clamp hold) may end the step that deep, less RECOVERY h
         travel = float(np.hypot(*end.velocity[0])) + abs(float(end.angular_velocity[0])) * float(lengths.sum())
         floor = np.minimum(0.0, found.samples + h * (RECOVERY + travel))
         if floor.any():
-            found = find_contacts(lengths, q0, position, angle, radius, obstacles, which, margin, floor)
+            found = find_contacts(lengths, q0, position, angle, radius, obstacles, which, margin, floor, sampled)
         # the position-level passes only stop a sample ending deeper than it started (a point the rope
         # cannot lift would make them fail every step)
         held_depth = np.minimum(0.0, found.samples)
@@ -742,9 +817,9 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
         for _ in range(CORRECTIONS):
             if not np.all(np.isfinite(q1)):
                 break
-            if (sample_gaps(lengths, q1, position, angle, radius, obstacles, which) - held_depth).min() >= -DEPTH_TOLERANCE:
+            if (sample_gaps(lengths, q1, position, angle, radius, obstacles, which, sampled) - held_depth).min() >= -DEPTH_TOLERANCE:
                 break
-            deep = find_contacts(lengths, q1, position, angle, radius, obstacles, which, DEPTH_TOLERANCE, held_depth)
+            deep = find_contacts(lengths, q1, position, angle, radius, obstacles, which, DEPTH_TOLERANCE, held_depth, sampled)
             # the obstacles' own motion over the step is already in the first pass's gaps
             moved = h * (deep.normal * obstacles.point_velocity(deep.obstacle, deep.surface)).sum(axis=1)
             deep = deep._replace(gap=deep.gap - moved)
@@ -794,7 +869,7 @@ def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, c
             continue
         margin = speculative_margin(model, state.rates[rope], clamp, contacts.obstacles, which, h)
         found = find_contacts(model.lengths[0], state.curvatures[rope], clamp.position[0], float(clamp.angle[0]),
-                              radius, contacts.obstacles, which, margin)
+                              radius, contacts.obstacles, which, margin, sampled=ropes.contact_sampling(rope, radius))
         if len(found.gap):
             result[rope] = found
     return result
@@ -822,7 +897,8 @@ def step_touching(ropes: Any, state: Any, drive: Any, h: float, settings: Any, f
         force = None if drive.tip_force is None or not drive.tip_force[rope].any() else drive.tip_force[index]
         still = not (obstacles.velocity[which].any() or obstacles.angular_velocity[which].any())
         done = rope_step(model, state.rope(rope), end, h, force, contacts.radius[rope], obstacles, which,
-                         bool(quiet[rope]) and still, settings, found=rope_found)
+                         bool(quiet[rope]) and still, settings, found=rope_found,
+                         sampled=ropes.contact_sampling(rope, contacts.radius[rope]))
         if done.ok:
             new_q[rope] = frozen(np.array(done.state.curvatures[0]))
             new_v[rope] = frozen(np.array(done.state.rates[0]))

@@ -233,7 +233,8 @@ class RopeSet:
     """R ropes of any N: one :class:`RopeModel` of one rope each, and their drawn shapes.
 
     Immutable; the stacked models of the groups a step forms (ropes of one N)
-    are a pure function of it, made when first needed and kept on it.
+    and each rope's contact samples are pure functions of it, made when first
+    needed and kept on it.
 
     Attributes
     ----------
@@ -244,6 +245,7 @@ class RopeSet:
     models: tuple
     rests: tuple
     _stacked: dict = field(default_factory=dict, repr=False, compare=False)
+    _sampled: dict = field(default_factory=dict, repr=False, compare=False)
 
     @classmethod
     def of(cls, models: Sequence[RopeModel], rests: Sequence[Any]) -> "RopeSet":
@@ -276,6 +278,14 @@ class RopeSet:
                 )
             self._stacked[members] = model
         return model
+
+    def contact_sampling(self, rope: int, radius: np.ndarray) -> "contact.ContactSamples":
+        """Rope ``rope``'s contact samples at capsule radii ``radius`` (2,) (:func:`contact.sampling`), made once per radii."""
+        key = (rope, *radius.tolist())
+        sampled = self._sampled.get(key)
+        if sampled is None:
+            sampled = self._sampled[key] = contact.sampling(self.models[rope].lengths[0], radius)
+        return sampled
 
 
 @dataclass(frozen=True, eq=False)
@@ -1027,7 +1037,7 @@ def _held_contacts(ropes, holds, held_rows, h, contacts, touching, free_rates, t
         margin = contact.speculative_margin(model, group_state.rates[row], clamp, contacts.obstacles, which, h)
         entries.append(held_contact.HeldRope(
             k, model, group_state.curvatures[row], clamp, matrix, mob, parts.tip_jacobian[row], touching[rope],
-            which, contacts.radius[rope], margin))
+            which, contacts.radius[rope], margin, ropes.contact_sampling(rope, contacts.radius[rope])))
     hands = [entry.hand for entry in entries]
     rates, impulses = held_contact.held_contacts(entries, [free_rates[k] for k in hands], system, target.reshape(-1),
                                                  contacts.obstacles, h)

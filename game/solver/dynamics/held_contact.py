@@ -67,6 +67,7 @@ class HeldRope(NamedTuple):
     which : (K',) int, the obstacles it may touch
     radius : (2,) its capsule radius at the clamp and at the tip (px)
     margin : the speculative margin ``found`` was found with (px)
+    sampled : contact.ContactSamples, its contact samples
     """
 
     hand: int
@@ -80,6 +81,7 @@ class HeldRope(NamedTuple):
     which: np.ndarray
     radius: np.ndarray
     margin: float
+    sampled: contact.ContactSamples
 
 
 def _hand_impulses(system: np.ndarray, target: np.ndarray, ropes: Sequence[HeldRope], rates: list, start: list) -> np.ndarray:
@@ -179,7 +181,7 @@ def held_contacts(ropes: Sequence[HeldRope], rates: list, system: np.ndarray, ta
         floor = np.minimum(0.0, found.samples + h * (contact.RECOVERY + travel))
         if floor.any():
             found = contact.find_contacts(lengths, rope.q0, rope.end.position[0], float(rope.end.angle[0]), rope.radius,
-                                          obstacles, rope.which, rope.margin, floor)
+                                          obstacles, rope.which, rope.margin, floor, rope.sampled)
         founds.append(found)
         held_depth.append(np.minimum(0.0, found.samples))
     limit = contact.IMPULSE_SPEED * max(float(rope.model.rho_s[0] * rope.model.lengths[0].sum()) for rope in ropes)
@@ -203,11 +205,11 @@ def held_contacts(ropes: Sequence[HeldRope], rates: list, system: np.ndarray, ta
             if not np.all(np.isfinite(q1)):
                 continue
             position, angle = rope.end.position[0], float(rope.end.angle[0])
-            gaps = contact.sample_gaps(lengths, q1, position, angle, rope.radius, obstacles, rope.which)
+            gaps = contact.sample_gaps(lengths, q1, position, angle, rope.radius, obstacles, rope.which, rope.sampled)
             if (gaps - held_depth[k]).min() >= -contact.DEPTH_TOLERANCE:
                 continue
             deep = contact.find_contacts(lengths, q1, position, angle, rope.radius, obstacles, rope.which,
-                                         contact.DEPTH_TOLERANCE, held_depth[k])
+                                         contact.DEPTH_TOLERANCE, held_depth[k], rope.sampled)
             # the obstacles' own motion over the step is already in the first pass's gaps
             moved = h * (deep.normal * obstacles.point_velocity(deep.obstacle, deep.surface)).sum(axis=1)
             deep_ropes.append(k)
