@@ -20,6 +20,8 @@ import numpy as np
 import pymunk
 
 from game.solver.dynamics import contact as rope_contact
+from game.solver.dynamics.model import frozen
+from game.solver.errors import SolverInputError
 
 ROPE_RADII = (4.5, 1.5)
 """px: a level rope's capsule radius against the blocks at its clamp and at its tip, linear in arc
@@ -144,6 +146,9 @@ class Broadphase:
     def __init__(self, *, exclude: int = 0, radius=STRAND_RADII, fixed: Sequence = ()):
         self.radii = rope_contact.radii(radius)
         self.radius = max(self.radii)
+        if not (math.isfinite(self.radius) and min(self.radii) > 0.0):
+            raise SolverInputError("rope radii must be finite and > 0")
+        self._tiled: dict = {}
         self._filter = pymunk.ShapeFilter(mask=pymunk.ShapeFilter.ALL_MASKS() ^ exclude)
         pairs = [item if isinstance(item, tuple) else (item, polygon(item)) for item in fixed]
         pairs = [(shape, vertices) for shape, vertices in pairs if vertices is not None]
@@ -219,7 +224,15 @@ class Broadphase:
             fixed = self._fixed_obstacles
             fixed_polygons = [] if fixed is None else [fixed.vertices[k, : fixed.count[k]] for k in range(len(fixed))]
             obstacles = obstacles_of(shapes, fixed_polygons + [outlines[id(shape)][1] for shape in shapes[len(self._fixed):]])
-        return rope_contact.Contacts.of(obstacles, np.tile(self.radii, (count, 1)), near), tuple(shapes)
+        # built here from checked parts (the radii once, the indices from the query): Contacts.of's checks cost more
+        return rope_contact.Contacts(obstacles, self._radii(count), tuple(near)), tuple(shapes)
+
+    def _radii(self, count: int) -> np.ndarray:
+        """(count, 2) the ropes' radii, read-only, made once per count."""
+        radii = self._tiled.get(count)
+        if radii is None:
+            radii = self._tiled[count] = frozen(np.tile(self.radii, (count, 1)))
+        return radii
 
 
 def _box(bb: pymunk.BB) -> tuple:

@@ -96,7 +96,6 @@ def test_distances_to_a_box_inside_outside_and_at_a_corner():
     assert np.allclose(surface[:, 0], [[5, 4], [5, 4], [10, 4], [0, 2]])
 
 
-
 @given(st.integers(0, 2**31 - 1))
 @example(seed=0)
 @settings(max_examples=40, deadline=None)

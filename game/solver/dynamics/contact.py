@@ -295,12 +295,13 @@ def point_jacobians(lengths: np.ndarray, curvatures: np.ndarray, position: np.nd
     turn = curvatures * lengths
     start = angle + np.cumsum(turn) - turn
     eps = np.exp(1j * start)
-    e1, e2 = _arc_integrals(turn)
+    # the elements' and the points' integrals in one call (elementwise: the same numbers)
+    first, second = _arc_integrals(np.concatenate((turn, curvatures[element] * u)))
+    e1, e2, p1, p2 = first[:n], second[:n], first[n:], second[n:]
     chord = eps * lengths * e1
     after = np.cumsum(chord)  # r_{e+1} - r0
     gate = after - chord
     moved = 1j * eps * lengths * lengths * e2
-    p1, p2 = _arc_integrals(curvatures[element] * u)
     rho = gate[element] + eps[element] * u * p1
     columns = 1j * lengths[None, :] * (rho[:, None] - after[None, :]) + moved[None, :]
     columns = np.where(np.arange(n)[None, :] < element[:, None], columns, 0.0)
@@ -489,9 +490,11 @@ def positions(lengths, curvatures, position, angle, element, u) -> np.ndarray:
     """(P, 2) the points of one rope at ``(element, u)`` (the positions of :func:`point_jacobians` alone)."""
     turn = curvatures * lengths
     eps = np.exp(1j * (angle + np.cumsum(turn) - turn))
-    chord = eps * lengths * _first_integral(turn)
+    n = len(lengths)
+    integrals = _first_integral(np.concatenate((turn, curvatures[element] * u)))
+    chord = eps * lengths * integrals[:n]
     gate = np.cumsum(chord) - chord
-    p1 = _first_integral(curvatures[element] * u)
+    p1 = integrals[n:]
     rho = gate[element] + eps[element] * u * p1
     return np.stack((rho.real + position[0], rho.imag + position[1]), axis=1)
 
@@ -504,7 +507,7 @@ def joints(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, an
     """
     turn = curvatures * lengths
     middle = np.asarray(angle)[..., None] + np.cumsum(turn, axis=-1) - 0.5 * turn
-    chord = lengths * np.sinc(turn / (2.0 * np.pi)) * np.exp(1j * middle)
+    chord = lengths * _sinc(0.5 * turn) * np.exp(1j * middle)
     ends = np.cumsum(chord, axis=-1)
     ends = np.concatenate((np.zeros(ends.shape[:-1] + (1,)), ends), axis=-1)
     position = np.asarray(position)
@@ -731,9 +734,11 @@ class RopeContactStep(NamedTuple):
 def _rows(lengths, q, end, found: Found):
     """The contact rows (2C, N) (normal then tangent per contact) and their directions (2C, 2)."""
     _, jacobian = point_jacobians(lengths, q, end.position[0], float(end.angle[0]), found.element, found.u)
-    tangent = np.stack((-found.normal[:, 1], found.normal[:, 0]), axis=1)
-    directions = np.stack((found.normal, tangent), axis=1).reshape(-1, 2)  # (2C, 2)
-    rows = np.einsum("cd,cdn->cn", directions, np.repeat(jacobian, 2, axis=0))
+    nx, ny = found.normal[:, 0, None], found.normal[:, 1, None]
+    jx, jy = jacobian[:, 0], jacobian[:, 1]
+    # the normal row n.J and the tangent row t.J, t = (-n_y, n_x), interleaved
+    rows = np.stack((nx * jx + ny * jy, -ny * jx + nx * jy), axis=1).reshape(-1, jacobian.shape[2])
+    directions = np.stack((found.normal, np.stack((-found.normal[:, 1], found.normal[:, 0]), axis=1)), axis=1).reshape(-1, 2)
     return rows, directions
 
 
@@ -848,10 +853,13 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
 
 
 # ------------------------------------------------------------ in the engine
-def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, candidates: np.ndarray) -> dict:
+def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, candidates: np.ndarray,
+             touched: frozenset = frozenset()) -> dict:
     """``{rope: Found}`` for the ropes among ``candidates`` (R,) bool that have a contact in the step.
 
-    ``end`` (R,) the clamps at the step's end. A rope whose ``near`` list is empty is not looked at.
+    ``end`` (R,) the clamps at the step's end. A rope whose ``near`` list is empty is not looked at;
+    one in ``touched`` (it had a contact in the last step) skips the screen (:func:`may_touch`): the
+    same result, as the screen only spares detections that would find nothing.
     """
     result = {}
     for rope in np.flatnonzero(candidates).tolist():
@@ -861,12 +869,13 @@ def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, c
         model = ropes.models[rope]
         clamp = end.take(np.array([rope]))
         radius = contacts.radius[rope]
-        near = np.zeros((1, len(contacts.obstacles)), dtype=bool)
-        near[0, which] = True
-        # a rope merely near a shape (most are) is spared the detection by one cheap bound
-        if not may_touch(model.lengths, state.curvatures[rope][None], state.rates[rope][None], model.gravity, clamp,
-                         float(radius.max()), contacts.obstacles, near, h)[0]:
-            continue
+        if rope not in touched:
+            near = np.zeros((1, len(contacts.obstacles)), dtype=bool)
+            near[0, which] = True
+            # a rope merely near a shape (most are) is spared the detection by one cheap bound
+            if not may_touch(model.lengths, state.curvatures[rope][None], state.rates[rope][None], model.gravity, clamp,
+                             float(radius.max()), contacts.obstacles, near, h)[0]:
+                continue
         margin = speculative_margin(model, state.rates[rope], clamp, contacts.obstacles, which, h)
         found = find_contacts(model.lengths[0], state.curvatures[rope], clamp.position[0], float(clamp.angle[0]),
                               radius, contacts.obstacles, which, margin, sampled=ropes.contact_sampling(rope, radius))

@@ -398,9 +398,13 @@ class Reuse(NamedTuple):
     ``groups`` maps a tuple of rope indices to ``(curvatures, rates, clamp,
     tip forces, Evaluation)``; the next step uses an entry only where its
     state, end clamp and tip forces are equal to these (by value).
+    ``touched``: the ropes that had a contact; the next step looks for
+    theirs at once, without the screen that spares the detection of a rope
+    merely near a block (:func:`contact.may_touch`: it would pass).
     """
 
     groups: dict
+    touched: frozenset = frozenset()
 
 
 NO_REUSE = Reuse({})
@@ -760,9 +764,11 @@ def step(
     held_rows: dict[int, tuple] = {}  # rope -> (row, free rates, A^-1 J^T, parts, group state, end clamps, A)
 
     # ropes with a contact in the step take their own step (contact.step_touching); the others, this
-    touching = {} if drive.contacts is None else contact.touching(ropes, state, drive.end, drive.contacts, h, awake & ~held)
+    touching = {} if drive.contacts is None else contact.touching(
+        ropes, state, drive.end, drive.contacts, h, awake & ~held, reuse.touched)
     # a held rope's contacts are solved with its hand (held_contact), after its free step
-    held_touching = {} if drive.contacts is None or holds is None else contact.touching(ropes, state, drive.end, drive.contacts, h, held)
+    held_touching = {} if drive.contacts is None or holds is None else contact.touching(
+        ropes, state, drive.end, drive.contacts, h, held, reuse.touched)
     plain = awake.copy()
     if touching:
         plain[list(touching)] = False
@@ -840,7 +846,8 @@ def step(
             if asleep_now and new_v[rope].any():
                 new_v[rope] = frozen(np.zeros_like(new_v[rope]))
     new_state = EngineState(tuple(new_q), tuple(new_v), tuple(calm), tuple(bool(s) for s in sleeping))
-    return EngineStep(new_state, Reuse(new_reuse), held_tips, snapped, int(awake.sum()), energies, tips, impulses)
+    return EngineStep(new_state, Reuse(new_reuse, frozenset(touching) | frozenset(held_touching)), held_tips, snapped,
+                      int(awake.sum()), energies, tips, impulses)
 
 
 def shape_speed(lengths: np.ndarray, rates: np.ndarray) -> np.ndarray:
