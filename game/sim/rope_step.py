@@ -89,20 +89,22 @@ class RopeStepper:
 
     def substep(self, space: pymunk.Space, ropes: list[Rope], links: list[TipLink], h: float) -> list[Rope]:
         """Advance ``ropes``, the hands ``links`` and ``space`` by ``h`` s; returns the ropes that snapped."""
+        awake, sleeping = [], []
         for rope in ropes:
             # a rope weighs on a dynamic anchor with its last reaction, asleep or not
             if rope.reaction is not None:
                 rope.clamp.apply_reaction(*rope.reaction)
-        # a sleeping rope on a clamp that does not move costs nothing, not even a look at its clamp
-        dormant = [rope.dormant for rope in ropes]
-        if any(dormant):
-            if self.contact:
-                # a sleeping rope does not see a body coming at it: a moving one near it wakes it
-                sleeping = [rope for rope, still in zip(ropes, dormant) if still]
-                for rope, wake in zip(sleeping, woken(space, sleeping, self._exclude, self._broadphase.radius, h)):
+            # a sleeping rope on a clamp that does not move costs nothing, not even a look at its clamp
+            (sleeping if rope.dormant else awake).append(rope)
+        if sleeping and self.contact:
+            # a sleeping rope does not see a body coming at it: a moving one near it wakes it
+            wakes = woken(space, sleeping, self._exclude, self._broadphase.radius, h)
+            if any(wakes):
+                for rope, wake in zip(sleeping, wakes):
                     if wake:
                         rope.asleep, rope.calm = False, 0
-            ropes = [rope for rope, still in zip(ropes, dormant) if not (still and rope.asleep)]
+                awake = [rope for rope in ropes if not rope.dormant]  # in their order: the engine's
+        ropes = awake
         if not ropes:
             space.step(h)
             return []

@@ -246,9 +246,9 @@ class World:
         self._move_anchors(h)
         if self.rules.grip:
             self._feet(h, walk)
-        self._stepper.substep(self.space, list(self.ropes.values()), list(self.links.values()), h)
+        snapped = self._stepper.substep(self.space, list(self.ropes.values()), list(self.links.values()), h)
         self._time += h
-        for key in [k for k, rope in self.ropes.items() if rope.snapped]:
+        for key in [k for k, rope in self.ropes.items() if rope.snapped] if snapped else ():
             self._snapped.append(key)
             self.ropes[key].snapped = False
             link = self.links.pop(key, None)

@@ -99,7 +99,7 @@ def test_distances_to_a_box_inside_outside_and_at_a_corner():
 @given(st.integers(0, 2**31 - 1))
 @example(seed=0)
 @settings(max_examples=40, deadline=None)
-def test_each_points_distance_to_its_own_obstacle_is_the_diagonal_of_all_distances_to_the_bit(seed):
+def test_the_paired_and_the_distance_only_forms_give_the_same_bits_as_all_distances(seed):
     rng = np.random.default_rng(seed)
     square = [(0, 0), (10, 0), (10, 10), (0, 10)]
     polygons = [np.array(square) * rng.uniform(0.5, 3.0) + rng.uniform(-20, 20, 2),
@@ -114,6 +114,7 @@ def test_each_points_distance_to_its_own_obstacle_is_the_diagonal_of_all_distanc
     assert np.array_equal(paired[0], distance[pick, pick])
     assert np.array_equal(paired[1], normal[pick, pick])
     assert np.array_equal(paired[2], surface[pick, pick])
+    assert np.array_equal(contact.signed_distances(obstacles, which, points), distance)
     assert np.all(np.isfinite(paired[1])) and np.allclose(np.hypot(*paired[1].T), 1.0)
 
 def test_bad_obstacles_are_refused_with_one_line():

@@ -405,6 +405,18 @@ def distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> tu
     return _nearest(points[:, 0, None, None], points[:, 1, None, None], points[:, None, :], *edges)
 
 
+def signed_distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> np.ndarray:
+    """The distances (P, K') of :func:`distances` alone (the same numbers), for screening."""
+    start, edge, normal, inverse, pad = (part[which] for part in obstacles.edges)
+    rx = points[:, 0, None, None] - start[..., 0]
+    ry = points[:, 1, None, None] - start[..., 1]
+    depth = (rx * normal[..., 0] + ry * normal[..., 1] + pad).max(axis=-1)
+    along = np.minimum(np.maximum((rx * edge[..., 0] + ry * edge[..., 1]) * inverse, 0.0), 1.0)
+    ox = rx - along * edge[..., 0]
+    oy = ry - along * edge[..., 1]
+    return np.where(depth <= 0.0, depth, np.sqrt((ox * ox + oy * oy).min(axis=-1)))
+
+
 def paired_distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """:func:`distances` of each point (C, 2) to its own obstacle ``which`` (C,): (C,), (C, 2), (C, 2).
 
@@ -534,7 +546,7 @@ def closest_bound(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     if not len(used):
         return np.full(count, np.inf)
     ends = joints(lengths, curvatures, position, angle)  # (B, N + 1, 2)
-    distance, _, _ = distances(obstacles, used, ends.reshape(-1, 2))
+    distance = signed_distances(obstacles, used, ends.reshape(-1, 2))
     distance = np.where(near[:, None, used], distance.reshape(count, n + 1, len(used)), np.inf).min(axis=2)
     return (np.minimum(distance[:, :-1], distance[:, 1:]) - 0.5 * lengths).min(axis=1)
 
@@ -586,7 +598,7 @@ def sample_gaps(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarra
     ``sampled``: the rope's :func:`sampling`, if the caller has it.
     """
     sampled = sampling(lengths, radius) if sampled is None else sampled
-    distance, _, _ = distances(obstacles, which, positions(lengths, curvatures, position, angle, sampled.element, sampled.u))
+    distance = signed_distances(obstacles, which, positions(lengths, curvatures, position, angle, sampled.element, sampled.u))
     return distance - sampled.radius[:, None]
 
 
@@ -601,7 +613,7 @@ def passes_through(lengths: np.ndarray, curvatures: np.ndarray, position: np.nda
         return False
     start, tip = radii(radius)
     element, u = samples(lengths, min(0.5 * min(start, tip), 1.0), skip=start)
-    distance, _, _ = distances(obstacles, np.arange(len(obstacles)), positions(lengths, curvatures, position, angle, element, u))
+    distance = signed_distances(obstacles, np.arange(len(obstacles)), positions(lengths, curvatures, position, angle, element, u))
     return bool((distance - radius_along(lengths, radius, element, u)[:, None]).min() < -tolerance)
 
 
@@ -618,7 +630,7 @@ def find_contacts(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     sampled = sampling(lengths, radius) if sampled is None else sampled
     element, u = sampled.element, sampled.u
     points = positions(lengths, curvatures, position, angle, element, u)
-    distance, _, _ = distances(obstacles, which, points)
+    distance = signed_distances(obstacles, which, points)
     raw = distance - sampled.radius[:, None]  # (P, K')
     gap = raw if floor is None else raw - floor
     near = gap < margin
