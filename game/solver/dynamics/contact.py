@@ -399,9 +399,7 @@ def distances(obstacles: Obstacles, which: np.ndarray, points: np.ndarray) -> tu
     Returns distance (P, K') (negative inside), normal (P, K', 2) and the nearest surface point
     (P, K', 2). Inside, the deepest face gives both; outside, the nearest point of the boundary.
     """
-    edges = obstacles.edges
-    if len(which) != len(obstacles) or np.any(which != np.arange(len(obstacles))):
-        edges = tuple(part[which] for part in edges)
+    edges = tuple(part[which] for part in obstacles.edges)
     return _nearest(points[:, 0, None, None], points[:, 1, None, None], points[:, None, :], *edges)
 
 
