@@ -124,8 +124,9 @@ class _Group:
         # angular acceleration); NaN before its first
         self.last_clamp = np.zeros((0, 9))
         self.reaction = np.zeros((0, 3))
-        # each strand's capsule radius at its clamp and at its tip (px)
+        # each strand's capsule radius at its clamp and at its tip (px), and its contact samples
         self.radius = np.zeros((0, 2))
+        self.sampled: list = []
         self.model: RopeModel | None = None
         self._sub: tuple[bytes, RopeModel] | None = None
 
@@ -213,6 +214,7 @@ class StrandBank:
         group.last_clamp = np.vstack((group.last_clamp, np.full(9, np.nan)))
         group.reaction = np.vstack((group.reaction, np.zeros(3)))
         group.radius = np.vstack((group.radius, contact.radii(radius)))
+        group.sampled.append(contact.sampling(strand.rod.curve.lengths, group.radius[-1]))
         group.rebuild()
         self.where[strand.id] = (n, len(group.ids) - 1)
 
@@ -223,7 +225,7 @@ class StrandBank:
         n, row = self.where.pop(strand_id)
         group = self.groups[n]
         keep = np.arange(len(group.ids)) != row
-        del group.ids[row], group.rods[row], group.damping[row]
+        del group.ids[row], group.rods[row], group.damping[row], group.sampled[row]
         for name in ("body", "local_point", "local_angle", "curvatures", "rates", "asleep", "calm", "last_clamp", "reaction", "radius"):
             setattr(group, name, getattr(group, name)[keep])
         if not group.ids:
@@ -365,12 +367,14 @@ class StrandBank:
             one, at = model.take(rows), clamp.take(rows)
             margin = contact.speculative_margin(one, state.rates[r], at, obstacles, which, h)
             found = contact.find_contacts(one.lengths[0], state.curvatures[r], at.position[0], float(at.angle[0]),
-                                          group.radius[index[r]], obstacles, which, margin)
+                                          group.radius[index[r]], obstacles, which, margin,
+                                          sampled=group.sampled[index[r]])
             if not len(found.gap):
                 continue
             moving_obstacles = obstacles.velocity[which].any() or obstacles.angular_velocity[which].any()
             stepped = contact.rope_step(one, state.take(rows), at, h, None, group.radius[index[r]], obstacles, which,
-                                        bool(still[r]) and not moving_obstacles, self.settings, found=found)
+                                        bool(still[r]) and not moving_obstacles, self.settings, found=found,
+                                        sampled=group.sampled[index[r]])
             curvatures[r], rates[r], ok[r] = stepped.state.curvatures[0], stepped.state.rates[0], stepped.ok
             push_bodies(shapes, stepped.impulses)
         return done._replace(state=RopeState(curvatures, rates), ok=ok)
