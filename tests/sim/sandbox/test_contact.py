@@ -3,6 +3,7 @@
 import numpy as np
 
 from game.sim.contact_query import HAIR_RADII, STRAND_RADII
+from game.solver.dynamics import contact
 from game.sim.sandbox.sandbox import FLOOR_Y, NO_INPUT, Sandbox
 from game.sim.sandbox.strand import StrandSettings
 
@@ -71,3 +72,17 @@ def test_a_strand_on_the_floor_rests_on_its_tapered_capsule_and_hair_is_thinner(
     assert abs((tip[1] - floor_top) - STRAND_RADII[1]) < 0.25
     head = next(i for i, b in enumerate(sandbox.bodies) if b.spec.kind == "head")
     assert sandbox.strand_radii(head) == HAIR_RADII and all(h < s for h, s in zip(HAIR_RADII, STRAND_RADII))
+
+
+def test_each_strand_keeps_its_own_contact_samples_when_another_is_removed():
+    sandbox, t, top = _settled_box(True)
+    for k, length in enumerate((60.0, 90.0, 120.0)):
+        sandbox.add_stroke(top + np.array((-15.0 * k, 0.0)) + np.hstack((10.0 * t, length * t)), StrandSettings(n_arcs=6))
+    bank = sandbox.bank
+    middle = sorted(bank.where)[-2]
+    bank.remove(middle)
+    group = bank.groups[6]
+    assert len(group.sampled) == len(group.ids) == len(group.rods)
+    for rod, radius, sampled in zip(group.rods, group.radius, group.sampled):
+        expected = contact.sampling(rod.curve.lengths, radius)
+        assert all(np.array_equal(a, b) for a, b in zip(sampled, expected))
