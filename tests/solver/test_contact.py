@@ -1,6 +1,7 @@
 """Rope contact: point Jacobians, distances, and ropes folding on, draped over and swung onto blocks."""
 
 import os
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -165,6 +166,29 @@ def test_a_rope_lowered_onto_a_block_folds_on_it_without_entering_snapping_or_ga
     # it rests on the block: the clamp is 150 px up and 300 px of rope hang from it
     tip = engine.tip_positions(model.lengths, state.curvatures[0][None], position[None], np.array([angle]))[0]
     assert 100.0 + RADIUS - 1.0 <= tip[1] <= 100.0 + RADIUS + 60.0
+
+
+def test_a_rope_near_a_block_whose_step_fails_is_stepped_in_halves_as_a_free_rope_is():
+    rod, model = _rope(8, (0.0, 400.0), -np.pi / 2, 0.002)
+    ropes = engine.RopeSet.of([model], [rod.curve.curvatures])
+    # turning at up to 840 rad/s: one step of H fails (faster than the engine's limit), its halves do not
+    bend = [-0.027398755724431, 0.028642348817686, -0.021121794759443, 0.057469161644200,
+            0.042344186979757, -0.006435222260790, -0.019947760004614, -0.042445685384429]
+    rates = [-8.870580172648705, -18.668940527380528, 15.263149333361545, 20.15873332497213,
+             -15.918865805514843, -14.97530659085235, -22.412108674112996, -12.214792724520247]
+    state = engine.EngineState((rod.curve.curvatures + np.array(bend),), (np.array(rates),), (0,), (False,))
+    clamp = _clamp([0.0, 400.0], rod.curve.theta0)
+    # 300 px below the rope's rest: within the speculative margin of a rope this fast, so it takes the contact step
+    block = contact.Obstacles.of([[(-150, -300), (150, -300), (150, -200), (-150, -200)]], [0.9])
+    drive = engine.Drive(clamp, clamp, contacts=contact.Contacts.of(block, [RADIUS]))
+    assert contact.touching(ropes, state, clamp, drive.contacts, H, np.array([True]))
+    whole = replace(engine.DEFAULT_SETTINGS, max_splits=0)
+    assert engine.step(ropes, state, engine.Drive(clamp, clamp), H, settings=whole).snapped[0]
+    assert engine.step(ropes, state, drive, H, settings=whole).snapped[0]
+    assert not engine.step(ropes, state, engine.Drive(clamp, clamp), H).snapped[0]
+    done = engine.step(ropes, state, drive, H)
+    assert not done.snapped[0]
+    assert np.all(np.isfinite(done.state.curvatures[0]))
 
 
 def test_coulomb_friction_sticks_inside_the_cone_and_slides_on_its_bound():

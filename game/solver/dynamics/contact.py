@@ -862,6 +862,30 @@ def rope_step(model: RopeModel, state: RopeState, end: Clamp, h: float, force: n
 
 
 
+def split_rope_step(model: RopeModel, state: RopeState, start: Clamp, end: Clamp, h: float, force: np.ndarray | None,
+                    radius: Any, obstacles: Obstacles, which: np.ndarray, guarded: bool, settings: Any, found: Found,
+                    sampled: ContactSamples, depth: int = 0) -> RopeContactStep:
+    """:func:`rope_step`, and where it fails, the same in two halves (each finding its own contacts), down to
+    ``2^settings.max_splits`` parts: a free rope with contacts is split as the engine splits one without.
+
+    ``start``, ``end``: the clamp (1,) at the step's start and end (a half ends at their mean); ``found``,
+    the contacts at the step's start. The obstacles stay where the step ends. A step that does not fail
+    is the one :func:`rope_step` gives, bit for bit.
+    """
+    done = rope_step(model, state, end, h, force, radius, obstacles, which, guarded, settings, found=found, sampled=sampled)
+    if done.ok or depth >= settings.max_splits:
+        return done
+    middle = start.between(end, 0.5)
+    first = split_rope_step(model, state, start, middle, 0.5 * h, force, radius, obstacles, which, guarded, settings,
+                            None, sampled, depth + 1)
+    if not first.ok:
+        return first
+    second = split_rope_step(model, first.state, middle, end, 0.5 * h, force, radius, obstacles, which, guarded, settings,
+                             None, sampled, depth + 1)
+    both = ContactImpulses(*(np.concatenate((a, b)) for a, b in zip(first.impulses, second.impulses)))
+    return second._replace(impulses=both)
+
+
 # ------------------------------------------------------------ in the engine
 def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, candidates: np.ndarray,
              touched: frozenset = frozenset()) -> dict:
@@ -912,12 +936,11 @@ def step_touching(ropes: Any, state: Any, drive: Any, h: float, settings: Any, f
         model = ropes.models[rope]
         which = contacts.near[rope]
         index = np.array([rope])
-        end = drive.end.take(index)
+        start, end = drive.start.take(index), drive.end.take(index)
         force = None if drive.tip_force is None or not drive.tip_force[rope].any() else drive.tip_force[index]
         still = not (obstacles.velocity[which].any() or obstacles.angular_velocity[which].any())
-        done = rope_step(model, state.rope(rope), end, h, force, contacts.radius[rope], obstacles, which,
-                         bool(quiet[rope]) and still, settings, found=rope_found,
-                         sampled=ropes.contact_sampling(rope, contacts.radius[rope]))
+        done = split_rope_step(model, state.rope(rope), start, end, h, force, contacts.radius[rope], obstacles, which,
+                               bool(quiet[rope]) and still, settings, rope_found, ropes.contact_sampling(rope, contacts.radius[rope]))
         if done.ok:
             new_q[rope] = frozen(np.array(done.state.curvatures[0]))
             new_v[rope] = frozen(np.array(done.state.rates[0]))

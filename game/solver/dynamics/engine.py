@@ -21,8 +21,10 @@ One step, for the awake ropes, grouped by their number of elements N:
 - a free rope whose step fails (non-finite, turning faster than
   :attr:`EngineSettings.max_turn_rate`, or turning an element by more than
   :attr:`EngineSettings.rotation_limit` in one step) is stepped again in halves,
-  down to ``2^max_splits`` parts; one that still fails, and a held one that
-  fails, is put back at rest in its drawn shape (``snapped``, the last resort);
+  down to ``2^max_splits`` parts (one with contacts, where its contact step is
+  non-finite or too fast: :func:`contact.split_rope_step`); one that still
+  fails, and a held one that fails, is put back at rest in its drawn shape
+  (``snapped``, the last resort);
 - a free rope on a still clamp with no tip force never gains energy
   (:func:`guard_energy`): the explicit velocity terms can add a little in
   violent motion, and then its rates are scaled back to the old energy (and
@@ -491,12 +493,6 @@ def _clamp_take(clamp: Clamp, index: Sequence[int]) -> Clamp:
     return Clamp.unchecked(*(frozen(getattr(clamp, name)[index]) for name in _CLAMP_FIELDS))
 
 
-def _clamp_between(start: Clamp, end: Clamp, w: float) -> Clamp:
-    if w == 1.0:
-        return end
-    return Clamp.unchecked(*((1.0 - w) * getattr(start, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
-
-
 def _same_clamp(a: Clamp, b: Clamp) -> bool:
     return a is b or all(np.array_equal(getattr(a, f), getattr(b, f)) for f in _CLAMP_FIELDS)
 
@@ -633,7 +629,7 @@ def _free_step(model, state, start, end, forces, h, settings, depth, known, memb
     sub_model, sub_state = model.take(rows), state.take(rows)
     sub_start, sub_end = _clamp_take(start, rows), _clamp_take(end, rows)
     sub_forces = None if forces is None else forces[rows]
-    middle_clamp = _clamp_between(sub_start, sub_end, 0.5)
+    middle_clamp = sub_start.between(sub_end, 0.5)
     middle, ok_first, _ = _free_step(sub_model, sub_state, sub_start, middle_clamp, sub_forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
     last, ok_second, _ = _free_step(sub_model, middle, middle_clamp, sub_end, sub_forces, 0.5 * h, settings, depth + 1, NO_REUSE, None)
     curvatures, rates = new.curvatures.copy(), new.rates.copy()

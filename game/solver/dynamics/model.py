@@ -420,6 +420,12 @@ class Clamp:
         """The clamps at ``index``."""
         return Clamp.unchecked(*(getattr(self, name)[index] for name in _CLAMP_FIELDS))
 
+    def between(self, end: "Clamp", w: float) -> "Clamp":
+        """The clamps a fraction ``w`` of the way from these to ``end``, every field linearly (``end`` at 1)."""
+        if w == 1.0:
+            return end
+        return Clamp.unchecked(*((1.0 - w) * getattr(self, f) + w * getattr(end, f) for f in _CLAMP_FIELDS))
+
 
 _CLAMP_FIELDS = ("position", "angle", "velocity", "angular_velocity", "acceleration", "angular_acceleration")
 
