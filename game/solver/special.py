@@ -79,3 +79,17 @@ def phi1(z: np.ndarray) -> np.ndarray:
 def phi2(z: np.ndarray) -> np.ndarray:
     """``(exp(z) - 1 - z) / z^2``, with value 1/2 at 0; ``int_0^u chord = u^2 phi2``."""
     return psi(z, 0) - psi(z, 1)
+
+
+_EPS = np.finfo(float).eps
+
+
+def sinc(x: np.ndarray) -> np.ndarray:
+    """``sin(x) / x`` (1 at 0), the same bits as ``numpy.sinc(x / pi)`` without its wrapper's cost.
+
+    The rope's hot paths (element chords, contact points) call it on small arrays, where
+    ``numpy.sinc``'s argument conversions cost more than the arithmetic.
+    """
+    y = np.pi * (x / np.pi)
+    y = np.where(y, y, _EPS)
+    return np.sin(y) / y

@@ -11,7 +11,7 @@ from scipy.integrate import quad
 
 from game.solver.curve import ArcCurve
 from .node_kinematics import node_frame, nodes_needed, swept_centripetal
-from game.solver.special import psi
+from game.solver.special import psi, sinc
 
 LOOPY = (np.array([0.4, -2.0, 0.0, 9.0, 1e-9]), np.array([1.0, 0.5, 2.0, 1.2, 0.8]))  # 9*1.2 > 2 pi
 
@@ -159,3 +159,12 @@ def test_psi_matches_quadrature_on_both_sides_of_the_series_radius(re, im):
     for k in range(3):
         reference = np.sum(w * x**k * np.exp(z * x))
         assert abs(psi(np.array([z]), k)[0] - reference) <= 1e-13 * scale
+
+
+@given(st.lists(st.floats(-50.0, 50.0, allow_nan=False), min_size=1, max_size=12))
+@example([0.0, -0.0, 1e-300, 2 * math.pi, -math.pi])
+def test_sinc_is_numpys_sinc_of_x_over_pi_to_the_bit(values):
+    x = np.array(values)
+    assert np.array_equal(sinc(x), np.sinc(x / np.pi))
+    # the form the chord formulas use, a half turn: the same as numpy's sinc(turn / 2 pi)
+    assert np.array_equal(sinc(0.5 * x), np.sinc(x / (2.0 * np.pi)))

@@ -58,6 +58,7 @@ from typing import Any, NamedTuple
 import numpy as np
 
 from ..errors import SolverInputError
+from ..special import sinc
 from . import small_linalg
 from .model import Clamp, RopeModel, RopeState, frozen
 
@@ -247,7 +248,7 @@ def _arc_integrals(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """
     x = 0.5 * np.asarray(phi, dtype=float)
     turn = np.exp(1j * x)
-    sine = _sinc(x)
+    sine = sinc(x)
     small = np.abs(x) < SERIES_BELOW
     safe = np.where(small, 1.0, x)
     x2 = x * x
@@ -256,20 +257,10 @@ def _arc_integrals(phi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return turn * sine, 0.5 * turn * (sine - 1j * slope)
 
 
-_EPS = np.finfo(float).eps
-
-
-def _sinc(x: np.ndarray) -> np.ndarray:
-    """``sin(x) / x`` as ``numpy.sinc(x / pi)`` gives it, to the bit (without its wrapper's cost)."""
-    y = np.pi * (x / np.pi)
-    y = np.where(y, y, _EPS)
-    return np.sin(y) / y
-
-
 def _first_integral(phi: np.ndarray) -> np.ndarray:
     """``E1`` of :func:`_arc_integrals` alone (what positions need)."""
     x = 0.5 * phi
-    return np.exp(1j * x) * _sinc(x)
+    return np.exp(1j * x) * sinc(x)
 
 
 def point_jacobians(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float,
@@ -517,7 +508,7 @@ def joints(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, an
     """
     turn = curvatures * lengths
     middle = np.asarray(angle)[..., None] + np.cumsum(turn, axis=-1) - 0.5 * turn
-    chord = lengths * _sinc(0.5 * turn) * np.exp(1j * middle)
+    chord = lengths * sinc(0.5 * turn) * np.exp(1j * middle)
     ends = np.cumsum(chord, axis=-1)
     ends = np.concatenate((np.zeros(ends.shape[:-1] + (1,)), ends), axis=-1)
     position = np.asarray(position)

@@ -51,6 +51,7 @@ from . import contact, held_contact, small_linalg
 from .assembly import _kinetic, _potential, assemble, energy, energy_parts, tip_motion
 from .model import Clamp, RopeModel, RopeState, frozen
 from ..errors import SolverInputError
+from ..special import sinc
 
 _CLAMP_FIELDS = ("position", "angle", "velocity", "angular_velocity", "acceleration", "angular_acceleration")
 
@@ -899,17 +900,13 @@ def tip_positions(lengths: np.ndarray, curvatures: np.ndarray, position: np.ndar
     """
     turn = curvatures * lengths
     middle = turn.cumsum(axis=1) - 0.5 * turn + angle[:, None]
-    # numpy's sinc(turn / 2 pi) and sums written out (the Newton iterations call this often: the wrappers cost more)
-    half = np.pi * (turn / (2.0 * np.pi))
-    half = np.where(half, half, _SINC_EPS)
-    chord = lengths * (np.sin(half) / half)
+    # the sums written out (the Newton iterations call this often: the wrappers cost more)
+    chord = lengths * sinc(0.5 * turn)
     offset = np.empty((len(turn), 2))
     np.add.reduce(chord * np.cos(middle), axis=1, out=offset[:, 0])
     np.add.reduce(chord * np.sin(middle), axis=1, out=offset[:, 1])
     return position + offset
 
-
-_SINC_EPS = np.finfo(float).eps
 
 
 def _tips(ropes: RopeSet, holds: Holds, q: list, ends: list) -> np.ndarray:
