@@ -73,9 +73,12 @@ class Camera:
         return out
 
     def point(self, xy) -> tuple[int, int]:
-        """One world point to integer screen coordinates (for blits)."""
-        sx, sy = self.to_screen(xy)
-        return int(round(float(sx))), int(round(float(sy)))
+        """One world point to integer screen coordinates (for blits): :meth:`to_screen`'s arithmetic on floats."""
+        ox, oy = self._offset
+        x0, _, _, y1 = self.world_rect
+        sx = ox + self._scale * (float(xy[0]) - x0)
+        sy = oy + self._scale * (y1 - float(xy[1]))
+        return int(round(sx)), int(round(sy))
 
     def length(self, world_length: float) -> float:
         """A world length in screen pixels."""

@@ -5,7 +5,10 @@ pygame fills polygons even-odd, so one polygon for a looping rope would
 leave a hole where the rope crosses itself. Within a chunk the direction of
 travel spans at most three eighths of a turn, so the chunk moves steadily along one
 direction and cannot cross itself; a gently curved or wavy rope is one or two
-chunks (a few draw calls), a loop a handful.
+chunks (a few draw calls), a loop a handful. Each chunk is filled as a few
+short polygons (:data:`FILL_SEGMENTS`): pygame fills a polygon scanline by
+scanline and tests every edge on every line, so a strip cut into short pieces
+fills in a fraction of the time (a 96-point strip about three times faster).
 """
 
 from __future__ import annotations
@@ -21,6 +24,8 @@ import pygame
 CHUNK_TURN = 0.75 * math.pi
 #: the core line is the strip's colour this far towards white, drawn where the strip is this wide (px)
 CORE_LIGHTEN, CORE_MIN_WIDTH = 0.3, 5.0
+#: most segments of one filled polygon (its pieces share their cut edges, so they fill the chunk without a gap)
+FILL_SEGMENTS = 12
 
 
 def strip_outline(points: np.ndarray, width_start: float, width_end: float) -> tuple[np.ndarray, np.ndarray]:
@@ -57,6 +62,8 @@ def chunks(points: np.ndarray) -> list[tuple[int, int]]:
     # direction[i]: segment i's direction, unwrapped (signed turning from the first segment)
     direction = np.concatenate(([0.0], np.cumsum(np.angle(step[1:] * np.conj(step[:-1])))))
     segments = len(step)
+    if direction.max() - direction.min() <= CHUNK_TURN:
+        return [(0, len(p))]  # the loop below would find the same single chunk (most ropes)
     slices, start = [], 0
     while start < segments:
         ahead = direction[start:]
@@ -83,19 +90,22 @@ def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.nda
     if not (np.all(np.isfinite(left)) and np.all(np.isfinite(right))):
         return
     lighter = tuple(int(c + (255 - c) * CORE_LIGHTEN) for c in colour[:3])
-    wide = np.hypot(*(left - right).T) >= (CORE_MIN_WIDTH if core else np.inf)
-    pygame.draw.aacircle(surface, colour, points[0].tolist(), max(1.0, width_start / 2.0))
+    wide = (np.hypot(*(left - right).T) >= (CORE_MIN_WIDTH if core else np.inf)).tolist()
+    # pygame takes sequences of pairs: each array made into lists once, then sliced
+    centre, lefts, rights = points.tolist(), left.tolist(), right.tolist()
+    pygame.draw.aacircle(surface, colour, centre[0], max(1.0, width_start / 2.0))
     for start, stop in chunks(points):
-        polygon = np.concatenate((left[start:stop], right[start:stop][::-1]))
-        pygame.draw.polygon(surface, colour, polygon.tolist())
-        pygame.draw.aalines(surface, colour, False, left[start:stop].tolist())
-        pygame.draw.aalines(surface, colour, False, right[start:stop].tolist())
+        for first in range(start, stop - 1, FILL_SEGMENTS):
+            last = min(first + FILL_SEGMENTS, stop - 1) + 1
+            pygame.draw.polygon(surface, colour, lefts[first:last] + rights[first:last][::-1])
+        pygame.draw.aalines(surface, colour, False, lefts[start:stop])
+        pygame.draw.aalines(surface, colour, False, rights[start:stop])
         # from one point back: the chunk's fill covered the end of the previous core, which this redraws
         back = max(0, start - 1)
-        shown = np.flatnonzero(wide[back:stop])
+        shown = [point for point, shows in zip(centre[back:stop], wide[back:stop]) if shows]
         if len(shown) >= 2:
-            pygame.draw.aalines(surface, lighter, False, points[back:stop][shown].tolist())
-    pygame.draw.aaline(surface, colour, left[-1].tolist(), right[-1].tolist())
+            pygame.draw.aalines(surface, lighter, False, shown)
+    pygame.draw.aaline(surface, colour, lefts[-1], rights[-1])
 
 
 def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start: float, width_end: float, *,
@@ -113,8 +123,8 @@ def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start:
 
 def draw_dashed(surface: pygame.Surface, colour, points: np.ndarray, width: int = 2, dash: int = 3) -> None:
     """A dashed polyline: every other run of ``dash`` segments (for ghosts)."""
-    p = np.asarray(points, dtype=float)
+    p = np.asarray(points, dtype=float).tolist()
     for start in range(0, len(p) - 1, 2 * dash):
         run = p[start : start + dash + 1]
         if len(run) >= 2:
-            pygame.draw.lines(surface, colour, False, run.tolist(), width)
+            pygame.draw.lines(surface, colour, False, run, width)

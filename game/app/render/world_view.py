@@ -9,6 +9,7 @@ ever steps at its fixed tick.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -117,11 +118,13 @@ def draw_clamp_arrow(surface, camera: Camera, position, angle: float) -> None:
     """A short arrow showing the direction a rope must leave a fixed clamp."""
     import pygame
 
-    direction = np.array([np.cos(angle), np.sin(angle)])
-    normal = np.array([-direction[1], direction[0]])
-    p = np.asarray(position, dtype=float)
-    tip = p + direction * 34.0
-    base = p + direction * 22.0
-    head = camera.to_screen(np.array([tip, base + normal * 6.0, base - normal * 6.0]))
-    pygame.draw.line(surface, ui.ACCENT, camera.point(p + direction * 16.0), camera.point(base), max(2, int(3 * camera.scale)))
+    # a few points of one anchor: plain floats (numpy's per-call cost is most of a frame's arrows)
+    c, s = math.cos(angle), math.sin(angle)
+    x, y = float(position[0]), float(position[1])
+
+    def along(distance: float, side: float = 0.0) -> tuple[float, float]:
+        return x + c * distance - s * side, y + s * distance + c * side
+
+    pygame.draw.line(surface, ui.ACCENT, camera.point(along(16.0)), camera.point(along(22.0)), max(2, int(3 * camera.scale)))
+    head = camera.to_screen(np.array([along(34.0), along(22.0, 6.0), along(22.0, -6.0)]))
     pygame.draw.polygon(surface, ui.ACCENT, head.tolist())
