@@ -13,6 +13,14 @@ Two joints tie a rope to the rigid world:
   (:mod:`game.sim.rope_step`); the link keeps the constraint force found so
   far, which the next substep starts from.
 
+Every substep reads every anchor twice (its predicted end, then where pymunk
+put it): :class:`BodyStates` reads all the space's bodies in one call of
+``pymunk.batch`` (pinned with pymunk: replays depend on its exact version),
+and :func:`predicted_motions` and :func:`current_motions` make the clamps of
+all anchors from it with numpy, in the same floating-point operations as
+Chipmunk's own ``cpBodyLocalToWorld`` and ``cpBodyGetVelocityAtWorldPoint``
+(the same bits, tested), at a tenth of the cost of asking each body.
+
 Vectors are numpy arrays of shape (2,), px and s.
 """
 
@@ -20,64 +28,182 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple, Sequence
 
 import numpy as np
 import pymunk
+import pymunk.batch
 
 
-@dataclass(frozen=True)
-class ClampMotion:
-    """The clamp's motion at one instant (px, rad, s), as the nine floats of :attr:`row`.
+class ClampMotion(NamedTuple):
+    """The clamp's motion at one instant (px, rad, s): nine floats.
 
-    Every rope reads its clamp every substep: the numbers are kept as floats,
-    and the vectors are made when asked.
+    Every rope's clamp is made twice a substep, so it is a named tuple of
+    plain floats (made at half a frozen dataclass's cost), and the vectors
+    are made when asked.
 
     Attributes
     ----------
-    row : tuple of 9 floats (x, y, angle, vx, vy, angular velocity, ax, ay, angular acceleration)
+    x, y, angle, vx, vy, angular_velocity, ax, ay, angular_acceleration : float
     position, velocity, acceleration : ndarray (2,) (properties)
-    angle, angular_velocity, angular_acceleration : float (properties)
     """
 
-    row: tuple
+    x: float
+    y: float
+    angle: float
+    vx: float
+    vy: float
+    angular_velocity: float
+    ax: float
+    ay: float
+    angular_acceleration: float
 
     @property
     def position(self) -> np.ndarray:
-        return np.array(self.row[0:2])
-
-    @property
-    def angle(self) -> float:
-        return self.row[2]
+        return np.array((self.x, self.y))
 
     @property
     def velocity(self) -> np.ndarray:
-        return np.array(self.row[3:5])
-
-    @property
-    def angular_velocity(self) -> float:
-        return self.row[5]
+        return np.array((self.vx, self.vy))
 
     @property
     def acceleration(self) -> np.ndarray:
-        return np.array(self.row[6:8])
-
-    @property
-    def angular_acceleration(self) -> float:
-        return self.row[8]
-
-    def as_row(self) -> tuple:
-        """The nine numbers (x, y, angle, vx, vy, angular velocity, ax, ay, angular acceleration), as floats."""
-        return self.row
+        return np.array((self.ax, self.ay))
 
     @property
     def still(self) -> bool:
         """No velocity and no acceleration: a rope on it may sleep."""
-        _, _, _, vx, vy, w, ax, ay, alpha = self.row
+        _, _, _, vx, vy, w, ax, ay, alpha = self
         return vx == 0.0 and vy == 0.0 and ax == 0.0 and ay == 0.0 and w == 0.0 and alpha == 0.0
+
+
+def _pair(v) -> tuple[float, float]:
+    return float(v[0]), float(v[1])
 
 
 def _vec(v) -> np.ndarray:
     return np.array((float(v[0]), float(v[1])))
+
+
+#: the fields of one batched read, in this order per body: x, y, angle, vx, vy, angular velocity
+_FIELDS = (pymunk.batch.BodyFields.BODY_ID | pymunk.batch.BodyFields.POSITION | pymunk.batch.BodyFields.ANGLE
+           | pymunk.batch.BodyFields.VELOCITY | pymunk.batch.BodyFields.ANGULAR_VELOCITY)
+
+
+@dataclass(frozen=True)
+class BodyStates:
+    """Bodies at one instant: their ids (K,), sorted, and (K, 6) x, y, angle, vx, vy, angular velocity.
+
+    The values are the bodies' own numbers (``position``, ``angle``,
+    ``velocity``, ``angular_velocity``), copied out of pymunk.
+    """
+
+    ids: np.ndarray
+    values: np.ndarray
+
+    @classmethod
+    def read(cls, space: pymunk.Space) -> "BodyStates":
+        """Every body of ``space`` (static ones too), in one call of ``pymunk.batch.get_space_bodies``."""
+        buffer = pymunk.batch.Buffer()
+        pymunk.batch.get_space_bodies(space, _FIELDS, buffer)
+        ids = np.frombuffer(buffer.int_buf(), dtype=np.int64)
+        order = np.argsort(ids)
+        # taken out of the buffer's memory (copies), which pymunk frees with it
+        return cls(ids[order], np.frombuffer(buffer.float_buf(), dtype=float).reshape(len(ids), 6)[order])
+
+    @classmethod
+    def of(cls, bodies) -> "BodyStates":
+        """The same numbers read body by body (bodies not in a space, or a few)."""
+        rows = [(*body.position, body.angle, *body.velocity, body.angular_velocity) for body in bodies]
+        ids = np.array([body.id for body in bodies], dtype=np.int64)
+        order = np.argsort(ids)
+        return cls(ids[order], np.array(rows, dtype=float).reshape(-1, 6)[order])
+
+    def rows(self, ids: np.ndarray) -> np.ndarray:
+        """(R, 6) the values of the bodies ``ids`` (R,); KeyError for a body not read."""
+        at = np.searchsorted(self.ids, ids)
+        if not np.array_equal(self.ids.take(at, mode="clip"), ids):
+            raise KeyError("a body was not read: it is not in the space")
+        return self.values[at]
+
+
+def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None) -> list[ClampMotion]:
+    """Each anchor's clamp ``h`` s from now, its body moving at its velocity (pymunk's position update).
+
+    A static anchor's motion is the one it always has (the same object, so
+    that a rope on it sees a clamp that did not move); the others come from
+    ``states`` (all their bodies, read now) in one pass.
+    """
+    moving = [k for k, anchor in enumerate(anchors) if not anchor.static]
+    result = [anchor.motion(h) if anchor.static else None for anchor in anchors]
+    if moving:
+        movers = [anchors[k] for k in moving]
+        for anchor in movers:
+            if anchor.last is None:
+                anchor.last = _motions([anchor], h, BodyStates.of([anchor.body]))[0]
+        x0, y0, a0, bvx, bvy, omega = states.rows(_ids(movers)).T
+        lx, ly, local_angle, gx, gy = _anchor_columns(movers)
+        angle = a0 + omega * h
+        px, py = x0 + bvx * h, y0 + bvy * h
+        c, s = np.cos(angle), np.sin(angle)
+        x, y = px + c * lx - s * ly, py + s * lx + c * ly
+        cx, cy = px + c * gx - s * gy, py + s * gx + c * gy
+        vx, vy = bvx - omega * (y - cy), bvy + omega * (x - cx)
+        now = np.stack((x, y, angle + local_angle, vx, vy, omega), axis=1)
+        for k, motion in zip(moving, _with_accelerations(movers, now, h)):
+            result[k] = motion
+    return result
+
+
+def current_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None) -> list[ClampMotion]:
+    """Each anchor's clamp now (``h``: the substep just taken, for the accelerations); see :meth:`AnchorPoint.motion`."""
+    moving = [k for k, anchor in enumerate(anchors) if not anchor.static or anchor.last is None]
+    result = [anchor.last for anchor in anchors]
+    if moving:
+        movers = [anchors[k] for k in moving]
+        needed = states if all(not a.static for a in movers) else BodyStates.of([a.body for a in movers])
+        for k, motion in zip(moving, _motions(movers, h, needed)):
+            anchors[k].last = result[k] = motion
+    return result
+
+
+def _ids(anchors: Sequence["AnchorPoint"]) -> np.ndarray:
+    return np.fromiter((a.body_id for a in anchors), dtype=np.int64, count=len(anchors))
+
+
+def _anchor_columns(anchors: Sequence["AnchorPoint"]) -> tuple:
+    """(R,) columns of the anchors' local points, angles and their bodies' centres of gravity."""
+    return tuple(np.array([a.constants() for a in anchors], dtype=float).T)
+
+
+def _motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates) -> list[ClampMotion]:
+    """The anchors' clamps from their bodies' ``states`` now, as Chipmunk computes a point and its velocity.
+
+    ``cpBodyLocalToWorld`` is the body's transform: ``(cos a lx + (-sin a) ly + x, sin a lx + cos a ly + y)``
+    with ``(x, y)`` the body's position; ``cpBodyGetVelocityAtWorldPoint`` adds ``perp(r) w`` to the
+    body's velocity, ``r`` from the centre of gravity (through the same transform) to the point.
+    """
+    x0, y0, a0, bvx, bvy, omega = states.rows(_ids(anchors)).T
+    lx, ly, local_angle, gx, gy = _anchor_columns(anchors)
+    c, s = np.cos(a0), np.sin(a0)
+    x, y = c * lx + (-s) * ly + x0, s * lx + c * ly + y0
+    rx, ry = x - (c * gx + (-s) * gy + x0), y - (s * gx + c * gy + y0)
+    vx, vy = bvx + (-ry) * omega, bvy + rx * omega
+    return _with_accelerations(anchors, np.stack((x, y, a0 + local_angle, vx, vy, omega), axis=1), h)
+
+
+def _with_accelerations(anchors: Sequence["AnchorPoint"], now: np.ndarray, h: float) -> list[ClampMotion]:
+    """ClampMotions of ``now`` (R, 6): x, y, angle, vx, vy, w, with the accelerations from each
+    anchor's last motion over ``h`` (none the first time)."""
+    last = np.array([_NO_VELOCITY if a.last is None else a.last[3:6] for a in anchors], dtype=float)
+    rates = now[:, 3:6]
+    first = np.isnan(last)
+    last[first] = rates[first]  # no last motion: no acceleration
+    return list(map(ClampMotion._make, np.concatenate((now, (rates - last) / h), axis=1).tolist()))
+
+
+#: the last velocities of an anchor that has none yet (its first motion has no acceleration)
+_NO_VELOCITY = (math.nan, math.nan, math.nan)
 
 
 class AnchorPoint:
@@ -90,6 +216,8 @@ class AnchorPoint:
     ----------
     static : bool, the body is static (read once: a body carrying an anchor
         keeps its type, and every sleeping rope asks every substep)
+    body_id : int, the body's ``id`` (its row in a :class:`BodyStates`)
+    last : ClampMotion or None, the clamp's motion when last read (None before the first read)
     """
 
     def __init__(self, body: pymunk.Body, local_point, local_angle: float):
@@ -97,7 +225,11 @@ class AnchorPoint:
         self.local_point = (float(local_point[0]), float(local_point[1]))
         self.local_angle = float(local_angle)
         self.static = body.body_type == pymunk.Body.STATIC
-        self._last: ClampMotion | None = None
+        self.body_id = body.id
+        # a dynamic body's centre of gravity moves with the shapes given to it: read when used
+        self._constants = None if body.body_type == pymunk.Body.DYNAMIC else (
+            *self.local_point, self.local_angle, *_pair(body.center_of_gravity))
+        self.last: ClampMotion | None = None  # the clamp when last read (the accelerations' start)
 
     @classmethod
     def at_world(cls, body: pymunk.Body, point, angle: float) -> "AnchorPoint":
@@ -105,47 +237,19 @@ class AnchorPoint:
         local = body.world_to_local((float(point[0]), float(point[1])))
         return cls(body, (local.x, local.y), float(angle) - body.angle)
 
+    def constants(self) -> tuple:
+        """(lx, ly, local angle, cog x, cog y): the anchor in its body and the body's centre of gravity (px, rad)."""
+        if self._constants is not None:
+            return self._constants
+        return (*self.local_point, self.local_angle, *_pair(self.body.center_of_gravity))
+
     def motion(self, h: float) -> ClampMotion:
         """The clamp's motion now; ``h`` is the substep just taken (for the accelerations)."""
-        body = self.body
-        if self._last is not None and self.static:
-            return self._last  # a static body never moves: the same numbers, so the same motion
-        # every rope asks every substep: plain floats, one small array per field
-        point = body.local_to_world(self.local_point)
-        moving = body.velocity_at_world_point(point)
-        x, y, vx, vy = float(point.x), float(point.y), float(moving.x), float(moving.y)
-        angular_velocity = float(body.angular_velocity)
-        last = self._last
-        if last is None:
-            ax = ay = angular_acceleration = 0.0
-        else:
-            _, _, _, last_vx, last_vy, last_w, _, _, _ = last.row
-            ax, ay = (vx - last_vx) / h, (vy - last_vy) / h
-            angular_acceleration = (angular_velocity - last_w) / h
-        motion = ClampMotion((x, y, float(body.angle) + self.local_angle, vx, vy, angular_velocity, ax, ay, angular_acceleration))
-        self._last = motion
-        return motion
+        return current_motions([self], h, None if self.static else BodyStates.of([self.body]))[0]
 
     def predicted(self, h: float) -> ClampMotion:
         """The clamp's motion ``h`` s from now, the body moving at its velocity (pymunk's position update)."""
-        body = self.body
-        if self.static:
-            return self.motion(h) if self._last is None else self._last
-        # each of pymunk's properties read once (a read is a foreign call and a new vector)
-        omega = float(body.angular_velocity)
-        angle = float(body.angle) + omega * h
-        (x0, y0), (bvx, bvy) = body.position, body.velocity
-        bvx, bvy = float(bvx), float(bvy)
-        px, py = float(x0) + bvx * h, float(y0) + bvy * h
-        c, s = math.cos(angle), math.sin(angle)
-        lx, ly = self.local_point
-        x, y = px + c * lx - s * ly, py + s * lx + c * ly
-        gx, gy = body.center_of_gravity
-        cx, cy = px + c * gx - s * gy, py + s * gx + c * gy
-        vx, vy = bvx - omega * (y - cy), bvy + omega * (x - cx)
-        last = self._last if self._last is not None else self.motion(h)
-        _, _, _, last_vx, last_vy, last_w, _, _, _ = last.row
-        return ClampMotion((x, y, angle + self.local_angle, vx, vy, omega, (vx - last_vx) / h, (vy - last_vy) / h, (omega - last_w) / h))
+        return predicted_motions([self], h, None if self.static else BodyStates.of([self.body]))[0]
 
     @property
     def dynamic(self) -> bool:

@@ -24,7 +24,7 @@ def clamp_of(motions: list[ClampMotion]) -> Clamp:
     (a non-finite one gets the validating constructor and its one-line error),
     and the fields are read-only views of it.
     """
-    values = np.array([motion.as_row() for motion in motions], dtype=float)
+    values = np.array(motions, dtype=float)
     constructor = Clamp if not np.isfinite(values).all() else Clamp.unchecked
     frozen(values)
     return constructor(values[:, 0:2], values[:, 2], values[:, 3:5], values[:, 5], values[:, 6:8], values[:, 8])

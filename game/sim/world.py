@@ -35,7 +35,7 @@ from game.solver.dynamics.contact import Obstacles
 from . import rope as rope_module
 from .contact_query import ROPE_RADII
 from .rope_step import RopeStepper
-from .coupling import AnchorPoint, TipLink
+from .coupling import AnchorPoint, BodyStates, TipLink
 from .input import NO_INPUT, Stroke, TickInput
 from .level import DEFAULT_SUBSTEPS, TICK, Level
 from .rope_maker import RopeRefused, make_rope
@@ -260,11 +260,14 @@ class World:
         # Velocity chosen so the body lands exactly on the motion law at the
         # end of the substep: no drift however long the level runs.
         t_next = self._time + h
-        for anchor, body in zip(self.level.anchors, self.anchor_bodies):
-            if anchor.motion is None:
-                continue
+        moving = [(anchor, body) for anchor, body in zip(self.level.anchors, self.anchor_bodies) if anchor.motion is not None]
+        if not moving:
+            return
+        # every moving anchor's position from one batched read of the space
+        now = BodyStates.read(self.space).rows(np.array([body.id for _, body in moving], dtype=np.int64))
+        for (anchor, body), (x, y) in zip(moving, now[:, :2].tolist()):
             target = _on_law(anchor, t_next)
-            body.velocity = ((target[0] - body.position.x) / h, (target[1] - body.position.y) / h)
+            body.velocity = ((target[0] - x) / h, (target[1] - y) / h)
 
     def _on_ground(self) -> bool:
         below = []

@@ -1,0 +1,87 @@
+"""Every anchor's clamp from one batched read of the space (game.sim.coupling): the same bits as
+pymunk's own per-body calls, for static, kinematic and dynamic bodies, turning and off-centre."""
+
+import math
+
+import numpy as np
+import pymunk
+import pytest
+from hypothesis import example, given, settings
+from hypothesis import strategies as st
+
+from game.sim.coupling import AnchorPoint, BodyStates, current_motions, predicted_motions
+
+H = 1.0 / 240.0
+finite = st.floats(-2000.0, 2000.0, allow_nan=False)
+spin = st.floats(-40.0, 40.0, allow_nan=False)
+
+
+def _space(kinematic, dynamic):
+    """A space with a kinematic and a dynamic body (a box off its centre of gravity) moving as given."""
+    space = pymunk.Space()
+    moving = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+    swinging = pymunk.Body()
+    for body, (x, y, angle, vx, vy, w) in ((moving, kinematic), (swinging, dynamic)):
+        body.position, body.angle, body.velocity, body.angular_velocity = (x, y), angle, (vx, vy), w
+    space.add(moving, swinging, pymunk.Poly(swinging, [(10, 0), (60, 0), (60, 25), (10, 25)]))
+    for shape in swinging.shapes:
+        shape.mass = 3.0
+    return space, moving, swinging
+
+
+def _expected_now(anchor):
+    """The clamp as pymunk's own calls give it (what the world did before the batched reads)."""
+    body = anchor.body
+    point = body.local_to_world(anchor.local_point)
+    moving = body.velocity_at_world_point(point)
+    return (point.x, point.y, body.angle + anchor.local_angle, moving.x, moving.y, body.angular_velocity)
+
+
+def _bodies():
+    """x, y, angle, vx, vy, angular velocity of a body."""
+    return st.tuples(finite, finite, st.floats(-7.0, 7.0), finite, finite, spin)
+
+
+@settings(max_examples=60, deadline=None)
+@given(_bodies(), _bodies(), st.tuples(finite, finite), st.floats(-4.0, 4.0))
+@example((1.0, 2.0, 0.0, 3.0, 4.0, 0.0), (-5.0, 7.0, 0.3, 1.0, -2.0, 1.5), (0.0, 0.0), 0.0)
+def test_batched_clamps_have_the_bits_of_pymunks_per_body_calls(kinematic, dynamic, local, local_angle):
+    space, moving, swinging = _space(kinematic, dynamic)
+    anchors = [AnchorPoint(space.static_body, local, local_angle), AnchorPoint(moving, local, local_angle),
+               AnchorPoint(swinging, local, local_angle)]
+    expected = [_expected_now(anchor) for anchor in anchors]
+    now = current_motions(anchors, H, BodyStates.read(space))
+    assert [tuple(m[:6]) for m in now] == expected
+    assert all(m[6:] == (0.0, 0.0, 0.0) for m in now), "a first motion has no acceleration"
+    # one substep later, the velocities changed: the accelerations are their change over it
+    moving.velocity, swinging.angular_velocity = (moving.velocity.x + 1.0, 2.0), swinging.angular_velocity - 0.5
+    space.step(H)
+    expected = [_expected_now(anchor) for anchor in anchors]
+    later = current_motions(anchors, H, BodyStates.read(space))
+    assert [tuple(m[:6]) for m in later] == expected
+    for before, after in zip(now, later):
+        assert after[6:] == ((after[3] - before[3]) / H, (after[4] - before[4]) / H, (after[5] - before[5]) / H)
+    assert later[0] is now[0], "a static anchor keeps its one motion"
+
+
+@settings(max_examples=40, deadline=None)
+@given(_bodies(), _bodies(), st.tuples(finite, finite), st.floats(-4.0, 4.0))
+def test_a_batched_prediction_is_where_pymunk_puts_a_kinematic_clamp(kinematic, dynamic, local, local_angle):
+    space, moving, swinging = _space(kinematic, dynamic)
+    anchors = [AnchorPoint(moving, local, local_angle), AnchorPoint(swinging, local, local_angle)]
+    single = [anchor.predicted(H) for anchor in anchors]
+    predicted = predicted_motions(anchors, H, BodyStates.read(space))
+    assert predicted == single, "one anchor at a time and all at once give the same bits"
+    space.step(H)
+    # exact (to round-off) for the kinematic body; the dynamic one turns about its centre of gravity, off its
+    # origin, which the prediction leaves out (its clamp is the rope's guess, its reaction corrects the body)
+    after = current_motions(anchors, H, BodyStates.read(space))
+    assert np.allclose(predicted[0], after[0], rtol=1e-12, atol=1e-9)
+
+
+def test_a_body_not_in_the_read_is_a_clear_error():
+    space, moving, _ = _space((0.0,) * 6, (0.0,) * 6)
+    stranger = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+    with pytest.raises(KeyError, match="not in the space"):
+        current_motions([AnchorPoint(moving, (0, 0), 0.0), AnchorPoint(stranger, (0, 0), 0.0)], H, BodyStates.read(space))
+    assert math.isfinite(BodyStates.read(space).values.sum())
