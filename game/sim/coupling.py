@@ -214,8 +214,8 @@ class AnchorPoint:
 
     Attributes
     ----------
-    static : bool, the body is static (read once: a body carrying an anchor
-        keeps its type, and every sleeping rope asks every substep)
+    static, dynamic : bool, the body's type (read once: a body carrying an anchor
+        keeps its type, and every rope asks every substep)
     body_id : int, the body's ``id`` (its row in a :class:`BodyStates`)
     last : ClampMotion or None, the clamp's motion when last read (None before the first read)
     """
@@ -225,9 +225,10 @@ class AnchorPoint:
         self.local_point = (float(local_point[0]), float(local_point[1]))
         self.local_angle = float(local_angle)
         self.static = body.body_type == pymunk.Body.STATIC
+        self.dynamic = body.body_type == pymunk.Body.DYNAMIC
         self.body_id = body.id
         # a dynamic body's centre of gravity moves with the shapes given to it: read when used
-        self._constants = None if body.body_type == pymunk.Body.DYNAMIC else (
+        self._constants = None if self.dynamic else (
             *self.local_point, self.local_angle, *_pair(body.center_of_gravity))
         self.last: ClampMotion | None = None  # the clamp when last read (the accelerations' start)
 
@@ -250,10 +251,6 @@ class AnchorPoint:
     def predicted(self, h: float) -> ClampMotion:
         """The clamp's motion ``h`` s from now, the body moving at its velocity (pymunk's position update)."""
         return predicted_motions([self], h, None if self.static else BodyStates.of([self.body]))[0]
-
-    @property
-    def dynamic(self) -> bool:
-        return self.body.body_type == pymunk.Body.DYNAMIC
 
     def apply_reaction(self, force, torque: float) -> None:
         """Apply the rope's pull on the clamp (force px*mass/s^2 at the clamp, torque) to a dynamic body."""

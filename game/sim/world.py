@@ -55,6 +55,24 @@ def _on_law(anchor, t: float) -> tuple[float, float]:
     return (anchor.position[0] + motion.amplitude[0] * s, anchor.position[1] + motion.amplitude[1] * s)
 
 
+class _MovingAnchors:
+    """A level's moving anchors and their kinematic bodies, for :func:`_on_law` of all of them at once."""
+
+    def __init__(self, anchors, bodies):
+        pairs = [(anchor, body) for anchor, body in zip(anchors, bodies) if anchor.motion is not None]
+        self.bodies = [body for _, body in pairs]
+        self.ids = np.array([body.id for body in self.bodies], dtype=np.int64)
+        self._position = np.array([anchor.position for anchor, _ in pairs], dtype=float).reshape(-1, 2)
+        self._amplitude = np.array([anchor.motion.amplitude for anchor, _ in pairs], dtype=float).reshape(-1, 2)
+        self._period = np.array([anchor.motion.period for anchor, _ in pairs], dtype=float)
+        self._phase = np.array([anchor.motion.phase for anchor, _ in pairs], dtype=float)
+
+    def targets(self, t: float) -> np.ndarray:
+        """(M, 2) where the anchors are ``t`` s into the attempt: :func:`_on_law`'s operations, elementwise."""
+        s = np.sin(2.0 * math.pi * t / self._period + self._phase)[:, None]
+        return self._position + self._amplitude * s
+
+
 class World:
     """A running level.
 
@@ -120,6 +138,7 @@ class World:
                 body.velocity = ((later[0] - body.position.x) / h, (later[1] - body.position.y) / h)
                 space.add(body)
             self.anchor_bodies.append(body)
+        self._moving_anchors = _MovingAnchors(level.anchors, self.anchor_bodies)
         c = level.character
         body = pymunk.Body(c.mass, math.inf)
         body.position = c.start
@@ -259,15 +278,14 @@ class World:
     def _move_anchors(self, h: float) -> None:
         # Velocity chosen so the body lands exactly on the motion law at the
         # end of the substep: no drift however long the level runs.
-        t_next = self._time + h
-        moving = [(anchor, body) for anchor, body in zip(self.level.anchors, self.anchor_bodies) if anchor.motion is not None]
-        if not moving:
+        moving = self._moving_anchors
+        if not moving.bodies:
             return
-        # every moving anchor's position from one batched read of the space
-        now = BodyStates.read(self.space).rows(np.array([body.id for _, body in moving], dtype=np.int64))
-        for (anchor, body), (x, y) in zip(moving, now[:, :2].tolist()):
-            target = _on_law(anchor, t_next)
-            body.velocity = ((target[0] - x) / h, (target[1] - y) / h)
+        # every moving anchor's position from one batched read of the space, its target in one pass
+        now = BodyStates.read(self.space).rows(moving.ids)
+        velocity = ((moving.targets(self._time + h) - now[:, :2]) / h).tolist()
+        for body, v in zip(moving.bodies, velocity):
+            body.velocity = v
 
     def _on_ground(self) -> bool:
         below = []
