@@ -26,6 +26,7 @@ Vectors are numpy arrays of shape (2,), px and s.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 from typing import NamedTuple, Sequence
@@ -88,6 +89,10 @@ def _vec(v) -> np.ndarray:
 #: the fields of one batched read, in this order per body: x, y, angle, vx, vy, angular velocity
 _FIELDS = (pymunk.batch.BodyFields.BODY_ID | pymunk.batch.BodyFields.POSITION | pymunk.batch.BodyFields.ANGLE
            | pymunk.batch.BodyFields.VELOCITY | pymunk.batch.BodyFields.ANGULAR_VELOCITY)
+#: from this many moving anchors on, one batched read of the space and numpy; below, each body is
+#: asked and the same formulas run on floats (measured: the batch's fixed cost of some 40 numpy calls
+#: equals about 16 anchors asked one by one)
+BATCH_FROM = 16
 
 
 @dataclass(frozen=True)
@@ -111,90 +116,72 @@ class BodyStates:
         # taken out of the buffer's memory (copies), which pymunk frees with it
         return cls(ids[order], np.frombuffer(buffer.float_buf(), dtype=float).reshape(len(ids), 6)[order])
 
-    @classmethod
-    def of(cls, bodies) -> "BodyStates":
-        """The same numbers read body by body (bodies not in a space, or a few)."""
-        rows = [(*body.position, body.angle, *body.velocity, body.angular_velocity) for body in bodies]
-        ids = np.array([body.id for body in bodies], dtype=np.int64)
-        order = np.argsort(ids)
-        return cls(ids[order], np.array(rows, dtype=float).reshape(-1, 6)[order])
-
     def rows(self, ids: np.ndarray) -> np.ndarray:
         """(R, 6) the values of the bodies ``ids`` (R,); KeyError for a body not read."""
         at = np.searchsorted(self.ids, ids)
-        if not np.array_equal(self.ids.take(at, mode="clip"), ids):
+        if len(ids) and (not len(self.ids) or (self.ids.take(at, mode="clip") != ids).any()):
             raise KeyError("a body was not read: it is not in the space")
         return self.values[at]
 
 
-def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None) -> list[ClampMotion]:
-    """Each anchor's clamp ``h`` s from now, its body moving at its velocity (pymunk's position update).
+def read_bodies(space: pymunk.Space, anchors: Sequence["AnchorPoint"]) -> BodyStates | None:
+    """The space's bodies read at once when :data:`BATCH_FROM` or more of ``anchors`` are not static, else None
+    (:func:`predicted_motions` and :func:`current_motions` then ask each body)."""
+    return BodyStates.read(space) if sum(not anchor.static for anchor in anchors) >= BATCH_FROM else None
 
-    A static anchor's motion is the one it always has (the same object, so
-    that a rope on it sees a clamp that did not move); the others come from
-    ``states`` (all their bodies, read now) in one pass.
+
+def _body_state(body: pymunk.Body) -> tuple:
+    """(x, y, angle, vx, vy, angular velocity) of one body: the numbers of a :class:`BodyStates` row."""
+    (x, y), (vx, vy) = body.position, body.velocity
+    return x, y, body.angle, vx, vy, body.angular_velocity
+
+
+def _ahead(state, constants, trig, h: float) -> tuple:
+    """The clamp ``h`` s ahead, the body moving at its velocity: (x, y, angle, vx, vy, w).
+
+    ``state`` and ``constants`` (see :attr:`AnchorPoint.constants`) are floats or arrays, ``trig``
+    ``math`` or ``numpy``: the same operations either way.
     """
-    moving = [k for k, anchor in enumerate(anchors) if not anchor.static]
-    result = [anchor.motion(h) if anchor.static else None for anchor in anchors]
-    if moving:
-        movers = [anchors[k] for k in moving]
-        for anchor in movers:
-            if anchor.last is None:
-                anchor.last = _motions([anchor], h, BodyStates.of([anchor.body]))[0]
-        x0, y0, a0, bvx, bvy, omega = states.rows(_ids(movers)).T
-        lx, ly, local_angle, gx, gy = _anchor_columns(movers)
-        angle = a0 + omega * h
-        px, py = x0 + bvx * h, y0 + bvy * h
-        c, s = np.cos(angle), np.sin(angle)
-        x, y = px + c * lx - s * ly, py + s * lx + c * ly
-        cx, cy = px + c * gx - s * gy, py + s * gx + c * gy
-        vx, vy = bvx - omega * (y - cy), bvy + omega * (x - cx)
-        now = np.stack((x, y, angle + local_angle, vx, vy, omega), axis=1)
-        for k, motion in zip(moving, _with_accelerations(movers, now, h)):
-            result[k] = motion
-    return result
+    x0, y0, a0, bvx, bvy, omega = state
+    lx, ly, local_angle, gx, gy = constants
+    angle = a0 + omega * h
+    px, py = x0 + bvx * h, y0 + bvy * h
+    c, s = trig.cos(angle), trig.sin(angle)
+    x, y = px + c * lx - s * ly, py + s * lx + c * ly
+    cx, cy = px + c * gx - s * gy, py + s * gx + c * gy
+    return x, y, angle + local_angle, bvx - omega * (y - cy), bvy + omega * (x - cx), omega
 
 
-def current_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None) -> list[ClampMotion]:
-    """Each anchor's clamp now (``h``: the substep just taken, for the accelerations); see :meth:`AnchorPoint.motion`."""
-    moving = [k for k, anchor in enumerate(anchors) if not anchor.static or anchor.last is None]
-    result = [anchor.last for anchor in anchors]
-    if moving:
-        movers = [anchors[k] for k in moving]
-        needed = states if all(not a.static for a in movers) else BodyStates.of([a.body for a in movers])
-        for k, motion in zip(moving, _motions(movers, h, needed)):
-            anchors[k].last = result[k] = motion
-    return result
+def _now(state, constants, trig) -> tuple:
+    """The clamp now, as Chipmunk computes a point of a body and its velocity: (x, y, angle, vx, vy, w).
 
-
-def _ids(anchors: Sequence["AnchorPoint"]) -> np.ndarray:
-    return np.fromiter((a.body_id for a in anchors), dtype=np.int64, count=len(anchors))
-
-
-def _anchor_columns(anchors: Sequence["AnchorPoint"]) -> tuple:
-    """(R,) columns of the anchors' local points, angles and their bodies' centres of gravity."""
-    return tuple(np.array([a.constants() for a in anchors], dtype=float).T)
-
-
-def _motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates) -> list[ClampMotion]:
-    """The anchors' clamps from their bodies' ``states`` now, as Chipmunk computes a point and its velocity.
-
-    ``cpBodyLocalToWorld`` is the body's transform: ``(cos a lx + (-sin a) ly + x, sin a lx + cos a ly + y)``
+    ``cpBodyLocalToWorld`` is the body's transform, ``(cos a lx + (-sin a) ly + x, sin a lx + cos a ly + y)``
     with ``(x, y)`` the body's position; ``cpBodyGetVelocityAtWorldPoint`` adds ``perp(r) w`` to the
     body's velocity, ``r`` from the centre of gravity (through the same transform) to the point.
+    Floats or arrays, as :func:`_ahead`.
     """
-    x0, y0, a0, bvx, bvy, omega = states.rows(_ids(anchors)).T
-    lx, ly, local_angle, gx, gy = _anchor_columns(anchors)
-    c, s = np.cos(a0), np.sin(a0)
+    x0, y0, a0, bvx, bvy, omega = state
+    lx, ly, local_angle, gx, gy = constants
+    c, s = trig.cos(a0), trig.sin(a0)
     x, y = c * lx + (-s) * ly + x0, s * lx + c * ly + y0
     rx, ry = x - (c * gx + (-s) * gy + x0), y - (s * gx + c * gy + y0)
-    vx, vy = bvx + (-ry) * omega, bvy + rx * omega
-    return _with_accelerations(anchors, np.stack((x, y, a0 + local_angle, vx, vy, omega), axis=1), h)
+    return x, y, a0 + local_angle, bvx + (-ry) * omega, bvy + rx * omega, omega
 
 
-def _with_accelerations(anchors: Sequence["AnchorPoint"], now: np.ndarray, h: float) -> list[ClampMotion]:
-    """ClampMotions of ``now`` (R, 6): x, y, angle, vx, vy, w, with the accelerations from each
-    anchor's last motion over ``h`` (none the first time)."""
+def _clamps(anchors: Sequence["AnchorPoint"], states: BodyStates | None, formula, h: float) -> list[ClampMotion]:
+    """``formula`` (``_ahead`` or ``_now``) for every anchor, with the accelerations from its last motion."""
+    if states is None:
+        motions = []
+        for anchor in anchors:
+            columns = formula(_body_state(anchor.body), anchor.constants or anchor.dynamic_constants(), math)
+            last = anchor.last
+            motions.append(ClampMotion(*columns, *(
+                (0.0, 0.0, 0.0) if last is None else
+                ((columns[3] - last[3]) / h, (columns[4] - last[4]) / h, (columns[5] - last[5]) / h))))
+        return motions
+    state = states.rows(np.fromiter((a.body_id for a in anchors), dtype=np.int64, count=len(anchors))).T
+    constants = np.array([a.constants or a.dynamic_constants() for a in anchors], dtype=float).T
+    now = np.stack(formula(state, constants, np), axis=1)
     last = np.array([_NO_VELOCITY if a.last is None else a.last[3:6] for a in anchors], dtype=float)
     rates = now[:, 3:6]
     first = np.isnan(last)
@@ -204,6 +191,38 @@ def _with_accelerations(anchors: Sequence["AnchorPoint"], now: np.ndarray, h: fl
 
 #: the last velocities of an anchor that has none yet (its first motion has no acceleration)
 _NO_VELOCITY = (math.nan, math.nan, math.nan)
+
+
+def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None = None) -> list[ClampMotion]:
+    """Each anchor's clamp ``h`` s from now, its body moving at its velocity (pymunk's position update).
+
+    A static anchor's motion is the one it always has (the same object, so
+    that a rope on it sees a clamp that did not move); the others come from
+    ``states`` (:func:`read_bodies` now), or from their bodies one by one when it is None.
+    """
+    result = [anchor.motion(h) if anchor.static else None for anchor in anchors]
+    moving = [k for k, anchor in enumerate(anchors) if not anchor.static]
+    if moving:
+        movers = [anchors[k] for k in moving]
+        first = [anchor for anchor in movers if anchor.last is None]
+        for anchor, motion in zip(first, _clamps(first, None, _now, h)):
+            anchor.last = motion
+        for k, motion in zip(moving, _clamps(movers, states, functools.partial(_ahead, h=h), h)):
+            result[k] = motion
+    return result
+
+
+def current_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None = None) -> list[ClampMotion]:
+    """Each anchor's clamp now (``h``: the substep just taken, for the accelerations), from ``states``
+    (:func:`read_bodies`) or, when it is None, from each body; a static anchor's is read once."""
+    moving = [k for k, anchor in enumerate(anchors) if not anchor.static or anchor.last is None]
+    result = [anchor.last for anchor in anchors]
+    if moving:
+        movers = [anchors[k] for k in moving]
+        batch = states if states is not None and all(not a.static for a in movers) else None
+        for k, motion in zip(moving, _clamps(movers, batch, _now, h)):
+            anchors[k].last = result[k] = motion
+    return result
 
 
 class AnchorPoint:
@@ -218,6 +237,9 @@ class AnchorPoint:
         keeps its type, and every rope asks every substep)
     body_id : int, the body's ``id`` (its row in a :class:`BodyStates`)
     last : ClampMotion or None, the clamp's motion when last read (None before the first read)
+    constants : (lx, ly, local angle, cog x, cog y), the anchor in its body and the body's centre of
+        gravity (px, rad); None on a dynamic body, whose centre moves with the shapes given to it
+        (:meth:`dynamic_constants`)
     """
 
     def __init__(self, body: pymunk.Body, local_point, local_angle: float):
@@ -227,8 +249,7 @@ class AnchorPoint:
         self.static = body.body_type == pymunk.Body.STATIC
         self.dynamic = body.body_type == pymunk.Body.DYNAMIC
         self.body_id = body.id
-        # a dynamic body's centre of gravity moves with the shapes given to it: read when used
-        self._constants = None if self.dynamic else (
+        self.constants = None if self.dynamic else (
             *self.local_point, self.local_angle, *_pair(body.center_of_gravity))
         self.last: ClampMotion | None = None  # the clamp when last read (the accelerations' start)
 
@@ -238,19 +259,17 @@ class AnchorPoint:
         local = body.world_to_local((float(point[0]), float(point[1])))
         return cls(body, (local.x, local.y), float(angle) - body.angle)
 
-    def constants(self) -> tuple:
-        """(lx, ly, local angle, cog x, cog y): the anchor in its body and the body's centre of gravity (px, rad)."""
-        if self._constants is not None:
-            return self._constants
+    def dynamic_constants(self) -> tuple:
+        """:attr:`constants` of an anchor on a dynamic body, its centre of gravity read now."""
         return (*self.local_point, self.local_angle, *_pair(self.body.center_of_gravity))
 
     def motion(self, h: float) -> ClampMotion:
         """The clamp's motion now; ``h`` is the substep just taken (for the accelerations)."""
-        return current_motions([self], h, None if self.static else BodyStates.of([self.body]))[0]
+        return current_motions([self], h)[0]
 
     def predicted(self, h: float) -> ClampMotion:
         """The clamp's motion ``h`` s from now, the body moving at its velocity (pymunk's position update)."""
-        return predicted_motions([self], h, None if self.static else BodyStates.of([self.body]))[0]
+        return predicted_motions([self], h)[0]
 
     def apply_reaction(self, force, torque: float) -> None:
         """Apply the rope's pull on the clamp (force px*mass/s^2 at the clamp, torque) to a dynamic body."""

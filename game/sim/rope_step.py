@@ -44,7 +44,7 @@ from game.solver.dynamics import engine, small_linalg
 from game.solver.dynamics import RopeState, clamp_reaction
 
 from .contact_query import ROPE_RADII, Broadphase, Reaches, push_bodies, woken
-from .coupling import BodyStates, TipLink, current_motions, hand_coupling, predicted_motions
+from .coupling import TipLink, current_motions, hand_coupling, predicted_motions, read_bodies
 from .rope import Rope, clamp_of
 
 def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
@@ -53,11 +53,6 @@ def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
     spin = 0.5 * body.moment * body.angular_velocity**2 if math.isfinite(body.moment) else 0.0
     kinetic = 0.5 * body.mass * (v.x * v.x + v.y * v.y) + spin
     return -body.mass * (gravity[0] * body.position.x + gravity[1] * body.position.y), kinetic
-
-
-def _states(space: pymunk.Space, clamps: Sequence) -> BodyStates | None:
-    """The space's bodies now, read at once, when some of ``clamps`` (AnchorPoints) are not on static bodies."""
-    return BodyStates.read(space) if any(not clamp.static for clamp in clamps) else None
 
 
 class RopeStepper:
@@ -117,7 +112,7 @@ class RopeStepper:
         index = {id(rope): k for k, rope in enumerate(ropes)}
         starts = [rope.motion for rope in ropes]
         clamps = [rope.clamp for rope in ropes]
-        ends = predicted_motions(clamps, h, _states(space, clamps))
+        ends = predicted_motions(clamps, h, read_bodies(space, clamps))
         gravity = space.gravity
         forces = np.zeros((len(ropes), 2))
         holds = None
@@ -161,7 +156,7 @@ class RopeStepper:
                     force = link.force
                     link.body.apply_force_at_world_point((-float(force[0]), -float(force[1])), tuple(link.hand()))
         space.step(h)
-        for rope, motion in zip(ropes, current_motions(clamps, h, _states(space, clamps))):
+        for rope, motion in zip(ropes, current_motions(clamps, h, read_bodies(space, clamps))):
             rope.motion = motion
         if links:
             self._project(links, index, result.held, h)

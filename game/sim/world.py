@@ -35,7 +35,7 @@ from game.solver.dynamics.contact import Obstacles
 from . import rope as rope_module
 from .contact_query import ROPE_RADII
 from .rope_step import RopeStepper
-from .coupling import AnchorPoint, BodyStates, TipLink
+from .coupling import BATCH_FROM, AnchorPoint, BodyStates, TipLink
 from .input import NO_INPUT, Stroke, TickInput
 from .level import DEFAULT_SUBSTEPS, TICK, Level
 from .rope_maker import RopeRefused, make_rope
@@ -51,8 +51,13 @@ CHARACTER_FRICTION = 0.9
 def _on_law(anchor, t: float) -> tuple[float, float]:
     """Where a moving anchor is ``t`` s into an attempt (px): its position plus amplitude x sin(2 pi t / period + phase)."""
     motion = anchor.motion
-    s = math.sin(2.0 * math.pi * t / motion.period + motion.phase)
-    return (anchor.position[0] + motion.amplitude[0] * s, anchor.position[1] + motion.amplitude[1] * s)
+    return _law(anchor.position, motion.amplitude, motion.period, motion.phase, t, math)
+
+
+def _law(position, amplitude, period, phase, t: float, trig) -> tuple:
+    """:func:`_on_law` of floats (``trig`` ``math``) or of arrays, x and y rows (``trig`` ``numpy``): the same operations."""
+    s = trig.sin(2.0 * math.pi * t / period + phase)
+    return position[0] + amplitude[0] * s, position[1] + amplitude[1] * s
 
 
 class _MovingAnchors:
@@ -60,17 +65,28 @@ class _MovingAnchors:
 
     def __init__(self, anchors, bodies):
         pairs = [(anchor, body) for anchor, body in zip(anchors, bodies) if anchor.motion is not None]
+        self.anchors = [anchor for anchor, _ in pairs]
         self.bodies = [body for _, body in pairs]
         self.ids = np.array([body.id for body in self.bodies], dtype=np.int64)
-        self._position = np.array([anchor.position for anchor, _ in pairs], dtype=float).reshape(-1, 2)
-        self._amplitude = np.array([anchor.motion.amplitude for anchor, _ in pairs], dtype=float).reshape(-1, 2)
-        self._period = np.array([anchor.motion.period for anchor, _ in pairs], dtype=float)
-        self._phase = np.array([anchor.motion.phase for anchor, _ in pairs], dtype=float)
+        self._position = np.array([anchor.position for anchor in self.anchors], dtype=float).reshape(-1, 2).T
+        self._amplitude = np.array([anchor.motion.amplitude for anchor in self.anchors], dtype=float).reshape(-1, 2).T
+        self._period = np.array([anchor.motion.period for anchor in self.anchors], dtype=float)
+        self._phase = np.array([anchor.motion.phase for anchor in self.anchors], dtype=float)
 
-    def targets(self, t: float) -> np.ndarray:
-        """(M, 2) where the anchors are ``t`` s into the attempt: :func:`_on_law`'s operations, elementwise."""
-        s = np.sin(2.0 * math.pi * t / self._period + self._phase)[:, None]
-        return self._position + self._amplitude * s
+    def velocities(self, space: pymunk.Space, t: float, h: float) -> list:
+        """Each body's velocity that lands it on its law at ``t`` from where it is now, over ``h`` s.
+
+        From :data:`~game.sim.coupling.BATCH_FROM` anchors on, one batched read and numpy; below, each body.
+        """
+        if len(self.bodies) < BATCH_FROM:
+            velocities = []
+            for anchor, body in zip(self.anchors, self.bodies):
+                target, (x, y) = _on_law(anchor, t), body.position
+                velocities.append(((target[0] - x) / h, (target[1] - y) / h))
+            return velocities
+        x, y = BodyStates.read(space).rows(self.ids)[:, :2].T
+        tx, ty = _law(self._position, self._amplitude, self._period, self._phase, t, np)
+        return np.stack(((tx - x) / h, (ty - y) / h), axis=1).tolist()
 
 
 class World:
@@ -279,13 +295,8 @@ class World:
         # Velocity chosen so the body lands exactly on the motion law at the
         # end of the substep: no drift however long the level runs.
         moving = self._moving_anchors
-        if not moving.bodies:
-            return
-        # every moving anchor's position from one batched read of the space, its target in one pass
-        now = BodyStates.read(self.space).rows(moving.ids)
-        velocity = ((moving.targets(self._time + h) - now[:, :2]) / h).tolist()
-        for body, v in zip(moving.bodies, velocity):
-            body.velocity = v
+        for body, velocity in zip(moving.bodies, moving.velocities(self.space, self._time + h, h)):
+            body.velocity = velocity
 
     def _on_ground(self) -> bool:
         below = []

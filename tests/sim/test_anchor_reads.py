@@ -1,5 +1,6 @@
-"""Every anchor's clamp from one batched read of the space (game.sim.coupling): the same bits as
-pymunk's own per-body calls, for static, kinematic and dynamic bodies, turning and off-centre."""
+"""Every anchor's clamp from one batched read of the space, or from each body (game.sim.coupling): the
+same bits as pymunk's own per-body calls, for static, kinematic and dynamic bodies, turning and off-centre;
+and a world with many moving anchors (the batched read) steps as one with few (each body asked)."""
 
 import math
 
@@ -10,6 +11,7 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from game.sim.coupling import AnchorPoint, BodyStates, current_motions, predicted_motions
+from game.sim.input import Stroke
 
 H = 1.0 / 240.0
 finite = st.floats(-2000.0, 2000.0, allow_nan=False)
@@ -50,6 +52,9 @@ def test_batched_clamps_have_the_bits_of_pymunks_per_body_calls(kinematic, dynam
     anchors = [AnchorPoint(space.static_body, local, local_angle), AnchorPoint(moving, local, local_angle),
                AnchorPoint(swinging, local, local_angle)]
     expected = [_expected_now(anchor) for anchor in anchors]
+    # each body asked (few anchors) and all of them read at once (many): the same bits
+    alone = [AnchorPoint(anchor.body, local, local_angle) for anchor in anchors]
+    assert [tuple(m[:6]) for m in current_motions(alone, H)] == expected
     now = current_motions(anchors, H, BodyStates.read(space))
     assert [tuple(m[:6]) for m in now] == expected
     assert all(m[6:] == (0.0, 0.0, 0.0) for m in now), "a first motion has no acceleration"
@@ -59,6 +64,7 @@ def test_batched_clamps_have_the_bits_of_pymunks_per_body_calls(kinematic, dynam
     expected = [_expected_now(anchor) for anchor in anchors]
     later = current_motions(anchors, H, BodyStates.read(space))
     assert [tuple(m[:6]) for m in later] == expected
+    assert current_motions(alone, H) == later
     for before, after in zip(now, later):
         assert after[6:] == ((after[3] - before[3]) / H, (after[4] - before[4]) / H, (after[5] - before[5]) / H)
     assert later[0] is now[0], "a static anchor keeps its one motion"
@@ -85,3 +91,28 @@ def test_a_body_not_in_the_read_is_a_clear_error():
     with pytest.raises(KeyError, match="not in the space"):
         current_motions([AnchorPoint(moving, (0, 0), 0.0), AnchorPoint(stranger, (0, 0), 0.0)], H, BodyStates.read(space))
     assert math.isfinite(BodyStates.read(space).values.sum())
+
+
+def test_the_world_steps_its_anchors_the_same_whether_it_reads_them_at_once_or_one_by_one(monkeypatch):
+    from game.sim import coupling, world as world_module
+    from game.sim.input import TickInput
+
+    from .helpers import make_level
+
+    anchors = [{"position": [100.0 + 60.0 * i, 600.0], "angle": -math.pi / 2,
+                "motion": {"amplitude": [12.0, 6.0], "period": 0.8 + 0.05 * i, "phase": 0.3 * i}} for i in range(18)]
+    level = make_level(anchors=anchors, blocks=[], rope={"damping": 0.2, "drag": 1.0})
+
+    def run(batch_from):
+        monkeypatch.setattr(coupling, "BATCH_FROM", batch_from)
+        monkeypatch.setattr(world_module, "BATCH_FROM", batch_from)
+        world = world_module.World(level)
+        for i in range(len(anchors)):
+            x, y = world.anchor_point(i)
+            points = [(x + 15.0 * math.sin(3.0 * math.pi * t), y - 180.0 * t) for t in np.linspace(0.0, 1.0, 40)]
+            assert world.add_stroke(Stroke(tuple(points), 6)).kind == "rope_made"
+        for _ in range(20):
+            world.step(TickInput())
+        return world.state_hash()
+
+    assert run(batch_from=1) == run(batch_from=10_000)
