@@ -31,6 +31,10 @@ machine's waits are not counted), and is printed as a ratio to one chain step:
 - ``20 looped shipped ropes, moving``: the same loops with the shipped
   levels' rope settings (``SHIPPED_ROPE``: stiffer, damped, with air drag), the
   ropes a player gets;
+- ``100 wavy shipped ropes, moving``: 100 shaken anchors (a level's most)
+  across the level's width, each with a wavy rope of the shipped settings: how
+  the cost per rope falls when the engine's batch is large (the world's own
+  work per rope is then what is left);
 - ``20 ropes, asleep``: what 20 sleeping ropes add to a tick of the same
   level without ropes (nothing, ideally), and the rope-steps they take.
 
@@ -74,7 +78,10 @@ def _level(n_anchors: int, moving: bool) -> dict:
     anchors = []
     for i in range(n_anchors):
         motion = {"amplitude": [12.0, 6.0], "period": 0.8 + 0.05 * i, "phase": 0.3 * i} if moving else None
-        anchors.append({"position": [100.0 + 50.0 * i, 600.0], "angle": -math.pi / 2, "motion": motion})
+        # up to 20 a row 50 px apart; more across the level's width, in three staggered rows
+        position = [100.0 + 50.0 * i, 600.0] if n_anchors <= 20 else [
+            60.0 + 1160.0 * i / (n_anchors - 1), 600.0 - 30.0 * (i % 3)]
+        anchors.append({"position": position, "angle": -math.pi / 2, "motion": motion})
     return {
         "format": "springline-level",
         "version": "1.0",
@@ -101,19 +108,19 @@ def _looped_stroke(x: float, y: float) -> Stroke:
     return looped_stroke((x, y), (x, y - 180.0), 1, 35.0, n_arcs=8, lead=20.0, lead_angle=-math.pi / 2)
 
 
-def _twenty_ropes(moving: bool, stroke, with_ropes: bool = True, shipped: bool = False) -> World:
-    """The 20-anchor level, anchors shaken or still, each with a rope drawn by ``stroke(x, y)`` (or none).
+def _ropes(count: int, moving: bool, stroke, with_ropes: bool = True, shipped: bool = False) -> World:
+    """The ``count``-anchor level, anchors shaken or still, each with a rope drawn by ``stroke(x, y)`` (or none).
 
     ``shipped``: the ropes have the shipped levels' settings (:data:`SHIPPED_ROPE`)
     instead of the bench's soft, lightly damped ones.
     """
-    data = _level(20, moving)
+    data = _level(count, moving)
     if shipped:
         data["rope"].update(
             rho_s=SHIPPED_ROPE.rho_s, margin=SHIPPED_ROPE.margin, damping=SHIPPED_ROPE.damping, drag=SHIPPED_ROPE.drag
         )
     world = World(level_from_dict(data))
-    for i in range(20 if with_ropes else 0):
+    for i in range(count if with_ropes else 0):
         event = world.add_stroke(stroke(*world.anchor_point(i)))
         if event.kind != "rope_made":
             raise SystemExit(f"bench rope refused: {event.detail}")
@@ -135,7 +142,7 @@ def _world(case: str) -> tuple[World, list[TickInput]]:
         inputs = [TickInput(held=frozenset({"right"})) if t < 40 else TickInput() for t in range(10_000)]
         inputs[60] = TickInput(pressed=frozenset({"action"}))
         return world, inputs
-    return _twenty_ropes(case == "20 ropes, moving", _hanging_stroke), [TickInput()] * 10_000
+    return _ropes(20, case == "20 ropes, moving", _hanging_stroke), [TickInput()] * 10_000
 
 
 class _RopeClock:
@@ -259,9 +266,9 @@ def held_pull_seconds() -> tuple[float, float, float, int]:
     return total / substeps, rope_seconds / rope_steps, rope_steps / ticks, snaps
 
 
-def twenty_ropes_seconds(stroke, ticks: int, shipped: bool = False) -> tuple[float, float, float, int]:
-    """20 ropes on shaken anchors: CPU seconds of ``World.step`` and of the rope stepping per rope-substep, rope-steps per tick, snaps."""
-    world = _twenty_ropes(True, stroke, shipped=shipped)
+def ropes_seconds(count: int, stroke, ticks: int, shipped: bool = False) -> tuple[float, float, float, int]:
+    """``count`` ropes on shaken anchors: CPU seconds of ``World.step`` and of the rope stepping per rope-substep, rope-steps per tick, snaps."""
+    world = _ropes(count, True, stroke, shipped=shipped)
     for _ in range(10):
         world.step()
     snaps = 0
@@ -279,7 +286,7 @@ def asleep_seconds(ticks: int) -> tuple[float, float]:
     """CPU seconds 20 sleeping ropes add to a median tick of their level without ropes, and the rope-steps they take per tick."""
     medians, steps = [], 0
     for with_ropes in (True, False):
-        world = _twenty_ropes(False, _hanging_stroke, with_ropes)
+        world = _ropes(20, False, _hanging_stroke, with_ropes)
         # resting in their drawn shapes, the ropes fall asleep after SLEEP_SUBSTEPS
         for _ in range(rope_step_module.engine.DEFAULT_SETTINGS.sleep_steps // world.substeps + 10):
             world.step()
@@ -305,10 +312,13 @@ def against_chain(rounds: int, ticks: int) -> list[list]:
         keep("chain", chain_step_seconds(10 * ticks))
         for name, value in zip(("world", "rope", "steps", "snaps"), held_pull_seconds()):
             keep(f"held {name}", value)
-        for label, stroke, shipped in (
-            ("wavy", _hanging_stroke, False), ("looped", _looped_stroke, False), ("shipped", _looped_stroke, True)
+        for label, count, stroke, shipped in (
+            ("wavy", 20, _hanging_stroke, False), ("looped", 20, _looped_stroke, False),
+            ("shipped", 20, _looped_stroke, True), ("hundred", 100, _hanging_stroke, True),
         ):
-            for name, value in zip(("world", "rope", "steps", "snaps"), twenty_ropes_seconds(stroke, ticks, shipped)):
+            # the same rope-substeps in every case: a fifth of the ticks for five times the ropes
+            steps = ropes_seconds(count, stroke, max(10, ticks * 20 // count), shipped)
+            for name, value in zip(("world", "rope", "steps", "snaps"), steps):
                 keep(f"{label} {name}", value)
         extra, steps = asleep_seconds(ticks)
         keep("asleep world", extra)
@@ -322,6 +332,7 @@ def against_chain(rounds: int, ticks: int) -> list[list]:
         ("20 wavy ropes, moving", "wavy", "rope-substep", "rope-substep"),
         ("20 looped ropes, moving", "looped", "rope-substep", "rope-substep"),
         ("20 looped shipped ropes, moving", "shipped", "rope-substep", "rope-substep"),
+        ("100 wavy shipped ropes, moving", "hundred", "rope-substep", "rope-substep"),
     ]
     for title, key, world_unit, rope_unit in cases:
         for part, name, unit in (("world", "World.step", world_unit), ("rope", "rope stepping", rope_unit)):

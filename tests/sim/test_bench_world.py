@@ -49,4 +49,5 @@ def test_the_comparison_times_the_pull_every_substep_and_sleeping_ropes_not_at_a
     assert rows["level 1, held rope, pull: rope stepping"][4] == SUBSTEPS
     assert rows["20 wavy ropes, moving: World.step"][4] == 20 * SUBSTEPS
     assert rows["20 looped shipped ropes, moving: World.step"][4] == 20 * SUBSTEPS
+    assert rows["100 wavy shipped ropes, moving: World.step"][4] == 100 * SUBSTEPS, "every one of 100 ropes stepped"
     assert rows["20 ropes, asleep: added to a tick"][4] == 0
