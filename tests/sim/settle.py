@@ -118,6 +118,29 @@ def settling(level, inputs, ticks: int) -> Settling | None:
     return Settling(departures[0], departures[-1], max(heights), top, drift, _gap(level, after))
 
 
+def critical_settle_time(departure: float, omega: float) -> float:
+    """Seconds until ``departure`` (px) falls to :data:`SETTLED` when the rope's slowest mode, of angular
+    frequency ``omega`` (rad/s), is critically damped: ``A (1 + w t) exp(-w t) = 2 px``.
+
+    The levels' air drag damps every mode at one rate, at best (``rope.drag`` 1) the slowest one
+    critically (:mod:`game.sim.settling`): a released rope whose time here is over
+    :data:`SETTLE_TIME` cannot be back at rest in time with any drag, and damping (internal
+    friction) hardly touches that mode. Found by bisection (the left side falls monotonically).
+    """
+    if departure <= SETTLED:
+        return 0.0
+    low, high = 0.0, 1.0
+    while departure * (1.0 + omega * high) * math.exp(-omega * high) > SETTLED:
+        low, high = high, 2.0 * high
+    for _ in range(60):
+        middle = 0.5 * (low + high)
+        if departure * (1.0 + omega * middle) * math.exp(-omega * middle) > SETTLED:
+            low = middle
+        else:
+            high = middle
+    return high
+
+
 def settles(result: Settling | None) -> bool:
     """Whether a watched rope settled in time (back at rest, or still against a block) and stayed on screen."""
     if result is None or result.highest >= result.screen_top:

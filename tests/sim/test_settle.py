@@ -17,7 +17,10 @@ import pytest
 from game.sim.level import list_levels
 from game.sim.replay import find_level, load_replay
 
-from .settle import SETTLE_TIME, SETTLED, settles, settling
+from game.sim.settling import slowest_frequency
+from game.sim.world import World
+
+from .settle import SETTLE_TIME, SETTLED, critical_settle_time, departure, settles, settling, still
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
@@ -28,7 +31,10 @@ LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
 #: shipped rope (``--unsettled``). Each rope drapes over a block (mostly the climber's ledge) and its
 #: free end swings on: 13_far_shore's moves 10 px in the second before 5 s, 0.3 px at 10 s. The wider
 #: search (``--wide``, 450 more candidates) found none for 02, 13, 24 and 37 either (2026-12-17).
-#: Remove a name once a settling solution is committed.
+#: Remove a name once a settling solution is committed. Why none was found (2026-12-25): each of these
+#: ropes is so long that its slowest mode (0.72 to 1.34 rad/s), critically damped (the most the levels'
+#: air drag can do), needs 5.2 to 10.6 s to bring the departure at let-go back within 2 px; every level
+#: that settles needs at most 4.8 s (test below, and critical_settle_time).
 NOT_YET_AT_REST = {
     "02_mind_the_gap.json", "11_high_arch.json", "13_far_shore.json",
     "24_one_still_one_moving.json", "37_last_leap.json",
@@ -37,7 +43,8 @@ NOT_YET_AT_REST = {
 
 def _case(path):
     if path.name in NOT_YET_AT_REST:
-        reason = "no searched win whose rope settles: it drapes over a block and swings on past 5 s (NOT_YET_AT_REST)"
+        reason = ("no searched win whose rope settles: its slowest mode, critically damped, needs over 5 s "
+                  "(NOT_YET_AT_REST)")
         return pytest.param(path, id=path.name, marks=pytest.mark.xfail(strict=True, reason=reason))
     return pytest.param(path, id=path.name)
 
@@ -52,3 +59,27 @@ def test_a_released_rope_settles_within_5_s_and_stays_on_screen(path):
         f"{result.last:.1f} px from rest {SETTLE_TIME} s after letting go, moving {result.drift:.2f} px in its last "
         f"second, {result.gap:.1f} px from the nearest block")
     assert result.highest < result.screen_top, f"the rope reached y {result.highest:.0f}, off the screen"
+
+
+def _let_go_bound(name: str) -> float:
+    """:func:`critical_settle_time` of a level's solution rope from its departure right after letting go."""
+    replay = load_replay(ROOT / "tests" / "replays" / (pathlib.Path(name).stem + ".replay.json"))
+    level = find_level(replay)
+    # as the settle test plays it (anchors stopped), unless its solution then never lets go (24's)
+    for world in (World(still(level)), World(level)):
+        inputs = replay.tick_inputs()
+        if any(any(e.kind == "let_go" for e in world.step(inputs(t))) for t in range(replay.ticks)):
+            world.step()
+            return max(critical_settle_time(departure(rope), slowest_frequency(rope.rod)) for rope in world.ropes.values())
+    raise AssertionError(f"{name}: the solution never lets go")
+
+
+@pytest.mark.parametrize("name", sorted(NOT_YET_AT_REST))
+def test_an_excused_level_is_one_whose_rope_no_air_drag_could_settle_in_time(name):
+    """A level stays in NOT_YET_AT_REST only while its rope, critically damped, needs more than 5 s."""
+    assert _let_go_bound(name) > SETTLE_TIME
+
+
+def test_the_bound_lets_level_1_settle():
+    """The bound is not a blanket excuse: level 1's rope, which settles, is within it (4.8 s)."""
+    assert _let_go_bound("01_first_swing.json") <= SETTLE_TIME
