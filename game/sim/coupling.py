@@ -14,12 +14,13 @@ Two joints tie a rope to the rigid world:
   far, which the next substep starts from.
 
 Every substep reads every anchor twice (its predicted end, then where pymunk
-put it): :class:`BodyStates` reads all the space's bodies in one call of
-``pymunk.batch`` (pinned with pymunk: replays depend on its exact version),
-and :func:`predicted_motions` and :func:`current_motions` make the clamps of
-all anchors from it with numpy, in the same floating-point operations as
-Chipmunk's own ``cpBodyLocalToWorld`` and ``cpBodyGetVelocityAtWorldPoint``
-(the same bits, tested), at a tenth of the cost of asking each body.
+put it): :func:`predicted_motions` and :func:`current_motions` make all the
+clamps in the same floating-point operations as Chipmunk's own
+``cpBodyLocalToWorld`` and ``cpBodyGetVelocityAtWorldPoint`` (the same bits,
+tested). From :data:`BATCH_FROM` moving anchors on, :class:`BodyStates` reads
+all the space's bodies in one call of ``pymunk.batch`` (pinned with pymunk:
+replays depend on its exact version) and numpy makes the clamps (100 anchors:
+250 us a substep against 575 asked one by one); fewer are asked one by one.
 
 Vectors are numpy arrays of shape (2,), px and s.
 """
