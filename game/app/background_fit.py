@@ -17,6 +17,11 @@ top level under ``if __name__ == "__main__"``, as the game's entry points do);
 when it cannot start or breaks, fits are made in this process as before, and
 the game says nothing (a slower frame is all that changes). Tests and
 headless tools do not start it.
+
+The worker also fits each asked N's neighbours (:data:`NEIGHBOURS`) before it
+is asked for them, so that a player scrolling N sees every next preview at
+once; a new stroke's fit never waits behind the last stroke's neighbours
+(those not yet started are cancelled when it is asked).
 """
 
 from __future__ import annotations
@@ -25,6 +30,7 @@ import concurrent.futures
 import multiprocessing
 import time
 from concurrent.futures.process import BrokenProcessPool
+from typing import NamedTuple
 
 import numpy as np
 
@@ -35,6 +41,9 @@ PATIENCE = 1.5
 """Seconds a preview waits for the worker before the fit is made in this process after all
 (a worker still starting up, or stuck): a preview never stays "fitting" for long."""
 
+
+NEIGHBOURS = (-1, 1)
+"""N on either side of an asked fit that the worker fits too, unasked (the next previews when N is scrolled)."""
 
 JOIN_SECONDS = 1.0
 """Seconds :meth:`BackgroundFits.close` lets the worker finish before it is terminated."""
@@ -57,6 +66,16 @@ def _warm_up() -> None:
     importlib.import_module("game.solver.fitting.fit")
 
 
+class _Pending(NamedTuple):
+    """A fit sent to the worker: its points and N, its future, and when the preview first asked for it
+    (None for a neighbour nobody has asked for yet)."""
+
+    points: np.ndarray
+    n_arcs: int
+    future: concurrent.futures.Future
+    asked: float | None
+
+
 class BackgroundFits:
     """Fits of stroke points done by a worker process (see the module docstring).
 
@@ -69,7 +88,7 @@ class BackgroundFits:
 
     def __init__(self, enabled: bool = True) -> None:
         self._pool: concurrent.futures.ProcessPoolExecutor | None = None
-        self._pending: dict[tuple, tuple[np.ndarray, int, concurrent.futures.Future, float]] = {}
+        self._pending: dict[tuple, _Pending] = {}
         self._failed: set[tuple] = set()
         if enabled:
             try:
@@ -96,21 +115,51 @@ class BackgroundFits:
         """
         points = np.ascontiguousarray(points, dtype=float)
         self.poll()
-        if self._pool is None or fit_memory.known(points, n_arcs):
+        if self._pool is None:
+            return True
+        if fit_memory.known(points, n_arcs):
+            self._neighbours(points, n_arcs)
             return True
         key = fit_memory.key(points, n_arcs)
         if key in self._failed:
             return True
         pending = self._pending.get(key)
         if pending is None:
-            try:
-                future = self._pool.submit(_fit, points.copy(), int(n_arcs))
-            except (BrokenProcessPool, RuntimeError):
-                self.close()
+            self._cancel_neighbours_of_others(key)
+            if not self._submit(points, n_arcs, time.monotonic()):
                 return True
-            self._pending[key] = (points.copy(), int(n_arcs), future, time.monotonic())
+            self._neighbours(points, n_arcs)
             return False
-        return time.monotonic() - pending[3] > PATIENCE
+        if pending.asked is None:
+            # a neighbour the preview now waits for: its patience starts with the ask
+            self._pending[key] = pending._replace(asked=time.monotonic())
+            return False
+        return time.monotonic() - pending.asked > PATIENCE
+
+    def _submit(self, points: np.ndarray, n_arcs: int, asked: float | None) -> bool:
+        """Send one fit to the worker; False (and no worker any more) when it is broken."""
+        try:
+            future = self._pool.submit(_fit, points.copy(), int(n_arcs))
+        except (BrokenProcessPool, RuntimeError):
+            self.close()
+            return False
+        self._pending[fit_memory.key(points, n_arcs)] = _Pending(points.copy(), int(n_arcs), future, asked)
+        return True
+
+    def _neighbours(self, points: np.ndarray, n_arcs: int) -> None:
+        """Send the :data:`NEIGHBOURS` of an asked fit that are neither known, on their way nor refused."""
+        for step in NEIGHBOURS:
+            n = int(n_arcs) + step
+            key = fit_memory.key(points, n)
+            if n >= 1 and self._pool is not None and key not in self._pending and key not in self._failed \
+                    and not fit_memory.known(points, n):
+                self._submit(points, n, None)
+
+    def _cancel_neighbours_of_others(self, key: tuple) -> None:
+        """Drop the unasked neighbours of other strokes that the worker has not started: a new stroke first."""
+        for other, pending in list(self._pending.items()):
+            if pending.asked is None and other[:2] != key[:2] and pending.future.cancel():
+                del self._pending[other]
 
     def poll(self) -> None:
         """Hand the finished fits to :mod:`game.sim.fit_memory`."""

@@ -111,3 +111,39 @@ def test_a_pending_preview_shows_no_curve_and_confirming_it_fits_at_once():
     draft.finish()
     answers["ready"] = True
     assert not draft.preview.pending and draft.preview.curve is not None
+
+
+def test_the_neighbours_of_an_asked_fit_are_fitted_unasked_with_the_same_bits(worker):
+    points, n_arcs = _replay_fits()[0]
+    _wait(worker, points, n_arcs)
+    deadline = time.monotonic() + 60.0
+    while not all(fit_memory.known(points, n_arcs + step) for step in (-1, 1)):
+        assert time.monotonic() < deadline, "the neighbours were never fitted"
+        worker.poll()
+        time.sleep(0.01)
+    for n in (n_arcs - 1, n_arcs + 1):
+        assert worker.ready(points, n), "a scrolled N is ready at once"
+        remembered, here = fit_memory.fit(points, n), fit_arcs(points, n)
+        assert np.array_equal(remembered.curvatures, here.curvatures) and np.array_equal(remembered.lengths, here.lengths)
+
+
+def test_a_new_stroke_does_not_wait_behind_the_last_strokes_neighbours(worker, monkeypatch):
+    import concurrent.futures
+
+    sent = []
+
+    def submit(function, points, n_arcs):
+        sent.append((points[-1].tolist(), n_arcs, concurrent.futures.Future()))  # never started
+        return sent[-1][2]
+
+    monkeypatch.setattr(worker._pool, "submit", submit)
+    first = np.array([[0.0, 0.0], [30.0, 5.0], [60.0, 0.0], [90.0, -8.0]])
+    second = first + np.array([0.0, 40.0])
+    assert not worker.ready(first, 3)
+    assert [(n, future.cancelled()) for _, n, future in sent] == [(3, False), (2, False), (4, False)]
+    assert not worker.ready(second, 3)
+    assert [(n, future.cancelled()) for _, n, future in sent[:3]] == [(3, False), (2, True), (4, True)], (
+        "the first stroke's unasked neighbours are dropped; its asked fit is kept")
+    assert [n for _, n, _ in sent[3:]] == [3, 2, 4]
+    # a neighbour the preview asks for keeps its place and waits with the usual patience
+    assert not worker.ready(second, 4) and not worker.ready(second, 4)
