@@ -84,7 +84,7 @@ def _pair(v) -> tuple[float, float]:
 
 
 def _vec(v) -> np.ndarray:
-    return np.array((float(v[0]), float(v[1])))
+    return np.array(_pair(v))
 
 
 #: the fields of one batched read, in this order per body: x, y, angle, vx, vy, angular velocity
@@ -140,7 +140,7 @@ def _body_state(body: pymunk.Body) -> tuple:
 def _ahead(state, constants, trig, h: float) -> tuple:
     """The clamp ``h`` s ahead, the body moving at its velocity: (x, y, angle, vx, vy, w).
 
-    ``state`` and ``constants`` (see :attr:`AnchorPoint.constants`) are floats or arrays, ``trig``
+    ``state`` and ``constants`` (see :meth:`AnchorPoint.frame`) are floats or arrays, ``trig``
     ``math`` or ``numpy``: the same operations either way.
     """
     x0, y0, a0, bvx, bvy, omega = state
@@ -169,29 +169,29 @@ def _now(state, constants, trig) -> tuple:
     return x, y, a0 + local_angle, bvx + (-ry) * omega, bvy + rx * omega, omega
 
 
+#: the last velocities of an anchor that has none yet (its first motion has no acceleration)
+_NO_VELOCITY = (math.nan, math.nan, math.nan)
+
+
 def _clamps(anchors: Sequence["AnchorPoint"], states: BodyStates | None, formula, h: float) -> list[ClampMotion]:
     """``formula`` (``_ahead`` or ``_now``) for every anchor, with the accelerations from its last motion."""
     if states is None:
         motions = []
         for anchor in anchors:
-            columns = formula(_body_state(anchor.body), anchor.constants or anchor.dynamic_constants(), math)
+            columns = formula(_body_state(anchor.body), anchor.frame(), math)
             last = anchor.last
             motions.append(ClampMotion(*columns, *(
                 (0.0, 0.0, 0.0) if last is None else
                 ((columns[3] - last[3]) / h, (columns[4] - last[4]) / h, (columns[5] - last[5]) / h))))
         return motions
     state = states.rows(np.fromiter((a.body_id for a in anchors), dtype=np.int64, count=len(anchors))).T
-    constants = np.array([a.constants or a.dynamic_constants() for a in anchors], dtype=float).T
+    constants = np.array([a.frame() for a in anchors], dtype=float).T
     now = np.stack(formula(state, constants, np), axis=1)
     last = np.array([_NO_VELOCITY if a.last is None else a.last[3:6] for a in anchors], dtype=float)
     rates = now[:, 3:6]
     first = np.isnan(last)
     last[first] = rates[first]  # no last motion: no acceleration
     return list(map(ClampMotion._make, np.concatenate((now, (rates - last) / h), axis=1).tolist()))
-
-
-#: the last velocities of an anchor that has none yet (its first motion has no acceleration)
-_NO_VELOCITY = (math.nan, math.nan, math.nan)
 
 
 def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None = None) -> list[ClampMotion]:
@@ -205,9 +205,8 @@ def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodySt
     moving = [k for k, anchor in enumerate(anchors) if not anchor.static]
     if moving:
         movers = [anchors[k] for k in moving]
-        first = [anchor for anchor in movers if anchor.last is None]
-        for anchor, motion in zip(first, _clamps(first, None, _now, h)):
-            anchor.last = motion
+        # an anchor never read starts its accelerations from where it is now
+        current_motions([anchor for anchor in movers if anchor.last is None], h)
         for k, motion in zip(moving, _clamps(movers, states, functools.partial(_ahead, h=h), h)):
             result[k] = motion
     return result
@@ -238,9 +237,6 @@ class AnchorPoint:
         keeps its type, and every rope asks every substep)
     body_id : int, the body's ``id`` (its row in a :class:`BodyStates`)
     last : ClampMotion or None, the clamp's motion when last read (None before the first read)
-    constants : (lx, ly, local angle, cog x, cog y), the anchor in its body and the body's centre of
-        gravity (px, rad); None on a dynamic body, whose centre moves with the shapes given to it
-        (:meth:`dynamic_constants`)
     """
 
     def __init__(self, body: pymunk.Body, local_point, local_angle: float):
@@ -250,8 +246,8 @@ class AnchorPoint:
         self.static = body.body_type == pymunk.Body.STATIC
         self.dynamic = body.body_type == pymunk.Body.DYNAMIC
         self.body_id = body.id
-        self.constants = None if self.dynamic else (
-            *self.local_point, self.local_angle, *_pair(body.center_of_gravity))
+        # a dynamic body's centre of gravity moves with the shapes given to it: read in frame()
+        self._frame = None if self.dynamic else (*self.local_point, self.local_angle, *_pair(body.center_of_gravity))
         self.last: ClampMotion | None = None  # the clamp when last read (the accelerations' start)
 
     @classmethod
@@ -260,8 +256,10 @@ class AnchorPoint:
         local = body.world_to_local((float(point[0]), float(point[1])))
         return cls(body, (local.x, local.y), float(angle) - body.angle)
 
-    def dynamic_constants(self) -> tuple:
-        """:attr:`constants` of an anchor on a dynamic body, its centre of gravity read now."""
+    def frame(self) -> tuple:
+        """(lx, ly, local angle, cog x, cog y): the anchor in its body and the body's centre of gravity (px, rad)."""
+        if self._frame is not None:
+            return self._frame
         return (*self.local_point, self.local_angle, *_pair(self.body.center_of_gravity))
 
     def motion(self, h: float) -> ClampMotion:
