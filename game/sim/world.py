@@ -65,13 +65,15 @@ class _MovingAnchors:
 
     def __init__(self, anchors, bodies):
         pairs = [(anchor, body) for anchor, body in zip(anchors, bodies) if anchor.motion is not None]
-        self.anchors = [anchor for anchor, _ in pairs]
+        # each law's numbers, not the level's Anchor: a World must deep-copy (the solution searches branch
+        # on copies) and a level's ``extra`` mappings do not
+        self._laws = [(tuple(a.position), tuple(a.motion.amplitude), a.motion.period, a.motion.phase) for a, _ in pairs]
         self.bodies = [body for _, body in pairs]
         self.ids = np.array([body.id for body in self.bodies], dtype=np.int64)
-        self._position = np.array([anchor.position for anchor in self.anchors], dtype=float).reshape(-1, 2).T
-        self._amplitude = np.array([anchor.motion.amplitude for anchor in self.anchors], dtype=float).reshape(-1, 2).T
-        self._period = np.array([anchor.motion.period for anchor in self.anchors], dtype=float)
-        self._phase = np.array([anchor.motion.phase for anchor in self.anchors], dtype=float)
+        self._position = np.array([law[0] for law in self._laws], dtype=float).reshape(-1, 2).T
+        self._amplitude = np.array([law[1] for law in self._laws], dtype=float).reshape(-1, 2).T
+        self._period = np.array([law[2] for law in self._laws], dtype=float)
+        self._phase = np.array([law[3] for law in self._laws], dtype=float)
 
     def velocities(self, space: pymunk.Space, t: float, h: float) -> list:
         """Each body's velocity that lands it on its law at ``t`` from where it is now, over ``h`` s.
@@ -80,8 +82,8 @@ class _MovingAnchors:
         """
         if len(self.bodies) < BATCH_FROM:
             velocities = []
-            for anchor, body in zip(self.anchors, self.bodies):
-                target, (x, y) = _on_law(anchor, t), body.position
+            for law, body in zip(self._laws, self.bodies):
+                target, (x, y) = _law(*law, t, math), body.position
                 velocities.append(((target[0] - x) / h, (target[1] - y) / h))
             return velocities
         x, y = BodyStates.read(space).rows(self.ids)[:, :2].T
