@@ -36,7 +36,7 @@ LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
 #: air drag can do), needs 5.2 to 10.6 s to bring the departure at let-go back within 2 px; every level
 #: that settles needs at most 4.8 s (test below, and critical_settle_time).
 NOT_YET_AT_REST = {
-    "02_mind_the_gap.json", "13_far_shore.json",
+    "13_far_shore.json",
     "24_one_still_one_moving.json", "37_last_leap.json",
 }
 
