@@ -58,7 +58,7 @@ from game.sim.level import TICK, list_levels, load_level, save_level
 from game.sim.replay import Recorder, find_level, load_replay, rerecord, save_replay
 from game.sim.strokes import arched_stroke, looped_stroke
 from game.sim.world import World
-from tests.sim.settle import settles, settling
+from tests.sim.settle import loaded, settles, settling
 
 HERE = pathlib.Path(__file__).resolve().parent
 WALKS = (40, 0, 20, 60, 90)
@@ -207,8 +207,10 @@ def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, 
             if len(winning) >= need:
                 after = winning[len(winning) // 2] if need > 1 else after
                 plan = inputs_for(stroke, walk, direction, release, release + after)
-                if settled and not settles(settling(level, plan, release + after + 1)):
-                    # a win whose rope flails on (or off screen) after letting go is no solution
+                result = settling(level, plan, release + after + 1) if settled else None
+                if settled and not (settles(result) and loaded(result)):
+                    # a win whose rope flails on (or off screen) after letting go is no solution, nor one
+                    # the settle test cannot use (its rope hardly moved)
                     winning = []
                     continue
                 replay = _record(level, path, plan, release + after)

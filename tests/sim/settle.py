@@ -146,3 +146,9 @@ def settles(result: Settling | None) -> bool:
     if result is None or result.highest >= result.screen_top:
         return False
     return result.last < SETTLED or (result.drift < STILL and result.gap < TOUCHING)
+
+
+def loaded(result: Settling) -> bool:
+    """Whether the rope left its rest shape by more than a few settle tolerances when let go: a settle
+    test of a rope hardly moved would prove nothing."""
+    return result.first > 5 * SETTLED

@@ -20,7 +20,7 @@ from game.sim.replay import find_level, load_replay
 from game.sim.settling import slowest_frequency
 from game.sim.world import World
 
-from .settle import SETTLE_TIME, SETTLED, critical_settle_time, departure, settles, settling, still
+from .settle import SETTLE_TIME, critical_settle_time, departure, loaded, settles, settling, still
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
@@ -54,7 +54,7 @@ def test_a_released_rope_settles_within_5_s_and_stays_on_screen(path):
     replay = load_replay(ROOT / "tests" / "replays" / (path.stem + ".replay.json"))
     result = settling(find_level(replay), replay.tick_inputs(), replay.ticks)
     assert result is not None, "the solution never lets go"
-    assert result.first > 5 * SETTLED, "the rope was hardly loaded: this test would prove nothing"
+    assert loaded(result), "the rope was hardly loaded: this test would prove nothing"
     assert settles(result) or result.highest >= result.screen_top, (
         f"{result.last:.1f} px from rest {SETTLE_TIME} s after letting go, moving {result.drift:.2f} px in its last "
         f"second, {result.gap:.1f} px from the nearest block")
