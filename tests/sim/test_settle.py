@@ -37,7 +37,7 @@ LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
 #: that settles needs at most 4.8 s (test below, and critical_settle_time).
 NOT_YET_AT_REST = {
     "13_far_shore.json",
-    "24_one_still_one_moving.json", "37_last_leap.json",
+    "24_one_still_one_moving.json",
 }
 
 
