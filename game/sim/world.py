@@ -200,6 +200,17 @@ class World:
         p = self.character.local_to_world(self.level.character.hand)
         return np.array((p.x, p.y))
 
+    def stop_anchors(self) -> None:
+        """Stop every moving anchor where it is, for the rest of the attempt (a retry moves them again).
+
+        A moving anchor drives its rope for ever by design; the settle checks
+        (``tests/sim/settle.py``) stop them when the character lets go, to watch
+        the released rope alone come to rest about a still clamp.
+        """
+        for body in self._moving_anchors.bodies:
+            body.velocity = (0.0, 0.0)
+        self._moving_anchors = _MovingAnchors((), ())
+
     def anchor_point(self, index: int) -> np.ndarray:
         """Current world position of anchor ``index`` (px)."""
         body = self.anchor_bodies[index]

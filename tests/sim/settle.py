@@ -49,9 +49,16 @@ def departure(rope) -> float:
     return float(np.max(np.linalg.norm(now.sample(64) - rest.sample(64), axis=1)))
 
 
-def still(level):
-    """The level with its anchors stopped: a moving anchor drives its rope for ever by design."""
-    return dataclasses.replace(level, anchors=tuple(dataclasses.replace(a, motion=None) for a in level.anchors))
+def let_go(level, inputs, ticks: int) -> World | None:
+    """The world of ``level`` played by ``inputs`` (a tick -> TickInput function) up to the tick it lets go,
+    its moving anchors then stopped where they are (:meth:`World.stop_anchors`: a moving anchor drives
+    its rope for ever by design); None when ``inputs`` never lets go within ``ticks``."""
+    world = World(level)
+    for tick in range(ticks):
+        if any(event.kind == "let_go" for event in world.step(inputs(tick))):
+            world.stop_anchors()
+            return world
+    return None
 
 
 @dataclasses.dataclass(frozen=True)
@@ -80,27 +87,31 @@ def _points(world) -> np.ndarray:
     return np.concatenate(shapes) if shapes else np.zeros((0, 2))
 
 
-def _gap(level, points: np.ndarray) -> float:
-    """Least distance (px) of the tapered capsules around ``points`` (from :func:`_points`) to the level's blocks."""
-    if not len(points) or not level.blocks:
+def _gap(level, world) -> float:
+    """Least distance (px) of the ropes' tapered capsules to the level's blocks.
+
+    Each rope is sampled every :data:`~game.solver.dynamics.contact.SAMPLE_SPACING` px, as the
+    contact samples it: a rope draped over a corner touches it between sparser points.
+    """
+    if not world.ropes or not level.blocks:
         return math.inf
     blocks = contact.Obstacles.of([b.vertices for b in level.blocks], [b.friction for b in level.blocks])
-    distance, _, _ = contact.distances(blocks, np.arange(len(blocks)), points)
     start, tip = ROPE_RADII
-    radius = np.tile(np.linspace(start, tip, WATCHED), len(points) // WATCHED)
-    return float((distance.min(axis=1) - radius).min())
+    gaps = []
+    for rope in world.ropes.values():
+        count = max(2, math.ceil(float(np.sum(rope.rod.curve.lengths)) / contact.SAMPLE_SPACING) + 1)
+        distance, _, _ = contact.distances(blocks, np.arange(len(blocks)), rope.shape().sample(count))
+        gaps.append(float((distance.min(axis=1) - np.linspace(start, tip, count)).min()))
+    return min(gaps)
 
 
 def settling(level, inputs, ticks: int) -> Settling | None:
-    """Play ``inputs`` (a tick -> TickInput function) on the still ``level`` up to the let-go, then watch the ropes.
+    """Play ``inputs`` (a tick -> TickInput function) on ``level`` up to the let-go (:func:`let_go`), then watch the ropes.
 
     None when the input never lets go within ``ticks``.
     """
-    world = World(still(level))
-    for tick in range(ticks):
-        if any(event.kind == "let_go" for event in world.step(inputs(tick))):
-            break
-    else:
+    world = let_go(level, inputs, ticks)
+    if world is None:
         return None
     departures, heights = [], []
     ticks = round(SETTLE_TIME / TICK)
@@ -115,7 +126,7 @@ def settling(level, inputs, ticks: int) -> Settling | None:
     top = float(Camera(level.bounds, SCREEN).to_world((SCREEN[0] / 2, 0.0))[1])
     after = _points(world)
     drift = float(np.hypot(*(after - before).T).max()) if len(after) and len(after) == len(before) else math.inf
-    return Settling(departures[0], departures[-1], max(heights), top, drift, _gap(level, after))
+    return Settling(departures[0], departures[-1], max(heights), top, drift, _gap(level, world))
 
 
 def critical_settle_time(departure: float, omega: float) -> float:

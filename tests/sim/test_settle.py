@@ -4,8 +4,9 @@ or at rest against a block (moving less than 0.5 px in the last second, touching
 Each level is played by its solution replay up to the let-go, then stepped
 on: internal friction cannot calm the slow, gravity-held swing of a long rope,
 the levels' air drag does (:mod:`game.sim.settling`). A moving anchor drives
-its rope for ever by design, so on those levels the anchors are stopped (the
-same level without motion, the same input) to look at the rope alone. The
+its rope for ever by design, so on those levels the anchors are stopped where
+they are when the character lets go (the player's own attempt up to then) to
+look at the rope alone. The
 ropes also stay inside the camera's view at 1280x720 (the bounds and the
 margin round them): they never flail off screen.
 """
@@ -18,9 +19,8 @@ from game.sim.level import list_levels
 from game.sim.replay import find_level, load_replay
 
 from game.sim.settling import slowest_frequency
-from game.sim.world import World
 
-from .settle import SETTLE_TIME, critical_settle_time, departure, loaded, settles, settling, still
+from .settle import SETTLE_TIME, critical_settle_time, departure, let_go, loaded, settles, settling
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
@@ -64,14 +64,10 @@ def test_a_released_rope_settles_within_5_s_and_stays_on_screen(path):
 def _let_go_bound(name: str) -> float:
     """:func:`critical_settle_time` of a level's solution rope from its departure right after letting go."""
     replay = load_replay(ROOT / "tests" / "replays" / (pathlib.Path(name).stem + ".replay.json"))
-    level = find_level(replay)
-    # as the settle test plays it (anchors stopped), unless its solution then never lets go (24's)
-    for world in (World(still(level)), World(level)):
-        inputs = replay.tick_inputs()
-        if any(any(e.kind == "let_go" for e in world.step(inputs(t))) for t in range(replay.ticks)):
-            world.step()
-            return max(critical_settle_time(departure(rope), slowest_frequency(rope.rod)) for rope in world.ropes.values())
-    raise AssertionError(f"{name}: the solution never lets go")
+    world = let_go(find_level(replay), replay.tick_inputs(), replay.ticks)
+    assert world is not None, f"{name}: the solution never lets go"
+    world.step()
+    return max(critical_settle_time(departure(rope), slowest_frequency(rope.rod)) for rope in world.ropes.values())
 
 
 @pytest.mark.parametrize("name", sorted(NOT_YET_AT_REST))
