@@ -16,7 +16,8 @@ release and branches the let-go tick on copies of the world; after letting go
 it drops the ropes from the copy (they no longer touch the character) so a
 branch costs pymunk time only. A branch that wins is then replayed from
 scratch through :class:`game.sim.replay.Recorder`, and only a replay that
-really wins with the held tips on the hand, and whose rope then settles within 5 s and stays on screen
+really wins with the held tips on the hand, and whose rope then settles within 5 s (within
+:data:`SETTLE_MARGIN` of the settle test's tolerances), is never reset and stays on screen
 (:mod:`tests.sim.settle`), is written (``tests/replays/<level>.replay.json``).
 
 A teaching level (one with a ``release_cue``) is searched with its ghost
@@ -66,6 +67,10 @@ LET_GO_AFTER = range(4, 120, 4)
 HORIZON = 300
 #: candidates (a stroke with a plan) tried per level before giving up
 CANDIDATES = 400
+
+#: a solution's rope settles within this fraction of the settle test's tolerances: one that passes by
+#: a hair (1.9995 px against 2) could fail on a processor that rounds differently
+SETTLE_MARGIN = 0.75
 
 
 #: ``--wide``: the walks (ticks), arch heights and loop radii (px) the standard search does not try
@@ -208,7 +213,7 @@ def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, 
                 after = winning[len(winning) // 2] if need > 1 else after
                 plan = inputs_for(stroke, walk, direction, release, release + after)
                 result = settling(level, plan, release + after + 1) if settled else None
-                if settled and not (settles(result) and loaded(result)):
+                if settled and not (settles(result, SETTLE_MARGIN) and loaded(result)):
                     # a win whose rope flails on (or off screen) after letting go is no solution, nor one
                     # the settle test cannot use (its rope hardly moved)
                     winning = []

@@ -67,7 +67,8 @@ class Settling:
     ``SETTLE_TIME`` later, and the highest any rope point reached against the top of the screen;
     ``drift``, the farthest any rope point moved over the last second (px), and ``gap``, the
     least distance of a rope's capsule to a block at the end (px, negative inside; inf without
-    blocks or ropes)."""
+    blocks or ropes); ``snapped``, whether a rope was put back in its drawn shape by the engine's
+    last resort meanwhile (a ``rope_snapped`` event: back at rest by a reset, not by settling)."""
 
     first: float
     last: float
@@ -75,6 +76,7 @@ class Settling:
     screen_top: float
     drift: float = math.inf
     gap: float = math.inf
+    snapped: bool = False
 
 
 #: points each rope is watched at, evenly in arc length from the clamp to the tip
@@ -117,8 +119,9 @@ def settling(level, inputs, ticks: int) -> Settling | None:
     ticks = round(SETTLE_TIME / TICK)
     second = ticks - round(1.0 / TICK)
     before = None
+    snapped = False
     for tick in range(ticks):
-        world.step()
+        snapped |= any(event.kind == "rope_snapped" for event in world.step())
         departures.append(max((departure(rope) for rope in world.ropes.values()), default=0.0))
         heights.append(max((float(rope.shape().sample(32)[:, 1].max()) for rope in world.ropes.values()), default=0.0))
         if tick == second:
@@ -126,7 +129,7 @@ def settling(level, inputs, ticks: int) -> Settling | None:
     top = float(Camera(level.bounds, SCREEN).to_world((SCREEN[0] / 2, 0.0))[1])
     after = _points(world)
     drift = float(np.hypot(*(after - before).T).max()) if len(after) and len(after) == len(before) else math.inf
-    return Settling(departures[0], departures[-1], max(heights), top, drift, _gap(level, world))
+    return Settling(departures[0], departures[-1], max(heights), top, drift, _gap(level, world), snapped)
 
 
 def critical_settle_time(departure: float, omega: float) -> float:
@@ -152,11 +155,12 @@ def critical_settle_time(departure: float, omega: float) -> float:
     return high
 
 
-def settles(result: Settling | None) -> bool:
-    """Whether a watched rope settled in time (back at rest, or still against a block) and stayed on screen."""
-    if result is None or result.highest >= result.screen_top:
+def settles(result: Settling | None, margin: float = 1.0) -> bool:
+    """Whether a watched rope settled in time (back at rest, or still against a block), stayed on screen
+    and was never reset; ``margin`` scales the rest tolerances (:data:`SETTLED`, :data:`STILL`)."""
+    if result is None or result.highest >= result.screen_top or result.snapped:
         return False
-    return result.last < SETTLED or (result.drift < STILL and result.gap < TOUCHING)
+    return result.last < margin * SETTLED or (result.drift < margin * STILL and result.gap < TOUCHING)
 
 
 def loaded(result: Settling) -> bool:

@@ -24,18 +24,17 @@ from .settle import SETTLE_TIME, critical_settle_time, departure, let_go, loaded
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
-#: Known failures (2026-12-17): for these levels the search (``python tests/replays/find_solutions.py
-#: levels/NAME.json``, 400 candidates) found no win whose released rope settles, on the shipped rope
-#: (margin 60, damping 0.2) nor on SOFT_ROPE (margin 20, damping 0.1: 13 and 24 searched on it with the
-#: tapered capsule, 02, 11 and 37 the session before, without it); their committed wins are on the
-#: shipped rope (``--unsettled``). Each rope drapes over a block (mostly the climber's ledge) and its
-#: free end swings on: 13_far_shore's moves 10 px in the second before 5 s, 0.3 px at 10 s. The wider
-#: search (``--wide``, 450 more candidates) found none for 02, 13, 24 and 37 either (2026-12-17).
-#: Remove a name once a settling solution is committed. Why none was found (2026-12-25): each of these
-#: ropes is so long that its slowest mode (0.72 to 1.34 rad/s), critically damped (the most the levels'
-#: air drag can do), needs 5.2 to 10.6 s to bring the departure at let-go back within 2 px; every level
-#: that settles needs at most 4.8 s (test below, and critical_settle_time).
+#: Known failures: for these levels no searched win has a released rope that settles. Each rope is so
+#: long, or so soft, that its slowest mode, critically damped (the most the levels' air drag can do),
+#: needs over 5 s to bring its departure at let-go back within 2 px (test below, critical_settle_time):
+#: 13_far_shore 10.6 s, 24_one_still_one_moving 5.9 s, 08_two_anchors 15.5 s; every level that settles
+#: needs at most 4.8 s. 02, 11 and 37 settle since their anchors moved nearer the climber (2026-12-25:
+#: shorter ropes, faster modes); 13 found no settling win with its anchor at 6 other places, nor 24
+#: at 3, and 08's committed win "settled" only because its soft rope (EI 0.27) wound its 8 px tip
+#: element up 54 rad and the engine reset it (``Settling.snapped``, now a failure). Remove a name once
+#: a settling solution is committed.
 NOT_YET_AT_REST = {
+    "08_two_anchors.json",
     "13_far_shore.json",
     "24_one_still_one_moving.json",
 }
@@ -55,6 +54,7 @@ def test_a_released_rope_settles_within_5_s_and_stays_on_screen(path):
     result = settling(find_level(replay), replay.tick_inputs(), replay.ticks)
     assert result is not None, "the solution never lets go"
     assert loaded(result), "the rope was hardly loaded: this test would prove nothing"
+    assert not result.snapped, "a rope snapped back to its drawn shape: a reset, not a rope at rest"
     assert settles(result) or result.highest >= result.screen_top, (
         f"{result.last:.1f} px from rest {SETTLE_TIME} s after letting go, moving {result.drift:.2f} px in its last "
         f"second, {result.gap:.1f} px from the nearest block")
