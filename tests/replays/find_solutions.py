@@ -212,12 +212,13 @@ def search(path: pathlib.Path, straight: bool, candidates: int = CANDIDATES, *, 
             if len(winning) >= need:
                 after = winning[len(winning) // 2] if need > 1 else after
                 plan = inputs_for(stroke, walk, direction, release, release + after)
-                result = settling(level, plan, release + after + 1) if settled else None
-                if settled and not (settles(result, SETTLE_MARGIN) and loaded(result)):
-                    # a win whose rope flails on (or off screen) after letting go is no solution, nor one
-                    # the settle test cannot use (its rope hardly moved)
-                    winning = []
-                    continue
+                if settled:
+                    result = settling(level, plan, release + after + 1)
+                    if not (settles(result, SETTLE_MARGIN) and loaded(result)):
+                        # a win whose rope flails on (or off screen) after letting go is no solution, nor
+                        # one the settle test cannot use (its rope hardly moved)
+                        winning = []
+                        continue
                 replay = _record(level, path, plan, release + after)
                 if replay is not None:
                     arcs = sum(rope.rod.n_arcs for rope in world.ropes.values())

@@ -137,9 +137,9 @@ def critical_settle_time(departure: float, omega: float) -> float:
     frequency ``omega`` (rad/s), is critically damped: ``A (1 + w t) exp(-w t) = 2 px``.
 
     The levels' air drag damps every mode at one rate, at best (``rope.drag`` 1) the slowest one
-    critically (:mod:`game.sim.settling`): a released rope whose time here is over
-    :data:`SETTLE_TIME` cannot be back at rest in time with any drag, and damping (internal
-    friction) hardly touches that mode. Found by bisection (the left side falls monotonically).
+    critically (:mod:`game.sim.settling`), and damping (internal friction) hardly touches that
+    mode. An estimate, not a bound: it starts the mode from rest, and a rope let go moving can
+    come back sooner (37_last_leap's solution settles with 5.3 s here) or later. Found by bisection (the left side falls monotonically).
     """
     if departure <= SETTLED:
         return 0.0

@@ -26,13 +26,15 @@ ROOT = pathlib.Path(__file__).resolve().parents[2]
 LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
 #: Known failures: for these levels no searched win has a released rope that settles. Each rope is so
 #: long, or so soft, that its slowest mode, critically damped (the most the levels' air drag can do),
-#: needs over 5 s to bring its departure at let-go back within 2 px (test below, critical_settle_time):
-#: 13_far_shore 10.6 s, 24_one_still_one_moving 5.9 s, 08_two_anchors 15.5 s; every level that settles
-#: needs at most 4.8 s. 02, 11 and 37 settle since their anchors moved nearer the climber (2026-12-25:
-#: shorter ropes, faster modes); 13 found no settling win with its anchor at 6 other places, nor 24
-#: at 3, and 08's committed win "settled" only because its soft rope (EI 0.27) wound its 8 px tip
-#: element up 54 rad and the engine reset it (``Settling.snapped``, now a failure). Remove a name once
-#: a settling solution is committed.
+#: would need well over 5 s to bring its departure at let-go back within 2 px if let go from rest
+#: (test below, critical_settle_time): 13_far_shore 10.6 s, 24_one_still_one_moving 5.9 s,
+#: 08_two_anchors 15.5 s. The bound is an estimate, not a proof (the rope is let go moving): 37_last_leap
+#: settles in its shape with 5.3 s, and 02 (6.3 s), 11 (5.5 s) and 28 (5.7 s) come to rest against a
+#: block. 02, 11 and 37 settle since their anchors moved nearer the climber (2026-12-25: shorter ropes,
+#: faster modes); 13 found no settling win with its anchor at 6 other places, nor 24 at 3, and 08's
+#: committed win "settled" only because its soft rope (EI 0.27) wound its 8 px tip element up 54 rad
+#: and the engine reset it (``Settling.snapped``, now a failure). Remove a name once a settling
+#: solution is committed.
 NOT_YET_AT_REST = {
     "08_two_anchors.json",
     "13_far_shore.json",
@@ -72,7 +74,7 @@ def _let_go_bound(name: str) -> float:
 
 @pytest.mark.parametrize("name", sorted(NOT_YET_AT_REST))
 def test_an_excused_level_is_one_whose_rope_no_air_drag_could_settle_in_time(name):
-    """A level stays in NOT_YET_AT_REST only while its rope, critically damped, needs more than 5 s."""
+    """A level stays in NOT_YET_AT_REST only while its rope, critically damped from rest, would need more than 5 s."""
     assert _let_go_bound(name) > SETTLE_TIME
 
 

@@ -3,7 +3,7 @@ solution check (:mod:`game.app.editor.make_level`) branch attempts on copies of 
 
 A copy made in the middle of a solution replay, its level shared as those callers share it, steps on
 to the same state hash as the world it was copied from, on a level with a still anchor, a moving one
-(whose motion laws the world keeps), and a held rope.
+(whose motion laws the world keeps) and two anchors, each copied while a hand holds the rope.
 """
 
 import copy

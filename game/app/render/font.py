@@ -18,8 +18,6 @@ import pygame
 
 #: text is rendered this many times larger, then scaled down
 OVERSAMPLE = 3
-#: measured widths a font keeps (a timer line is new every frame, so the store is emptied when full)
-WIDTHS_KEPT = 512
 
 
 class Font:
@@ -34,17 +32,10 @@ class Font:
         self._large = pygame.font.Font(None, int(size) * OVERSAMPLE)
         self._large.set_bold(bold)
         self._height = math.ceil(self._large.get_height() / OVERSAMPLE)
-        # the HUD's layout measures its lines every frame: about 30 us a line at the large size
-        self._widths: dict[str, int] = {}
 
     def size(self, text: str) -> tuple[int, int]:
         """Width and height (px) of ``text`` rendered in one line."""
-        width = self._widths.get(text)
-        if width is None:
-            if len(self._widths) > WIDTHS_KEPT:
-                self._widths.clear()
-            width = self._widths[text] = max(1, math.ceil(self._large.size(text)[0] / OVERSAMPLE))
-        return width, self._height
+        return max(1, math.ceil(self._large.size(text)[0] / OVERSAMPLE)), self._height
 
     def render(self, text: str, colour) -> pygame.Surface:
         """``text`` in ``colour``, antialiased, on a transparent surface of :meth:`size`."""

@@ -49,7 +49,8 @@ def panel(surface, rect, colour=PAPER, alpha: int = 235, border=INK, radius: int
     """A rounded translucent panel with a soft shadow.
 
     Each look and size is drawn once and kept: the HUD's panels are the same
-    frame after frame, and making one costs about 90 us (the blit alone 20).
+    frame after frame, and making a 300 x 110 one costs 45 us, its blit alone 16
+    (timeit, best of 5 x 2000).
     """
     rect = pygame.Rect(rect)
     key = (rect.size, tuple(colour), alpha, None if border is None else tuple(border), radius)
