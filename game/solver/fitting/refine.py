@@ -102,8 +102,14 @@ class RefineResult:
 def _half_turn(turn: np.ndarray):
     """``(sinc(turn / 2), e^{i turn / 2})`` with ``sinc(x) = sin(x) / x``, exact at and near 0."""
     half = 0.5 * turn
-    safe = np.where(half == 0.0, 1e-300, half)
-    return np.sin(safe) / safe, np.exp(1j * half)
+    sin = np.sin(half)
+    # cos + i sin written in place: the same bits as exp(i half), without a complex exponential
+    rotation = np.empty(half.shape, dtype=complex)
+    rotation.real = np.cos(half)
+    rotation.imag = sin
+    zero = half == 0.0
+    # 1 / 1 at zero, sin / half exactly elsewhere (adding 0.0 changes no bit)
+    return (sin + zero) / (half + zero), rotation
 
 
 def _chords(u: np.ndarray, turn: np.ndarray, start: np.ndarray) -> np.ndarray:
@@ -123,6 +129,9 @@ _SERIES = 1.0 / (np.array([math.factorial(k) for k in range(_SERIES_TERMS)]) * (
 _SIGNS = np.array([1.0, 1.0, -1.0, -1.0] * 3)[:_SERIES_TERMS]
 _SERIES_REAL = (_SIGNS * _SERIES)[0::2]
 _SERIES_IMAG = (_SIGNS * _SERIES)[1::2]
+# both polynomials' coefficients, highest power first, as columns (2, 1): evaluated by one Horner
+# loop on a (2, m) array; the imaginary one, a term shorter, starts from 0 (0 z^2 + c is c exactly)
+_SERIES_BOTH = np.stack((_SERIES_REAL[::-1], np.concatenate(([0.0], _SERIES_IMAG[::-1]))), axis=1)[:, :, None]
 
 
 def _moment(turn: np.ndarray) -> np.ndarray:
@@ -146,13 +155,12 @@ def _moment(turn: np.ndarray) -> np.ndarray:
     if small.any():
         z = turn[small]
         z2 = z * z
-        real = np.full(z.shape, _SERIES_REAL[-1])
-        for coefficient in _SERIES_REAL[-2::-1]:
-            real = real * z2 + coefficient
-        imag = np.full(z.shape, _SERIES_IMAG[-1])
-        for coefficient in _SERIES_IMAG[-2::-1]:
-            imag = imag * z2 + coefficient
-        result[small] = real + 1j * z * imag
+        both = np.repeat(_SERIES_BOTH[0], len(z), axis=1)
+        for coefficients in _SERIES_BOTH[1:]:
+            both *= z2
+            both += coefficients
+        result.real[small] = both[0]
+        result.imag[small] = z * both[1]
     return result
 
 
@@ -255,6 +263,11 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, sample
         trial_offset = q - trial_point
         trial_distance = np.abs(trial_offset)
         better = trial_distance < distance
+        if better.all():
+            # the common case: every foot point came closer (no selection needed)
+            sigma, element, u, point, tangent = trial, trial_element, trial_u, trial_point, trial_tangent
+            k, offset, distance = trial_k, trial_offset, trial_distance
+            continue
         sigma = np.where(better, trial, sigma)
         element = np.where(better, trial_element, element)
         u = np.where(better, trial_u, u)
