@@ -203,6 +203,25 @@ def test_refinement_second_derivative_matches_central_differences(seed):
     assert np.allclose(estimate, central, rtol=1e-3, atol=1e-3 * np.abs(central).max())
 
 
+@pytest.mark.parametrize("curvature", [0.0, 1 / 80.0, -1 / 35.0])
+def test_one_foot_point_step_lands_on_the_arc_exactly(curvature):
+    # targets off one arc, on either side and inside its circle: one step from anywhere on the arc
+    # (within the step limit, a 16th of the curve) reaches the nearest point of the circle, which
+    # Newton's iteration only approaches
+    rng = np.random.default_rng(3)
+    length = 60.0
+    x = np.array([0.3, curvature, math.log(length)])
+    shape = refine_module._Shape(0j, x, 1)
+    true = np.sort(rng.uniform(0.1, 0.9, 40) * length)
+    element, u = shape.locate(true[None])
+    point, tangent, _ = shape.at(element, u)
+    q = (point + 1j * tangent * rng.uniform(-15.0, 15.0, 40))[0]
+    start = np.clip(true + rng.uniform(-3.5, 3.5, 40), 0.0, length)[None]
+    samples = (np.zeros((1, 1), dtype=np.intp), np.full((1, 1), 0.5))
+    (sigma, *_), _ = refine_module._project(shape, q, start, 1, samples)
+    assert np.allclose(sigma[0], true, rtol=0.0, atol=1e-9 * length)
+
+
 def test_arc_moment_matches_the_series_module():
     from game.solver.special import psi
 

@@ -22,11 +22,13 @@ targets ``q_j`` spread evenly along the stroke:
   the gradient of a point-to-curve distance is ``n . dC/dx`` at the foot point,
   so this is true Gauss-Newton on the squared distances (not the slow
   point-to-point iteration of ICP);
-- foot points are updated by safeguarded Newton steps along the curve from
-  their previous position (a step is kept only if it brings the point
-  closer), so correspondences slide continuously and do not jump to another
-  branch of a loop: the fit follows the stroke in drawing order, as the
-  Frechet distance does;
+- foot points are updated by safeguarded steps along the curve from their
+  previous position (a step is kept only if it brings the point closer), so
+  correspondences slide continuously and do not jump to another branch of a
+  loop: the fit follows the stroke in drawing order, as the Frechet distance
+  does. Each step goes to the exact foot point on the circle of the arc the
+  point is on (Newton's step to first order), so one step is exact until a
+  point crosses a gate;
 - Jacobian in closed form: for a point in element e, the derivative with
   respect to an earlier element i is a rotation (``d kappa_i``) or a rotation
   plus a shift (``d l_i``) of everything after gate ``i+1``; see
@@ -63,11 +65,11 @@ DAMPING_START, DAMPING_UP, DAMPING_DOWN = 1e-3, 2.0, 0.5
 #: Geodesic acceleration (see :func:`_accelerated`): the probe's fraction of the step, and the
 #: largest ratio of the acceleration to the step (Transtrum and Sethna's alpha).
 ACCELERATION_PROBE, ACCELERATION_RATIO = 0.1, 0.75
-#: Newton steps on the foot points after an accelerated step: it goes further along the valley
-#: than a plain one, and a foot point left short of its perpendicular understates its normal
-#: distance, so that the next steps all fail against a cost that was too low.
-ACCELERATED_FOOT_STEPS = 3
-#: Newton steps on the foot points after every parameter update (three from a fresh start).
+#: Steps of the foot points after an accelerated step: it goes further along the valley than a
+#: plain one, so more points cross a gate, and a foot point left short of its perpendicular
+#: misstates its normal distance, so that the next steps all fail against a wrong cost.
+ACCELERATED_FOOT_STEPS = 2
+#: Steps of the foot points after every parameter update (three from a fresh start).
 FOOT_STEPS = 1
 #: Points along the curve measured against the stroke (the curve-to-stroke side of the objective).
 CURVE_SAMPLES = 48
@@ -223,7 +225,8 @@ class _Shape:
 
 def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, samples,
              element: np.ndarray | None = None):
-    """Foot points of ``q`` (T,) on each curve by safeguarded Newton steps from ``sigma`` (B, T).
+    """Foot points of ``q`` (T,) on each curve by safeguarded steps from ``sigma`` (B, T), each to
+    the exact foot point on the circle of the arc a point is on.
 
     A step is kept only where it brings the foot point closer to its target,
     so the distances never grow: the cost the refinement compares between
@@ -255,8 +258,12 @@ def _project(shape: _Shape, q: np.ndarray, sigma: np.ndarray, steps: int, sample
     distance = np.abs(offset)
     for remaining in range(steps - 1, -1, -1):
         d = offset * np.conj(tangent)
-        # d.real along the tangent, d.imag along the normal; the curvature term is Newton's
-        step = d.real / np.maximum(1.0 - k * d.imag, 0.3)
+        # d.real along the tangent, d.imag along the normal: the foot point on the element's own
+        # circle is atan2(k d.real, 1 - k d.imag) / k along it (d.real / (1 - k d.imag), Newton's
+        # step, to first order); 0 / 0 is read as 1 where k d.real is 0 (then k or d.real is)
+        turn = k * d.real
+        zero = turn == 0.0
+        step = d.real * ((np.arctan2(turn, 1.0 - k * d.imag) + zero) / (turn + zero))
         trial = np.minimum(np.maximum(sigma + np.minimum(np.maximum(step, -limit), limit), 0.0), shape.total)
         trial_element, trial_u = shape.locate(trial)
         trial_point, trial_tangent, trial_k = shape.at(trial_element, trial_u)
