@@ -34,9 +34,9 @@ arch heights and loop radii: :data:`WIDE_WALKS`, :data:`WIDE_ARCHES`,
 :data:`WIDE_LOOPS`), for a level whose standard search (every candidate of a
 one-anchor level: 9 plans x 23 strokes) found no win that settles.
 
-``--unsettled`` keeps the first win even when its rope does not settle: for the
-levels ``tests/sim/test_settle.py`` lists as known failures (``NOT_YET_AT_REST``),
-whose searches found no win that settles.
+``--unsettled`` keeps the first win even when its rope does not settle: for a
+level under design whose searches found no win that settles (``tests/sim/test_settle.py``
+then fails it until the level is changed: move its anchor or goal nearer the climber).
 
 ``--straight`` searches straight ropes only and reports whether any wins (the
 loop levels must report none). ``--rerecord`` records every replay here again

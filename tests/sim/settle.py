@@ -132,29 +132,6 @@ def settling(level, inputs, ticks: int) -> Settling | None:
     return Settling(departures[0], departures[-1], max(heights), top, drift, _gap(level, world), snapped)
 
 
-def critical_settle_time(departure: float, omega: float) -> float:
-    """Seconds until ``departure`` (px) falls to :data:`SETTLED` when the rope's slowest mode, of angular
-    frequency ``omega`` (rad/s), is critically damped: ``A (1 + w t) exp(-w t) = 2 px``.
-
-    The levels' air drag damps every mode at one rate, at best (``rope.drag`` 1) the slowest one
-    critically (:mod:`game.sim.settling`), and damping (internal friction) hardly touches that
-    mode. An estimate, not a bound: it starts the mode from rest, and a rope let go moving can
-    come back sooner (37_last_leap's solution settles with 5.3 s here) or later. Found by bisection (the left side falls monotonically).
-    """
-    if departure <= SETTLED:
-        return 0.0
-    low, high = 0.0, 1.0
-    while departure * (1.0 + omega * high) * math.exp(-omega * high) > SETTLED:
-        low, high = high, 2.0 * high
-    for _ in range(60):
-        middle = 0.5 * (low + high)
-        if departure * (1.0 + omega * middle) * math.exp(-omega * middle) > SETTLED:
-            low = middle
-        else:
-            high = middle
-    return high
-
-
 def settles(result: Settling | None, margin: float = 1.0) -> bool:
     """Whether a watched rope settled in time (back at rest, or still against a block), stayed on screen
     and was never reset; ``margin`` scales the rest tolerances (:data:`SETTLED`, :data:`STILL`)."""
