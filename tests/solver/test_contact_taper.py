@@ -34,9 +34,14 @@ def test_a_straight_rope_over_a_floor_has_the_gap_of_its_radius_there(radius):
 @settings(max_examples=40, deadline=None)
 @given(st.integers(1, 12), st.floats(0.5, 6.0), st.floats(0.5, 6.0), st.integers(0, 2**31 - 1))
 @example(3, 4.5, 1.5, 0)
+@example(1, 3.0, 1.0, 126)  # a 2.5 px rope: all of it within the clamp's radius
 def test_samples_are_no_further_apart_than_the_spacing_of_the_radius_there(n, start, tip, seed):
     lengths = np.random.default_rng(seed).uniform(2.0, 80.0, n)
     element, u = contact.contact_samples(lengths, (start, tip))
+    if lengths.sum() <= start:
+        # the clamp holds a rope no longer than its radius: nothing of it is looked at
+        assert len(element) == len(u) == 0
+        return
     arc = (np.cumsum(lengths) - lengths)[element] + u
     assert np.all(np.diff(arc) > 0.0) and arc[-1] == pytest.approx(lengths.sum())
     # a gap between samples is at most the spacing at the thinner of its element's ends
