@@ -15,6 +15,7 @@ from game.solver.errors import SolverInputError
 from game.solver.statics.rod import Rod
 from game.solver.statics.stability import SELF_WEIGHT_BUCKLING, TIP_LOAD_BUCKLING, MassLimits, default_stiffness_floor
 from game.solver.statics import rest_rods, rho_s_limits
+from game.solver.statics.rest import SOFTEST
 from tests.solver.test_rod import quad_load_gradient, random_rod
 
 DIRECTIONS = [2 * math.pi * k / 12 for k in range(12)]
@@ -148,6 +149,23 @@ def test_default_stiffness_is_the_margin_times_the_chosen_threshold():
     soft = rest_rod(curve, 2.0, [0.0, -9.81], ei=0.5 * rod.ei_min_exact)
     assert soft.ei == 0.5 * rod.ei_min_exact and not soft.stable and soft.hessian_min_eigenvalue < 0
     assert rod.hessian_min_eigenvalue > 0
+
+
+@pytest.mark.parametrize("bound", ["exact", "paper"])
+def test_a_shape_that_nearly_hangs_is_no_softer_than_its_floor_allows(bound):
+    # a hanging rope whose short tip curls up: a tiny column under a tiny weight, so a threshold
+    # under a millionth of the floor's; without the bound its EI would be a chain's
+    curve = ArcCurve([0.0, 0.0], -math.pi / 2, [0.0, 0.0, 0.3], [300.0, 300.0, 10.0])
+    rod = rest_rod(curve, 0.0002, [0.0, -900.0], margin=60.0, bound=bound)
+    floor = default_stiffness_floor(curve.total_length, 0.0002 * 900.0, 0.0)
+    threshold = rod.ei_min_exact if bound == "exact" else rod.ei_min_paper
+    assert 0.0 < threshold < 0.1 * SOFTEST * floor
+    assert rod.ei == 60.0 * (SOFTEST * floor) and rod.stable
+    # above the bound the default is the margin times the threshold, exactly as before
+    raised = rest_rod(curve, 0.0002, [0.0, -900.0], margin=60.0, bound=bound, tip_force=[0.0, -20.0])
+    raised_threshold = raised.ei_min_exact if bound == "exact" else raised.ei_min_paper
+    assert raised_threshold > SOFTEST * default_stiffness_floor(curve.total_length, 0.18, 20.0)
+    assert raised.ei == 60.0 * raised_threshold
 
 
 def test_stiffer_rods_need_less_natural_curvature():

@@ -18,6 +18,19 @@ hanging rope, a straight horizontal one) every stiffness is stable and the
 default is ``margin * floor`` with ``floor`` from
 :func:`~game.solver.statics.stability.default_stiffness_floor`: the stiffness at which
 the same rope drawn straight up against gravity would just stand.
+
+The threshold falls to 0 continuously as a drawn shape nears a hanging one, so the
+default is never below ``margin * SOFTEST * floor`` either. Without that bound a
+shape that nearly hangs got a stiffness a billionth of the floor's (08_two_anchors'
+old solution: EI 0.27, its threshold 7e-10 of its floor): its elasto-gravity length
+``(EI / (rhoS |g|))^(1/3)`` was about 1 px, shorter than its arcs, so it was a
+chain of free links, and let go after a pull its 8 px tip arc whipped round its
+neighbour and wound up 54 rad at 1300 rad/s until the engine reset the rope. At
+``SOFTEST`` the elasto-gravity length is ``L (SOFTEST / 7.84)^(1/3)``, about 1 %
+of the rope (9 px on an 800 px rope): the same inputs then leave that rope turning
+at most 1.3 rad/s after the let-go, never reset. Every shipped
+solution's rope is stiffer than the bound (the softest, 11_high_arch's, has a
+threshold 4.3e-5 of its floor), so no level changes.
 """
 
 from __future__ import annotations
@@ -39,6 +52,8 @@ from .stability import (
 )
 
 BOUNDS = ("exact", "paper")
+#: The default stiffness is at least ``margin * SOFTEST * floor`` (see the module docstring).
+SOFTEST = 1e-5
 
 
 def _pair(values: Any, name: str) -> np.ndarray:
@@ -87,8 +102,8 @@ def rest_rod(
         whether its rest is stable (``Rod.stable``); ``margin`` and ``bound`` are
         then unused.
     margin : float
-        Default ``ei = margin * threshold``, or ``margin * floor`` when the threshold
-        is 0 (see module docstring); > 0.
+        Default ``ei = margin * max(threshold, SOFTEST * floor)``, or ``margin * floor``
+        when the threshold is 0 (see module docstring); > 0.
     bound : {"exact", "paper"}
         Which threshold the default stiffness uses.
     tip_force : (2,) float, optional
@@ -129,13 +144,12 @@ def rest_rod(
 
 
 def _default_stiffness(threshold, total_length, rho_s, gravity, tip, margin):
-    """``margin * threshold``, or ``margin * floor`` where the threshold is 0 (scalars or arrays)."""
+    """``margin * max(threshold, SOFTEST * floor)``, or ``margin * floor`` where the threshold is 0
+    (scalars or arrays)."""
     margin = _positive(margin, "margin")
-    if np.ndim(threshold) == 0 and threshold > 0.0:
-        return margin * threshold
     weight = rho_s * math.hypot(gravity[0], gravity[1])
     floor = default_stiffness_floor(total_length, weight, math.hypot(tip[0], tip[1]))
-    ei = margin * np.where(threshold > 0.0, threshold, floor)
+    ei = margin * np.where(threshold > 0.0, np.maximum(threshold, SOFTEST * floor), floor)
     if not np.all(ei > 0.0):
         raise SolverInputError("no gravity and no tip load: every stiffness rests in the curve, give ei")
     return ei
