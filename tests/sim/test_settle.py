@@ -21,11 +21,11 @@ from game.sim.replay import find_level, load_replay
 from .settle import SETTLE_TIME, loaded, settles, settling
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-#: every world level (90_editor_made is the editor's example, not a world level). A long rope's slowest
-#: mode is a gravity-held swing that even critical air drag brings back only slowly, so the levels are
-#: built for ropes that settle: 08, 13 and 24 had their goals moved nearer the climber (2026-12-25), as
-#: 02, 11 and 37 had their anchors moved, until the solution search found a win whose rope settles.
-LEVELS = [path for path in list_levels() if path.name[0] in "0123"]
+#: every shipped level, the editor's example 90_editor_made too. A long rope's slowest mode is a
+#: gravity-held swing that even critical air drag brings back only slowly, so the levels are built for
+#: ropes that settle: 08, 13 and 24 had their goals moved nearer the climber (2026-12-25), as 02, 11 and
+#: 37 had their anchors moved, until the solution search found a win whose rope settles.
+LEVELS = list_levels()
 
 
 @pytest.mark.parametrize("path", LEVELS, ids=[p.name for p in LEVELS])
