@@ -46,7 +46,8 @@ class LevelLayer:
 
     def _build(self, camera: Camera) -> pygame.Surface:
         surface = self.backdrop.surface(camera.screen_size).copy()
-        x0, y0, x1, y1 = camera.world_rect
+        # the level's own bounds: the camera may frame more while a rope flies past them
+        x0, y0, x1, y1 = self.level.bounds
         corners = camera.to_screen(np.array([[x0, y1], [x1, y0]]))
         frame = pygame.Rect(int(corners[0, 0]), int(corners[0, 1]),
                             int(corners[1, 0] - corners[0, 0]), int(corners[1, 1] - corners[0, 1]))

@@ -20,6 +20,7 @@ from game.sim.rope_maker import SNAP_RADIUS, RopeRefused, make_rope, rope_points
 from game.sim.world import World
 
 from ..camera import Camera
+from ..framing import Framing
 from ..controls import TickInputBuilder
 from ..render import ui
 from ..render.hud_layout import (HINT_SIZE, KEYS_SIZE, LINE_SIZE, LINE_STEP, LINES_TOP, MESSAGE_SIZE, PREVIEW_SIZE,
@@ -71,6 +72,8 @@ class PlayScene(Scene):
         self.entry = app.levels[index]
         self.level = self.entry.level
         self.world = World(self.level, seed=0)
+        # the camera frames the bounds, pulled back while a rope flies past them (game/app/framing.py)
+        self.framing = Framing()
         self.camera = Camera(self.level.bounds, app.size)
         # the level's screen rectangles, for the camera they were made for (they change only with it)
         self._level_rects: tuple = (None, [])
@@ -173,6 +176,8 @@ class PlayScene(Scene):
         self.current = capture(self.world)
         self.previous = self.current
         self.message = None
+        self.framing = Framing()
+        self.camera = Camera(self.level.bounds, self.camera.screen_size, self.camera.margin)
 
     def set_sound(self, *, muted: bool | None = None, volume: float | None = None) -> None:
         """Change mute or volume, apply it to the sounds and keep it with the progress."""
@@ -220,8 +225,17 @@ class PlayScene(Scene):
         events = self.world.step(tick_input)
         self.previous = self.current
         self.current = capture(self.world, self.current)
+        self.frame_ropes()
         for event in events:
             self.on_event(event)
+
+    def frame_ropes(self) -> None:
+        """Follow the ropes with the camera (:mod:`game.app.framing`): the view never loses one."""
+        points = np.concatenate([rope.points for rope in self.current.ropes]) if self.current.ropes else np.empty((0, 2))
+        framing = self.framing.follow(self.level.bounds, points, TICK)
+        if framing != self.framing:
+            self.framing = framing
+            self.camera = Camera(framing.rect(self.level.bounds), self.camera.screen_size, self.camera.margin)
 
     def on_event(self, event) -> None:
         if event.kind in SOUNDS:
