@@ -1,5 +1,7 @@
 """The play camera follows a rope that flies past the level's bounds, and comes back when it is inside again."""
 
+import math
+
 import numpy as np
 import pytest
 
@@ -13,19 +15,29 @@ BOUNDS = (0.0, 0.0, 1280.0, 720.0)
 
 
 def test_ropes_inside_the_bounds_frame_the_bounds_alone():
-    inside = np.array([[100.0, 100.0], [900.0, 600.0]])
+    # near a side is not past it: the view does not move (the 20-rope bench's ropes swing 15 px from the sides)
+    inside = np.array([[5.0, 100.0], [1275.0, 715.0]])
     assert Framing().follow(BOUNDS, inside, TICK) == Framing()
     assert Framing().rect(BOUNDS) == BOUNDS
 
 
-def test_a_rope_above_the_top_is_framed_at_once_and_the_view_eases_back():
+def test_a_rope_above_the_top_is_framed_at_once_and_the_view_eases_back_after_a_while():
     out = Framing().follow(BOUNDS, np.array([[640.0, 800.0], [100.0, 300.0]]), TICK)
-    assert out.growth == (0.0, 0.0, 0.0, pytest.approx(80.0 + framing.PAD))
-    back = out.follow(BOUNDS, np.array([[640.0, 300.0]]), 0.1)
-    assert back.growth[3] == pytest.approx(80.0 + framing.PAD - 0.1 * framing.RELAX)
-    # never eased inside what the ropes need
-    assert out.follow(BOUNDS, np.array([[640.0, 790.0]]), 10.0).growth[3] == pytest.approx(70.0 + framing.PAD)
-    assert out.follow(BOUNDS, np.empty((0, 2)), 10.0) == Framing()
+    step = framing.STEP
+    assert out.growth == (0.0, 0.0, 0.0, math.ceil((80.0 + framing.PAD) / step) * step)
+    assert out.rect(BOUNDS)[3] >= 800.0 + framing.PAD
+    # hovering past the side within the same step moves nothing
+    assert out.follow(BOUNDS, np.array([[640.0, 790.0]]), TICK).growth == out.growth
+    # back inside: held for HOLD, then eased at RELAX, never inside what the ropes need
+    inside = np.array([[640.0, 300.0]])
+    held = out.follow(BOUNDS, inside, 0.9 * framing.HOLD)
+    assert held.growth == out.growth
+    eased = held.follow(BOUNDS, inside, 0.2)
+    assert eased.growth[3] == pytest.approx(out.growth[3] - 0.2 * framing.RELAX)
+    assert eased.follow(BOUNDS, inside, 100.0).growth == (0.0, 0.0, 0.0, 0.0)
+    # out again: at once, and the calm starts over
+    again = eased.follow(BOUNDS, np.array([[640.0, 800.0]]), TICK)
+    assert again.growth == out.growth and again.calm == (0.0, 0.0, 0.0, 0.0)
 
 
 def test_every_side_follows_and_none_grows_past_its_limit():
@@ -66,6 +78,6 @@ def test_a_rope_past_the_top_of_a_well_stays_on_screen_while_the_level_plays(mak
 def test_a_retry_frames_the_bounds_again(make_app):
     app = make_app()
     scene = app.reset(PlayScene(app, 0))
-    scene.framing = Framing((0.0, 0.0, 0.0, 50.0))
+    scene.framing = Framing((0.0, 0.0, 0.0, 40.0))
     scene.restart()
     assert scene.camera.world_rect == scene.level.bounds

@@ -233,9 +233,9 @@ class PlayScene(Scene):
         """Follow the ropes with the camera (:mod:`game.app.framing`): the view never loses one."""
         points = np.concatenate([rope.points for rope in self.current.ropes]) if self.current.ropes else np.empty((0, 2))
         framing = self.framing.follow(self.level.bounds, points, TICK)
-        if framing != self.framing:
-            self.framing = framing
+        if framing.growth != self.framing.growth:
             self.camera = Camera(framing.rect(self.level.bounds), self.camera.screen_size, self.camera.margin)
+        self.framing = framing
 
     def on_event(self, event) -> None:
         if event.kind in SOUNDS:
