@@ -68,7 +68,8 @@ class Framing:
         growth, calm = [], []
         # four sides: plain floats cost less than numpy's calls on arrays of four
         for side_past, limit, grown, waited in zip(past, limits, self.growth, self.calm):
-            need = min(math.ceil((side_past + PAD) / STEP) * STEP, limit) if side_past > 0.0 else 0.0
+            # capped before rounding: a point at infinity asks for the limit (a NaN one, for nothing)
+            need = min(math.ceil((min(side_past, limit) + PAD) / STEP) * STEP, limit) if side_past > 0.0 else 0.0
             waited = waited + dt if need < grown else 0.0
             if need >= grown:
                 grown = need

@@ -47,6 +47,12 @@ def test_every_side_follows_and_none_grows_past_its_limit():
                             1280.0 * framing.MAX_GROWTH, 720.0 * framing.MAX_GROWTH)
 
 
+def test_a_point_at_infinity_or_nan_asks_for_the_limit_or_nothing():
+    limit = 720.0 * framing.MAX_GROWTH
+    assert Framing().follow(BOUNDS, np.array([[640.0, np.inf]]), TICK).growth == (0.0, 0.0, 0.0, limit)
+    assert Framing().follow(BOUNDS, np.array([[np.nan, np.nan]]), TICK) == Framing()
+
+
 def _on_screen(scene) -> bool:
     width, height = scene.camera.screen_size
     for rope in scene.current.ropes:
