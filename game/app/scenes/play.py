@@ -20,8 +20,8 @@ from game.sim.rope_maker import SNAP_RADIUS, RopeRefused, make_rope, rope_points
 from game.sim.world import World
 
 from ..camera import Camera
-from ..framing import Framing
 from ..controls import TickInputBuilder
+from ..framing import Framing
 from ..render import ui
 from ..render.hud_layout import (HINT_SIZE, KEYS_SIZE, LINE_SIZE, LINE_STEP, LINES_TOP, MESSAGE_SIZE, PREVIEW_SIZE,
                                  PREVIEW_STEP, TITLE_SIZE, PlayHud, level_rects, play_hud)
@@ -230,7 +230,7 @@ class PlayScene(Scene):
             self.on_event(event)
 
     def frame_ropes(self) -> None:
-        """Follow the ropes with the camera (:mod:`game.app.framing`): the view never loses one."""
+        """Follow the ropes with the camera (:mod:`game.app.framing`), up to one bounds' size past each side."""
         points = np.concatenate([rope.points for rope in self.current.ropes]) if self.current.ropes else np.empty((0, 2))
         framing = self.framing.follow(self.level.bounds, points, TICK)
         if framing.growth != self.framing.growth:
