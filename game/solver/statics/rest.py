@@ -21,14 +21,14 @@ the same rope drawn straight up against gravity would just stand.
 
 The threshold falls to 0 continuously as a drawn shape nears a hanging one, so the
 default is never below ``margin * SOFTEST * floor`` either. Without that bound a
-shape that nearly hangs got a stiffness a billionth of the floor's (08_two_anchors'
+shape that nearly hangs got a stiffness some 1e-9 of the hanging shape's (08_two_anchors'
 old solution: EI 0.27, its threshold 7e-10 of its floor): its elasto-gravity length
 ``(EI / (rhoS |g|))^(1/3)`` was about 1 px, shorter than its arcs, so it was a
 chain of free links, and let go after a pull its 8 px tip arc whipped round its
 neighbour and wound up 54 rad at 1300 rad/s until the engine reset the rope. At
 ``SOFTEST`` the elasto-gravity length is ``L (SOFTEST / 7.84)^(1/3)``, about 1 %
-of the rope (9 px on an 800 px rope): the same inputs then leave that rope turning
-at most 1.3 rad/s after the let-go, never reset. Every shipped
+of the rope (9 px on an 800 px rope): the same inputs then leave no arc of that rope
+turning faster than 5.5 rad/s in the 5 s after the let-go, and it is never reset. Every shipped
 solution's rope is stiffer than the bound (the softest, 11_high_arch's, has a
 threshold 4.3e-5 of its floor), so no level changes.
 """
