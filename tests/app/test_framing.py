@@ -84,6 +84,7 @@ def test_a_rope_past_the_top_of_a_well_stays_on_screen_while_the_level_plays(mak
 def test_a_retry_frames_the_bounds_again(make_app):
     app = make_app()
     scene = app.reset(PlayScene(app, 0))
-    scene.framing = Framing((0.0, 0.0, 0.0, 40.0))
+    scene.set_framing(Framing((0.0, 0.0, 0.0, 40.0)))
+    assert scene.camera.world_rect != scene.level.bounds
     scene.restart()
     assert scene.camera.world_rect == scene.level.bounds

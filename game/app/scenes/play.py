@@ -176,8 +176,7 @@ class PlayScene(Scene):
         self.current = capture(self.world)
         self.previous = self.current
         self.message = None
-        self.framing = Framing()
-        self.camera = Camera(self.level.bounds, self.camera.screen_size, self.camera.margin)
+        self.set_framing(Framing())
 
     def set_sound(self, *, muted: bool | None = None, volume: float | None = None) -> None:
         """Change mute or volume, apply it to the sounds and keep it with the progress."""
@@ -232,7 +231,10 @@ class PlayScene(Scene):
     def frame_ropes(self) -> None:
         """Follow the ropes with the camera (:mod:`game.app.framing`), up to one bounds' size past each side."""
         points = np.concatenate([rope.points for rope in self.current.ropes]) if self.current.ropes else np.empty((0, 2))
-        framing = self.framing.follow(self.level.bounds, points, TICK)
+        self.set_framing(self.framing.follow(self.level.bounds, points, TICK))
+
+    def set_framing(self, framing: Framing) -> None:
+        """Frame ``framing``'s rectangle; the camera is made anew only when it changes."""
         if framing.growth != self.framing.growth:
             self.camera = Camera(framing.rect(self.level.bounds), self.camera.screen_size, self.camera.margin)
         self.framing = framing
