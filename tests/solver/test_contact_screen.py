@@ -98,3 +98,65 @@ def test_a_rope_the_screen_lets_pass_has_no_contact(count, n, radius, seed):
         # the pieces only ever screen out more than whole elements would
         if one_piece[r] >= margins[r] + contact.SCREEN_SLACK:
             assert not may[r]
+
+
+def _clearance(lengths, curvatures, position, angle, obstacles, which, radius):
+    pieces = np.repeat(lengths[None] / contact.SCREEN_PIECES, contact.SCREEN_PIECES, axis=1)
+    near = np.zeros((1, len(obstacles)), dtype=bool)
+    near[0, which] = True
+    bound = contact.closest_bound(pieces, np.repeat(curvatures[None], contact.SCREEN_PIECES, axis=1),
+                                  position[None], np.array([angle]), obstacles, near)
+    return contact.Clearance(curvatures, position, float(angle), tuple(which.tolist()), obstacles,
+                             float(bound[0]) - radius)
+
+
+@settings(max_examples=60, deadline=None)
+@given(st.integers(1, 9), st.floats(0.5, 6.0), st.floats(0.0, 3.0), st.integers(0, 2**31 - 1))
+@example(8, 4.5, 1.0, 3)
+@example(1, 0.5, 0.0, 11)
+def test_a_rope_its_clearance_covers_has_no_contact(n, radius, spread, seed):
+    """Moved from the screened shape (curvatures, clamp), a covered rope is still out of every sample's reach."""
+    rng = np.random.default_rng(seed)
+    lengths, curvatures, position, angle = (a[0] for a in _ropes(rng, 1, n))
+    obstacles = contact.Obstacles.of(BOXES, [0.5] * len(BOXES))
+    which = np.flatnonzero(rng.random(len(BOXES)) < 0.7)
+    if not len(which):
+        which = np.array([0])
+    screened = _clearance(lengths, curvatures, position, angle, obstacles, which, radius)
+    scale = 10.0 ** -spread  # from far moves (that are never covered) to slight ones
+    moved_curvatures = curvatures + rng.normal(0.0, 0.01 * scale, n)
+    moved_position = position + rng.normal(0.0, 10.0 * scale, 2)
+    moved_angle = angle + rng.normal(0.0, 0.1 * scale)
+    margin = float(rng.uniform(0.5, 20.0))
+    if screened.covers(lengths, moved_curvatures, moved_position, moved_angle, obstacles, which, margin):
+        element, u = contact.samples(lengths, 0.25)
+        points = contact.positions(lengths, moved_curvatures, moved_position, moved_angle, element, u)
+        distance, _, _ = contact.distances(obstacles, which, points)
+        assert float(distance.min()) - radius >= margin
+        found = contact.find_contacts(lengths, moved_curvatures, moved_position, moved_angle, radius, obstacles,
+                                      which, margin)
+        assert not len(found.gap)
+
+
+def test_a_clearance_covers_only_the_same_still_obstacles_and_a_rope_that_stayed_near_its_shape():
+    lengths, curvatures = np.full(4, 30.0), np.full(4, 0.01)
+    position, angle = np.array([0.0, 100.0]), -np.pi / 2  # hanging above the first box, 320 px over it
+    obstacles = contact.Obstacles.of(BOXES, [0.5] * len(BOXES))
+    which = np.array([0])
+    screened = _clearance(lengths, curvatures, position, angle, obstacles, which, 4.5)
+    assert screened.room > 150.0
+    assert screened.covers(lengths, curvatures, position, angle, obstacles, which, 5.0)
+    # the room is spent: by the margin, by the clamp's move, by a turn of the rope
+    assert not screened.covers(lengths, curvatures, position, angle, obstacles, which, screened.room)
+    assert not screened.covers(lengths, curvatures, position + (0.0, -screened.room), angle, obstacles, which, 5.0)
+    bent = curvatures + np.array([0.0, 0.0, 0.0, 0.05])  # the last element turns 1.5 rad: 30 px x 1.5 of travel
+    assert screened.covers(lengths, bent, position, angle, obstacles, which, 5.0)
+    assert not screened.covers(lengths, bent, position, angle, obstacles, which, screened.room - 40.0)
+    # other obstacles, a moving one, or the same one moved: screened again
+    assert not screened.covers(lengths, curvatures, position, angle, obstacles, np.array([0, 1]), 5.0)
+    moving = contact.Obstacles.of(BOXES, [0.5] * len(BOXES), velocity=[(0.0, 1.0), (0.0, 0.0), (0.0, 0.0)])
+    assert not screened.covers(lengths, curvatures, position, angle, moving, which, 5.0)
+    shifted = contact.Obstacles.of([[(x, y + 100.0) for x, y in BOXES[0]]] + BOXES[1:], [0.5] * len(BOXES))
+    assert not screened.covers(lengths, curvatures, position, angle, shifted, which, 5.0)
+    same = contact.Obstacles.of(BOXES, [0.5] * len(BOXES))  # equal polygons, another object
+    assert screened.covers(lengths, curvatures, position, angle, same, which, 5.0)

@@ -51,6 +51,7 @@ The step is stateless like the engine's: nothing is warm-started.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from functools import cached_property
 from typing import Any, NamedTuple
@@ -878,15 +879,74 @@ def split_rope_step(model: RopeModel, state: RopeState, start: Clamp, end: Clamp
 
 
 # ------------------------------------------------------------ in the engine
+class Clearance(NamedTuple):
+    """What the screen found of one rope out of reach of still obstacles, for later steps to skip theirs.
+
+    Attributes
+    ----------
+    curvatures : (N,) the rope's curvatures at the screen (1/px)
+    position : (2,) its clamp there (px); angle : float, the clamp's angle (rad)
+    which : tuple of K' ints, the obstacles near it then, all still
+    obstacles : Obstacles, those the indices refer to
+    room : px, a lower bound on the distance from the centreline to those obstacles, less the
+        rope's largest radius (:func:`closest_bound` of :data:`SCREEN_PIECES` pieces per element)
+    """
+
+    curvatures: np.ndarray
+    position: np.ndarray
+    angle: float
+    which: tuple
+    obstacles: Obstacles
+    room: float
+
+    def covers(self, lengths: np.ndarray, curvatures: np.ndarray, position: np.ndarray, angle: float,
+               obstacles: Obstacles, which: np.ndarray, margin: float) -> bool:
+        """Whether a rope (lengths, curvatures (N,), clamp position (2,) and angle) is still surely out of reach.
+
+        Between two shapes of one rope the tangent angle differs by at most
+        ``dtheta = max |dangle + cumsum(l dq)|`` over the element ends
+        (it is piecewise linear in arc length), so no point moves by more
+        than ``|dposition| + L max(|dangle|, dtheta)`` (a chord is no longer
+        than its arc). The rope is out of reach when the obstacles are the same
+        still polygons (compared by value; the same object is a shortcut, as
+        obstacles are read-only) and the room left after that move is at least
+        the step's ``margin``: :func:`find_contacts` would find nothing, as at the screen.
+        """
+        if tuple(which.tolist()) != self.which:
+            return False
+        if obstacles is not self.obstacles and not _same_still(obstacles, which, self.obstacles, self.which):
+            return False
+        turn = float(angle) - self.angle
+        drift = float(np.abs(turn + np.cumsum(lengths * (curvatures - self.curvatures))).max())
+        moved = math.hypot(float(position[0] - self.position[0]), float(position[1] - self.position[1]))
+        moved += float(lengths.sum()) * max(abs(turn), drift)
+        return self.room - moved >= margin + SCREEN_SLACK
+
+
+def _still(obstacles: Obstacles, which: np.ndarray) -> bool:
+    return not (obstacles.velocity[which].any() or obstacles.angular_velocity[which].any())
+
+
+def _same_still(obstacles: Obstacles, which: np.ndarray, before: Obstacles, which_before: tuple) -> bool:
+    """Whether obstacles ``which`` are still and the same polygons as ``which_before`` of ``before``."""
+    return _still(obstacles, which) and np.array_equal(obstacles.vertices[which], before.vertices[list(which_before)])
+
+
 def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, candidates: np.ndarray,
-             touched: frozenset = frozenset()) -> dict:
-    """``{rope: Found}`` for the ropes among ``candidates`` (R,) bool that have a contact in the step.
+             touched: frozenset = frozenset(), clear: dict | None = None) -> tuple[dict, dict]:
+    """``({rope: Found}, {rope: Clearance})``: the ropes among ``candidates`` (R,) bool that have a contact
+    in the step, and what the screen leaves for the next steps of those it found out of reach.
 
     ``end`` (R,) the clamps at the step's end. A rope whose ``near`` list is empty is not looked at;
-    one in ``touched`` (it had a contact in the last step) skips the screen (:func:`may_touch`): the
-    same result, as the screen only spares detections that would find nothing.
+    one in ``touched`` (it had a contact in the last step) skips the screen: the screen only spares
+    detections that would find nothing. The screen is the rope's :class:`Clearance` from ``clear``
+    (an earlier step's) where it still covers the rope, else the bound of :func:`closest_bound`
+    against the step's :func:`speculative_margin` (:func:`may_touch`, rope by rope). Either way the
+    result is the one a detection of every rope would give.
     """
-    result = {}
+    result, clearances = {}, {}
+    clear = {} if clear is None else clear
+    obstacles = contacts.obstacles
     for rope in np.flatnonzero(candidates).tolist():
         which = contacts.near[rope]
         if not len(which):
@@ -894,19 +954,31 @@ def touching(ropes: Any, state: Any, end: Clamp, contacts: Contacts, h: float, c
         model = ropes.models[rope]
         clamp = end.take(np.array([rope]))
         radius = contacts.radius[rope]
+        curvatures = state.curvatures[rope]
+        margin = speculative_margin(model, state.rates[rope], clamp, obstacles, which, h)
         if rope not in touched:
-            near = np.zeros((1, len(contacts.obstacles)), dtype=bool)
-            near[0, which] = True
-            # a rope merely near a shape (most are) is spared the detection by one cheap bound
-            if not may_touch(model.lengths, state.curvatures[rope][None], state.rates[rope][None], model.gravity, clamp,
-                             float(radius.max()), contacts.obstacles, near, h)[0]:
+            lengths = model.lengths[0]
+            earlier = clear.get(rope)
+            if earlier is not None and earlier.covers(lengths, curvatures, clamp.position[0], clamp.angle[0],
+                                                      obstacles, which, margin):
+                clearances[rope] = earlier
                 continue
-        margin = speculative_margin(model, state.rates[rope], clamp, contacts.obstacles, which, h)
-        found = find_contacts(model.lengths[0], state.curvatures[rope], clamp.position[0], float(clamp.angle[0]),
-                              radius, contacts.obstacles, which, margin, sampled=ropes.contact_sampling(rope, radius))
+            near = np.zeros((1, len(obstacles)), dtype=bool)
+            near[0, which] = True
+            pieces = np.repeat(model.lengths / SCREEN_PIECES, SCREEN_PIECES, axis=1)
+            bound = closest_bound(pieces, np.repeat(curvatures[None], SCREEN_PIECES, axis=1), clamp.position,
+                                  clamp.angle, obstacles, near)
+            room = float(bound[0]) - float(radius.max())
+            if room >= margin + SCREEN_SLACK:
+                if _still(obstacles, which):
+                    clearances[rope] = Clearance(curvatures, clamp.position[0], float(clamp.angle[0]),
+                                                 tuple(which.tolist()), obstacles, room)
+                continue
+        found = find_contacts(model.lengths[0], curvatures, clamp.position[0], float(clamp.angle[0]),
+                              radius, obstacles, which, margin, sampled=ropes.contact_sampling(rope, radius))
         if len(found.gap):
             result[rope] = found
-    return result
+    return result, clearances
 
 
 def step_touching(ropes: Any, state: Any, drive: Any, h: float, settings: Any, found: dict, quiet: np.ndarray,

@@ -403,11 +403,15 @@ class Reuse(NamedTuple):
     state, end clamp and tip forces are equal to these (by value).
     ``touched``: the ropes that had a contact; the next step looks for
     theirs at once, without the screen that spares the detection of a rope
-    merely near a block (:func:`contact.may_touch`: it would pass).
+    merely near a block (:func:`contact.touching`: it would pass).
+    ``clear``: per rope the screen found out of reach, its
+    :class:`contact.Clearance`; the next steps skip the screen while the rope
+    has not moved far enough from that shape to reach the same still obstacles.
     """
 
     groups: dict
     touched: frozenset = frozenset()
+    clear: dict = {}
 
 
 NO_REUSE = Reuse({})
@@ -761,11 +765,15 @@ def step(
     held_rows: dict[int, tuple] = {}  # rope -> (row, free rates, A^-1 J^T, parts, group state, end clamps, A)
 
     # ropes with a contact in the step take their own step (contact.step_touching); the others, this
-    touching = {} if drive.contacts is None else contact.touching(
-        ropes, state, drive.end, drive.contacts, h, awake & ~held, reuse.touched)
-    # a held rope's contacts are solved with its hand (held_contact), after its free step
-    held_touching = {} if drive.contacts is None or holds is None else contact.touching(
-        ropes, state, drive.end, drive.contacts, h, held, reuse.touched)
+    touching, held_touching, clear = {}, {}, {}
+    if drive.contacts is not None:
+        touching, clear = contact.touching(ropes, state, drive.end, drive.contacts, h, awake & ~held, reuse.touched,
+                                           reuse.clear)
+        if holds is not None:
+            # a held rope's contacts are solved with its hand (held_contact), after its free step
+            held_touching, held_clear = contact.touching(ropes, state, drive.end, drive.contacts, h, held,
+                                                         reuse.touched, reuse.clear)
+            clear.update(held_clear)
     plain = awake.copy()
     if touching:
         plain[list(touching)] = False
@@ -844,7 +852,7 @@ def step(
             if asleep_now and new_v[rope].any():
                 new_v[rope] = frozen(np.zeros_like(new_v[rope]))
     new_state = EngineState(tuple(new_q), tuple(new_v), tuple(calm), tuple(bool(s) for s in sleeping))
-    return EngineStep(new_state, Reuse(new_reuse, frozenset(touching) | frozenset(held_touching)), held_tips, snapped,
+    return EngineStep(new_state, Reuse(new_reuse, frozenset(touching) | frozenset(held_touching), clear), held_tips, snapped,
                       int(awake.sum()), energies, tips, impulses)
 
 
