@@ -11,7 +11,11 @@ as a 60 fps frame runs them (one world tick, then drawing):
   while the frames go on, :mod:`game.app.background_fit`), then confirmed;
   every attempt starts with no fit remembered, as a redrawn stroke would;
 - ``20 ropes``: level 1 with 20 extra anchors along the top, each with a
-  hanging wavy rope, all swinging (anchors shaken kinematically).
+  hanging wavy rope, all swinging (anchors shaken kinematically);
+- ``100 ropes``: the same with as many anchors as a level may have
+  (:data:`~game.sim.level.MAX_ANCHORS`, level 1's own among them), a rope on
+  each: the brief's "hundreds of ropes at 60 frames per second" at a
+  level's limit.
 
 Columns: median and 99th-percentile frame time (update + draw, wall
 clock), the medians of update (world tick + view capture) and draw alone,
@@ -19,7 +23,8 @@ and the median and 99th percentile of the CPU time of a frame (this thread
 only: the wall clock also counts the time the process was not running at
 all, which on a shared or virtual machine puts stalls of 10 to 100 ms into
 a few frames of any loop, game or not). Goals (issue 14): median <= 3 ms
-for the typical case, <= 6 ms for 20 ropes; p99 <= 8 ms for the typical case.
+for the typical case, <= 6 ms for 20 ropes; p99 <= 8 ms for the typical case;
+a 60 fps frame has 16.7 ms in all.
 """
 
 from __future__ import annotations
@@ -41,7 +46,9 @@ import pygame  # noqa: E402
 from game.bench import report  # noqa: E402
 
 SIZE = (1280, 720)
-CASES = ("typical", "20 ropes")
+CASES = ("typical", "20 ropes", "100 ropes")
+#: rope cases: (anchors added to level 1, whether its own anchors get a rope too)
+ROPE_CASES = {"20 ropes": (20, False), "100 ropes": (None, True)}
 
 
 def _app(screen, data_dir: Path, levels):
@@ -100,12 +107,16 @@ def _scene(app, case: str):
     if case == "typical":
         scene = app.reset(PlayScene(app, 0))
         return scene, _solution_inputs(app.levels[0])
+    from game.sim.level import MAX_ANCHORS
+
+    added, own = ROPE_CASES[case]
     entry = app.levels[0]
-    app.levels[0] = replace(entry, level=_with_anchors(entry.level, 20))
+    added = MAX_ANCHORS - len(entry.level.anchors) if added is None else added
+    app.levels[0] = replace(entry, level=_with_anchors(entry.level, added))
     scene = app.reset(PlayScene(app, 0))
     app.levels[0] = entry
     strokes = []
-    for index in range(len(entry.level.anchors), len(scene.level.anchors)):
+    for index in range(0 if own else len(entry.level.anchors), len(scene.level.anchors)):
         x, y = scene.world.anchor_point(index)
         s = np.linspace(0.0, 1.0, 60)
         points = tuple((x + 14.0 * math.sin(3.0 * math.pi * t), y - 150.0 * t) for t in s)
@@ -232,6 +243,7 @@ def main(argv: list[str]) -> int:
         axis.axvline(3.0, color="k", linestyle=":", label="goal: median 3 ms (typical)")
         axis.axvline(6.0, color="k", linestyle="-.", label="goal: median 6 ms (20 ropes)")
         axis.axvline(8.0, color="k", linestyle="--", label="goal: p99 8 ms")
+        axis.axvline(1e3 / 60.0, color="r", linestyle=":", label="60 fps: 16.7 ms")
         axis.set_xlabel("frame time, update + draw (ms)")
         axis.set_ylabel("fraction of frames")
         axis.legend()
