@@ -17,7 +17,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from .errors import SolverInputError
-from .special import phi1
+from .special import phi1, sinc
 
 CURVE_KEYS = ("origin", "theta0", "curvatures", "lengths")
 
@@ -234,6 +234,77 @@ def _points_on_arcs(origin, theta0, curvatures, lengths, arclengths) -> np.ndarr
     return np.stack((z.real, z.imag), axis=-1)
 
 
+def padded_rows(rows: "list[np.ndarray] | tuple[np.ndarray, ...]") -> np.ndarray:
+    """(R, N) of R one-dimensional arrays, each padded at its end with zeros to the longest N.
+
+    Curvatures and lengths padded so are curves of fewer elements extended by
+    elements of zero length (see :func:`sample_curve_arrays`).
+    """
+    n = max((len(row) for row in rows), default=0)
+    if all(len(row) == n for row in rows):
+        return np.array(rows, dtype=float).reshape(len(rows), n)
+    out = np.zeros((len(rows), n))
+    for index, row in enumerate(rows):
+        out[index, : len(row)] = row
+    return out
+
+
+def sample_curve_arrays(origin: np.ndarray, theta0: np.ndarray, curvatures: np.ndarray, lengths: np.ndarray,
+                        k: int) -> np.ndarray:
+    """``k >= 2`` points evenly spaced in arclength on each of R curves given as arrays, both ends included.
+
+    The curves' :meth:`ArcCurve.sample` without making the curves (the game samples
+    every rope every tick): the gates as there, each point from its element's
+    start by the chord ``u phi1(i kappa u) = u sinc(kappa u / 2) exp(i kappa u / 2)``,
+    the same to a few ulps (1e-13 px in a 1000 px world) at a third of the cost.
+    Nothing is validated: a curve with a non-finite value gets non-finite
+    points, without an error or a warning.
+
+    Parameters
+    ----------
+    origin : ndarray, shape (R, 2)
+        Start points (unit).
+    theta0 : ndarray, shape (R,)
+        Tangent angles at the start (rad).
+    curvatures, lengths : ndarray, shape (R, N)
+        Each element's curvature (1/unit) and length (unit, > 0); a curve of
+        fewer elements is padded at its end with zero lengths (:func:`padded_rows`).
+    k : int
+
+    Returns
+    -------
+    ndarray, shape (R, k, 2)
+    """
+    if k < 2:
+        raise SolverInputError("sample needs at least two points")
+    origin, theta0 = np.asarray(origin, dtype=float), np.asarray(theta0, dtype=float)
+    curvatures, lengths = np.asarray(curvatures, dtype=float), np.asarray(lengths, dtype=float)
+    if len(theta0) == 0:
+        return np.zeros((0, int(k), 2))
+    with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
+        return _sampled_points(origin, theta0, curvatures, lengths, int(k))
+
+
+def _sampled_points(origin, theta0, curvatures, lengths, k: int) -> np.ndarray:
+    """:func:`sample_curve_arrays` of at least one curve, its arguments arrays."""
+    rows = np.arange(len(theta0))[:, None]
+    zero = np.zeros((len(theta0), 1))
+    turns = curvatures * lengths
+    angles = theta0[:, None] + np.concatenate((zero, np.cumsum(turns, axis=1)), axis=1)
+    chords = lengths * phi1(1j * turns) * np.exp(1j * angles[:, :-1])
+    gates = (origin[:, 0] + 1j * origin[:, 1])[:, None] + np.concatenate((zero, np.cumsum(chords, axis=1)), axis=1)
+    gate_arclengths = np.concatenate((zero, np.cumsum(lengths, axis=1)), axis=1)
+    arclengths = np.linspace(0.0, lengths.sum(axis=1), k, axis=1)
+    # the element each point lies on: the last one whose start is not beyond it (the tip is the start
+    # of any padding element, and its point there the tip again); counted over the middle axis,
+    # which numpy sums a row at a time
+    element = (gate_arclengths[:, 1:-1, None] <= arclengths[:, None, :]).sum(axis=1)
+    u = arclengths - gate_arclengths[rows, element]
+    half_turn = 0.5 * curvatures[rows, element] * u
+    z = gates[rows, element] + u * sinc(half_turn) * np.exp(1j * (angles[rows, element] + half_turn))
+    return np.stack((z.real, z.imag), axis=-1)
+
+
 def sample_curves(curves: "list[ArcCurve] | tuple[ArcCurve, ...]", k: int) -> np.ndarray:
     """(R, k, 2): ``curve.sample(k)`` of R curves of any numbers of elements, in one pass.
 
@@ -244,11 +315,8 @@ def sample_curves(curves: "list[ArcCurve] | tuple[ArcCurve, ...]", k: int) -> np
         raise SolverInputError("sample needs at least two points")
     if not curves:
         return np.zeros((0, int(k), 2))
-    n = max(curve.n_arcs for curve in curves)
-    curvatures, lengths = np.zeros((len(curves), n)), np.zeros((len(curves), n))
-    for row, curve in enumerate(curves):
-        curvatures[row, : curve.n_arcs] = curve.curvatures
-        lengths[row, : curve.n_arcs] = curve.lengths
+    curvatures = padded_rows([curve.curvatures for curve in curves])
+    lengths = padded_rows([curve.lengths for curve in curves])
     origin = np.array([curve.origin for curve in curves])
     theta0 = np.array([curve.theta0 for curve in curves])
     totals = np.array([curve.total_length for curve in curves])

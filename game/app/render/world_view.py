@@ -15,7 +15,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from game.sim.contact_query import ROPE_RADII
-from game.solver.curve import sample_curves
+from game.solver.curve import padded_rows, sample_curve_arrays
 
 from ..camera import Camera
 from . import ui
@@ -61,9 +61,7 @@ def capture(world, previous: View | None = None) -> View:
     anchors = np.array([world.anchor_point(i) for i in range(len(world.level.anchors))], dtype=float).reshape(-1, 2)
     before = {r.anchor: r for r in previous.ropes} if previous is not None else {}
     ropes = []
-    # every rope's centre line in one batched evaluation
-    shapes = sample_curves([rope.shape() for rope in world.ropes.values()], ROPE_SAMPLES)
-    for (index, rope), points in zip(world.ropes.items(), shapes):
+    for (index, rope), points in zip(world.ropes.items(), centre_lines(list(world.ropes.values()))):
         rod = rope.rod
         old = before.get(index)
         rest = old.rest if old is not None and old.rod is rod else rod.curve.sample(ROPE_SAMPLES)
@@ -71,6 +69,21 @@ def capture(world, previous: View | None = None) -> View:
         ropes.append(RopeView(index, rod, points, rest, index in world.links, ratio))
     return View(np.array((body.position.x, body.position.y)), facing, anchors, tuple(ropes), world.phase,
                 world.attempt_tick)
+
+
+def centre_lines(ropes: list) -> np.ndarray:
+    """(R, ROPE_SAMPLES, 2) centre lines of ``ropes`` now (world px): each one's :meth:`Rope.shape`, sampled.
+
+    One batched evaluation from the ropes' arrays (clamp pose, curvatures, lengths),
+    without making a curve per rope; a rope in a non-finite state gets
+    non-finite points (drawing skips them) instead of an error.
+    """
+    motions = [rope.motion for rope in ropes]
+    origin = np.array([(motion.x, motion.y) for motion in motions], dtype=float).reshape(-1, 2)
+    theta0 = np.array([motion.angle for motion in motions], dtype=float)
+    curvatures = padded_rows([rope.curvatures for rope in ropes])
+    lengths = padded_rows([rope.rod.curve.lengths for rope in ropes])
+    return sample_curve_arrays(origin, theta0, curvatures, lengths, ROPE_SAMPLES)
 
 
 def blend(a: View, b: View, alpha: float) -> View:
