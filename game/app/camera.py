@@ -73,12 +73,16 @@ class Camera:
         return out
 
     def point(self, xy) -> tuple[int, int]:
-        """One world point to integer screen coordinates (for blits): :meth:`to_screen`'s arithmetic on floats."""
+        """One world point to integer screen coordinates (for blits): :meth:`screen_xy` rounded."""
+        sx, sy = self.screen_xy(xy)
+        return int(round(sx)), int(round(sy))
+
+    def screen_xy(self, xy) -> tuple[float, float]:
+        """One world point to screen coordinates: :meth:`to_screen`'s arithmetic on plain floats (the same bits,
+        without numpy's cost per call)."""
         ox, oy = self._offset
         x0, _, _, y1 = self.world_rect
-        sx = ox + self._scale * (float(xy[0]) - x0)
-        sy = oy + self._scale * (y1 - float(xy[1]))
-        return int(round(sx)), int(round(sy))
+        return ox + self._scale * (float(xy[0]) - x0), oy + self._scale * (y1 - float(xy[1]))
 
     def length(self, world_length: float) -> float:
         """A world length in screen pixels."""

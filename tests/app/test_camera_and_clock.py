@@ -37,6 +37,21 @@ def test_to_world_inverts_to_screen(origin, extent, size, x, y):
     assert back == pytest.approx([x, y], abs=1e-6 * (1.0 + abs(x) + abs(y) + max(extent)))
 
 
+@given(
+    st.tuples(st.floats(-1e4, 1e4), st.floats(-1e4, 1e4)),
+    st.tuples(st.floats(1.0, 5e3), st.floats(1.0, 5e3)),
+    st.tuples(st.integers(1, 4000), st.integers(1, 4000)),
+    st.floats(-1e5, 1e5),
+    st.floats(-1e5, 1e5),
+)
+@example((-3.7, 11.1), (1283.3, 717.9), (1280, 720), 0.1, -1e5)
+def test_one_point_in_plain_floats_has_the_bits_of_to_screen(origin, extent, size, x, y):
+    camera = Camera((origin[0], origin[1], origin[0] + extent[0], origin[1] + extent[1]), size)
+    assert camera.screen_xy((x, y)) == tuple(camera.to_screen(np.array([x, y])).tolist())
+    sx, sy = camera.screen_xy((x, y))
+    assert camera.point((x, y)) == (int(round(sx)), int(round(sy)))
+
+
 def test_resized_keeps_the_framing():
     camera = Camera((0.0, 0.0, 1000.0, 500.0), (1280, 720)).resized((640, 360))
     assert camera.screen_size == (640, 360)

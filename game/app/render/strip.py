@@ -58,13 +58,10 @@ def chunks(points: np.ndarray) -> list[tuple[int, int]]:
     segments span at most :data:`CHUNK_TURN` (a single segment is a chunk of its own).
     """
     p = np.asarray(points, dtype=float)
-    step = np.diff(p[:, 0] + 1j * p[:, 1])
-    # direction[i]: segment i's direction, unwrapped (signed turning from the first segment)
-    direction = np.concatenate(([0.0], np.cumsum(np.angle(step[1:] * np.conj(step[:-1])))))
-    segments = len(step)
+    direction = _directions(p[None])[0]
     if direction.max() - direction.min() <= CHUNK_TURN:
         return [(0, len(p))]  # the loop below would find the same single chunk (most ropes)
-    slices, start = [], 0
+    slices, start, segments = [], 0, len(direction)
     while start < segments:
         ahead = direction[start:]
         # the span of the directions from this segment on, never decreasing
@@ -74,6 +71,65 @@ def chunks(points: np.ndarray) -> list[tuple[int, int]]:
         slices.append((start, end + 1))
         start = end
     return slices
+
+
+def strip_chunks(points: np.ndarray) -> list[list[tuple[int, int]]]:
+    """:func:`chunks` of R strips along ``points`` (R, k, 2), k >= 2.
+
+    The directions of all the strips are found in one pass; only a strip whose
+    directions span more than :data:`CHUNK_TURN` (a loop) is cut by :func:`chunks`.
+    """
+    p = np.asarray(points, dtype=float)
+    direction = _directions(p)
+    spans = (direction.max(axis=1) - direction.min(axis=1)).tolist()
+    return [[(0, p.shape[1])] if span <= CHUNK_TURN else chunks(row) for row, span in zip(p, spans)]
+
+
+def _directions(points: np.ndarray) -> np.ndarray:
+    """(R, k - 1): each segment's direction of strips (R, k, 2), unwrapped (signed turning from the first segment)."""
+    step = np.diff(points[..., 0] + 1j * points[..., 1], axis=1)
+    turning = np.angle(step[:, 1:] * np.conj(step[:, :-1]))
+    return np.concatenate((np.zeros((len(points), 1)), np.cumsum(turning, axis=1)), axis=1)
+
+
+def wide_runs(left: np.ndarray, right: np.ndarray, min_width: float) -> list[list[tuple[int, int]]]:
+    """Per strip, the point slices ``(start, stop)`` where strips of edges (R, k, 2) are at least ``min_width`` wide.
+
+    A tapered strip is wide along one run from its start (or none); each run is
+    listed in order, so the points of all runs are the wide points in order.
+    """
+    gap = left - right
+    wide = (np.hypot(gap[..., 0], gap[..., 1]) >= min_width).astype(np.int8)
+    edges = np.diff(wide, axis=1, prepend=0, append=0)
+    # row-major: each row's rises and falls come in order, a rise before its fall
+    rows, starts = np.nonzero(edges == 1)
+    stops = np.nonzero(edges == -1)[1]
+    runs: list[list[tuple[int, int]]] = [[] for _ in range(len(left))]
+    for row, start, stop in zip(rows.tolist(), starts.tolist(), stops.tolist()):
+        runs[row].append((start, stop))
+    return runs
+
+
+def fill_strips(surface: pygame.Surface, colour, points: np.ndarray, left: np.ndarray, right: np.ndarray,
+                width_start: float, *, core: bool = True) -> None:
+    """:func:`fill_strip` of R strips of k points each (``points``, ``left``, ``right`` (R, k, 2)), in order.
+
+    The chunks, the core's extent and the conversion to pygame's lists are made
+    for all the strips at once; a non-finite strip is left out, as one alone is.
+    """
+    finite = np.isfinite(left).all(axis=(1, 2)) & np.isfinite(right).all(axis=(1, 2))
+    if not finite.all():
+        points, left, right = points[finite], left[finite], right[finite]
+    if len(points) == 0:
+        return
+    lighter = tuple(int(c + (255 - c) * CORE_LIGHTEN) for c in colour[:3])
+    runs = wide_runs(left, right, CORE_MIN_WIDTH if core else np.inf)
+    # pygame takes sequences of pairs: each strip's arrays made into lists once, then sliced; a
+    # strip at a time, so that the lists are freed before the next strip's are made (all of them
+    # alive at once would be thousands of objects for the garbage collector to go through)
+    for strip, slices, wide in zip(np.stack((points, left, right), axis=1), strip_chunks(points), runs):
+        centre, lefts, rights = strip.tolist()
+        _fill_chunks(surface, colour, lighter, centre, lefts, rights, slices, wide, width_start)
 
 
 def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.ndarray, right: np.ndarray,
@@ -87,25 +143,30 @@ def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.nda
     the two merging into one dark blob. ``core`` False leaves the core out
     (flat bands such as the stroke preview's arcs).
     """
-    if not (np.all(np.isfinite(left)) and np.all(np.isfinite(right))):
-        return
-    lighter = tuple(int(c + (255 - c) * CORE_LIGHTEN) for c in colour[:3])
-    wide = (np.hypot(*(left - right).T) >= (CORE_MIN_WIDTH if core else np.inf)).tolist()
-    # pygame takes sequences of pairs: each array made into lists once, then sliced
-    centre, lefts, rights = points.tolist(), left.tolist(), right.tolist()
+    fill_strips(surface, colour, points[None], left[None], right[None], width_start, core=core)
+
+
+def _fill_chunks(surface: pygame.Surface, colour, lighter, centre: list, lefts: list, rights: list,
+                 slices: list[tuple[int, int]], wide: list[tuple[int, int]], width_start: float) -> None:
+    """One strip's cap, chunks (see :func:`fill_strip`) and tip, from its points as lists of pairs."""
     pygame.draw.aacircle(surface, colour, centre[0], max(1.0, width_start / 2.0))
-    for start, stop in chunks(points):
+    for start, stop in slices:
         for first in range(start, stop - 1, FILL_SEGMENTS):
             last = min(first + FILL_SEGMENTS, stop - 1) + 1
             pygame.draw.polygon(surface, colour, lefts[first:last] + rights[first:last][::-1])
         pygame.draw.aalines(surface, colour, False, lefts[start:stop])
         pygame.draw.aalines(surface, colour, False, rights[start:stop])
         # from one point back: the chunk's fill covered the end of the previous core, which this redraws
-        back = max(0, start - 1)
-        shown = [point for point, shows in zip(centre[back:stop], wide[back:stop]) if shows]
+        shown = _wide_points(centre, wide, max(0, start - 1), stop)
         if len(shown) >= 2:
             pygame.draw.aalines(surface, lighter, False, shown)
     pygame.draw.aaline(surface, colour, lefts[-1], rights[-1])
+
+
+def _wide_points(centre: list, wide: list[tuple[int, int]], start: int, stop: int) -> list:
+    """The points of ``centre[start:stop]`` in the runs ``wide`` (see :func:`wide_runs`), in order."""
+    parts = [centre[max(a, start) : min(b, stop)] for a, b in wide]
+    return parts[0] if len(parts) == 1 else [point for part in parts for point in part]
 
 
 def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start: float, width_end: float, *,
@@ -123,8 +184,24 @@ def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start:
 
 def draw_dashed(surface: pygame.Surface, colour, points: np.ndarray, width: int = 2, dash: int = 3) -> None:
     """A dashed polyline: every other run of ``dash`` segments (for ghosts)."""
-    p = np.asarray(points, dtype=float).tolist()
-    for start in range(0, len(p) - 1, 2 * dash):
-        run = p[start : start + dash + 1]
-        if len(run) >= 2:
+    draw_dashes(surface, colour, np.asarray(points, dtype=float)[None], width, dash)
+
+
+def draw_dashes(surface: pygame.Surface, colour, lines: np.ndarray, width: int = 2, dash: int = 3) -> None:
+    """:func:`draw_dashed` of R polylines of k points each (``lines`` (R, k, 2)), in order.
+
+    Only the dashes' points are made into pygame's lists, all in one conversion.
+    """
+    lines = np.asarray(lines, dtype=float)
+    count = lines.shape[-2]
+    starts = np.arange(0, count - 1, 2 * dash)
+    # every run but perhaps the last has dash + 1 points; the last has at least two
+    full = starts[starts + dash + 1 <= count]
+    runs = lines[:, full[:, None] + np.arange(dash + 1)]
+    tail = starts[-1] if len(full) < len(starts) else None
+    # a line at a time into lists, freed before the next line's are made (see fill_strips)
+    for line, line_runs in zip(lines, runs):
+        for run in line_runs.tolist():
             pygame.draw.lines(surface, colour, False, run, width)
+        if tail is not None:
+            pygame.draw.lines(surface, colour, False, line[tail:].tolist(), width)

@@ -20,7 +20,7 @@ from game.solver.curve import padded_rows, sample_curve_arrays
 from ..camera import Camera
 from . import ui
 from .level_view import draw_anchor, draw_character
-from .strip import draw_dashed, fill_strip, strip_outline
+from .strip import draw_dashes, fill_strips, strip_outline
 
 ROPE_SAMPLES = 96
 ROPE_COLOUR = (52, 36, 40)
@@ -108,17 +108,15 @@ def draw_view(surface, assets, camera: Camera, level, view: View, *, ghosts: boo
     """Ropes (with their rest ghosts), anchors and the character."""
     scale = camera.scale
     if view.ropes:
-        # every rope has ROPE_SAMPLES points: one camera transform and one
-        # outline computation for all of them
+        # every rope has ROPE_SAMPLES points: one camera transform, one outline
+        # computation and one fill pass for all of them
         centres = camera.to_screen(np.stack([rope.points for rope in view.ropes]))
         if ghosts:
             rests = camera.to_screen(np.stack([rope.rest for rope in view.ropes]))
-            for rest in rests:
-                draw_dashed(surface, GHOST_COLOUR, rest, max(1, int(2 * scale)))
+            draw_dashes(surface, GHOST_COLOUR, rests, max(1, int(2 * scale)))
         width_start, width_end = ROPE_WIDTH[0] * scale, ROPE_WIDTH[1] * scale
         lefts, rights = strip_outline(centres, width_start, width_end)
-        for centre, left, right in zip(centres, lefts, rights):
-            fill_strip(surface, ROPE_COLOUR, centre, left, right, width_start)
+        fill_strips(surface, ROPE_COLOUR, centres, lefts, rights, width_start)
     for anchor, position in zip(level.anchors, view.anchors):
         draw_anchor(surface, assets, camera, position)
         if anchor.angle is not None:
@@ -139,5 +137,5 @@ def draw_clamp_arrow(surface, camera: Camera, position, angle: float) -> None:
         return x + c * distance - s * side, y + s * distance + c * side
 
     pygame.draw.line(surface, ui.ACCENT, camera.point(along(16.0)), camera.point(along(22.0)), max(2, int(3 * camera.scale)))
-    head = camera.to_screen(np.array([along(34.0), along(22.0, 6.0), along(22.0, -6.0)]))
-    pygame.draw.polygon(surface, ui.ACCENT, head.tolist())
+    head = [camera.screen_xy(along(34.0)), camera.screen_xy(along(22.0, 6.0)), camera.screen_xy(along(22.0, -6.0))]
+    pygame.draw.polygon(surface, ui.ACCENT, head)
