@@ -95,19 +95,22 @@ def _directions(points: np.ndarray) -> np.ndarray:
 def wide_runs(left: np.ndarray, right: np.ndarray, min_width: float) -> list[list[tuple[int, int]]]:
     """Per strip, the point slices ``(start, stop)`` where strips of edges (R, k, 2) are at least ``min_width`` wide.
 
-    A tapered strip is wide along one run from its start (or none); each run is
-    listed in order, so the points of all runs are the wide points in order.
+    The runs are listed in order, so their points are the wide points in order.
+    A tapered strip is wide along one run from its start (or nowhere): only a
+    strip that is not has its runs looked for.
     """
     gap = left - right
-    wide = (np.hypot(gap[..., 0], gap[..., 1]) >= min_width).astype(np.int8)
-    edges = np.diff(wide, axis=1, prepend=0, append=0)
-    # row-major: each row's rises and falls come in order, a rise before its fall
-    rows, starts = np.nonzero(edges == 1)
-    stops = np.nonzero(edges == -1)[1]
-    runs: list[list[tuple[int, int]]] = [[] for _ in range(len(left))]
-    for row, start, stop in zip(rows.tolist(), starts.tolist(), stops.tolist()):
-        runs[row].append((start, stop))
-    return runs
+    wide = np.hypot(gap[..., 0], gap[..., 1]) >= min_width
+    counts = np.count_nonzero(wide, axis=1).tolist()
+    return [_runs(row, count) for row, count in zip(wide.tolist(), counts)]
+
+
+def _runs(wide: list[bool], count: int) -> list[tuple[int, int]]:
+    """The slices ``(start, stop)`` of the runs of True in ``wide``, which holds ``count`` of them, in order."""
+    if all(wide[:count]):
+        return [(0, count)] if count else []
+    edges = np.flatnonzero(np.diff(np.array(wide, dtype=np.int8), prepend=0, append=0))
+    return list(zip(edges[0::2].tolist(), edges[1::2].tolist()))
 
 
 def fill_strips(surface: pygame.Surface, colour, points: np.ndarray, left: np.ndarray, right: np.ndarray,
@@ -127,9 +130,9 @@ def fill_strips(surface: pygame.Surface, colour, points: np.ndarray, left: np.nd
     # pygame takes sequences of pairs: each strip's arrays made into lists once, then sliced; a
     # strip at a time, so that the lists are freed before the next strip's are made (all of them
     # alive at once would be thousands of objects for the garbage collector to go through)
-    for strip, slices, wide in zip(np.stack((points, left, right), axis=1), strip_chunks(points), runs):
-        centre, lefts, rights = strip.tolist()
-        _fill_chunks(surface, colour, lighter, centre, lefts, rights, slices, wide, width_start)
+    for centre, lefts, rights, slices, wide in zip(points, left, right, strip_chunks(points), runs):
+        _fill_chunks(surface, colour, lighter, centre.tolist(), lefts.tolist(), rights.tolist(), slices, wide,
+                     width_start)
 
 
 def fill_strip(surface: pygame.Surface, colour, points: np.ndarray, left: np.ndarray, right: np.ndarray,
@@ -184,13 +187,16 @@ def draw_strip(surface: pygame.Surface, colour, points: np.ndarray, width_start:
 
 def draw_dashed(surface: pygame.Surface, colour, points: np.ndarray, width: int = 2, dash: int = 3) -> None:
     """A dashed polyline: every other run of ``dash`` segments (for ghosts)."""
-    draw_dashes(surface, colour, np.asarray(points, dtype=float)[None], width, dash)
+    p = np.asarray(points, dtype=float).tolist()
+    for start in range(0, len(p) - 1, 2 * dash):
+        pygame.draw.lines(surface, colour, False, p[start : start + dash + 1], width)
 
 
 def draw_dashes(surface: pygame.Surface, colour, lines: np.ndarray, width: int = 2, dash: int = 3) -> None:
     """:func:`draw_dashed` of R polylines of k points each (``lines`` (R, k, 2)), in order.
 
-    Only the dashes' points are made into pygame's lists, all in one conversion.
+    Only the dashes' points are made into pygame's lists (a third less to
+    convert for ``dash`` 3), picked from all the lines at once.
     """
     lines = np.asarray(lines, dtype=float)
     count = lines.shape[-2]
