@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import functools
 import math
+import operator
 from dataclasses import dataclass
 from typing import NamedTuple, Sequence
 
@@ -173,25 +174,41 @@ def _now(state, constants, trig) -> tuple:
 _NO_VELOCITY = (math.nan, math.nan, math.nan)
 
 
+def _float_rows(anchors: Sequence["AnchorPoint"], formula, h: float) -> list[tuple]:
+    """``formula`` (``_ahead`` or ``_now``) for each anchor's body asked alone, in floats, with the accelerations
+    from its last motion: a 9-tuple (the fields of :class:`ClampMotion`) per anchor."""
+    rows = []
+    for anchor in anchors:
+        columns = formula(_body_state(anchor.body), anchor.frame(), math)
+        last = anchor.last
+        rows.append((*columns, *(
+            (0.0, 0.0, 0.0) if last is None else
+            ((columns[3] - last[3]) / h, (columns[4] - last[4]) / h, (columns[5] - last[5]) / h))))
+    return rows
+
+
+def _batched_rows(state: np.ndarray, constants: np.ndarray, last: np.ndarray, formula, h: float) -> np.ndarray:
+    """(M, 9) ``formula`` for M anchors in numpy, the fields of :class:`ClampMotion` per row.
+
+    ``state`` (6, M) their bodies' rows of a :class:`BodyStates`, transposed; ``constants`` (5, M) their
+    frames (:meth:`AnchorPoint.frame`); ``last`` (M, 3) the velocities of their last motions, NaN where
+    there is none (no acceleration then).
+    """
+    columns = formula(state, constants, np)
+    rates = np.array(columns[3:6]).T
+    # no last motion: no acceleration
+    last = np.where(np.isnan(last), rates, last)
+    return np.array((*columns, *((rates - last) / h).T)).T
+
+
 def _clamps(anchors: Sequence["AnchorPoint"], states: BodyStates | None, formula, h: float) -> list[ClampMotion]:
     """``formula`` (``_ahead`` or ``_now``) for every anchor, with the accelerations from its last motion."""
     if states is None:
-        motions = []
-        for anchor in anchors:
-            columns = formula(_body_state(anchor.body), anchor.frame(), math)
-            last = anchor.last
-            motions.append(ClampMotion(*columns, *(
-                (0.0, 0.0, 0.0) if last is None else
-                ((columns[3] - last[3]) / h, (columns[4] - last[4]) / h, (columns[5] - last[5]) / h))))
-        return motions
+        return list(map(ClampMotion._make, _float_rows(anchors, formula, h)))
     state = states.rows(np.fromiter((a.body_id for a in anchors), dtype=np.int64, count=len(anchors))).T
     constants = np.array([a.frame() for a in anchors], dtype=float).T
-    now = np.stack(formula(state, constants, np), axis=1)
     last = np.array([_NO_VELOCITY if a.last is None else a.last[3:6] for a in anchors], dtype=float)
-    rates = now[:, 3:6]
-    first = np.isnan(last)
-    last[first] = rates[first]  # no last motion: no acceleration
-    return list(map(ClampMotion._make, np.concatenate((now, (rates - last) / h), axis=1).tolist()))
+    return list(map(ClampMotion._make, _batched_rows(state, constants, last, formula, h).tolist()))
 
 
 def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None = None) -> list[ClampMotion]:
@@ -277,6 +294,75 @@ class AnchorPoint:
         point = self.body.local_to_world(self.local_point)
         self.body.apply_force_at_world_point((float(force[0]), float(force[1])), point)
         self.body.torque += float(torque)
+
+
+class AnchorSet:
+    """R anchors whose clamps are made together every substep: a rope stepper's awake ropes', in order.
+
+    What does not change while the anchors are the same objects is found once: which of them move,
+    their bodies' ids and, unless one is on a dynamic body (whose centre of gravity moves with its
+    shapes), their frames. The clamps have the bits :func:`predicted_motions` and
+    :func:`current_motions` give them (tested), from one array of the anchors' last motions instead of a
+    look at each, and a prediction is left an array (R, 9) rather than made into R :class:`ClampMotion`.
+
+    Parameters
+    ----------
+    anchors : sequence of R AnchorPoint
+    """
+
+    def __init__(self, anchors: Sequence["AnchorPoint"]):
+        self.anchors = tuple(anchors)
+        self._moving = [k for k, anchor in enumerate(self.anchors) if not anchor.static]
+        self._movers = [self.anchors[k] for k in self._moving]
+        self._ids = np.array([anchor.body_id for anchor in self._movers], dtype=np.int64)
+        self._frames = None if any(anchor.dynamic for anchor in self._movers) else self._read_frames()
+
+    def _read_frames(self) -> np.ndarray:
+        """(5, M) the moving anchors' frames (:meth:`AnchorPoint.frame`)."""
+        return np.array([anchor.frame() for anchor in self._movers], dtype=float).reshape(-1, 5).T
+
+    def same(self, anchors: Sequence["AnchorPoint"]) -> bool:
+        """``anchors`` are this set's anchors: the same objects in the same order."""
+        return len(anchors) == len(self.anchors) and all(map(operator.is_, anchors, self.anchors))
+
+    def read(self, space: pymunk.Space) -> BodyStates | None:
+        """The space's bodies read at once when :data:`BATCH_FROM` or more of the anchors move, else None
+        (each body is then asked)."""
+        return BodyStates.read(space) if len(self._movers) >= BATCH_FROM else None
+
+    def last(self, h: float) -> list[ClampMotion]:
+        """Each anchor's last motion; an anchor never read is read now (``h``: as :meth:`AnchorPoint.motion`)."""
+        current_motions([anchor for anchor in self.anchors if anchor.last is None], h)
+        return [anchor.last for anchor in self.anchors]
+
+    def _rows(self, last: np.ndarray, states: BodyStates | None, formula, h: float) -> list | np.ndarray:
+        """``formula`` for the moving anchors: M rows of :class:`ClampMotion` fields, ``last`` (R, 9) their last motions."""
+        if states is None:
+            return _float_rows(self._movers, formula, h)
+        frames = self._read_frames() if self._frames is None else self._frames
+        return _batched_rows(states.rows(self._ids).T, frames, last[self._moving, 3:6], formula, h)
+
+    def predicted(self, last: np.ndarray, h: float, states: BodyStates | None) -> np.ndarray:
+        """(R, 9) every clamp ``h`` s from now, as :func:`predicted_motions`: ``last`` (R, 9) the anchors' last
+        motions (:meth:`last`), itself when no anchor moves; ``states`` from :meth:`read`, before the step."""
+        if not self._movers:
+            return last
+        rows = self._rows(last, states, functools.partial(_ahead, h=h), h)
+        if len(self._movers) == len(self.anchors):
+            return np.asarray(rows, dtype=float)
+        values = np.array(last, dtype=float)  # a static anchor's clamp ends where it starts
+        values[self._moving] = rows
+        return values
+
+    def current(self, last: np.ndarray, h: float, states: BodyStates | None) -> list[ClampMotion]:
+        """Every clamp now, as :func:`current_motions` (each moving anchor's ``last`` set to it): ``last`` (R, 9)
+        the anchors' last motions, ``h`` the substep just taken, ``states`` from :meth:`read`, after the step."""
+        motions = [anchor.last for anchor in self.anchors]
+        if self._movers:
+            rows = self._rows(last, states, _now, h)
+            for k, anchor, motion in zip(self._moving, self._movers, map(ClampMotion._make, rows if states is None else rows.tolist())):
+                anchor.last = motions[k] = motion
+        return motions
 
 
 def hand_coupling(hands: list[tuple[pymunk.Body, np.ndarray]]) -> np.ndarray:

@@ -18,13 +18,17 @@ from .coupling import AnchorPoint, ClampMotion
 
 
 def clamp_of(motions: list[ClampMotion]) -> Clamp:
-    """The solver's clamps (B,) of clamp motions.
+    """The solver's clamps (B,) of clamp motions (:func:`clamp_of_rows` of their fields)."""
+    return clamp_of_rows(np.array(motions, dtype=float))
 
-    Every substep builds a few: the values go into one array checked at once
-    (a non-finite one gets the validating constructor and its one-line error),
-    and the fields are read-only views of it.
+
+def clamp_of_rows(values: np.ndarray) -> Clamp:
+    """The solver's clamps (B,) of ``values`` (B, 9), the fields of a :class:`ClampMotion` per row.
+
+    Every substep builds a few: the values are checked at once (a non-finite
+    one gets the validating constructor and its one-line error), and the
+    fields are read-only views of them (``values`` is made read-only).
     """
-    values = np.array(motions, dtype=float)
     constructor = Clamp if not np.isfinite(values).all() else Clamp.unchecked
     frozen(values)
     return constructor(values[:, 0:2], values[:, 2], values[:, 3:5], values[:, 5], values[:, 6:8], values[:, 8])

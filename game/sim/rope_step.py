@@ -35,17 +35,18 @@ its hand lets go (``Rope.snapped``).
 from __future__ import annotations
 
 import math
+import operator
 from typing import Sequence
 
 import numpy as np
 import pymunk
 
 from game.solver.dynamics import engine, small_linalg
-from game.solver.dynamics import RopeState, clamp_reaction
+from game.solver.dynamics import Clamp, RopeState, clamp_reaction
 
 from .contact_query import ROPE_RADII, Broadphase, Reaches, push_bodies, woken
-from .coupling import TipLink, current_motions, hand_coupling, predicted_motions, read_bodies
-from .rope import Rope, clamp_of
+from .coupling import AnchorSet, TipLink, hand_coupling
+from .rope import Rope, clamp_of_rows
 
 def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
     """(potential, kinetic) of a dynamic body (mass px^2/s^2) in uniform ``gravity``."""
@@ -77,7 +78,14 @@ class RopeStepper:
         self._exclude = exclude
         self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
         self._set: engine.RopeSet | None = None
+        self._anchors: AnchorSet | None = None  # the ropes' clamps, as the RopeSet (kept: compared by identity)
         self._reuse = engine.NO_REUSE
+
+    def _anchor_set(self, ropes: list[Rope]) -> AnchorSet:
+        clamps = [rope.clamp for rope in ropes]
+        if self._anchors is None or not self._anchors.same(clamps):
+            self._anchors = AnchorSet(clamps)
+        return self._anchors
 
     def _rope_set(self, ropes: list[Rope]) -> engine.RopeSet:
         if self._set is None or len(ropes) != len(self._ropes) or any(a is not b for a, b in zip(ropes, self._ropes)):
@@ -109,10 +117,14 @@ class RopeStepper:
             space.step(h)
             return []
         rope_set = self._rope_set(ropes)
+        anchors = self._anchor_set(ropes)
         index = {id(rope): k for k, rope in enumerate(ropes)}
         starts = [rope.motion for rope in ropes]
-        clamps = [rope.clamp for rope in ropes]
-        ends = predicted_motions(clamps, h, read_bodies(space, clamps))
+        lasts = anchors.last(h)
+        start_values = np.array(starts, dtype=float)
+        # a rope's motion is its anchor's last one (the same object) unless the rope was given another
+        last_values = start_values if all(map(operator.is_, lasts, starts)) else np.array(lasts, dtype=float)
+        end_values = anchors.predicted(last_values, h, anchors.read(space))
         gravity = space.gravity
         forces = np.zeros((len(ropes), 2))
         holds = None
@@ -128,20 +140,20 @@ class RopeStepper:
             tuple(rope.calm for rope in ropes),
             tuple(rope.asleep for rope in ropes),
         )
-        start_clamps = ropes[0].clamp_now() if len(ropes) == 1 else clamp_of(starts)
-        # clamps on still bodies end the substep where they start (the same motion): one Clamp for both
-        end_clamps = start_clamps if all(e is s for e, s in zip(ends, starts)) else clamp_of(ends)
+        start_clamps = ropes[0].clamp_now() if len(ropes) == 1 else clamp_of_rows(start_values)
+        # clamps on still bodies end the substep where they start (the same motions): one Clamp for both
+        end_clamps = start_clamps if end_values is start_values else clamp_of_rows(end_values)
         contacts, shapes = self._contacts(space, ropes, state, end_clamps, h) if self.contact else (None, ())
         drive = engine.Drive(start_clamps, end_clamps, forces if links else None, holds, contacts)
         with np.errstate(all="ignore"):
             result = engine.step(rope_set, state, drive, h, settings=self.settings, reuse=self._reuse)
         self._reuse = result.reuse
         new = result.state
-        for rope, start, end in zip(ropes, starts, ends):
+        for k, rope in enumerate(ropes):
             if rope.clamp.dynamic:
-                k = index[id(rope)]
                 accelerations = (new.rates[k] - rope.state.rates[0])[None] / h
                 # found after the step, felt from the next substep on (pymunk has stepped the body with the last one)
+                end = clamp_of_rows(end_values[k : k + 1])
                 rope.reaction = self._reaction(rope, RopeState(new.curvatures[k][None], new.rates[k][None]), end, accelerations, forces[k])
         for k, rope in enumerate(ropes):
             rope.state = RopeState(new.curvatures[k][None], new.rates[k][None])
@@ -156,7 +168,7 @@ class RopeStepper:
                     force = link.force
                     link.body.apply_force_at_world_point((-float(force[0]), -float(force[1])), tuple(link.hand()))
         space.step(h)
-        for rope, motion in zip(ropes, current_motions(clamps, h, read_bodies(space, clamps))):
+        for rope, motion in zip(ropes, anchors.current(last_values, h, anchors.read(space))):
             rope.motion = motion
         if links:
             self._project(links, index, result.held, h)
@@ -272,7 +284,8 @@ class RopeStepper:
                 rope.state = RopeState(rope.state.curvatures, rope.state.rates * scale)
 
     @staticmethod
-    def _reaction(rope: Rope, state: RopeState, end, accelerations: np.ndarray, tip_force: np.ndarray):
-        """What the rope's clamp exerts on its dynamic anchor body over the substep: (force (2,), torque)."""
-        force, torque = clamp_reaction(rope.model, state, clamp_of([end]), accelerations, tip_force[None])
+    def _reaction(rope: Rope, state: RopeState, end: Clamp, accelerations: np.ndarray, tip_force: np.ndarray):
+        """What the rope's clamp (``end`` (1,) at the substep's end) exerts on its dynamic anchor body over the
+        substep: (force (2,), torque)."""
+        force, torque = clamp_reaction(rope.model, state, end, accelerations, tip_force[None])
         return -force[0], -float(torque[0])

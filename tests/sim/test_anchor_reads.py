@@ -10,7 +10,7 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from game.sim.coupling import AnchorPoint, BodyStates, current_motions, predicted_motions
+from game.sim.coupling import AnchorPoint, AnchorSet, BodyStates, current_motions, predicted_motions
 from game.sim.input import Stroke
 
 H = 1.0 / 240.0
@@ -72,6 +72,7 @@ def test_batched_clamps_have_the_bits_of_pymunks_per_body_calls(kinematic, dynam
 
 @settings(max_examples=40, deadline=None)
 @given(_bodies(), _bodies(), st.tuples(finite, finite), st.floats(-4.0, 4.0))
+@example((0.0, 1252.0, 2.8984375, 0.0, 0.0, 34.0), (0.0,) * 6, (-40.0, 225.0), 0.0)
 def test_a_batched_prediction_is_where_pymunk_puts_a_kinematic_clamp(kinematic, dynamic, local, local_angle):
     space, moving, swinging = _space(kinematic, dynamic)
     anchors = [AnchorPoint(moving, local, local_angle), AnchorPoint(swinging, local, local_angle)]
@@ -80,9 +81,11 @@ def test_a_batched_prediction_is_where_pymunk_puts_a_kinematic_clamp(kinematic, 
     assert predicted == single, "one anchor at a time and all at once give the same bits"
     space.step(H)
     # exact (to round-off) for the kinematic body; the dynamic one turns about its centre of gravity, off its
-    # origin, which the prediction leaves out (its clamp is the rope's guess, its reaction corrects the body)
+    # origin, which the prediction leaves out (its clamp is the rope's guess, its reaction corrects the body).
+    # Pose and velocities: the accelerations are the velocities' change over H from the same last ones, so
+    # their round-off is the velocities' times 1/H (a 1e-12 tolerance on them failed on round-off alone)
     after = current_motions(anchors, H, BodyStates.read(space))
-    assert np.allclose(predicted[0], after[0], rtol=1e-12, atol=1e-9)
+    assert np.allclose(predicted[0][:6], after[0][:6], rtol=1e-12, atol=1e-9)
 
 
 def test_a_body_not_in_the_read_is_a_clear_error():
@@ -116,3 +119,70 @@ def test_the_world_steps_its_anchors_the_same_whether_it_reads_them_at_once_or_o
         return world.state_hash()
 
     assert run(batch_from=1) == run(batch_from=10_000)
+
+
+def _three(space, moving, swinging, local, local_angle):
+    """A static, a kinematic and a dynamic anchor, and a second one on the kinematic body."""
+    return [AnchorPoint(space.static_body, local, local_angle), AnchorPoint(moving, local, local_angle),
+            AnchorPoint(swinging, local, local_angle), AnchorPoint(moving, (0.0, 0.0), 0.0)]
+
+
+def _bits(rows) -> bytes:
+    return np.asarray(rows, dtype=float).tobytes()
+
+
+@settings(max_examples=40, deadline=None)
+@given(_bodies(), _bodies(), st.tuples(finite, finite), st.floats(-4.0, 4.0), st.booleans())
+def test_an_anchor_set_makes_the_bits_of_predicted_and_current_motions(kinematic, dynamic, local, local_angle, batched):
+    space, moving, swinging = _space(kinematic, dynamic)
+    alone, grouped = _three(space, moving, swinging, local, local_angle), _three(space, moving, swinging, local, local_angle)
+    group = AnchorSet(grouped)
+    for _ in range(3):
+        before = BodyStates.read(space) if batched else None
+        expected = predicted_motions(alone, H, before)
+        last = np.array(group.last(H), dtype=float)
+        assert _bits(group.predicted(last, H, before)) == _bits(expected)
+        moving.velocity, swinging.angular_velocity = (moving.velocity.x + 1.0, 2.0), swinging.angular_velocity - 0.5
+        space.step(H)
+        after = BodyStates.read(space) if batched else None
+        expected = current_motions(alone, H, after)
+        now = group.current(last, H, after)
+        assert _bits(now) == _bits(expected)
+        assert [anchor.last for anchor in grouped] == now, "each moving anchor's last motion is the one made now"
+        assert now[0] is group.last(H)[0], "a static anchor keeps its one motion"
+
+
+def test_an_anchor_set_of_static_anchors_predicts_its_last_motions_themselves():
+    space, moving, swinging = _space((0.0,) * 6, (0.0,) * 6)
+    group = AnchorSet([AnchorPoint(space.static_body, (1.0, 2.0), 0.5), AnchorPoint(space.static_body, (3.0, 4.0), 0.0)])
+    last = np.array(group.last(H), dtype=float)
+    assert group.predicted(last, H, None) is last
+    assert group.current(last, H, None) == group.last(H)
+
+
+def test_an_anchor_set_is_the_same_only_for_its_anchors_in_order():
+    space, moving, swinging = _space((0.0,) * 6, (0.0,) * 6)
+    anchors = _three(space, moving, swinging, (0.0, 0.0), 0.0)
+    group = AnchorSet(anchors)
+    assert group.same(list(anchors))
+    assert not group.same(anchors[::-1])
+    assert not group.same(anchors[:2])
+    assert not group.same(_three(space, moving, swinging, (0.0, 0.0), 0.0)), "equal anchors are other anchors"
+
+
+def test_clamps_of_rows_are_read_only_views_of_them_and_a_non_finite_one_is_refused():
+    from game.sim.rope import clamp_of, clamp_of_rows
+    from game.solver.errors import SolverInputError
+
+    rows = np.arange(18, dtype=float).reshape(2, 9)
+    clamp = clamp_of_rows(rows)
+    assert not rows.flags.writeable
+    assert clamp.position.tolist() == [[0.0, 1.0], [9.0, 10.0]] and clamp.angle.tolist() == [2.0, 11.0]
+    assert clamp.velocity.tolist() == [[3.0, 4.0], [12.0, 13.0]] and clamp.angular_velocity.tolist() == [5.0, 14.0]
+    assert clamp.acceleration.tolist() == [[6.0, 7.0], [15.0, 16.0]] and clamp.angular_acceleration.tolist() == [8.0, 17.0]
+    assert np.shares_memory(clamp.position, rows)
+    assert clamp_of([tuple(row) for row in rows.tolist()]).velocity.tolist() == clamp.velocity.tolist()
+    broken = np.zeros((1, 9))
+    broken[0, 7] = math.nan
+    with pytest.raises(SolverInputError, match="acceleration"):
+        clamp_of_rows(broken)
