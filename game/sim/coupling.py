@@ -28,6 +28,7 @@ Vectors are numpy arrays of shape (2,), px and s.
 from __future__ import annotations
 
 import functools
+import itertools
 import math
 import operator
 from dataclasses import dataclass
@@ -80,6 +81,12 @@ class ClampMotion(NamedTuple):
         return vx == 0.0 and vy == 0.0 and ax == 0.0 and ay == 0.0 and w == 0.0 and alpha == 0.0
 
 
+def motion_rows(motions: Sequence[ClampMotion]) -> np.ndarray:
+    """(R, 9) the fields of R clamp motions, a row each (read as one stream of floats: a third of the cost
+    of ``np.array`` of the tuples)."""
+    return np.fromiter(itertools.chain.from_iterable(motions), dtype=float, count=9 * len(motions)).reshape(-1, 9)
+
+
 def _pair(v) -> tuple[float, float]:
     return float(v[0]), float(v[1])
 
@@ -126,10 +133,40 @@ class BodyStates:
         return self.values[at]
 
 
-def read_bodies(space: pymunk.Space, anchors: Sequence["AnchorPoint"]) -> BodyStates | None:
-    """The space's bodies read at once when :data:`BATCH_FROM` or more of ``anchors`` are not static, else None
-    (:func:`predicted_motions` and :func:`current_motions` then ask each body)."""
-    return BodyStates.read(space) if sum(not anchor.static for anchor in anchors) >= BATCH_FROM else None
+class BodyReader:
+    """The rows of K bodies (``ids`` (K,)) in batched reads of a space: (K, 6) x, y, angle, vx, vy, angular velocity.
+
+    The same numbers as :meth:`BodyStates.rows` of a :meth:`BodyStates.read`, without sorting every read:
+    pymunk lists a space's bodies in an order that changes only when bodies are added or removed, fall
+    asleep or wake, so where the K bodies are in that list is found again only when a read lists other
+    ids than the last one did (the whole list compared, so the rows are always the ids' own).
+    """
+
+    def __init__(self, ids: np.ndarray):
+        self.ids = np.array(ids, dtype=np.int64).reshape(-1)
+        self._listed: bytes | None = None  # the last read's ids, as pymunk listed them
+        self._at = np.zeros(0, dtype=np.intp)  # where the K bodies are in that list
+
+    def read(self, space: pymunk.Space) -> np.ndarray:
+        """(K, 6) the bodies' values now, in one call of ``pymunk.batch.get_space_bodies``; KeyError for a body
+        not in ``space``."""
+        buffer = pymunk.batch.Buffer()
+        pymunk.batch.get_space_bodies(space, _FIELDS, buffer)
+        listed = buffer.int_buf()[:]
+        if listed != self._listed:
+            self._at = _places(np.frombuffer(listed, dtype=np.int64), self.ids)
+            self._listed = listed
+        # taken out of the buffer's memory (a copy), which pymunk frees with it
+        return np.frombuffer(buffer.float_buf(), dtype=float).reshape(-1, 6)[self._at]
+
+
+def _places(listed: np.ndarray, ids: np.ndarray) -> np.ndarray:
+    """(K,) where each of ``ids`` (K,) is in ``listed`` (L,) (distinct ids); KeyError for one not listed."""
+    order = np.argsort(listed)
+    at = np.searchsorted(listed, ids, sorter=order)
+    if len(ids) and (not len(listed) or (listed[order.take(at, mode="clip")] != ids).any()):
+        raise KeyError("a body was not read: it is not in the space")
+    return order[at]
 
 
 def _body_state(body: pymunk.Body) -> tuple:
@@ -216,7 +253,7 @@ def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodySt
 
     A static anchor's motion is the one it always has (the same object, so
     that a rope on it sees a clamp that did not move); the others come from
-    ``states`` (:func:`read_bodies` now), or from their bodies one by one when it is None.
+    ``states`` (:meth:`BodyStates.read` now), or from their bodies one by one when it is None.
     """
     result = [anchor.motion(h) if anchor.static else None for anchor in anchors]
     moving = [k for k, anchor in enumerate(anchors) if not anchor.static]
@@ -231,7 +268,7 @@ def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodySt
 
 def current_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None = None) -> list[ClampMotion]:
     """Each anchor's clamp now (``h``: the substep just taken, for the accelerations), from ``states``
-    (:func:`read_bodies`) or, when it is None, from each body; a static anchor's is read once."""
+    (:meth:`BodyStates.read`) or, when it is None, from each body; a static anchor's is read once."""
     moving = [k for k, anchor in enumerate(anchors) if not anchor.static or anchor.last is None]
     result = [anchor.last for anchor in anchors]
     if moving:
@@ -314,7 +351,7 @@ class AnchorSet:
         self.anchors = tuple(anchors)
         self._moving = [k for k, anchor in enumerate(self.anchors) if not anchor.static]
         self._movers = [self.anchors[k] for k in self._moving]
-        self._ids = np.array([anchor.body_id for anchor in self._movers], dtype=np.int64)
+        self._reader = BodyReader([anchor.body_id for anchor in self._movers])
         self._frames = None if any(anchor.dynamic for anchor in self._movers) else self._read_frames()
 
     def _read_frames(self) -> np.ndarray:
@@ -325,42 +362,43 @@ class AnchorSet:
         """``anchors`` are this set's anchors: the same objects in the same order."""
         return len(anchors) == len(self.anchors) and all(map(operator.is_, anchors, self.anchors))
 
-    def read(self, space: pymunk.Space) -> BodyStates | None:
-        """The space's bodies read at once when :data:`BATCH_FROM` or more of the anchors move, else None
-        (each body is then asked)."""
-        return BodyStates.read(space) if len(self._movers) >= BATCH_FROM else None
+    def read(self, space: pymunk.Space) -> np.ndarray | None:
+        """(M, 6) the moving anchors' bodies (:class:`BodyReader`) read at once when :data:`BATCH_FROM` or more
+        anchors move, else None (each body is then asked)."""
+        return self._reader.read(space) if len(self._movers) >= BATCH_FROM else None
 
     def last(self, h: float) -> list[ClampMotion]:
         """Each anchor's last motion; an anchor never read is read now (``h``: as :meth:`AnchorPoint.motion`)."""
         current_motions([anchor for anchor in self.anchors if anchor.last is None], h)
         return [anchor.last for anchor in self.anchors]
 
-    def _rows(self, last: np.ndarray, states: BodyStates | None, formula, h: float) -> list | np.ndarray:
-        """``formula`` for the moving anchors: M rows of :class:`ClampMotion` fields, ``last`` (R, 9) their last motions."""
-        if states is None:
+    def _rows(self, last: np.ndarray, bodies: np.ndarray | None, formula, h: float) -> list | np.ndarray:
+        """``formula`` for the moving anchors: M rows of :class:`ClampMotion` fields, ``last`` (R, 9) the anchors'
+        last motions, ``bodies`` from :meth:`read`."""
+        if bodies is None:
             return _float_rows(self._movers, formula, h)
         frames = self._read_frames() if self._frames is None else self._frames
-        return _batched_rows(states.rows(self._ids).T, frames, last[self._moving, 3:6], formula, h)
+        return _batched_rows(bodies.T, frames, last[self._moving, 3:6], formula, h)
 
-    def predicted(self, last: np.ndarray, h: float, states: BodyStates | None) -> np.ndarray:
+    def predicted(self, last: np.ndarray, h: float, bodies: np.ndarray | None) -> np.ndarray:
         """(R, 9) every clamp ``h`` s from now, as :func:`predicted_motions`: ``last`` (R, 9) the anchors' last
-        motions (:meth:`last`), itself when no anchor moves; ``states`` from :meth:`read`, before the step."""
+        motions (:meth:`last`), itself when no anchor moves; ``bodies`` from :meth:`read`, before the step."""
         if not self._movers:
             return last
-        rows = self._rows(last, states, functools.partial(_ahead, h=h), h)
+        rows = self._rows(last, bodies, functools.partial(_ahead, h=h), h)
         if len(self._movers) == len(self.anchors):
             return np.asarray(rows, dtype=float)
         values = np.array(last, dtype=float)  # a static anchor's clamp ends where it starts
         values[self._moving] = rows
         return values
 
-    def current(self, last: np.ndarray, h: float, states: BodyStates | None) -> list[ClampMotion]:
+    def current(self, last: np.ndarray, h: float, bodies: np.ndarray | None) -> list[ClampMotion]:
         """Every clamp now, as :func:`current_motions` (each moving anchor's ``last`` set to it): ``last`` (R, 9)
-        the anchors' last motions, ``h`` the substep just taken, ``states`` from :meth:`read`, after the step."""
+        the anchors' last motions, ``h`` the substep just taken, ``bodies`` from :meth:`read`, after the step."""
         motions = [anchor.last for anchor in self.anchors]
         if self._movers:
-            rows = self._rows(last, states, _now, h)
-            for k, anchor, motion in zip(self._moving, self._movers, map(ClampMotion._make, rows if states is None else rows.tolist())):
+            rows = self._rows(last, bodies, _now, h)
+            for k, anchor, motion in zip(self._moving, self._movers, map(ClampMotion._make, rows if bodies is None else rows.tolist())):
                 anchor.last = motions[k] = motion
         return motions
 

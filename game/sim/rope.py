@@ -14,12 +14,12 @@ from game.solver.curve import ArcCurve
 from game.solver.dynamics import Clamp, RopeModel, RopeState, energy, tip_motion
 from game.solver.dynamics.model import frozen
 
-from .coupling import AnchorPoint, ClampMotion
+from .coupling import AnchorPoint, ClampMotion, motion_rows
 
 
 def clamp_of(motions: list[ClampMotion]) -> Clamp:
     """The solver's clamps (B,) of clamp motions (:func:`clamp_of_rows` of their fields)."""
-    return clamp_of_rows(np.array(motions, dtype=float))
+    return clamp_of_rows(motion_rows(motions))
 
 
 def clamp_of_rows(values: np.ndarray) -> Clamp:
@@ -49,8 +49,9 @@ class Rope:
     Attributes
     ----------
     model : RopeModel of this one rope
-    state : RopeState (1, N)
-    motion : ClampMotion, the clamp now (setting it makes :meth:`clamp_now` the solver's clamp of it)
+    state : RopeState (1, N) (made when first asked after an engine step, which leaves :attr:`rows`)
+    rows : (curvatures (N,), rates (N,)), the state's one row of each, as the engine takes and gives them
+    motion : ClampMotion, the clamp now (:meth:`clamp_now` is the solver's clamp of it)
     held : bool, a hand holds the tip (set by the world)
     asleep : bool
     calm : int, substeps in a row the rope met the engine's sleep rule
@@ -69,6 +70,8 @@ class Rope:
         )
         self.state = RopeState.at_rest([rod])
         self.motion = clamp.motion(1.0)
+        self._clamp_now: Clamp | None = None
+        self._clamp_motion: ClampMotion | None = None  # the motion _clamp_now is of
         self.held = False
         self.asleep = False
         self.calm = 0
@@ -76,25 +79,38 @@ class Rope:
         self.reaction: tuple[np.ndarray, float] | None = None
 
     @property
-    def motion(self) -> ClampMotion:
-        return self._motion
+    def state(self) -> RopeState:
+        if self._state is None:
+            curvatures, rates = self._rows
+            self._state = RopeState(curvatures[None], rates[None])
+        return self._state
 
-    @motion.setter
-    def motion(self, motion: ClampMotion) -> None:
-        if motion is not getattr(self, "_motion", None):
-            self._motion = motion
-            self._clamp_now: Clamp | None = None
+    @state.setter
+    def state(self, state: RopeState) -> None:
+        self._state, self._rows = state, None
+
+    @property
+    def rows(self) -> tuple[np.ndarray, np.ndarray]:
+        if self._rows is None:
+            self._rows = (self._state.curvatures[0], self._state.rates[0])
+        return self._rows
+
+    def stepped(self, curvatures: np.ndarray, rates: np.ndarray, calm: int, asleep: bool, snapped: bool) -> None:
+        """Take an engine step's result: the new curvatures and rates (N,), the sleep rule's count and verdict,
+        and whether the engine put the rope back at rest."""
+        self._rows, self._state = (curvatures, rates), None
+        self.calm, self.asleep, self.snapped = calm, asleep, snapped
 
     # ------------------------------------------------------------- reading
     @property
     def curvatures(self) -> np.ndarray:
         """Current curvatures (N,), 1/px."""
-        return self.state.curvatures[0]
+        return self.rows[0]
 
     @property
     def rates(self) -> np.ndarray:
         """Current curvature rates (N,), 1/(px s)."""
-        return self.state.rates[0]
+        return self.rows[1]
 
     def clamp_now(self) -> Clamp:
         """The solver's clamp (1,) now: one object per :attr:`motion`, made when first asked.
@@ -103,8 +119,9 @@ class Rope:
         starts from it, so the engine finds its evaluation's clamp to be the
         same object and compares nothing.
         """
-        if self._clamp_now is None:
-            self._clamp_now = clamp_of([self._motion])
+        motion = self.motion
+        if motion is not self._clamp_motion:
+            self._clamp_now, self._clamp_motion = clamp_of([motion]), motion
         return self._clamp_now
 
     def shape(self) -> ArcCurve:

@@ -45,7 +45,7 @@ from game.solver.dynamics import engine, small_linalg
 from game.solver.dynamics import Clamp, RopeState, clamp_reaction
 
 from .contact_query import ROPE_RADII, Broadphase, Reaches, push_bodies, woken
-from .coupling import AnchorSet, TipLink, hand_coupling
+from .coupling import AnchorSet, TipLink, hand_coupling, motion_rows
 from .rope import Rope, clamp_of_rows
 
 def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
@@ -118,12 +118,12 @@ class RopeStepper:
             return []
         rope_set = self._rope_set(ropes)
         anchors = self._anchor_set(ropes)
-        index = {id(rope): k for k, rope in enumerate(ropes)}
+        index = {id(rope): k for k, rope in enumerate(ropes)} if links else None
         starts = [rope.motion for rope in ropes]
         lasts = anchors.last(h)
-        start_values = np.array(starts, dtype=float)
+        start_values = motion_rows(starts)
         # a rope's motion is its anchor's last one (the same object) unless the rope was given another
-        last_values = start_values if all(map(operator.is_, lasts, starts)) else np.array(lasts, dtype=float)
+        last_values = start_values if all(map(operator.is_, lasts, starts)) else motion_rows(lasts)
         end_values = anchors.predicted(last_values, h, anchors.read(space))
         gravity = space.gravity
         forces = np.zeros((len(ropes), 2))
@@ -134,12 +134,8 @@ class RopeStepper:
                 forces[index[id(link.rope)]] = link.force
             holds = self._holds(links, index, gravity, h)
             budgets = self._bodies(links, gravity)
-        state = engine.EngineState(
-            tuple(rope.state.curvatures[0] for rope in ropes),
-            tuple(rope.state.rates[0] for rope in ropes),
-            tuple(rope.calm for rope in ropes),
-            tuple(rope.asleep for rope in ropes),
-        )
+        curvatures, rates = zip(*[rope.rows for rope in ropes])
+        state = engine.EngineState(curvatures, rates, tuple(rope.calm for rope in ropes), tuple(rope.asleep for rope in ropes))
         start_clamps = ropes[0].clamp_now() if len(ropes) == 1 else clamp_of_rows(start_values)
         # clamps on still bodies end the substep where they start (the same motions): one Clamp for both
         end_clamps = start_clamps if end_values is start_values else clamp_of_rows(end_values)
@@ -151,14 +147,12 @@ class RopeStepper:
         new = result.state
         for k, rope in enumerate(ropes):
             if rope.clamp.dynamic:
-                accelerations = (new.rates[k] - rope.state.rates[0])[None] / h
+                accelerations = (new.rates[k] - rope.rates)[None] / h
                 # found after the step, felt from the next substep on (pymunk has stepped the body with the last one)
                 end = clamp_of_rows(end_values[k : k + 1])
                 rope.reaction = self._reaction(rope, RopeState(new.curvatures[k][None], new.rates[k][None]), end, accelerations, forces[k])
-        for k, rope in enumerate(ropes):
-            rope.state = RopeState(new.curvatures[k][None], new.rates[k][None])
-            rope.calm, rope.asleep = new.calm[k], new.asleep[k]
-            rope.snapped = bool(result.snapped[k])
+        for rope, *step in zip(ropes, new.curvatures, new.rates, new.calm, new.asleep, result.snapped.tolist()):
+            rope.stepped(*step)
         if contacts is not None:
             push_bodies(shapes, result.contacts)
         if links:

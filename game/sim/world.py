@@ -35,7 +35,7 @@ from game.solver.dynamics.contact import Obstacles
 from . import rope as rope_module
 from .contact_query import ROPE_RADII
 from .rope_step import RopeStepper
-from .coupling import BATCH_FROM, AnchorPoint, BodyStates, TipLink
+from .coupling import BATCH_FROM, AnchorPoint, BodyReader, TipLink
 from .input import NO_INPUT, Stroke, TickInput
 from .level import DEFAULT_SUBSTEPS, TICK, Level
 from .rope_maker import RopeRefused, make_rope
@@ -69,7 +69,7 @@ class _MovingAnchors:
         # on copies) and a level's ``extra`` mappings do not
         self._laws = [(tuple(a.position), tuple(a.motion.amplitude), a.motion.period, a.motion.phase) for a, _ in pairs]
         self.bodies = [body for _, body in pairs]
-        self.ids = np.array([body.id for body in self.bodies], dtype=np.int64)
+        self._reader = BodyReader([body.id for body in self.bodies])
         self._position = np.array([law[0] for law in self._laws], dtype=float).reshape(-1, 2).T
         self._amplitude = np.array([law[1] for law in self._laws], dtype=float).reshape(-1, 2).T
         self._period = np.array([law[2] for law in self._laws], dtype=float)
@@ -86,7 +86,7 @@ class _MovingAnchors:
                 target, (x, y) = _law(*law, t, math), body.position
                 velocities.append(((target[0] - x) / h, (target[1] - y) / h))
             return velocities
-        x, y = BodyStates.read(space).rows(self.ids)[:, :2].T
+        x, y = self._reader.read(space)[:, :2].T
         tx, ty = _law(self._position, self._amplitude, self._period, self._phase, t, np)
         return np.stack(((tx - x) / h, (ty - y) / h), axis=1).tolist()
 

@@ -134,22 +134,24 @@ def _bits(rows) -> bytes:
 @settings(max_examples=40, deadline=None)
 @given(_bodies(), _bodies(), st.tuples(finite, finite), st.floats(-4.0, 4.0), st.booleans())
 def test_an_anchor_set_makes_the_bits_of_predicted_and_current_motions(kinematic, dynamic, local, local_angle, batched):
+    from game.sim import coupling
+
     space, moving, swinging = _space(kinematic, dynamic)
     alone, grouped = _three(space, moving, swinging, local, local_angle), _three(space, moving, swinging, local, local_angle)
     group = AnchorSet(grouped)
-    for _ in range(3):
-        before = BodyStates.read(space) if batched else None
-        expected = predicted_motions(alone, H, before)
-        last = np.array(group.last(H), dtype=float)
-        assert _bits(group.predicted(last, H, before)) == _bits(expected)
-        moving.velocity, swinging.angular_velocity = (moving.velocity.x + 1.0, 2.0), swinging.angular_velocity - 0.5
-        space.step(H)
-        after = BodyStates.read(space) if batched else None
-        expected = current_motions(alone, H, after)
-        now = group.current(last, H, after)
-        assert _bits(now) == _bits(expected)
-        assert [anchor.last for anchor in grouped] == now, "each moving anchor's last motion is the one made now"
-        assert now[0] is group.last(H)[0], "a static anchor keeps its one motion"
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(coupling, "BATCH_FROM", 1 if batched else 10_000)
+        for _ in range(3):
+            expected = predicted_motions(alone, H, BodyStates.read(space) if batched else None)
+            last = np.array(group.last(H), dtype=float)
+            assert _bits(group.predicted(last, H, group.read(space))) == _bits(expected)
+            moving.velocity, swinging.angular_velocity = (moving.velocity.x + 1.0, 2.0), swinging.angular_velocity - 0.5
+            space.step(H)
+            expected = current_motions(alone, H, BodyStates.read(space) if batched else None)
+            now = group.current(last, H, group.read(space))
+            assert _bits(now) == _bits(expected)
+            assert [anchor.last for anchor in grouped] == now, "each moving anchor's last motion is the one made now"
+            assert now[0] is group.last(H)[0], "a static anchor keeps its one motion"
 
 
 def test_an_anchor_set_of_static_anchors_predicts_its_last_motions_themselves():
@@ -186,3 +188,28 @@ def test_clamps_of_rows_are_read_only_views_of_them_and_a_non_finite_one_is_refu
     broken[0, 7] = math.nan
     with pytest.raises(SolverInputError, match="acceleration"):
         clamp_of_rows(broken)
+
+
+def test_a_body_reader_reads_the_rows_of_its_bodies_however_the_space_lists_them():
+    from game.sim.coupling import BodyReader
+
+    space, moving, swinging = _space((1.0, 2.0, 0.5, 3.0, 4.0, 0.25), (-5.0, 7.0, 0.3, 1.0, -2.0, 1.5))
+    extra = [pymunk.Body(body_type=pymunk.Body.KINEMATIC) for _ in range(3)]
+    for k, body in enumerate(extra):
+        body.position, body.velocity = (10.0 * k, -k), (k, 2.0 * k)
+    space.add(*extra)
+    wanted = [swinging, extra[2], moving, extra[0]]
+    reader = BodyReader([body.id for body in wanted])
+
+    def expected():
+        return BodyStates.read(space).rows(np.array([body.id for body in wanted])).tobytes()
+
+    assert reader.read(space).tobytes() == expected()
+    space.step(H)
+    assert reader.read(space).tobytes() == expected()
+    space.remove(extra[1])  # the space lists its bodies in another order
+    space.step(H)
+    assert reader.read(space).tobytes() == expected()
+    space.remove(extra[0])
+    with pytest.raises(KeyError, match="not in the space"):
+        reader.read(space)
