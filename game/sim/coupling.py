@@ -352,11 +352,17 @@ class AnchorSet:
         self._moving = [k for k, anchor in enumerate(self.anchors) if not anchor.static]
         self._movers = [self.anchors[k] for k in self._moving]
         self._reader = BodyReader([anchor.body_id for anchor in self._movers])
-        self._frames = None if any(anchor.dynamic for anchor in self._movers) else self._read_frames()
+        self._dynamic = [k for k, anchor in enumerate(self.anchors) if anchor.dynamic]
+        self._frames = None if self._dynamic else self._read_frames()
 
     def _read_frames(self) -> np.ndarray:
         """(5, M) the moving anchors' frames (:meth:`AnchorPoint.frame`)."""
         return np.array([anchor.frame() for anchor in self._movers], dtype=float).reshape(-1, 5).T
+
+    @property
+    def dynamic(self) -> list[int]:
+        """The indices of the anchors on dynamic bodies."""
+        return self._dynamic
 
     def same(self, anchors: Sequence["AnchorPoint"]) -> bool:
         """``anchors`` are this set's anchors: the same objects in the same order."""
@@ -392,15 +398,20 @@ class AnchorSet:
         values[self._moving] = rows
         return values
 
-    def current(self, last: np.ndarray, h: float, bodies: np.ndarray | None) -> list[ClampMotion]:
+    def current(self, last: np.ndarray, h: float, bodies: np.ndarray | None) -> tuple[list[ClampMotion], np.ndarray | None]:
         """Every clamp now, as :func:`current_motions` (each moving anchor's ``last`` set to it): ``last`` (R, 9)
-        the anchors' last motions, ``h`` the substep just taken, ``bodies`` from :meth:`read`, after the step."""
+        the anchors' last motions, ``h`` the substep just taken, ``bodies`` from :meth:`read`, after the step.
+
+        Returns the R motions, and their fields (R, 9) when they were made in one array (every anchor
+        moving, read at once; else None).
+        """
         motions = [anchor.last for anchor in self.anchors]
-        if self._movers:
-            rows = self._rows(last, bodies, _now, h)
-            for k, anchor, motion in zip(self._moving, self._movers, map(ClampMotion._make, rows if bodies is None else rows.tolist())):
-                anchor.last = motions[k] = motion
-        return motions
+        if not self._movers:
+            return motions, None
+        rows = self._rows(last, bodies, _now, h)
+        for k, anchor, motion in zip(self._moving, self._movers, map(ClampMotion._make, rows if bodies is None else rows.tolist())):
+            anchor.last = motions[k] = motion
+        return motions, rows if bodies is not None and len(self._movers) == len(self.anchors) else None
 
 
 def hand_coupling(hands: list[tuple[pymunk.Body, np.ndarray]]) -> np.ndarray:

@@ -45,7 +45,7 @@ from game.solver.dynamics import engine, small_linalg
 from game.solver.dynamics import Clamp, RopeState, clamp_reaction
 
 from .contact_query import ROPE_RADII, Broadphase, Reaches, push_bodies, woken
-from .coupling import AnchorSet, TipLink, hand_coupling, motion_rows
+from .coupling import AnchorSet, ClampMotion, TipLink, hand_coupling, motion_rows
 from .rope import Rope, clamp_of_rows
 
 def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
@@ -79,6 +79,7 @@ class RopeStepper:
         self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
         self._set: engine.RopeSet | None = None
         self._anchors: AnchorSet | None = None  # the ropes' clamps, as the RopeSet (kept: compared by identity)
+        self._now: tuple = ((), None)  # the clamp motions the last substep ended with, and their fields (or None)
         self._reuse = engine.NO_REUSE
 
     def _anchor_set(self, ropes: list[Rope]) -> AnchorSet:
@@ -87,8 +88,16 @@ class RopeStepper:
             self._anchors = AnchorSet(clamps)
         return self._anchors
 
+    def _start_rows(self, starts: list[ClampMotion]) -> np.ndarray:
+        """(R, 9) the fields of the ropes' motions ``starts``: the last substep's array of them where they are
+        the motions made of it (the same objects), else read from them."""
+        motions, rows = self._now
+        if rows is not None and len(motions) == len(starts) and all(map(operator.is_, starts, motions)):
+            return rows
+        return motion_rows(starts)
+
     def _rope_set(self, ropes: list[Rope]) -> engine.RopeSet:
-        if self._set is None or len(ropes) != len(self._ropes) or any(a is not b for a, b in zip(ropes, self._ropes)):
+        if self._set is None or len(ropes) != len(self._ropes) or not all(map(operator.is_, ropes, self._ropes)):
             # a new set of ropes: nothing of the last substep's applies
             self._set = engine.RopeSet.of([rope.model for rope in ropes], [rope.rod.curve.curvatures for rope in ropes])
             self._ropes = tuple(ropes)
@@ -121,7 +130,7 @@ class RopeStepper:
         index = {id(rope): k for k, rope in enumerate(ropes)} if links else None
         starts = [rope.motion for rope in ropes]
         lasts = anchors.last(h)
-        start_values = motion_rows(starts)
+        start_values = self._start_rows(starts)
         # a rope's motion is its anchor's last one (the same object) unless the rope was given another
         last_values = start_values if all(map(operator.is_, lasts, starts)) else motion_rows(lasts)
         end_values = anchors.predicted(last_values, h, anchors.read(space))
@@ -145,12 +154,12 @@ class RopeStepper:
             result = engine.step(rope_set, state, drive, h, settings=self.settings, reuse=self._reuse)
         self._reuse = result.reuse
         new = result.state
-        for k, rope in enumerate(ropes):
-            if rope.clamp.dynamic:
-                accelerations = (new.rates[k] - rope.rates)[None] / h
-                # found after the step, felt from the next substep on (pymunk has stepped the body with the last one)
-                end = clamp_of_rows(end_values[k : k + 1])
-                rope.reaction = self._reaction(rope, RopeState(new.curvatures[k][None], new.rates[k][None]), end, accelerations, forces[k])
+        for k in anchors.dynamic:
+            rope = ropes[k]
+            accelerations = (new.rates[k] - rope.rates)[None] / h
+            # found after the step, felt from the next substep on (pymunk has stepped the body with the last one)
+            end = clamp_of_rows(end_values[k : k + 1])
+            rope.reaction = self._reaction(rope, RopeState(new.curvatures[k][None], new.rates[k][None]), end, accelerations, forces[k])
         for rope, *step in zip(ropes, new.curvatures, new.rates, new.calm, new.asleep, result.snapped.tolist()):
             rope.stepped(*step)
         if contacts is not None:
@@ -162,7 +171,8 @@ class RopeStepper:
                     force = link.force
                     link.body.apply_force_at_world_point((-float(force[0]), -float(force[1])), tuple(link.hand()))
         space.step(h)
-        for rope, motion in zip(ropes, anchors.current(last_values, h, anchors.read(space))):
+        self._now = anchors.current(last_values, h, anchors.read(space))
+        for rope, motion in zip(ropes, self._now[0]):
             rope.motion = motion
         if links:
             self._project(links, index, result.held, h)

@@ -148,8 +148,9 @@ def test_an_anchor_set_makes_the_bits_of_predicted_and_current_motions(kinematic
             moving.velocity, swinging.angular_velocity = (moving.velocity.x + 1.0, 2.0), swinging.angular_velocity - 0.5
             space.step(H)
             expected = current_motions(alone, H, BodyStates.read(space) if batched else None)
-            now = group.current(last, H, group.read(space))
+            now, rows = group.current(last, H, group.read(space))
             assert _bits(now) == _bits(expected)
+            assert rows is None, "a static anchor's motion is not in the array of the moving ones"
             assert [anchor.last for anchor in grouped] == now, "each moving anchor's last motion is the one made now"
             assert now[0] is group.last(H)[0], "a static anchor keeps its one motion"
 
@@ -159,7 +160,23 @@ def test_an_anchor_set_of_static_anchors_predicts_its_last_motions_themselves():
     group = AnchorSet([AnchorPoint(space.static_body, (1.0, 2.0), 0.5), AnchorPoint(space.static_body, (3.0, 4.0), 0.0)])
     last = np.array(group.last(H), dtype=float)
     assert group.predicted(last, H, None) is last
-    assert group.current(last, H, None) == group.last(H)
+    assert group.current(last, H, None) == (group.last(H), None)
+
+
+def test_an_anchor_set_of_moving_anchors_read_at_once_gives_its_motions_fields_in_one_array(monkeypatch):
+    from game.sim import coupling
+
+    space, moving, swinging = _space((1.0, 2.0, 0.5, 3.0, 4.0, 0.25), (-5.0, 7.0, 0.3, 1.0, -2.0, 1.5))
+    anchors = _three(space, moving, swinging, (3.0, -2.0), 0.5)[1:]
+    group = AnchorSet(anchors)
+    assert group.dynamic == [1]
+    last = np.array(group.last(H), dtype=float)
+    space.step(H)
+    monkeypatch.setattr(coupling, "BATCH_FROM", 1)
+    motions, rows = group.current(last, H, group.read(space))
+    assert _bits(rows) == _bits(motions)
+    monkeypatch.setattr(coupling, "BATCH_FROM", 10_000)
+    assert group.current(last, H, group.read(space))[1] is None, "asked one by one: no array"
 
 
 def test_an_anchor_set_is_the_same_only_for_its_anchors_in_order():
@@ -213,3 +230,37 @@ def test_a_body_reader_reads_the_rows_of_its_bodies_however_the_space_lists_them
     space.remove(extra[0])
     with pytest.raises(KeyError, match="not in the space"):
         reader.read(space)
+
+
+def test_every_substep_starts_the_engine_from_the_ropes_clamp_motions_even_one_replaced_between_ticks(monkeypatch):
+    from game.sim import rope_step
+    from game.sim.coupling import motion_rows
+    from game.sim.input import TickInput
+    from game.sim.world import World
+
+    from .helpers import make_level
+
+    anchors = [{"position": [100.0 + 60.0 * i, 600.0], "angle": -math.pi / 2,
+                "motion": {"amplitude": [12.0, 6.0], "period": 0.8 + 0.05 * i, "phase": 0.3 * i}} for i in range(18)]
+    world = World(make_level(anchors=anchors, blocks=[], rope={"damping": 0.2, "drag": 1.0}))
+    for i in range(len(anchors)):
+        x, y = world.anchor_point(i)
+        points = [(x + 15.0 * math.sin(3.0 * math.pi * t), y - 180.0 * t) for t in np.linspace(0.0, 1.0, 40)]
+        assert world.add_stroke(Stroke(tuple(points), 6)).kind == "rope_made"
+    step, starts = rope_step.engine.step, []
+
+    def recorded(ropes, state, drive, h, **options):
+        clamp = drive.start
+        fields = (clamp.position, clamp.angle[:, None], clamp.velocity, clamp.angular_velocity[:, None],
+                  clamp.acceleration, clamp.angular_acceleration[:, None])
+        starts.append((np.concatenate(fields, axis=1).tobytes(), motion_rows([r.motion for r in world.ropes.values()]).tobytes()))
+        return step(ropes, state, drive, h, **options)
+
+    monkeypatch.setattr(rope_step.engine, "step", recorded)
+    for tick in range(8):
+        if tick == 5:
+            rope = world.ropes[3]
+            rope.motion = rope.motion._replace(x=rope.motion.x + 3.0, vy=rope.motion.vy - 20.0)
+        world.step(TickInput())
+    assert len(starts) == 8 * world.substeps
+    assert all(engine_start == motions for engine_start, motions in starts)
