@@ -17,10 +17,14 @@ Every substep reads every anchor twice (its predicted end, then where pymunk
 put it): :func:`predicted_motions` and :func:`current_motions` make all the
 clamps in the same floating-point operations as Chipmunk's own
 ``cpBodyLocalToWorld`` and ``cpBodyGetVelocityAtWorldPoint`` (the same bits,
-tested). From :data:`BATCH_FROM` moving anchors on, :class:`BodyStates` reads
-all the space's bodies in one call of ``pymunk.batch`` (pinned with pymunk:
-replays depend on its exact version) and numpy makes the clamps (100 anchors:
-250 us a substep against 575 asked one by one); fewer are asked one by one.
+tested). From :data:`BATCH_FROM` moving anchors on, one call of
+``pymunk.batch`` reads all the space's bodies (pinned with pymunk: replays
+depend on its exact version) and numpy makes the clamps (100 anchors: 250 us a
+substep against 575 asked one by one); fewer are asked one by one. The rope
+stepper makes its awake ropes' clamps through an :class:`AnchorSet` (what
+never changes for its anchors found once, the anchors' bodies found in the read
+by a :class:`BodyReader`, the predicted clamps left one array): the same bits
+as those functions, tested.
 
 Vectors are numpy arrays of shape (2,), px and s.
 """

@@ -57,7 +57,12 @@ def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
 
 
 class RopeStepper:
-    """Steps a world's ropes with its space. Holds only what the engine returns for the next substep.
+    """Steps a world's ropes with its space.
+
+    Between substeps it holds what the engine returns for the next one, and what
+    depends only on its awake ropes (the engine's RopeSet, their clamps' AnchorSet,
+    kept while the ropes and clamps are the same objects) and the array of the clamp
+    motions the last substep made (used only for the very same motions).
 
     Parameters
     ----------
@@ -177,7 +182,7 @@ class RopeStepper:
         if links:
             self._project(links, index, result.held, h)
             self._guard(links, budgets, result.held, gravity, index, h)
-        return [rope for rope in ropes if rope.snapped]
+        return [rope for rope in ropes if rope.snapped] if result.snapped.any() else []
 
     # ------------------------------------------------------------ contact
     def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, h: float):
