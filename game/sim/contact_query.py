@@ -165,8 +165,9 @@ class Broadphase:
             return None, ()
         sizes = [len(lengths) for lengths in ropes.lengths]
         flat = np.concatenate(ropes.lengths)
-        totals = np.add.reduceat(flat, np.cumsum([0] + sizes[:-1]))
-        turning = np.add.reduceat(np.abs(flat * np.concatenate(ropes.rates)), np.cumsum([0] + sizes[:-1]))
+        starts = np.cumsum([0] + sizes[:-1])
+        totals = np.add.reduceat(flat, starts)
+        turning = np.add.reduceat(np.abs(flat * np.concatenate(ropes.rates)), starts)
         position = ropes.position
         # every point moves slower than L sum |l q'| relative to the clamp
         speed = totals * (turning + np.abs(ropes.spin)) + np.hypot(ropes.velocity[:, 0], ropes.velocity[:, 1]) + BODY_SPEED

@@ -349,10 +349,15 @@ class AnchorSet:
     Parameters
     ----------
     anchors : sequence of R AnchorPoint
+
+    Attributes
+    ----------
+    anchors : tuple of the R anchors; bodies : list of their R bodies
     """
 
     def __init__(self, anchors: Sequence["AnchorPoint"]):
         self.anchors = tuple(anchors)
+        self.bodies = [anchor.body for anchor in self.anchors]
         self._moving = [k for k, anchor in enumerate(self.anchors) if not anchor.static]
         self._movers = [self.anchors[k] for k in self._moving]
         self._reader = BodyReader([anchor.body_id for anchor in self._movers])

@@ -83,6 +83,7 @@ class RopeStepper:
         self._exclude = exclude
         self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
         self._set: engine.RopeSet | None = None
+        self._lengths: list = []  # each rope's element lengths (N_i,), px, as the RopeSet
         self._anchors: AnchorSet | None = None  # the ropes' clamps, as the RopeSet (kept: compared by identity)
         self._now: tuple = ((), None)  # the clamp motions the last substep ended with, and their fields (or None)
         self._reuse = engine.NO_REUSE
@@ -105,6 +106,7 @@ class RopeStepper:
         if self._set is None or len(ropes) != len(self._ropes) or not all(map(operator.is_, ropes, self._ropes)):
             # a new set of ropes: nothing of the last substep's applies
             self._set = engine.RopeSet.of([rope.model for rope in ropes], [rope.rod.curve.curvatures for rope in ropes])
+            self._lengths = [rope.model.lengths[0] for rope in ropes]
             self._ropes = tuple(ropes)
             self._reuse = engine.NO_REUSE
         return self._set
@@ -149,11 +151,11 @@ class RopeStepper:
             holds = self._holds(links, index, gravity, h)
             budgets = self._bodies(links, gravity)
         curvatures, rates = zip(*[rope.rows for rope in ropes])
-        state = engine.EngineState(curvatures, rates, tuple(rope.calm for rope in ropes), tuple(rope.asleep for rope in ropes))
+        state = engine.EngineState(curvatures, rates, tuple([rope.calm for rope in ropes]), tuple([rope.asleep for rope in ropes]))
         start_clamps = ropes[0].clamp_now() if len(ropes) == 1 else clamp_of_rows(start_values)
         # clamps on still bodies end the substep where they start (the same motions): one Clamp for both
         end_clamps = start_clamps if end_values is start_values else clamp_of_rows(end_values)
-        contacts, shapes = self._contacts(space, ropes, state, end_clamps, h) if self.contact else (None, ())
+        contacts, shapes = self._contacts(space, anchors, state, end_clamps, h) if self.contact else (None, ())
         drive = engine.Drive(start_clamps, end_clamps, forces if links else None, holds, contacts)
         with np.errstate(all="ignore"):
             result = engine.step(rope_set, state, drive, h, settings=self.settings, reuse=self._reuse)
@@ -185,12 +187,13 @@ class RopeStepper:
         return [rope for rope in ropes if rope.snapped] if result.snapped.any() else []
 
     # ------------------------------------------------------------ contact
-    def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, h: float):
-        """(Contacts or None, their shapes): what each awake rope may touch this substep (:mod:`.contact_query`)."""
+    def _contacts(self, space: pymunk.Space, anchors: AnchorSet, state, ends, h: float):
+        """(Contacts or None, their shapes): what each awake rope (clamped at ``anchors``) may touch this substep
+        (:mod:`.contact_query`)."""
         active = ~np.array(state.asleep, dtype=bool)
         reaches = Reaches(
-            [rope.model.lengths[0] for rope in ropes], state.curvatures, state.rates, ends.position, ends.angle,
-            ends.velocity, ends.angular_velocity, [rope.clamp.body for rope in ropes], active,
+            self._lengths, state.curvatures, state.rates, ends.position, ends.angle,
+            ends.velocity, ends.angular_velocity, anchors.bodies, active,
         )
         return self._broadphase.gather(space, reaches, h)
 

@@ -46,6 +46,9 @@ from .settling import air_drag
 CHARACTER_CATEGORY = 0b10
 #: friction of the character's box against blocks
 CHARACTER_FRICTION = 0.9
+#: a body's velocity setter itself: ``body.velocity = v`` goes first through pymunk's ``__setattr__`` (a
+#: typing mixin that only passes it on), which costs as much again, for every moving anchor every substep
+_SET_VELOCITY = pymunk.Body.velocity.fset
 
 
 def _on_law(anchor, t: float) -> tuple[float, float]:
@@ -309,7 +312,7 @@ class World:
         # end of the substep: no drift however long the level runs.
         moving = self._moving_anchors
         for body, velocity in zip(moving.bodies, moving.velocities(self.space, self._time + h, h)):
-            body.velocity = velocity
+            _SET_VELOCITY(body, velocity)
 
     def _on_ground(self) -> bool:
         below = []

@@ -183,6 +183,7 @@ def test_an_anchor_set_is_the_same_only_for_its_anchors_in_order():
     space, moving, swinging = _space((0.0,) * 6, (0.0,) * 6)
     anchors = _three(space, moving, swinging, (0.0, 0.0), 0.0)
     group = AnchorSet(anchors)
+    assert group.bodies == [space.static_body, moving, swinging, moving]
     assert group.same(list(anchors))
     assert not group.same(anchors[::-1])
     assert not group.same(anchors[:2])
