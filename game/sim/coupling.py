@@ -414,13 +414,15 @@ class AnchorSet:
         Returns the R motions, and their fields (R, 9) when they were made in one array (every anchor
         moving, read at once; else None).
         """
-        motions = [anchor.last for anchor in self.anchors]
         if not self._movers:
-            return motions, None
+            return [anchor.last for anchor in self.anchors], None
         rows = self._rows(last, bodies, _now, h)
-        for k, anchor, motion in zip(self._moving, self._movers, map(ClampMotion._make, rows if bodies is None else rows.tolist())):
-            anchor.last = motions[k] = motion
-        return motions, rows if bodies is not None and len(self._movers) == len(self.anchors) else None
+        made = list(map(ClampMotion._make, rows if bodies is None else rows.tolist()))
+        for anchor, motion in zip(self._movers, made):
+            anchor.last = motion
+        if len(made) < len(self.anchors):
+            return [anchor.last for anchor in self.anchors], None
+        return made, None if bodies is None else rows
 
 
 def hand_coupling(hands: list[tuple[pymunk.Body, np.ndarray]]) -> np.ndarray:

@@ -119,7 +119,7 @@ class RopeStepper:
             if rope.reaction is not None:
                 rope.clamp.apply_reaction(*rope.reaction)
             # a sleeping rope on a clamp that does not move costs nothing, not even a look at its clamp
-            (sleeping if rope.dormant else awake).append(rope)
+            (sleeping if rope.asleep and rope.dormant else awake).append(rope)
         if sleeping and self.contact:
             # a sleeping rope does not see a body coming at it: a moving one near it wakes it
             wakes = woken(space, sleeping, self._exclude, self._broadphase.radius, h)
