@@ -138,16 +138,17 @@ class BodyStates:
 
 
 class BodyReader:
-    """The rows of K bodies (``ids`` (K,)) in batched reads of a space: (K, 6) x, y, angle, vx, vy, angular velocity.
+    """The rows of K bodies in batched reads of a space: (K, 6) x, y, angle, vx, vy, angular velocity.
 
     The same numbers as :meth:`BodyStates.rows` of a :meth:`BodyStates.read`, without sorting every read:
     pymunk lists a space's bodies in an order that changes only when bodies are added or removed, fall
     asleep or wake, so where the K bodies are in that list is found again only when a read lists other
-    ids than the last one did (the whole list compared, so the rows are always the ids' own).
+    ids than the last one did (the whole list compared, so the rows are always the bodies' own). The
+    bodies' ids are asked then too: a copied body has another id (a copied world's reader finds its own).
     """
 
-    def __init__(self, ids: np.ndarray):
-        self.ids = np.array(ids, dtype=np.int64).reshape(-1)
+    def __init__(self, bodies: Sequence[pymunk.Body]):
+        self.bodies = list(bodies)
         self._listed: bytes | None = None  # the last read's ids, as pymunk listed them
         self._at = np.zeros(0, dtype=np.intp)  # where the K bodies are in that list
 
@@ -158,7 +159,8 @@ class BodyReader:
         pymunk.batch.get_space_bodies(space, _FIELDS, buffer)
         listed = buffer.int_buf()[:]
         if listed != self._listed:
-            self._at = _places(np.frombuffer(listed, dtype=np.int64), self.ids)
+            ids = np.array([body.id for body in self.bodies], dtype=np.int64)
+            self._at = _places(np.frombuffer(listed, dtype=np.int64), ids)
             self._listed = listed
         # taken out of the buffer's memory (a copy), which pymunk frees with it
         return np.frombuffer(buffer.float_buf(), dtype=float).reshape(-1, 6)[self._at]
@@ -246,7 +248,8 @@ def _clamps(anchors: Sequence["AnchorPoint"], states: BodyStates | None, formula
     """``formula`` (``_ahead`` or ``_now``) for every anchor, with the accelerations from its last motion."""
     if states is None:
         return list(map(ClampMotion._make, _float_rows(anchors, formula, h)))
-    state = states.rows(np.fromiter((a.body_id for a in anchors), dtype=np.int64, count=len(anchors))).T
+    # the bodies' ids asked now: a copied body has another
+    state = states.rows(np.fromiter((a.body.id for a in anchors), dtype=np.int64, count=len(anchors))).T
     constants = np.array([a.frame() for a in anchors], dtype=float).T
     last = np.array([_NO_VELOCITY if a.last is None else a.last[3:6] for a in anchors], dtype=float)
     return list(map(ClampMotion._make, _batched_rows(state, constants, last, formula, h).tolist()))
@@ -293,7 +296,6 @@ class AnchorPoint:
     ----------
     static, dynamic : bool, the body's type (read once: a body carrying an anchor
         keeps its type, and every rope asks every substep)
-    body_id : int, the body's ``id`` (its row in a :class:`BodyStates`)
     last : ClampMotion or None, the clamp's motion when last read (None before the first read)
     """
 
@@ -303,7 +305,6 @@ class AnchorPoint:
         self.local_angle = float(local_angle)
         self.static = body.body_type == pymunk.Body.STATIC
         self.dynamic = body.body_type == pymunk.Body.DYNAMIC
-        self.body_id = body.id
         # a dynamic body's centre of gravity moves with the shapes given to it: read in frame()
         self._frame = None if self.dynamic else (*self.local_point, self.local_angle, *_pair(body.center_of_gravity))
         self.last: ClampMotion | None = None  # the clamp when last read (the accelerations' start)
@@ -360,7 +361,7 @@ class AnchorSet:
         self.bodies = [anchor.body for anchor in self.anchors]
         self._moving = [k for k, anchor in enumerate(self.anchors) if not anchor.static]
         self._movers = [self.anchors[k] for k in self._moving]
-        self._reader = BodyReader([anchor.body_id for anchor in self._movers])
+        self._reader = BodyReader([anchor.body for anchor in self._movers])
         self._dynamic = [k for k, anchor in enumerate(self.anchors) if anchor.dynamic]
         self._frames = None if self._dynamic else self._read_frames()
 

@@ -72,7 +72,7 @@ class _MovingAnchors:
         # on copies) and a level's ``extra`` mappings do not
         self._laws = [(tuple(a.position), tuple(a.motion.amplitude), a.motion.period, a.motion.phase) for a, _ in pairs]
         self.bodies = [body for _, body in pairs]
-        self._reader = BodyReader([body.id for body in self.bodies])
+        self._reader = BodyReader(self.bodies)
         self._position = np.array([law[0] for law in self._laws], dtype=float).reshape(-1, 2).T
         self._amplitude = np.array([law[1] for law in self._laws], dtype=float).reshape(-1, 2).T
         self._period = np.array([law[2] for law in self._laws], dtype=float)

@@ -217,7 +217,7 @@ def test_a_body_reader_reads_the_rows_of_its_bodies_however_the_space_lists_them
         body.position, body.velocity = (10.0 * k, -k), (k, 2.0 * k)
     space.add(*extra)
     wanted = [swinging, extra[2], moving, extra[0]]
-    reader = BodyReader([body.id for body in wanted])
+    reader = BodyReader(wanted)
 
     def expected():
         return BodyStates.read(space).rows(np.array([body.id for body in wanted])).tobytes()
