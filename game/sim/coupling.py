@@ -17,10 +17,14 @@ Every substep reads every anchor twice (its predicted end, then where pymunk
 put it): :func:`predicted_motions` and :func:`current_motions` make all the
 clamps in the same floating-point operations as Chipmunk's own
 ``cpBodyLocalToWorld`` and ``cpBodyGetVelocityAtWorldPoint`` (the same bits,
-tested). From :data:`BATCH_FROM` moving anchors on, :class:`BodyStates` reads
-all the space's bodies in one call of ``pymunk.batch`` (pinned with pymunk:
-replays depend on its exact version) and numpy makes the clamps (100 anchors:
-250 us a substep against 575 asked one by one); fewer are asked one by one.
+tested). From :data:`BATCH_FROM` moving anchors on, one call of
+``pymunk.batch`` reads all the space's bodies (pinned with pymunk: replays
+depend on its exact version) and numpy makes the clamps (100 anchors: 250 us a
+substep against 575 asked one by one); fewer are asked one by one. The rope
+stepper makes its awake ropes' clamps through an :class:`AnchorSet` (what
+never changes for its anchors found once, the anchors' bodies found in the read
+by a :class:`BodyReader`, the predicted clamps left one array): the same bits
+as those functions, tested.
 
 Vectors are numpy arrays of shape (2,), px and s.
 """
@@ -28,7 +32,9 @@ Vectors are numpy arrays of shape (2,), px and s.
 from __future__ import annotations
 
 import functools
+import itertools
 import math
+import operator
 from dataclasses import dataclass
 from typing import NamedTuple, Sequence
 
@@ -79,6 +85,12 @@ class ClampMotion(NamedTuple):
         return vx == 0.0 and vy == 0.0 and ax == 0.0 and ay == 0.0 and w == 0.0 and alpha == 0.0
 
 
+def motion_rows(motions: Sequence[ClampMotion]) -> np.ndarray:
+    """(R, 9) the fields of R clamp motions, a row each (read as one stream of floats: a third of the cost
+    of ``np.array`` of the tuples)."""
+    return np.fromiter(itertools.chain.from_iterable(motions), dtype=float, count=9 * len(motions)).reshape(-1, 9)
+
+
 def _pair(v) -> tuple[float, float]:
     return float(v[0]), float(v[1])
 
@@ -125,10 +137,42 @@ class BodyStates:
         return self.values[at]
 
 
-def read_bodies(space: pymunk.Space, anchors: Sequence["AnchorPoint"]) -> BodyStates | None:
-    """The space's bodies read at once when :data:`BATCH_FROM` or more of ``anchors`` are not static, else None
-    (:func:`predicted_motions` and :func:`current_motions` then ask each body)."""
-    return BodyStates.read(space) if sum(not anchor.static for anchor in anchors) >= BATCH_FROM else None
+class BodyReader:
+    """The rows of K bodies in batched reads of a space: (K, 6) x, y, angle, vx, vy, angular velocity.
+
+    The same numbers as :meth:`BodyStates.rows` of a :meth:`BodyStates.read`, without sorting every read:
+    pymunk lists a space's bodies in an order that changes only when bodies are added or removed, fall
+    asleep or wake, so where the K bodies are in that list is found again only when a read lists other
+    ids than the last one did (the whole list compared, so the rows are always the bodies' own). The
+    bodies' ids are asked then too: a copied body has another id (a copied world's reader finds its own).
+    """
+
+    def __init__(self, bodies: Sequence[pymunk.Body]):
+        self.bodies = list(bodies)
+        self._listed: bytes | None = None  # the last read's ids, as pymunk listed them
+        self._at = np.zeros(0, dtype=np.intp)  # where the K bodies are in that list
+
+    def read(self, space: pymunk.Space) -> np.ndarray:
+        """(K, 6) the bodies' values now, in one call of ``pymunk.batch.get_space_bodies``; KeyError for a body
+        not in ``space``."""
+        buffer = pymunk.batch.Buffer()
+        pymunk.batch.get_space_bodies(space, _FIELDS, buffer)
+        listed = buffer.int_buf()[:]
+        if listed != self._listed:
+            ids = np.array([body.id for body in self.bodies], dtype=np.int64)
+            self._at = _places(np.frombuffer(listed, dtype=np.int64), ids)
+            self._listed = listed
+        # taken out of the buffer's memory (a copy), which pymunk frees with it
+        return np.frombuffer(buffer.float_buf(), dtype=float).reshape(-1, 6)[self._at]
+
+
+def _places(listed: np.ndarray, ids: np.ndarray) -> np.ndarray:
+    """(K,) where each of ``ids`` (K,) is in ``listed`` (L,) (distinct ids); KeyError for one not listed."""
+    order = np.argsort(listed)
+    at = np.searchsorted(listed, ids, sorter=order)
+    if len(ids) and (not len(listed) or (listed[order.take(at, mode="clip")] != ids).any()):
+        raise KeyError("a body was not read: it is not in the space")
+    return order[at]
 
 
 def _body_state(body: pymunk.Body) -> tuple:
@@ -173,25 +217,42 @@ def _now(state, constants, trig) -> tuple:
 _NO_VELOCITY = (math.nan, math.nan, math.nan)
 
 
+def _float_rows(anchors: Sequence["AnchorPoint"], formula, h: float) -> list[tuple]:
+    """``formula`` (``_ahead`` or ``_now``) for each anchor's body asked alone, in floats, with the accelerations
+    from its last motion: a 9-tuple (the fields of :class:`ClampMotion`) per anchor."""
+    rows = []
+    for anchor in anchors:
+        columns = formula(_body_state(anchor.body), anchor.frame(), math)
+        last = anchor.last
+        rows.append((*columns, *(
+            (0.0, 0.0, 0.0) if last is None else
+            ((columns[3] - last[3]) / h, (columns[4] - last[4]) / h, (columns[5] - last[5]) / h))))
+    return rows
+
+
+def _batched_rows(state: np.ndarray, constants: np.ndarray, last: np.ndarray, formula, h: float) -> np.ndarray:
+    """(M, 9) ``formula`` for M anchors in numpy, the fields of :class:`ClampMotion` per row.
+
+    ``state`` (6, M) their bodies' rows of a :class:`BodyStates`, transposed; ``constants`` (5, M) their
+    frames (:meth:`AnchorPoint.frame`); ``last`` (M, 3) the velocities of their last motions, NaN where
+    there is none (no acceleration then).
+    """
+    columns = formula(state, constants, np)
+    rates = np.array(columns[3:6]).T
+    # no last motion: no acceleration
+    last = np.where(np.isnan(last), rates, last)
+    return np.array((*columns, *((rates - last) / h).T)).T
+
+
 def _clamps(anchors: Sequence["AnchorPoint"], states: BodyStates | None, formula, h: float) -> list[ClampMotion]:
     """``formula`` (``_ahead`` or ``_now``) for every anchor, with the accelerations from its last motion."""
     if states is None:
-        motions = []
-        for anchor in anchors:
-            columns = formula(_body_state(anchor.body), anchor.frame(), math)
-            last = anchor.last
-            motions.append(ClampMotion(*columns, *(
-                (0.0, 0.0, 0.0) if last is None else
-                ((columns[3] - last[3]) / h, (columns[4] - last[4]) / h, (columns[5] - last[5]) / h))))
-        return motions
-    state = states.rows(np.fromiter((a.body_id for a in anchors), dtype=np.int64, count=len(anchors))).T
+        return list(map(ClampMotion._make, _float_rows(anchors, formula, h)))
+    # the bodies' ids asked now: a copied body has another
+    state = states.rows(np.fromiter((a.body.id for a in anchors), dtype=np.int64, count=len(anchors))).T
     constants = np.array([a.frame() for a in anchors], dtype=float).T
-    now = np.stack(formula(state, constants, np), axis=1)
     last = np.array([_NO_VELOCITY if a.last is None else a.last[3:6] for a in anchors], dtype=float)
-    rates = now[:, 3:6]
-    first = np.isnan(last)
-    last[first] = rates[first]  # no last motion: no acceleration
-    return list(map(ClampMotion._make, np.concatenate((now, (rates - last) / h), axis=1).tolist()))
+    return list(map(ClampMotion._make, _batched_rows(state, constants, last, formula, h).tolist()))
 
 
 def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None = None) -> list[ClampMotion]:
@@ -199,7 +260,7 @@ def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodySt
 
     A static anchor's motion is the one it always has (the same object, so
     that a rope on it sees a clamp that did not move); the others come from
-    ``states`` (:func:`read_bodies` now), or from their bodies one by one when it is None.
+    ``states`` (:meth:`BodyStates.read` now), or from their bodies one by one when it is None.
     """
     result = [anchor.motion(h) if anchor.static else None for anchor in anchors]
     moving = [k for k, anchor in enumerate(anchors) if not anchor.static]
@@ -214,7 +275,7 @@ def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodySt
 
 def current_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None = None) -> list[ClampMotion]:
     """Each anchor's clamp now (``h``: the substep just taken, for the accelerations), from ``states``
-    (:func:`read_bodies`) or, when it is None, from each body; a static anchor's is read once."""
+    (:meth:`BodyStates.read`) or, when it is None, from each body; a static anchor's is read once."""
     moving = [k for k, anchor in enumerate(anchors) if not anchor.static or anchor.last is None]
     result = [anchor.last for anchor in anchors]
     if moving:
@@ -235,7 +296,6 @@ class AnchorPoint:
     ----------
     static, dynamic : bool, the body's type (read once: a body carrying an anchor
         keeps its type, and every rope asks every substep)
-    body_id : int, the body's ``id`` (its row in a :class:`BodyStates`)
     last : ClampMotion or None, the clamp's motion when last read (None before the first read)
     """
 
@@ -245,7 +305,6 @@ class AnchorPoint:
         self.local_angle = float(local_angle)
         self.static = body.body_type == pymunk.Body.STATIC
         self.dynamic = body.body_type == pymunk.Body.DYNAMIC
-        self.body_id = body.id
         # a dynamic body's centre of gravity moves with the shapes given to it: read in frame()
         self._frame = None if self.dynamic else (*self.local_point, self.local_angle, *_pair(body.center_of_gravity))
         self.last: ClampMotion | None = None  # the clamp when last read (the accelerations' start)
@@ -277,6 +336,94 @@ class AnchorPoint:
         point = self.body.local_to_world(self.local_point)
         self.body.apply_force_at_world_point((float(force[0]), float(force[1])), point)
         self.body.torque += float(torque)
+
+
+class AnchorSet:
+    """R anchors whose clamps are made together every substep: a rope stepper's awake ropes', in order.
+
+    What does not change while the anchors are the same objects is found once: which of them move,
+    their bodies' ids and, unless one is on a dynamic body (whose centre of gravity moves with its
+    shapes), their frames. The clamps have the bits :func:`predicted_motions` and
+    :func:`current_motions` give them (tested), from one array of the anchors' last motions instead of a
+    look at each, and a prediction is left an array (R, 9) rather than made into R :class:`ClampMotion`.
+
+    Parameters
+    ----------
+    anchors : sequence of R AnchorPoint
+
+    Attributes
+    ----------
+    anchors : tuple of the R anchors; bodies : list of their R bodies
+    """
+
+    def __init__(self, anchors: Sequence["AnchorPoint"]):
+        self.anchors = tuple(anchors)
+        self.bodies = [anchor.body for anchor in self.anchors]
+        self._moving = [k for k, anchor in enumerate(self.anchors) if not anchor.static]
+        self._movers = [self.anchors[k] for k in self._moving]
+        self._reader = BodyReader([anchor.body for anchor in self._movers])
+        self._dynamic = [k for k, anchor in enumerate(self.anchors) if anchor.dynamic]
+        self._frames = None if self._dynamic else self._read_frames()
+
+    def _read_frames(self) -> np.ndarray:
+        """(5, M) the moving anchors' frames (:meth:`AnchorPoint.frame`)."""
+        return np.array([anchor.frame() for anchor in self._movers], dtype=float).reshape(-1, 5).T
+
+    @property
+    def dynamic(self) -> list[int]:
+        """The indices of the anchors on dynamic bodies."""
+        return self._dynamic
+
+    def same(self, anchors: Sequence["AnchorPoint"]) -> bool:
+        """``anchors`` are this set's anchors: the same objects in the same order."""
+        return len(anchors) == len(self.anchors) and all(map(operator.is_, anchors, self.anchors))
+
+    def read(self, space: pymunk.Space) -> np.ndarray | None:
+        """(M, 6) the moving anchors' bodies (:class:`BodyReader`) read at once when :data:`BATCH_FROM` or more
+        anchors move, else None (each body is then asked)."""
+        return self._reader.read(space) if len(self._movers) >= BATCH_FROM else None
+
+    def last(self, h: float) -> list[ClampMotion]:
+        """Each anchor's last motion; an anchor never read is read now (``h``: as :meth:`AnchorPoint.motion`)."""
+        current_motions([anchor for anchor in self.anchors if anchor.last is None], h)
+        return [anchor.last for anchor in self.anchors]
+
+    def _rows(self, last: np.ndarray, bodies: np.ndarray | None, formula, h: float) -> list | np.ndarray:
+        """``formula`` for the moving anchors: M rows of :class:`ClampMotion` fields, ``last`` (R, 9) the anchors'
+        last motions, ``bodies`` from :meth:`read`."""
+        if bodies is None:
+            return _float_rows(self._movers, formula, h)
+        frames = self._read_frames() if self._frames is None else self._frames
+        return _batched_rows(bodies.T, frames, last[self._moving, 3:6], formula, h)
+
+    def predicted(self, last: np.ndarray, h: float, bodies: np.ndarray | None) -> np.ndarray:
+        """(R, 9) every clamp ``h`` s from now, as :func:`predicted_motions`: ``last`` (R, 9) the anchors' last
+        motions (:meth:`last`), itself when no anchor moves; ``bodies`` from :meth:`read`, before the step."""
+        if not self._movers:
+            return last
+        rows = self._rows(last, bodies, functools.partial(_ahead, h=h), h)
+        if len(self._movers) == len(self.anchors):
+            return np.asarray(rows, dtype=float)
+        values = np.array(last, dtype=float)  # a static anchor's clamp ends where it starts
+        values[self._moving] = rows
+        return values
+
+    def current(self, last: np.ndarray, h: float, bodies: np.ndarray | None) -> tuple[list[ClampMotion], np.ndarray | None]:
+        """Every clamp now, as :func:`current_motions` (each moving anchor's ``last`` set to it): ``last`` (R, 9)
+        the anchors' last motions, ``h`` the substep just taken, ``bodies`` from :meth:`read`, after the step.
+
+        Returns the R motions, and their fields (R, 9) when they were made in one array (every anchor
+        moving, read at once; else None).
+        """
+        if not self._movers:
+            return [anchor.last for anchor in self.anchors], None
+        rows = self._rows(last, bodies, _now, h)
+        made = list(map(ClampMotion._make, rows if bodies is None else rows.tolist()))
+        for anchor, motion in zip(self._movers, made):
+            anchor.last = motion
+        if len(made) < len(self.anchors):
+            return [anchor.last for anchor in self.anchors], None
+        return made, None if bodies is None else rows
 
 
 def hand_coupling(hands: list[tuple[pymunk.Body, np.ndarray]]) -> np.ndarray:

@@ -35,17 +35,18 @@ its hand lets go (``Rope.snapped``).
 from __future__ import annotations
 
 import math
+import operator
 from typing import Sequence
 
 import numpy as np
 import pymunk
 
 from game.solver.dynamics import engine, small_linalg
-from game.solver.dynamics import RopeState, clamp_reaction
+from game.solver.dynamics import Clamp, RopeState, clamp_reaction
 
 from .contact_query import ROPE_RADII, Broadphase, Reaches, push_bodies, woken
-from .coupling import TipLink, current_motions, hand_coupling, predicted_motions, read_bodies
-from .rope import Rope, clamp_of
+from .coupling import AnchorSet, ClampMotion, TipLink, hand_coupling, motion_rows
+from .rope import Rope, clamp_of_rows
 
 def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
     """(potential, kinetic) of a dynamic body (mass px^2/s^2) in uniform ``gravity``."""
@@ -56,7 +57,12 @@ def body_energy(body: pymunk.Body, gravity) -> tuple[float, float]:
 
 
 class RopeStepper:
-    """Steps a world's ropes with its space. Holds only what the engine returns for the next substep.
+    """Steps a world's ropes with its space.
+
+    Between substeps it holds what the engine returns for the next one, and what
+    depends only on its awake ropes (the engine's RopeSet, their clamps' AnchorSet,
+    kept while the ropes and clamps are the same objects) and the array of the clamp
+    motions the last substep made (used only for the very same motions).
 
     Parameters
     ----------
@@ -77,12 +83,30 @@ class RopeStepper:
         self._exclude = exclude
         self._ropes: tuple = ()  # the ropes the RopeSet was made of (kept: compared by identity)
         self._set: engine.RopeSet | None = None
+        self._lengths: list = []  # each rope's element lengths (N_i,), px, as the RopeSet
+        self._anchors: AnchorSet | None = None  # the ropes' clamps, as the RopeSet (kept: compared by identity)
+        self._now: tuple = ((), None)  # the clamp motions the last substep ended with, and their fields (or None)
         self._reuse = engine.NO_REUSE
 
+    def _anchor_set(self, ropes: list[Rope]) -> AnchorSet:
+        clamps = [rope.clamp for rope in ropes]
+        if self._anchors is None or not self._anchors.same(clamps):
+            self._anchors = AnchorSet(clamps)
+        return self._anchors
+
+    def _start_rows(self, starts: list[ClampMotion]) -> np.ndarray:
+        """(R, 9) the fields of the ropes' motions ``starts``: the last substep's array of them where they are
+        the motions made of it (the same objects), else read from them."""
+        motions, rows = self._now
+        if rows is not None and len(motions) == len(starts) and all(map(operator.is_, starts, motions)):
+            return rows
+        return motion_rows(starts)
+
     def _rope_set(self, ropes: list[Rope]) -> engine.RopeSet:
-        if self._set is None or len(ropes) != len(self._ropes) or any(a is not b for a, b in zip(ropes, self._ropes)):
+        if self._set is None or len(ropes) != len(self._ropes) or not all(map(operator.is_, ropes, self._ropes)):
             # a new set of ropes: nothing of the last substep's applies
             self._set = engine.RopeSet.of([rope.model for rope in ropes], [rope.rod.curve.curvatures for rope in ropes])
+            self._lengths = [rope.model.lengths[0] for rope in ropes]
             self._ropes = tuple(ropes)
             self._reuse = engine.NO_REUSE
         return self._set
@@ -95,7 +119,7 @@ class RopeStepper:
             if rope.reaction is not None:
                 rope.clamp.apply_reaction(*rope.reaction)
             # a sleeping rope on a clamp that does not move costs nothing, not even a look at its clamp
-            (sleeping if rope.dormant else awake).append(rope)
+            (sleeping if rope.asleep and rope.dormant else awake).append(rope)
         if sleeping and self.contact:
             # a sleeping rope does not see a body coming at it: a moving one near it wakes it
             wakes = woken(space, sleeping, self._exclude, self._broadphase.radius, h)
@@ -109,10 +133,14 @@ class RopeStepper:
             space.step(h)
             return []
         rope_set = self._rope_set(ropes)
-        index = {id(rope): k for k, rope in enumerate(ropes)}
+        anchors = self._anchor_set(ropes)
+        index = {id(rope): k for k, rope in enumerate(ropes)} if links else None
         starts = [rope.motion for rope in ropes]
-        clamps = [rope.clamp for rope in ropes]
-        ends = predicted_motions(clamps, h, read_bodies(space, clamps))
+        lasts = anchors.last(h)
+        start_values = self._start_rows(starts)
+        # a rope's motion is its anchor's last one (the same object) unless the rope was given another
+        last_values = start_values if all(map(operator.is_, lasts, starts)) else motion_rows(lasts)
+        end_values = anchors.predicted(last_values, h, anchors.read(space))
         gravity = space.gravity
         forces = np.zeros((len(ropes), 2))
         holds = None
@@ -122,31 +150,25 @@ class RopeStepper:
                 forces[index[id(link.rope)]] = link.force
             holds = self._holds(links, index, gravity, h)
             budgets = self._bodies(links, gravity)
-        state = engine.EngineState(
-            tuple(rope.state.curvatures[0] for rope in ropes),
-            tuple(rope.state.rates[0] for rope in ropes),
-            tuple(rope.calm for rope in ropes),
-            tuple(rope.asleep for rope in ropes),
-        )
-        start_clamps = ropes[0].clamp_now() if len(ropes) == 1 else clamp_of(starts)
-        # clamps on still bodies end the substep where they start (the same motion): one Clamp for both
-        end_clamps = start_clamps if all(e is s for e, s in zip(ends, starts)) else clamp_of(ends)
-        contacts, shapes = self._contacts(space, ropes, state, end_clamps, h) if self.contact else (None, ())
+        curvatures, rates = zip(*[rope.rows for rope in ropes])
+        state = engine.EngineState(curvatures, rates, tuple([rope.calm for rope in ropes]), tuple([rope.asleep for rope in ropes]))
+        start_clamps = ropes[0].clamp_now() if len(ropes) == 1 else clamp_of_rows(start_values)
+        # clamps on still bodies end the substep where they start (the same motions): one Clamp for both
+        end_clamps = start_clamps if end_values is start_values else clamp_of_rows(end_values)
+        contacts, shapes = self._contacts(space, anchors, state, end_clamps, h) if self.contact else (None, ())
         drive = engine.Drive(start_clamps, end_clamps, forces if links else None, holds, contacts)
         with np.errstate(all="ignore"):
             result = engine.step(rope_set, state, drive, h, settings=self.settings, reuse=self._reuse)
         self._reuse = result.reuse
         new = result.state
-        for rope, start, end in zip(ropes, starts, ends):
-            if rope.clamp.dynamic:
-                k = index[id(rope)]
-                accelerations = (new.rates[k] - rope.state.rates[0])[None] / h
-                # found after the step, felt from the next substep on (pymunk has stepped the body with the last one)
-                rope.reaction = self._reaction(rope, RopeState(new.curvatures[k][None], new.rates[k][None]), end, accelerations, forces[k])
-        for k, rope in enumerate(ropes):
-            rope.state = RopeState(new.curvatures[k][None], new.rates[k][None])
-            rope.calm, rope.asleep = new.calm[k], new.asleep[k]
-            rope.snapped = bool(result.snapped[k])
+        for k in anchors.dynamic:
+            rope = ropes[k]
+            accelerations = (new.rates[k] - rope.rates)[None] / h
+            # found after the step, felt from the next substep on (pymunk has stepped the body with the last one)
+            end = clamp_of_rows(end_values[k : k + 1])
+            rope.reaction = self._reaction(rope, RopeState(new.curvatures[k][None], new.rates[k][None]), end, accelerations, forces[k])
+        for rope, *step in zip(ropes, new.curvatures, new.rates, new.calm, new.asleep, result.snapped.tolist()):
+            rope.stepped(*step)
         if contacts is not None:
             push_bodies(shapes, result.contacts)
         if links:
@@ -156,20 +178,22 @@ class RopeStepper:
                     force = link.force
                     link.body.apply_force_at_world_point((-float(force[0]), -float(force[1])), tuple(link.hand()))
         space.step(h)
-        for rope, motion in zip(ropes, current_motions(clamps, h, read_bodies(space, clamps))):
+        self._now = anchors.current(last_values, h, anchors.read(space))
+        for rope, motion in zip(ropes, self._now[0]):
             rope.motion = motion
         if links:
             self._project(links, index, result.held, h)
             self._guard(links, budgets, result.held, gravity, index, h)
-        return [rope for rope in ropes if rope.snapped]
+        return [rope for rope in ropes if rope.snapped] if result.snapped.any() else []
 
     # ------------------------------------------------------------ contact
-    def _contacts(self, space: pymunk.Space, ropes: list[Rope], state, ends, h: float):
-        """(Contacts or None, their shapes): what each awake rope may touch this substep (:mod:`.contact_query`)."""
+    def _contacts(self, space: pymunk.Space, anchors: AnchorSet, state, ends, h: float):
+        """(Contacts or None, their shapes): what each awake rope (clamped at ``anchors``) may touch this substep
+        (:mod:`.contact_query`)."""
         active = ~np.array(state.asleep, dtype=bool)
         reaches = Reaches(
-            [rope.model.lengths[0] for rope in ropes], state.curvatures, state.rates, ends.position, ends.angle,
-            ends.velocity, ends.angular_velocity, [rope.clamp.body for rope in ropes], active,
+            self._lengths, state.curvatures, state.rates, ends.position, ends.angle,
+            ends.velocity, ends.angular_velocity, anchors.bodies, active,
         )
         return self._broadphase.gather(space, reaches, h)
 
@@ -272,7 +296,8 @@ class RopeStepper:
                 rope.state = RopeState(rope.state.curvatures, rope.state.rates * scale)
 
     @staticmethod
-    def _reaction(rope: Rope, state: RopeState, end, accelerations: np.ndarray, tip_force: np.ndarray):
-        """What the rope's clamp exerts on its dynamic anchor body over the substep: (force (2,), torque)."""
-        force, torque = clamp_reaction(rope.model, state, clamp_of([end]), accelerations, tip_force[None])
+    def _reaction(rope: Rope, state: RopeState, end: Clamp, accelerations: np.ndarray, tip_force: np.ndarray):
+        """What the rope's clamp (``end`` (1,) at the substep's end) exerts on its dynamic anchor body over the
+        substep: (force (2,), torque)."""
+        force, torque = clamp_reaction(rope.model, state, end, accelerations, tip_force[None])
         return -force[0], -float(torque[0])
