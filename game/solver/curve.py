@@ -216,21 +216,25 @@ def _points_on_arcs(origin, theta0, curvatures, lengths, arclengths) -> np.ndarr
 
     ``origin`` (R, 2), ``theta0`` (R,), ``curvatures`` and ``lengths`` (R, N);
     a curve of fewer elements is padded at its end with elements of zero
-    length (they add nothing: their chord is zero).
+    length (they add nothing: their chord is zero). Each point is its
+    element's start plus the chord ``u phi1(i kappa u) = u sinc(kappa u / 2)
+    exp(i kappa u / 2)``: ``sin(x) / x`` has no cancellation to avoid, so no series.
     """
+    rows = np.arange(len(theta0))[:, None]
+    zero = np.zeros((len(theta0), 1))
     turns = curvatures * lengths
-    angles = theta0[:, None] + np.concatenate((np.zeros((len(turns), 1)), np.cumsum(turns, axis=1)), axis=1)
+    angles = theta0[:, None] + np.concatenate((zero, np.cumsum(turns, axis=1)), axis=1)
     chords = lengths * phi1(1j * turns) * np.exp(1j * angles[:, :-1])
-    start = (origin[:, 0] + 1j * origin[:, 1])[:, None]
-    gates = start + np.concatenate((np.zeros((len(turns), 1)), np.cumsum(chords, axis=1)), axis=1)
-    gate_arclengths = np.concatenate((np.zeros((len(turns), 1)), np.cumsum(lengths, axis=1)), axis=1)
-    # the element each point lies on: the last real one whose start is not beyond it
-    real = lengths > 0.0
-    element = ((gate_arclengths[:, None, 1:-1] <= arclengths[:, :, None]) & real[:, None, 1:]).sum(axis=2)
-    rows = np.arange(len(turns))[:, None]
+    gates = (origin[:, 0] + 1j * origin[:, 1])[:, None] + np.concatenate((zero, np.cumsum(chords, axis=1)), axis=1)
+    gate_arclengths = np.concatenate((zero, np.cumsum(lengths, axis=1)), axis=1)
+    # the element each point lies on: the last real one whose start is not beyond it (a padded curve's
+    # points are then its own curve's, bit for bit); counted over the middle axis, which numpy sums a
+    # row at a time
+    real = lengths[:, 1:, None] > 0.0
+    element = ((gate_arclengths[:, 1:-1, None] <= arclengths[:, None, :]) & real).sum(axis=1)
     u = arclengths - gate_arclengths[rows, element]
-    kappa = curvatures[rows, element]
-    z = gates[rows, element] + u * phi1(1j * kappa * u) * np.exp(1j * angles[rows, element])
+    half_turn = 0.5 * curvatures[rows, element] * u
+    z = gates[rows, element] + u * sinc(half_turn) * np.exp(1j * (angles[rows, element] + half_turn))
     return np.stack((z.real, z.imag), axis=-1)
 
 
@@ -254,11 +258,9 @@ def sample_curve_arrays(origin: np.ndarray, theta0: np.ndarray, curvatures: np.n
     """``k >= 2`` points evenly spaced in arclength on each of R curves given as arrays, both ends included.
 
     The curves' :meth:`ArcCurve.sample` without making the curves (the game samples
-    every rope every tick): the gates as there, each point from its element's
-    start by the chord ``u phi1(i kappa u) = u sinc(kappa u / 2) exp(i kappa u / 2)``,
-    the same to a few ulps (1e-13 px in a 1000 px world) at a third of the cost.
-    Nothing is validated: a curve with a non-finite value gets non-finite
-    points, without an error or a warning.
+    every rope every tick), to a few ulps (the total length is summed here, not
+    taken from the curve). Nothing is validated: a curve with a non-finite value
+    gets non-finite points, without an error or a warning.
 
     Parameters
     ----------
@@ -282,27 +284,7 @@ def sample_curve_arrays(origin: np.ndarray, theta0: np.ndarray, curvatures: np.n
     if len(theta0) == 0:
         return np.zeros((0, int(k), 2))
     with np.errstate(invalid="ignore", over="ignore", divide="ignore"):
-        return _sampled_points(origin, theta0, curvatures, lengths, int(k))
-
-
-def _sampled_points(origin, theta0, curvatures, lengths, k: int) -> np.ndarray:
-    """:func:`sample_curve_arrays` of at least one curve, its arguments arrays."""
-    rows = np.arange(len(theta0))[:, None]
-    zero = np.zeros((len(theta0), 1))
-    turns = curvatures * lengths
-    angles = theta0[:, None] + np.concatenate((zero, np.cumsum(turns, axis=1)), axis=1)
-    chords = lengths * phi1(1j * turns) * np.exp(1j * angles[:, :-1])
-    gates = (origin[:, 0] + 1j * origin[:, 1])[:, None] + np.concatenate((zero, np.cumsum(chords, axis=1)), axis=1)
-    gate_arclengths = np.concatenate((zero, np.cumsum(lengths, axis=1)), axis=1)
-    arclengths = np.linspace(0.0, lengths.sum(axis=1), k, axis=1)
-    # the element each point lies on: the last one whose start is not beyond it (the tip is the start
-    # of any padding element, and its point there the tip again); counted over the middle axis,
-    # which numpy sums a row at a time
-    element = (gate_arclengths[:, 1:-1, None] <= arclengths[:, None, :]).sum(axis=1)
-    u = arclengths - gate_arclengths[rows, element]
-    half_turn = 0.5 * curvatures[rows, element] * u
-    z = gates[rows, element] + u * sinc(half_turn) * np.exp(1j * (angles[rows, element] + half_turn))
-    return np.stack((z.real, z.imag), axis=-1)
+        return _points_on_arcs(origin, theta0, curvatures, lengths, np.linspace(0.0, lengths.sum(axis=1), int(k), axis=1))
 
 
 def sample_curves(curves: "list[ArcCurve] | tuple[ArcCurve, ...]", k: int) -> np.ndarray:
