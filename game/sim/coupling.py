@@ -14,17 +14,16 @@ Two joints tie a rope to the rigid world:
   far, which the next substep starts from.
 
 Every substep reads every anchor twice (its predicted end, then where pymunk
-put it): :func:`predicted_motions` and :func:`current_motions` make all the
-clamps in the same floating-point operations as Chipmunk's own
+put it): :func:`predicted_motions` and :func:`current_motions` make a clamp
+from each body, in the same floating-point operations as Chipmunk's own
 ``cpBodyLocalToWorld`` and ``cpBodyGetVelocityAtWorldPoint`` (the same bits,
-tested). From :data:`BATCH_FROM` moving anchors on, one call of
-``pymunk.batch`` reads all the space's bodies (pinned with pymunk: replays
-depend on its exact version) and numpy makes the clamps (100 anchors: 250 us a
-substep against 575 asked one by one); fewer are asked one by one. The rope
-stepper makes its awake ropes' clamps through an :class:`AnchorSet` (what
-never changes for its anchors found once, the anchors' bodies found in the read
-by a :class:`BodyReader`, the predicted clamps left one array): the same bits
-as those functions, tested.
+tested). The rope stepper makes its awake ropes' clamps through an
+:class:`AnchorSet` (what never changes for its anchors found once, the
+predicted clamps left one array): from :data:`BATCH_FROM` moving anchors on,
+one call of ``pymunk.batch`` reads their bodies (:class:`BodyReader`; pinned
+with pymunk: replays depend on its exact version) and numpy makes the clamps
+(100 anchors: 250 us a substep against 575 asked one by one), in the same bits
+as those functions (tested); fewer are asked one by one.
 
 Vectors are numpy arrays of shape (2,), px and s.
 """
@@ -35,7 +34,6 @@ import functools
 import itertools
 import math
 import operator
-from dataclasses import dataclass
 from typing import NamedTuple, Sequence
 
 import numpy as np
@@ -108,40 +106,11 @@ _FIELDS = (pymunk.batch.BodyFields.BODY_ID | pymunk.batch.BodyFields.POSITION | 
 BATCH_FROM = 16
 
 
-@dataclass(frozen=True)
-class BodyStates:
-    """Bodies at one instant: their ids (K,), sorted, and (K, 6) x, y, angle, vx, vy, angular velocity.
-
-    The values are the bodies' own numbers (``position``, ``angle``,
-    ``velocity``, ``angular_velocity``), copied out of pymunk.
-    """
-
-    ids: np.ndarray
-    values: np.ndarray
-
-    @classmethod
-    def read(cls, space: pymunk.Space) -> "BodyStates":
-        """Every body of ``space`` (static ones too), in one call of ``pymunk.batch.get_space_bodies``."""
-        buffer = pymunk.batch.Buffer()
-        pymunk.batch.get_space_bodies(space, _FIELDS, buffer)
-        ids = np.frombuffer(buffer.int_buf(), dtype=np.int64)
-        order = np.argsort(ids)
-        # taken out of the buffer's memory (copies), which pymunk frees with it
-        return cls(ids[order], np.frombuffer(buffer.float_buf(), dtype=float).reshape(len(ids), 6)[order])
-
-    def rows(self, ids: np.ndarray) -> np.ndarray:
-        """(R, 6) the values of the bodies ``ids`` (R,); KeyError for a body not read."""
-        at = np.searchsorted(self.ids, ids)
-        if len(ids) and (not len(self.ids) or (self.ids.take(at, mode="clip") != ids).any()):
-            raise KeyError("a body was not read: it is not in the space")
-        return self.values[at]
-
-
 class BodyReader:
     """The rows of K bodies in batched reads of a space: (K, 6) x, y, angle, vx, vy, angular velocity.
 
-    The same numbers as :meth:`BodyStates.rows` of a :meth:`BodyStates.read`, without sorting every read:
-    pymunk lists a space's bodies in an order that changes only when bodies are added or removed, fall
+    The bodies' own numbers (``position``, ``angle``, ``velocity``, ``angular_velocity``), copied out of
+    pymunk, without sorting every read: pymunk lists a space's bodies in an order that changes only when bodies are added or removed, fall
     asleep or wake, so where the K bodies are in that list is found again only when a read lists other
     ids than the last one did (the whole list compared, so the rows are always the bodies' own). The
     bodies' ids are asked then too: a copied body has another id (a copied world's reader finds its own).
@@ -176,7 +145,7 @@ def _places(listed: np.ndarray, ids: np.ndarray) -> np.ndarray:
 
 
 def _body_state(body: pymunk.Body) -> tuple:
-    """(x, y, angle, vx, vy, angular velocity) of one body: the numbers of a :class:`BodyStates` row."""
+    """(x, y, angle, vx, vy, angular velocity) of one body: the numbers of a :class:`BodyReader` row."""
     (x, y), (vx, vy) = body.position, body.velocity
     return x, y, body.angle, vx, vy, body.angular_velocity
 
@@ -233,7 +202,7 @@ def _float_rows(anchors: Sequence["AnchorPoint"], formula, h: float) -> list[tup
 def _batched_rows(state: np.ndarray, constants: np.ndarray, last: np.ndarray, formula, h: float) -> np.ndarray:
     """(M, 9) ``formula`` for M anchors in numpy, the fields of :class:`ClampMotion` per row.
 
-    ``state`` (6, M) their bodies' rows of a :class:`BodyStates`, transposed; ``constants`` (5, M) their
+    ``state`` (6, M) their bodies' rows of a :class:`BodyReader`, transposed; ``constants`` (5, M) their
     frames (:meth:`AnchorPoint.frame`); ``last`` (M, 3) the velocities of their last motions, NaN where
     there is none (no acceleration then).
     """
@@ -244,23 +213,17 @@ def _batched_rows(state: np.ndarray, constants: np.ndarray, last: np.ndarray, fo
     return np.array((*columns, *((rates - last) / h).T)).T
 
 
-def _clamps(anchors: Sequence["AnchorPoint"], states: BodyStates | None, formula, h: float) -> list[ClampMotion]:
-    """``formula`` (``_ahead`` or ``_now``) for every anchor, with the accelerations from its last motion."""
-    if states is None:
-        return list(map(ClampMotion._make, _float_rows(anchors, formula, h)))
-    # the bodies' ids asked now: a copied body has another
-    state = states.rows(np.fromiter((a.body.id for a in anchors), dtype=np.int64, count=len(anchors))).T
-    constants = np.array([a.frame() for a in anchors], dtype=float).T
-    last = np.array([_NO_VELOCITY if a.last is None else a.last[3:6] for a in anchors], dtype=float)
-    return list(map(ClampMotion._make, _batched_rows(state, constants, last, formula, h).tolist()))
+def _clamps(anchors: Sequence["AnchorPoint"], formula, h: float) -> list[ClampMotion]:
+    """``formula`` (``_ahead`` or ``_now``) for every anchor's body asked alone, with the accelerations from its
+    last motion (:class:`AnchorSet` makes the same bits for many anchors from one read)."""
+    return list(map(ClampMotion._make, _float_rows(anchors, formula, h)))
 
 
-def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None = None) -> list[ClampMotion]:
+def predicted_motions(anchors: Sequence["AnchorPoint"], h: float) -> list[ClampMotion]:
     """Each anchor's clamp ``h`` s from now, its body moving at its velocity (pymunk's position update).
 
     A static anchor's motion is the one it always has (the same object, so
-    that a rope on it sees a clamp that did not move); the others come from
-    ``states`` (:meth:`BodyStates.read` now), or from their bodies one by one when it is None.
+    that a rope on it sees a clamp that did not move); the others from their bodies, one by one.
     """
     result = [anchor.motion(h) if anchor.static else None for anchor in anchors]
     moving = [k for k, anchor in enumerate(anchors) if not anchor.static]
@@ -268,20 +231,19 @@ def predicted_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodySt
         movers = [anchors[k] for k in moving]
         # an anchor never read starts its accelerations from where it is now
         current_motions([anchor for anchor in movers if anchor.last is None], h)
-        for k, motion in zip(moving, _clamps(movers, states, functools.partial(_ahead, h=h), h)):
+        for k, motion in zip(moving, _clamps(movers, functools.partial(_ahead, h=h), h)):
             result[k] = motion
     return result
 
 
-def current_motions(anchors: Sequence["AnchorPoint"], h: float, states: BodyStates | None = None) -> list[ClampMotion]:
-    """Each anchor's clamp now (``h``: the substep just taken, for the accelerations), from ``states``
-    (:meth:`BodyStates.read`) or, when it is None, from each body; a static anchor's is read once."""
+def current_motions(anchors: Sequence["AnchorPoint"], h: float) -> list[ClampMotion]:
+    """Each anchor's clamp now (``h``: the substep just taken, for the accelerations), from each body; a
+    static anchor's is read once."""
     moving = [k for k, anchor in enumerate(anchors) if not anchor.static or anchor.last is None]
     result = [anchor.last for anchor in anchors]
     if moving:
         movers = [anchors[k] for k in moving]
-        batch = states if states is not None and all(not a.static for a in movers) else None
-        for k, motion in zip(moving, _clamps(movers, batch, _now, h)):
+        for k, motion in zip(moving, _clamps(movers, _now, h)):
             anchors[k].last = result[k] = motion
     return result
 

@@ -10,7 +10,7 @@ import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
-from game.sim.coupling import AnchorPoint, AnchorSet, BodyStates, current_motions, predicted_motions
+from game.sim.coupling import AnchorPoint, AnchorSet, BodyReader, current_motions, predicted_motions
 from game.sim.input import Stroke
 
 H = 1.0 / 240.0
@@ -39,6 +39,21 @@ def _expected_now(anchor):
     return (point.x, point.y, body.angle + anchor.local_angle, moving.x, moving.y, body.angular_velocity)
 
 
+def _read_at_once(anchors, space):
+    """Every anchor's clamp now, from one batched read of their bodies (an :class:`AnchorSet` that reads
+    from its first moving anchor on), as ClampMotions; an anchor never read has none before."""
+    from game.sim import coupling
+
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setattr(coupling, "BATCH_FROM", 1)
+        group = AnchorSet(anchors)
+        last = np.array([(np.nan,) * 9 if anchor.last is None else anchor.last for anchor in anchors], dtype=float)
+        static = [anchor.static and anchor.last is None for anchor in anchors]
+        if any(static):
+            current_motions([anchor for anchor, first in zip(anchors, static) if first], H)
+        return group.current(last, H, group.read(space))[0]
+
+
 def _bodies():
     """x, y, angle, vx, vy, angular velocity of a body."""
     return st.tuples(finite, finite, st.floats(-7.0, 7.0), finite, finite, spin)
@@ -55,14 +70,14 @@ def test_batched_clamps_have_the_bits_of_pymunks_per_body_calls(kinematic, dynam
     # each body asked (few anchors) and all of them read at once (many): the same bits
     alone = [AnchorPoint(anchor.body, local, local_angle) for anchor in anchors]
     assert [tuple(m[:6]) for m in current_motions(alone, H)] == expected
-    now = current_motions(anchors, H, BodyStates.read(space))
+    now = _read_at_once(anchors, space)
     assert [tuple(m[:6]) for m in now] == expected
     assert all(m[6:] == (0.0, 0.0, 0.0) for m in now), "a first motion has no acceleration"
     # one substep later, the velocities changed: the accelerations are their change over it
     moving.velocity, swinging.angular_velocity = (moving.velocity.x + 1.0, 2.0), swinging.angular_velocity - 0.5
     space.step(H)
     expected = [_expected_now(anchor) for anchor in anchors]
-    later = current_motions(anchors, H, BodyStates.read(space))
+    later = _read_at_once(anchors, space)
     assert [tuple(m[:6]) for m in later] == expected
     assert current_motions(alone, H) == later
     for before, after in zip(now, later):
@@ -73,18 +88,16 @@ def test_batched_clamps_have_the_bits_of_pymunks_per_body_calls(kinematic, dynam
 @settings(max_examples=40, deadline=None)
 @given(_bodies(), _bodies(), st.tuples(finite, finite), st.floats(-4.0, 4.0))
 @example((0.0, 1252.0, 2.8984375, 0.0, 0.0, 34.0), (0.0,) * 6, (-40.0, 225.0), 0.0)
-def test_a_batched_prediction_is_where_pymunk_puts_a_kinematic_clamp(kinematic, dynamic, local, local_angle):
+def test_a_prediction_is_where_pymunk_puts_a_kinematic_clamp(kinematic, dynamic, local, local_angle):
     space, moving, swinging = _space(kinematic, dynamic)
     anchors = [AnchorPoint(moving, local, local_angle), AnchorPoint(swinging, local, local_angle)]
-    single = [anchor.predicted(H) for anchor in anchors]
-    predicted = predicted_motions(anchors, H, BodyStates.read(space))
-    assert predicted == single, "one anchor at a time and all at once give the same bits"
+    predicted = predicted_motions(anchors, H)
     space.step(H)
     # exact (to round-off) for the kinematic body; the dynamic one turns about its centre of gravity, off its
     # origin, which the prediction leaves out (its clamp is the rope's guess, its reaction corrects the body).
     # Pose and velocities: the accelerations are the velocities' change over H from the same last ones, so
     # their round-off is the velocities' times 1/H (a 1e-12 tolerance on them failed on round-off alone)
-    after = current_motions(anchors, H, BodyStates.read(space))
+    after = current_motions(anchors, H)
     assert np.allclose(predicted[0][:6], after[0][:6], rtol=1e-12, atol=1e-9)
 
 
@@ -92,8 +105,8 @@ def test_a_body_not_in_the_read_is_a_clear_error():
     space, moving, _ = _space((0.0,) * 6, (0.0,) * 6)
     stranger = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
     with pytest.raises(KeyError, match="not in the space"):
-        current_motions([AnchorPoint(moving, (0, 0), 0.0), AnchorPoint(stranger, (0, 0), 0.0)], H, BodyStates.read(space))
-    assert math.isfinite(BodyStates.read(space).values.sum())
+        BodyReader([moving, stranger]).read(space)
+    assert math.isfinite(BodyReader([moving]).read(space).sum())
 
 
 def test_the_world_steps_its_anchors_the_same_whether_it_reads_them_at_once_or_one_by_one(monkeypatch):
@@ -142,12 +155,12 @@ def test_an_anchor_set_makes_the_bits_of_predicted_and_current_motions(kinematic
     with pytest.MonkeyPatch.context() as patch:
         patch.setattr(coupling, "BATCH_FROM", 1 if batched else 10_000)
         for _ in range(3):
-            expected = predicted_motions(alone, H, BodyStates.read(space) if batched else None)
+            expected = predicted_motions(alone, H)
             last = np.array(group.last(H), dtype=float)
             assert _bits(group.predicted(last, H, group.read(space))) == _bits(expected)
             moving.velocity, swinging.angular_velocity = (moving.velocity.x + 1.0, 2.0), swinging.angular_velocity - 0.5
             space.step(H)
-            expected = current_motions(alone, H, BodyStates.read(space) if batched else None)
+            expected = current_motions(alone, H)
             now, rows = group.current(last, H, group.read(space))
             assert _bits(now) == _bits(expected)
             assert rows is None, "a static anchor's motion is not in the array of the moving ones"
@@ -220,7 +233,9 @@ def test_a_body_reader_reads_the_rows_of_its_bodies_however_the_space_lists_them
     reader = BodyReader(wanted)
 
     def expected():
-        return BodyStates.read(space).rows(np.array([body.id for body in wanted])).tobytes()
+        # the bodies' own numbers, asked one by one
+        return np.array([(b.position.x, b.position.y, b.angle, b.velocity.x, b.velocity.y, b.angular_velocity)
+                         for b in wanted]).tobytes()
 
     assert reader.read(space).tobytes() == expected()
     space.step(H)
