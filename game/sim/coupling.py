@@ -287,10 +287,6 @@ class AnchorPoint:
         """The clamp's motion now; ``h`` is the substep just taken (for the accelerations)."""
         return current_motions([self], h)[0]
 
-    def predicted(self, h: float) -> ClampMotion:
-        """The clamp's motion ``h`` s from now, the body moving at its velocity (pymunk's position update)."""
-        return predicted_motions([self], h)[0]
-
     def apply_reaction(self, force, torque: float) -> None:
         """Apply the rope's pull on the clamp (force px*mass/s^2 at the clamp, torque) to a dynamic body."""
         if not self.dynamic:
@@ -363,7 +359,10 @@ class AnchorSet:
         motions (:meth:`last`), itself when no anchor moves; ``bodies`` from :meth:`read`, before the step."""
         if not self._movers:
             return last
-        rows = self._rows(last, bodies, functools.partial(_ahead, h=h), h)
+        if bodies is None:
+            rows = predicted_motions(self._movers, h)
+        else:
+            rows = self._rows(last, bodies, functools.partial(_ahead, h=h), h)
         if len(self._movers) == len(self.anchors):
             return np.asarray(rows, dtype=float)
         values = np.array(last, dtype=float)  # a static anchor's clamp ends where it starts
