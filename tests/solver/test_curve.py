@@ -10,6 +10,8 @@ from hypothesis import strategies as st
 from game.solver.curve import ArcCurve, sample_curves
 from game.solver.errors import SolverInputError
 
+from .curve_strategies import arc_curves
+
 
 def _integrated_points(curve: ArcCurve, arclengths: np.ndarray, steps: int = 20000) -> np.ndarray:
     """Positions by integrating the tangent with the trapezoid rule on a fine grid."""
@@ -91,21 +93,8 @@ def test_bad_curves_name_the_problem(data, words):
         ArcCurve.from_dict(data)
 
 
-@st.composite
-def _curves(draw):
-    count = draw(st.integers(1, 5))
-    curves = []
-    for _ in range(count):
-        n = draw(st.integers(1, 9))
-        curvatures = draw(st.lists(st.floats(-0.2, 0.2), min_size=n, max_size=n))
-        lengths = draw(st.lists(st.floats(0.5, 120.0), min_size=n, max_size=n))
-        origin = draw(st.tuples(st.floats(-500, 500), st.floats(-500, 500)))
-        curves.append(ArcCurve(origin, draw(st.floats(-7.0, 7.0)), curvatures, lengths))
-    return curves
-
-
 @settings(max_examples=60, deadline=None)
-@given(_curves(), st.integers(2, 40))
+@given(arc_curves(), st.integers(2, 40))
 @example([ArcCurve((0.0, 0.0), 0.0, [0.0], [10.0]), ArcCurve((1.0, 2.0), 1.0, [0.1, -0.1, 0.0], [5.0, 6.0, 7.0])], 2)
 def test_sampling_many_curves_at_once_is_sampling_each(curves, k):
     batch = sample_curves(curves, k)

@@ -12,6 +12,8 @@ from hypothesis import strategies as st
 from game.solver.curve import ArcCurve, padded_rows, sample_curve_arrays
 from game.solver.errors import SolverInputError
 
+from .curve_strategies import arc_curves
+
 #: px: a few ulps of the largest coordinate these curves reach (about 1600 px)
 TOLERANCE = 1e-12
 
@@ -24,24 +26,11 @@ def _arrays(curves):
             padded_rows([curve.lengths for curve in curves]))
 
 
-@st.composite
-def _curves(draw):
-    count = draw(st.integers(1, 6))
-    curves = []
-    for _ in range(count):
-        n = draw(st.integers(1, 9))
-        curvatures = draw(st.lists(st.floats(-0.2, 0.2), min_size=n, max_size=n))
-        lengths = draw(st.lists(st.floats(0.5, 120.0), min_size=n, max_size=n))
-        origin = draw(st.tuples(st.floats(-500, 500), st.floats(-500, 500)))
-        curves.append(ArcCurve(origin, draw(st.floats(-7.0, 7.0)), curvatures, lengths))
-    return curves
-
-
 LOOP = ArcCurve((100.0, 200.0), -1.0, [0.0, 2.0 * math.pi / 90.0, 0.0], [40.0, 90.0, 40.0])  # one whole turn
 
 
 @settings(max_examples=80, deadline=None)
-@given(_curves(), st.integers(2, 120))
+@given(arc_curves(6), st.integers(2, 120))
 @example([LOOP], 96)
 @example([ArcCurve((0.0, 0.0), 0.0, [0.0], [10.0]), LOOP, ArcCurve((1.0, 2.0), 1.0, [0.1, -0.1], [5.0, 6.0])], 2)
 def test_sampling_arrays_is_sampling_each_curve(curves, k):
