@@ -1,7 +1,9 @@
 """Small levels built in code for the world's tests."""
 
 import copy
+import math
 
+import numpy as np
 from hypothesis import strategies as st
 
 from game.sim.level import level_from_dict
@@ -64,3 +66,24 @@ def item_paths(data, list_items=None, prefix=()):
     elif isinstance(data, list):
         for index, value in enumerate(data[:list_items]):
             yield from item_paths(value, list_items, prefix + (index,))
+
+
+def shaken_anchors(count: int) -> list[dict]:
+    """``count`` anchors in a row 60 px apart, each shaken kinematically at its own period (a level's ``anchors``)."""
+    return [{"position": [100.0 + 60.0 * i, 600.0], "angle": -math.pi / 2,
+             "motion": {"amplitude": [12.0, 6.0], "period": 0.8 + 0.05 * i, "phase": 0.3 * i}} for i in range(count)]
+
+
+def shaken_level(count: int):
+    """A level of :func:`shaken_anchors` without blocks, its ropes damped and dragged."""
+    return make_level(anchors=shaken_anchors(count), blocks=[], rope={"damping": 0.2, "drag": 1.0})
+
+
+def hang_wavy_ropes(world) -> None:
+    """A hanging wavy rope of 6 arcs (180 px) on every anchor of ``world``."""
+    from game.sim.input import Stroke
+
+    for i in range(len(world.level.anchors)):
+        x, y = world.anchor_point(i)
+        points = [(x + 15.0 * math.sin(3.0 * math.pi * t), y - 180.0 * t) for t in np.linspace(0.0, 1.0, 40)]
+        assert world.add_stroke(Stroke(tuple(points), 6)).kind == "rope_made"

@@ -11,7 +11,6 @@ from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from game.sim.coupling import AnchorPoint, AnchorSet, BodyReader, current_motions, predicted_motions
-from game.sim.input import Stroke
 
 H = 1.0 / 240.0
 finite = st.floats(-2000.0, 2000.0, allow_nan=False)
@@ -113,20 +112,15 @@ def test_the_world_steps_its_anchors_the_same_whether_it_reads_them_at_once_or_o
     from game.sim import coupling, world as world_module
     from game.sim.input import TickInput
 
-    from .helpers import make_level
+    from .helpers import hang_wavy_ropes, shaken_level
 
-    anchors = [{"position": [100.0 + 60.0 * i, 600.0], "angle": -math.pi / 2,
-                "motion": {"amplitude": [12.0, 6.0], "period": 0.8 + 0.05 * i, "phase": 0.3 * i}} for i in range(18)]
-    level = make_level(anchors=anchors, blocks=[], rope={"damping": 0.2, "drag": 1.0})
+    level = shaken_level(18)
 
     def run(batch_from):
         monkeypatch.setattr(coupling, "BATCH_FROM", batch_from)
         monkeypatch.setattr(world_module, "BATCH_FROM", batch_from)
         world = world_module.World(level)
-        for i in range(len(anchors)):
-            x, y = world.anchor_point(i)
-            points = [(x + 15.0 * math.sin(3.0 * math.pi * t), y - 180.0 * t) for t in np.linspace(0.0, 1.0, 40)]
-            assert world.add_stroke(Stroke(tuple(points), 6)).kind == "rope_made"
+        hang_wavy_ropes(world)
         for _ in range(20):
             world.step(TickInput())
         return world.state_hash()
@@ -254,15 +248,10 @@ def test_every_substep_starts_the_engine_from_the_ropes_clamp_motions_even_one_r
     from game.sim.input import TickInput
     from game.sim.world import World
 
-    from .helpers import make_level
+    from .helpers import hang_wavy_ropes, shaken_level
 
-    anchors = [{"position": [100.0 + 60.0 * i, 600.0], "angle": -math.pi / 2,
-                "motion": {"amplitude": [12.0, 6.0], "period": 0.8 + 0.05 * i, "phase": 0.3 * i}} for i in range(18)]
-    world = World(make_level(anchors=anchors, blocks=[], rope={"damping": 0.2, "drag": 1.0}))
-    for i in range(len(anchors)):
-        x, y = world.anchor_point(i)
-        points = [(x + 15.0 * math.sin(3.0 * math.pi * t), y - 180.0 * t) for t in np.linspace(0.0, 1.0, 40)]
-        assert world.add_stroke(Stroke(tuple(points), 6)).kind == "rope_made"
+    world = World(shaken_level(18))
+    hang_wavy_ropes(world)
     step, starts = rope_step.engine.step, []
 
     def recorded(ropes, state, drive, h, **options):

@@ -37,24 +37,16 @@ def test_a_copied_world_steps_on_as_the_original(name):
 def test_a_copied_world_with_many_moving_anchors_steps_on_as_the_original():
     """From BATCH_FROM moving anchors on, the bodies are read at once and found by their ids, which a copied
     body does not keep (a copy used to raise KeyError: the copied readers asked for the original's ids)."""
-    import math
 
-    import numpy as np
 
     from game.sim.coupling import BATCH_FROM
-    from game.sim.input import Stroke, TickInput
+    from game.sim.input import TickInput
 
-    from .helpers import make_level
+    from .helpers import hang_wavy_ropes, shaken_level
 
-    anchors = [{"position": [100.0 + 60.0 * i, 600.0], "angle": -math.pi / 2,
-                "motion": {"amplitude": [12.0, 6.0], "period": 0.8 + 0.05 * i, "phase": 0.3 * i}}
-               for i in range(BATCH_FROM + 2)]
-    level = make_level(anchors=anchors, blocks=[], rope={"damping": 0.2, "drag": 1.0})
+    level = shaken_level(BATCH_FROM + 2)
     world = World(level)
-    for i in range(len(anchors)):
-        x, y = world.anchor_point(i)
-        points = [(x + 15.0 * math.sin(3.0 * math.pi * t), y - 180.0 * t) for t in np.linspace(0.0, 1.0, 40)]
-        assert world.add_stroke(Stroke(tuple(points), 6)).kind == "rope_made"
+    hang_wavy_ropes(world)
     for _ in range(5):
         world.step(TickInput())
     branch = copy.deepcopy(world, {id(level): level})
